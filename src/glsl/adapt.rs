@@ -1,0 +1,630 @@
+//! The line-preserving rewrite from the GLSL a driver takes (versions 110 to 460, loose
+//! uniforms, `attribute`/`varying`, `gl_FragColor`, compatibility built-ins) to the Vulkan GLSL
+//! 450 that naga takes, with a byte map back to the text as extracted.
+//!
+//! No line ever moves: declarations are rewritten on their own line, removed ones are blanked
+//! with spaces, and new declarations go on the line of the first code token. The only text
+//! added after the student's last line is a new `main` that calls theirs and then does what GL
+//! does after a vertex shader and wgpu does not:
+//! - the clip-space z remap from GL's [-w, w] to wgpu's [0, w], and
+//! - the clamp of `gl_FrontColor` that legacy GL applies.
+//!
+//! The fragment stage's colour always goes out through two outputs the rewrite declares: the
+//! 8-bit target at location 0 and an unclamped float copy at location 1, so NaN and Inf can be
+//! seen before quantizing. The student's own outputs become plain globals.
+//!
+//! Uniforms: all loose uniforms of a stage become one anonymous std140 block, binding 0 for the
+//! vertex stage and 1 for the fragment stage (so the two stages never need the same layout);
+//! the student's own uniform blocks get bindings from 2 on, matched by block name. A `bool`
+//! uniform is stored as `uint` (naga does not put `bool` in a uniform buffer) and its uses are
+//! rewritten to `(name != 0u)`.
+//!
+//! Tests: `tests/glsl.rs`.
+
+use std::collections::BTreeMap;
+use std::ops::Range;
+
+use super::scan::{Declaration, Scan, Storage, Token, TokenKind};
+use crate::intake::Stage;
+
+/// Names the rewrite introduces. They start with `sg_` so they never meet a student's names
+/// (GLSL reserves `gl_` and naga's own use `naga_`).
+pub const STUDENT_MAIN: &str = "sg_main";
+pub const COLOR_OUTPUT: &str = "sg_Color";
+pub const FLOAT_COLOR_OUTPUT: &str = "sg_FloatColor";
+pub const FRAG_COLOR: &str = "sg_FragColor";
+pub const FRONT_COLOR: &str = "sg_FrontColor";
+pub const FRONT_COLOR_VARYING: &str = "sg_FrontColorVarying";
+
+/// Compatibility-profile built-ins that become ordinary attributes and uniforms a scene sets.
+/// (GL name, name in the rewrite, GLSL type, is it an attribute)
+const COMPATIBILITY_INPUTS: &[(&str, &str, &str, bool)] = &[
+    ("gl_Vertex", "sg_Vertex", "vec4", true),
+    ("gl_Normal", "sg_Normal", "vec3", true),
+    ("gl_ModelViewMatrix", "sg_ModelViewMatrix", "mat4", false),
+    ("gl_ProjectionMatrix", "sg_ProjectionMatrix", "mat4", false),
+    ("gl_ModelViewProjectionMatrix", "sg_ModelViewProjectionMatrix", "mat4", false),
+    ("gl_NormalMatrix", "sg_NormalMatrix", "mat3", false),
+];
+
+/// Compatibility built-ins shadegrade does not model: the fixed-function light and material
+/// state, texture coordinates and fog. A shader using them gets a clear error naming them.
+const UNSUPPORTED_BUILTINS: &[&str] = &[
+    "gl_LightSource",
+    "gl_FrontMaterial",
+    "gl_BackMaterial",
+    "gl_FrontLightProduct",
+    "gl_BackLightProduct",
+    "gl_LightModel",
+    "gl_FrontLightModelProduct",
+    "gl_BackLightModelProduct",
+    "gl_TexCoord",
+    "gl_MultiTexCoord0",
+    "gl_MultiTexCoord1",
+    "gl_MultiTexCoord2",
+    "gl_MultiTexCoord3",
+    "gl_SecondaryColor",
+    "gl_BackColor",
+    "gl_FrontSecondaryColor",
+    "gl_BackSecondaryColor",
+    "gl_FogCoord",
+    "gl_Fog",
+    "gl_FogFragCoord",
+    "gl_ClipVertex",
+    "gl_EyePlaneS",
+    "gl_ObjectPlaneS",
+];
+
+/// One uniform as the rewrite declared it, before naga computes its offset.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UniformDeclaration {
+    /// The name a scene uses: the student's name, or the GL name of a compatibility matrix.
+    pub name: String,
+    /// The member name inside the block.
+    pub member: String,
+    /// The GLSL type as the student wrote it (`vec4`, `float[3]`, `Light`).
+    pub glsl_type: String,
+    /// The initializer text of `uniform float x = 1.0;`, GL's value until the program sets one.
+    pub initializer: Option<String>,
+    /// Where the student declared it, in the extracted text (`None` for a compatibility matrix).
+    pub declared_at: Option<Range<usize>>,
+}
+
+/// An attribute or varying with the location the rewrite gave it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Interface {
+    /// The student's name (the GL name for `gl_Vertex`, `gl_Normal`, `gl_FrontColor`).
+    pub name: String,
+    pub glsl_type: String,
+    pub location: u32,
+    /// Where it is declared in the extracted text; for a built-in, its first use.
+    pub declared_at: Range<usize>,
+}
+
+/// A problem the rewrite itself found: a built-in it cannot model, a sampler.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct AdaptProblem {
+    pub range: Range<usize>,
+    pub message: String,
+    /// naga's messages that mention this name are dropped, since this one says it better.
+    pub name: String,
+}
+
+/// The rewritten shader.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Adapted {
+    pub stage: Stage,
+    /// Vulkan GLSL 450 for naga.
+    pub text: String,
+    /// For every byte of `text`, the byte of the extracted text it came from.
+    pub map: Vec<u32>,
+    /// `#version` as the student wrote it: number (110 when absent) and profile.
+    pub version: u32,
+    pub profile: String,
+    pub uniforms: Vec<UniformDeclaration>,
+    /// Vertex inputs (vertex stage only).
+    pub attributes: Vec<Interface>,
+    /// Vertex outputs or fragment inputs.
+    pub varyings: Vec<Interface>,
+    /// The student's uniform blocks: block name and the binding given to it.
+    pub blocks: Vec<(String, u32)>,
+    pub problems: Vec<AdaptProblem>,
+    /// Does the shader define `main`?
+    pub has_main: bool,
+}
+
+/// What the rewrite of one stage needs to know about the program: the varying locations both
+/// stages agree on, and the bindings of named uniform blocks.
+#[derive(Debug, Clone, Default)]
+pub struct LinkTable {
+    pub varying_locations: BTreeMap<String, u32>,
+    pub block_bindings: BTreeMap<String, u32>,
+}
+
+/// Uniform block bindings: the vertex stage's loose uniforms, the fragment stage's, then the
+/// student's named blocks.
+pub const VERTEX_BLOCK_BINDING: u32 = 0;
+pub const FRAGMENT_BLOCK_BINDING: u32 = 1;
+const FIRST_NAMED_BLOCK_BINDING: u32 = 2;
+
+fn word<'a>(text: &'a str, token: &Token) -> &'a str {
+    &text[token.range.clone()]
+}
+
+/// Builds the table both stages of a program are rewritten with, from their scans. Varyings
+/// are matched by name, as GL links them; one the student placed with `layout(location = N)`
+/// keeps N, the others get the lowest free locations in the vertex stage's order.
+pub fn link_table(stages: &[(&str, &Scan, Stage)]) -> LinkTable {
+    let mut explicit = BTreeMap::new();
+    let mut names = Vec::new();
+    let mut block_names = Vec::new();
+    for &(text, scan, stage) in stages {
+        for declaration in &scan.declarations {
+            let is_varying = match (stage, declaration.storage) {
+                (_, Storage::Varying) => true,
+                (Stage::Vertex, Storage::Out) | (Stage::Fragment, Storage::In) => true,
+                _ => false,
+            };
+            if !is_varying {
+                continue;
+            }
+            let location = declaration.layout.as_ref().and_then(|layout| layout_location(&text[layout.clone()]));
+            for declarator in &declaration.declarators {
+                let name = text[declarator.name.clone()].to_owned();
+                if let Some(location) = location {
+                    explicit.entry(name.clone()).or_insert(location);
+                }
+                if !names.contains(&name) {
+                    names.push(name);
+                }
+            }
+        }
+        let uses_front_color = scan.tokens.iter().any(|token| {
+            let name = word(text, token);
+            (stage == Stage::Vertex && name == "gl_FrontColor") || (stage == Stage::Fragment && name == "gl_Color")
+        });
+        if uses_front_color && !names.iter().any(|name| name == "gl_FrontColor") {
+            names.push("gl_FrontColor".to_owned());
+        }
+        for (range, _) in &scan.uniform_blocks {
+            if let Some(name) = block_name(text, scan, range) {
+                if !block_names.contains(&name) {
+                    block_names.push(name);
+                }
+            }
+        }
+    }
+    let mut table = LinkTable::default();
+    let mut used: Vec<u32> = explicit.values().copied().collect();
+    for name in names {
+        let location = match explicit.get(&name) {
+            Some(&location) => location,
+            None => {
+                let free = (0..).find(|location| !used.contains(location)).unwrap_or(0);
+                used.push(free);
+                free
+            }
+        };
+        table.varying_locations.insert(name, location);
+    }
+    for (index, name) in block_names.into_iter().enumerate() {
+        table.block_bindings.insert(name, FIRST_NAMED_BLOCK_BINDING + index as u32);
+    }
+    table
+}
+
+/// The number in `layout(location = N)`, if the layout names one.
+pub fn layout_location(layout: &str) -> Option<u32> {
+    let inner = layout.split_once('(')?.1.trim_end_matches(')');
+    inner.split(',').find_map(|part| {
+        let (key, value) = part.split_once('=')?;
+        (key.trim() == "location").then(|| value.trim().parse().ok()).flatten()
+    })
+}
+
+fn block_name(text: &str, scan: &Scan, range: &Range<usize>) -> Option<String> {
+    let tokens = &scan.tokens;
+    let first = tokens.iter().position(|token| token.range.start >= range.start)?;
+    let open = (first..tokens.len()).find(|&index| tokens[index].kind == TokenKind::Punct(b'{'))?;
+    (open > first).then(|| word(text, &tokens[open - 1]).to_owned())
+}
+
+/// A text edit: replace `range` of the original with `text`.
+struct Edit {
+    range: Range<usize>,
+    text: String,
+}
+
+/// Blanks a range, keeping its line breaks, so nothing after it moves.
+fn blank(original: &str, range: Range<usize>) -> Edit {
+    let text = original[range.clone()].chars().map(|c| if c == '\n' || c == '\r' { c } else { ' ' }).collect();
+    Edit { range, text }
+}
+
+/// Applies edits sorted by position and builds the byte map. Bytes of a same-length
+/// replacement map one to one (so blanked text keeps exact positions); other replacements map
+/// to the start of what they replace.
+fn apply(original: &str, mut edits: Vec<Edit>) -> (String, Vec<u32>) {
+    edits.sort_by_key(|edit| (edit.range.start, edit.range.end));
+    let mut text = String::with_capacity(original.len() + 256);
+    let mut map = Vec::with_capacity(original.len() + 256);
+    let mut position = 0;
+    for edit in edits {
+        if edit.range.start < position {
+            continue; // Overlapping edits cannot come from one scan; keep the first.
+        }
+        text.push_str(&original[position..edit.range.start]);
+        map.extend((position..edit.range.start).map(|offset| offset as u32));
+        let same_length = edit.text.len() == edit.range.len();
+        for (index, _) in edit.text.bytes().enumerate() {
+            let source = if same_length { edit.range.start + index } else { edit.range.start };
+            map.push(source as u32);
+        }
+        text.push_str(&edit.text);
+        position = edit.range.end;
+    }
+    text.push_str(&original[position..]);
+    map.extend((position..original.len()).map(|offset| offset as u32));
+    (text, map)
+}
+
+/// Rewrites one stage. `text` is the GLSL as extracted; `scan` its scan.
+pub fn adapt(text: &str, scan: &Scan, stage: Stage, link: &LinkTable) -> Adapted {
+    let mut edits = Vec::new();
+    let mut prelude = String::new();
+    let mut adapted = Adapted {
+        stage,
+        text: String::new(),
+        map: Vec::new(),
+        version: scan.version.as_ref().map_or(110, |version| version.1),
+        profile: scan.version.as_ref().map_or_else(String::new, |version| version.2.clone()),
+        uniforms: Vec::new(),
+        attributes: Vec::new(),
+        varyings: Vec::new(),
+        blocks: Vec::new(),
+        problems: Vec::new(),
+        has_main: false,
+    };
+    let varying_location = |name: &str| link.varying_locations.get(name).copied().unwrap_or(0);
+
+    // The version line becomes 450 in place; a shader without one is taken as naga's default.
+    if let Some((range, _, _)) = &scan.version {
+        edits.push(Edit { range: range.clone(), text: "#version 450".to_owned() });
+    }
+    for range in &scan.stray_semicolons {
+        edits.push(blank(text, range.clone()));
+    }
+
+    // Loose uniforms are collected, blanked and declared again in one block.
+    let mut loose_uniforms: Vec<&Declaration> = Vec::new();
+    let mut bool_uniforms = Vec::new();
+    // Attributes the student placed keep their locations; the others get the lowest free ones.
+    let mut attribute_locations_used: Vec<u32> = scan
+        .declarations
+        .iter()
+        .filter(|declaration| stage == Stage::Vertex && matches!(declaration.storage, Storage::In | Storage::Attribute))
+        .filter_map(|declaration| declaration.layout.as_ref().and_then(|layout| layout_location(&text[layout.clone()])))
+        .collect();
+    let mut next_attribute_location = move || {
+        let free = (0..).find(|location| !attribute_locations_used.contains(location)).unwrap_or(0);
+        attribute_locations_used.push(free);
+        free
+    };
+    for declaration in &scan.declarations {
+        let type_text = &text[declaration.type_range.clone()];
+        let kept: String = declaration.kept_qualifiers.iter().map(|range| format!("{} ", &text[range.clone()])).collect();
+        match (stage, declaration.storage) {
+            (_, Storage::Uniform) => {
+                if type_text.starts_with("sampler") || type_text.contains("image") {
+                    let name = text[declaration.declarators[0].name.clone()].to_owned();
+                    adapted.problems.push(AdaptProblem {
+                        range: declaration.range.clone(),
+                        message: format!(
+                            "textures are not supported: `uniform {type_text} {name}` needs an image that HW#22 scenes do not provide"
+                        ),
+                        name,
+                    });
+                    edits.push(blank(text, declaration.range.clone()));
+                    continue;
+                }
+                loose_uniforms.push(declaration);
+                for declarator in &declaration.declarators {
+                    let name = text[declarator.name.clone()].to_owned();
+                    let array = declarator.array.as_ref().map_or("", |range| &text[range.clone()]);
+                    let glsl_type = format!("{type_text}{array}");
+                    let member = if type_text == "bool" {
+                        bool_uniforms.push(name.clone());
+                        format!("sg_bool_{name}")
+                    } else {
+                        name.clone()
+                    };
+                    adapted.uniforms.push(UniformDeclaration {
+                        name,
+                        member,
+                        glsl_type,
+                        initializer: declarator.initializer.as_ref().map(|range| text[range.clone()].trim().to_owned()),
+                        declared_at: Some(declaration.range.clone()),
+                    });
+                }
+            }
+            (Stage::Vertex, Storage::Attribute | Storage::In) => {
+                let mut replacement = String::new();
+                let explicit = declaration.layout.as_ref().and_then(|layout| layout_location(&text[layout.clone()]));
+                for (index, declarator) in declaration.declarators.iter().enumerate() {
+                    let location = match explicit {
+                        Some(location) => location + index as u32,
+                        None => next_attribute_location(),
+                    };
+                    let name = &text[declarator.name.clone()];
+                    adapted.attributes.push(Interface {
+                        name: name.to_owned(),
+                        glsl_type: type_text.to_owned(),
+                        location,
+                        declared_at: declaration.range.clone(),
+                    });
+                    replacement.push_str(&format!("layout(location = {location}) {kept}in {type_text} {name};"));
+                }
+                edits.push(replace_keeping_length(text, declaration.range.clone(), replacement));
+            }
+            (Stage::Vertex, Storage::Varying | Storage::Out) | (Stage::Fragment, Storage::Varying | Storage::In) => {
+                let direction = if stage == Stage::Vertex { "out" } else { "in" };
+                let mut replacement = String::new();
+                for declarator in &declaration.declarators {
+                    let name = &text[declarator.name.clone()];
+                    let array = declarator.array.as_ref().map_or("", |range| &text[range.clone()]);
+                    let location = varying_location(name);
+                    adapted.varyings.push(Interface {
+                        name: name.to_owned(),
+                        glsl_type: format!("{type_text}{array}"),
+                        location,
+                        declared_at: declaration.range.clone(),
+                    });
+                    replacement
+                        .push_str(&format!("layout(location = {location}) {kept}{direction} {type_text} {name}{array};"));
+                }
+                edits.push(replace_keeping_length(text, declaration.range.clone(), replacement));
+            }
+            (Stage::Fragment, Storage::Out) => {
+                // The student's colour output becomes a plain global; the rewrite's own outputs
+                // carry it to the targets.
+                let start = declaration.layout.as_ref().map_or(declaration.range.start, |layout| layout.start);
+                edits.push(blank(text, start..declaration.type_start));
+            }
+            _ => {}
+        }
+    }
+
+    // The block of loose uniforms, with the compatibility matrices the shader uses.
+    let mut compatibility_uses: BTreeMap<&str, Range<usize>> = BTreeMap::new();
+    let mut fragment_color_written = false;
+    let mut front_color_used = None;
+    let tokens = &scan.tokens;
+    let mut index = 0;
+    while index < tokens.len() {
+        let token = &tokens[index];
+        if token.kind != TokenKind::Identifier {
+            index += 1;
+            continue;
+        }
+        let name = word(text, token);
+        if let Some(&(gl_name, ours, _, _)) = COMPATIBILITY_INPUTS.iter().find(|entry| entry.0 == name) {
+            compatibility_uses.entry(gl_name).or_insert(token.range.clone());
+            edits.push(Edit { range: token.range.clone(), text: ours.to_owned() });
+        } else if name == "ftransform"
+            && tokens.get(index + 1).is_some_and(|t| t.kind == TokenKind::Punct(b'('))
+            && tokens.get(index + 2).is_some_and(|t| t.kind == TokenKind::Punct(b')'))
+        {
+            compatibility_uses.entry("gl_ModelViewProjectionMatrix").or_insert(token.range.clone());
+            compatibility_uses.entry("gl_Vertex").or_insert(token.range.clone());
+            let range = token.range.start..tokens[index + 2].range.end;
+            edits.push(Edit { range, text: "(sg_ModelViewProjectionMatrix * sg_Vertex)".to_owned() });
+            index += 3;
+            continue;
+        } else if stage == Stage::Fragment && name == "gl_FragColor" {
+            fragment_color_written = true;
+            edits.push(Edit { range: token.range.clone(), text: FRAG_COLOR.to_owned() });
+        } else if stage == Stage::Fragment
+            && name == "gl_FragData"
+            && tokens.get(index + 1).is_some_and(|t| t.kind == TokenKind::Punct(b'['))
+            && tokens.get(index + 2).is_some_and(|t| word(text, t) == "0")
+            && tokens.get(index + 3).is_some_and(|t| t.kind == TokenKind::Punct(b']'))
+        {
+            fragment_color_written = true;
+            let range = token.range.start..tokens[index + 3].range.end;
+            edits.push(Edit { range, text: FRAG_COLOR.to_owned() });
+            index += 4;
+            continue;
+        } else if (stage == Stage::Vertex && name == "gl_FrontColor") || (stage == Stage::Fragment && name == "gl_Color") {
+            front_color_used.get_or_insert(token.range.clone());
+            let ours = if stage == Stage::Vertex { FRONT_COLOR } else { FRONT_COLOR_VARYING };
+            edits.push(Edit { range: token.range.clone(), text: ours.to_owned() });
+        } else if UNSUPPORTED_BUILTINS.contains(&name) || (stage == Stage::Vertex && name == "gl_Color") {
+            if !adapted.problems.iter().any(|problem| problem.name == name) {
+                adapted.problems.push(AdaptProblem {
+                    range: token.range.clone(),
+                    message: format!(
+                        "`{name}` is fixed-function OpenGL state that shadegrade does not model: \
+                         pass the value as a uniform (as the lecture's code does) instead"
+                    ),
+                    name: name.to_owned(),
+                });
+            }
+        } else if bool_uniforms.iter().any(|bool_name| bool_name == name)
+            && !loose_uniforms.iter().any(|d| d.range.contains(&token.range.start))
+        {
+            edits.push(Edit { range: token.range.clone(), text: format!("(sg_bool_{name} != 0u)") });
+        }
+        index += 1;
+    }
+
+    for (gl_name, first_use) in &compatibility_uses {
+        let &(_, ours, glsl_type, is_attribute) =
+            COMPATIBILITY_INPUTS.iter().find(|entry| entry.0 == *gl_name).expect("listed above");
+        if is_attribute {
+            if stage != Stage::Vertex {
+                continue;
+            }
+            let location = next_attribute_location();
+            prelude.push_str(&format!("layout(location = {location}) in {glsl_type} {ours}; "));
+            adapted.attributes.push(Interface {
+                name: (*gl_name).to_owned(),
+                glsl_type: glsl_type.to_owned(),
+                location,
+                declared_at: first_use.clone(),
+            });
+        } else {
+            adapted.uniforms.push(UniformDeclaration {
+                name: (*gl_name).to_owned(),
+                member: ours.to_owned(),
+                glsl_type: glsl_type.to_owned(),
+                initializer: None,
+                declared_at: None,
+            });
+        }
+    }
+    if let Some(first_use) = front_color_used.clone() {
+        let location = varying_location("gl_FrontColor");
+        let direction = if stage == Stage::Vertex { "out" } else { "in" };
+        prelude.push_str(&format!("layout(location = {location}) {direction} vec4 {FRONT_COLOR_VARYING}; "));
+        if stage == Stage::Vertex {
+            prelude.push_str(&format!("vec4 {FRONT_COLOR} = vec4(0.0); "));
+        }
+        adapted.varyings.push(Interface {
+            name: "gl_FrontColor".to_owned(),
+            glsl_type: "vec4".to_owned(),
+            location,
+            declared_at: first_use,
+        });
+    }
+
+    let binding = if stage == Stage::Vertex { VERTEX_BLOCK_BINDING } else { FRAGMENT_BLOCK_BINDING };
+    if !adapted.uniforms.is_empty() {
+        let members: String = adapted
+            .uniforms
+            .iter()
+            .map(|uniform| {
+                let (base, array) = split_array(&uniform.glsl_type);
+                let base = if base == "bool" { "uint" } else { base };
+                format!("{base} {}{array}; ", uniform.member)
+            })
+            .collect();
+        let block = format!("layout(std140, set = 0, binding = {binding}) uniform sg_Uniforms {{ {members}}};");
+        // The block goes where the first loose uniform was declared, or after the last struct
+        // that one of its members uses, so every type is declared before the block.
+        let last_struct_end = scan
+            .structs
+            .iter()
+            .filter(|(name, _)| adapted.uniforms.iter().any(|uniform| split_array(&uniform.glsl_type).0 == name))
+            .map(|(_, range)| range.end)
+            .max();
+        let host = loose_uniforms
+            .iter()
+            .find(|declaration| last_struct_end.is_none_or(|end| declaration.range.start >= end))
+            .map(|declaration| declaration.range.clone());
+        for declaration in &loose_uniforms {
+            if Some(&declaration.range) != host.as_ref() {
+                edits.push(blank(text, declaration.range.clone()));
+            }
+        }
+        match host {
+            Some(range) => edits.push(Edit { range, text: block }),
+            None => {
+                prelude.push_str(&block);
+                prelude.push(' ');
+            }
+        }
+    }
+
+    // The student's named uniform blocks get a std140 layout and a binding.
+    for (range, layout) in &scan.uniform_blocks {
+        let Some(name) = block_name(text, scan, range) else { continue };
+        let binding = link.block_bindings.get(&name).copied().unwrap_or(FIRST_NAMED_BLOCK_BINDING);
+        let ours = format!("layout(std140, set = 0, binding = {binding}) ");
+        match layout {
+            Some(layout) => edits.push(Edit { range: layout.clone(), text: ours.trim_end().to_owned() }),
+            None => edits.push(Edit { range: range.start..range.start, text: ours }),
+        }
+        adapted.blocks.push((name, binding));
+    }
+
+    // The student's `main` is renamed, and the rewrite's own `main` calls it.
+    let main = scan.main_name(text);
+    adapted.has_main = main.is_some();
+    if let Some(range) = main {
+        edits.push(Edit { range, text: STUDENT_MAIN.to_owned() });
+    }
+    let mut wrapper = String::new();
+    match stage {
+        Stage::Vertex => {
+            wrapper.push_str(&format!("void main() {{ {STUDENT_MAIN}(); "));
+            if front_color_used.is_some() {
+                wrapper.push_str(&format!("{FRONT_COLOR_VARYING} = clamp({FRONT_COLOR}, 0.0, 1.0); "));
+            }
+            // GL's clip-space z is in [-w, w], wgpu's in [0, w].
+            wrapper.push_str("gl_Position.z = 0.5 * (gl_Position.z + gl_Position.w); }\n");
+        }
+        Stage::Fragment => {
+            prelude.push_str(&format!(
+                "layout(location = 0) out vec4 {COLOR_OUTPUT}; layout(location = 1) out vec4 {FLOAT_COLOR_OUTPUT}; "
+            ));
+            let color = if fragment_color_written {
+                prelude.push_str(&format!("vec4 {FRAG_COLOR} = vec4(0.0); "));
+                FRAG_COLOR.to_owned()
+            } else {
+                fragment_output_expression(text, scan).unwrap_or_else(|| "vec4(0.0)".to_owned())
+            };
+            wrapper.push_str(&format!(
+                "void main() {{ {STUDENT_MAIN}(); {COLOR_OUTPUT} = {color}; {FLOAT_COLOR_OUTPUT} = {color}; }}\n"
+            ));
+        }
+    }
+    if !prelude.is_empty() {
+        let at = scan.first_code.unwrap_or(text.len());
+        edits.push(Edit { range: at..at, text: prelude });
+    }
+    if adapted.has_main {
+        let end = text.len();
+        let separator = if text.ends_with('\n') { "" } else { "\n" };
+        edits.push(Edit { range: end..end, text: format!("{separator}{wrapper}") });
+    }
+    let (new_text, map) = apply(text, edits);
+    adapted.text = new_text;
+    adapted.map = map;
+    adapted
+}
+
+/// A replacement of a declaration: padded with spaces when shorter, so that text after it on
+/// the line keeps its columns where possible.
+fn replace_keeping_length(original: &str, range: Range<usize>, mut replacement: String) -> Edit {
+    let original_text = &original[range.clone()];
+    if original_text.contains('\n') {
+        // Keep the line breaks of a declaration written over several lines.
+        let breaks = original_text.matches('\n').count();
+        replacement.push_str(&"\n".repeat(breaks));
+    } else if replacement.len() < range.len() {
+        replacement.push_str(&" ".repeat(range.len() - replacement.len()));
+    }
+    Edit { range, text: replacement }
+}
+
+/// `float[3]` -> (`float`, `[3]`).
+fn split_array(glsl_type: &str) -> (&str, &str) {
+    match glsl_type.find('[') {
+        Some(index) => (&glsl_type[..index], &glsl_type[index..]),
+        None => (glsl_type, ""),
+    }
+}
+
+/// The student's first fragment output, widened to vec4 as GL writes a smaller output.
+fn fragment_output_expression(text: &str, scan: &Scan) -> Option<String> {
+    let declaration = scan.declarations.iter().find(|declaration| declaration.storage == Storage::Out)?;
+    let name = &text[declaration.declarators[0].name.clone()];
+    let expression = match &text[declaration.type_range.clone()] {
+        "vec4" => name.to_owned(),
+        "vec3" => format!("vec4({name}, 1.0)"),
+        "vec2" => format!("vec4({name}, 0.0, 1.0)"),
+        "float" => format!("vec4({name}, 0.0, 0.0, 1.0)"),
+        _ => return None,
+    };
+    Some(expression)
+}

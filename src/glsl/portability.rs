@@ -1,0 +1,174 @@
+//! Portability warnings: what naga (and so shadegrade) accepts but a strict driver would reject
+//! under the `#version` the student wrote, such as `inverse()` under `#version 130` (inverse is
+//! GLSL 1.40; Mesa says "no function with name 'inverse'"). Each is a warning with its line: the
+//! grade does not depend on it, but the student's program may not run on the course machines.
+//!
+//! The rules come from the GLSL specifications 1.10 to 4.60 and were checked against
+//! glslangValidator over the corpus (`tests/glsl.rs`, the oracle test, lists the differences).
+
+use std::ops::Range;
+
+use super::scan::{Scan, Storage, TokenKind};
+use crate::intake::Stage;
+
+pub struct Warning {
+    /// Range in the extracted text.
+    pub range: Range<usize>,
+    pub message: String,
+}
+
+/// Built-in functions newer than GLSL 1.10, with the version that added them.
+const FUNCTIONS_SINCE: &[(&str, u32)] = &[
+    ("transpose", 120),
+    ("outerProduct", 120),
+    ("round", 130),
+    ("roundEven", 130),
+    ("trunc", 130),
+    ("modf", 130),
+    ("isnan", 130),
+    ("isinf", 130),
+    ("sinh", 130),
+    ("cosh", 130),
+    ("tanh", 130),
+    ("asinh", 130),
+    ("acosh", 130),
+    ("atanh", 130),
+    ("texture", 130),
+    ("inverse", 140),
+    ("determinant", 150),
+    ("fma", 400),
+];
+
+fn version_text(version: u32) -> String {
+    format!("{}.{:02}", version / 100, version % 100)
+}
+
+/// Checks one extracted shader against the rules of its own `#version`.
+pub fn check(text: &str, scan: &Scan, stage: Stage) -> Vec<Warning> {
+    let (version, profile) = scan.version.as_ref().map_or((110, ""), |version| (version.1, version.2.as_str()));
+    let es = profile == "es" || version == 100;
+    let compatibility = profile == "compatibility" || (version < 140 && !es);
+    let mut warnings = Vec::new();
+    let mut warned = Vec::new();
+    let mut warn_once = |key: String, range: Range<usize>, message: String| {
+        if !warned.contains(&key) {
+            warned.push(key);
+            warnings.push(Warning { range, message });
+        }
+    };
+    let shown = if scan.version.is_some() {
+        format!("`#version {version}{}`", if profile.is_empty() { String::new() } else { format!(" {profile}") })
+    } else {
+        "GLSL 1.10 (no `#version` line)".to_owned()
+    };
+
+    let tokens = &scan.tokens;
+    for (index, token) in tokens.iter().enumerate() {
+        let word = &text[token.range.clone()];
+        match token.kind {
+            TokenKind::Identifier => {
+                let called = tokens.get(index + 1).is_some_and(|next| next.kind == TokenKind::Punct(b'('));
+                if called
+                    && !es
+                    && let Some(&(_, since)) = FUNCTIONS_SINCE.iter().find(|(name, _)| *name == word)
+                    && version < since
+                {
+                    warn_once(
+                        word.to_owned(),
+                        token.range.clone(),
+                        format!(
+                            "`{word}()` is not in {shown}: it needs GLSL {} or later, and a strict driver \
+                             (Mesa) rejects it with \"no function with name '{word}'\"",
+                            version_text(since)
+                        ),
+                    );
+                }
+                if word == "gl_FragColor" && stage == Stage::Fragment && !compatibility && !es {
+                    warn_once(
+                        word.to_owned(),
+                        token.range.clone(),
+                        format!(
+                            "`gl_FragColor` was removed from the core profile ({shown}): declare `out vec4 fragColor;` \
+                             or use a compatibility context"
+                        ),
+                    );
+                }
+                if word.starts_with("double") || word.starts_with("dvec") || word.starts_with("dmat") {
+                    if version < 400 {
+                        warn_once(
+                            "double".to_owned(),
+                            token.range.clone(),
+                            format!("`{word}` needs GLSL 4.00 or later; {shown} has no double-precision types"),
+                        );
+                    }
+                }
+            }
+            TokenKind::Number if version < 120 || es => {
+                let lower = word.to_ascii_lowercase();
+                if !lower.starts_with("0x") && (lower.ends_with('f') || lower.ends_with("lf")) {
+                    warn_once(
+                        "suffix".to_owned(),
+                        token.range.clone(),
+                        format!("the float suffix in `{word}` is not in {shown} (it was added in GLSL 1.20)"),
+                    );
+                }
+            }
+            _ => {}
+        }
+    }
+
+    for declaration in &scan.declarations {
+        let storage_word = match declaration.storage {
+            Storage::In => "in",
+            Storage::Out => "out",
+            Storage::Attribute => "attribute",
+            Storage::Varying => "varying",
+            _ => "",
+        };
+        if matches!(declaration.storage, Storage::In | Storage::Out) && version < 130 && !es {
+            warn_once(
+                "in/out".to_owned(),
+                declaration.range.clone(),
+                format!(
+                    "global `{storage_word}` variables are not in {shown}: use `attribute`/`varying`, or write `#version 130` or later"
+                ),
+            );
+        }
+        if matches!(declaration.storage, Storage::Attribute | Storage::Varying) && version >= 140 && !compatibility {
+            warn_once(
+                "attribute/varying".to_owned(),
+                declaration.range.clone(),
+                format!("`{storage_word}` was removed from the core profile ({shown}): use `in`/`out`"),
+            );
+        }
+        if declaration.layout.is_some()
+            && matches!(declaration.storage, Storage::In | Storage::Out)
+            && version < 330
+            && !es
+        {
+            warn_once(
+                "layout".to_owned(),
+                declaration.range.clone(),
+                format!("`layout(location = ...)` needs GLSL 3.30 or later (or an extension); {shown} rejects it"),
+            );
+        }
+        if declaration.storage == Storage::Uniform
+            && version < 120
+            && declaration.declarators.iter().any(|declarator| declarator.initializer.is_some())
+        {
+            warn_once(
+                "uniform initializer".to_owned(),
+                declaration.range.clone(),
+                format!("uniform initializers are not in {shown} (they were added in GLSL 1.20)"),
+            );
+        }
+    }
+    if !scan.uniform_blocks.is_empty() && version < 140 && !es {
+        warn_once(
+            "block".to_owned(),
+            scan.uniform_blocks[0].0.clone(),
+            format!("uniform blocks need GLSL 1.40 or later; {shown} rejects them"),
+        );
+    }
+    warnings
+}

@@ -1,0 +1,4 @@
+#version 150
+in vec4 vColor;
+out vec4 color;
+void main() { color = vColor; }

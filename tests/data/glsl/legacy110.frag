@@ -1,0 +1,5 @@
+varying vec4 vColor;
+void main()
+{
+    gl_FragColor = vColor;
+}

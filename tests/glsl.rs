@@ -1,0 +1,202 @@
+//! The GLSL rewrite and naga compile, one pair of shader files per dialect under
+//! `tests/data/glsl/`: each pair's reflection and rendered diagnostics are an insta snapshot,
+//! and the tests below assert what must hold whatever the snapshots say.
+
+use std::path::Path;
+
+use shadegrade::glsl::{self, Program};
+use shadegrade::intake::{ShaderSource, Stage, Submission};
+use shadegrade::source::SourceFile;
+
+/// A submission made of shader files given directly, with the identity source map.
+pub fn submission_of(paths: &[&Path]) -> Submission {
+    let mut submission = Submission::default();
+    for (index, path) in paths.iter().enumerate() {
+        let file = SourceFile::read(path).expect("test data is readable");
+        let stage = if path.extension().is_some_and(|ext| ext == "vert") { Stage::Vertex } else { Stage::Fragment };
+        submission.shaders.push(ShaderSource {
+            stage,
+            name: path.file_name().unwrap().to_string_lossy().into_owned(),
+            text: file.text.clone(),
+            file: index,
+            map: (0..file.text.len() as u32).collect(),
+            stage_reason: "test".into(),
+        });
+        submission.files.push(file);
+    }
+    submission
+}
+
+fn data(name: &str) -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/glsl").join(name)
+}
+
+fn compile_pair(name: &str) -> (Submission, Program) {
+    let vertex = data(&format!("{name}.vert"));
+    let fragment = data(&format!("{name}.frag"));
+    let submission = submission_of(&[&vertex, &fragment]);
+    let program = glsl::compile_program(&submission, 0, 1);
+    (submission, program)
+}
+
+/// Reflection and diagnostics of a pair, as text, with paths relative to the data folder.
+fn report(submission: &Submission, program: &Program) -> String {
+    let mut out = String::new();
+    for stage in [&program.vertex, &program.fragment] {
+        out.push_str(&format!("{}: compiled {}\n", glsl::stage_word(stage.stage), stage.compiled()));
+        for uniform in &stage.uniforms {
+            out.push_str(&format!(
+                "  uniform {} {} binding {} offset {} size {}{}\n",
+                uniform.glsl_type,
+                uniform.name,
+                uniform.binding,
+                uniform.offset,
+                uniform.size,
+                uniform.initializer.as_ref().map_or(String::new(), |value| format!(" = {value}"))
+            ));
+        }
+        for attribute in &stage.adapted.attributes {
+            out.push_str(&format!("  attribute {} {} location {}\n", attribute.glsl_type, attribute.name, attribute.location));
+        }
+        for varying in &stage.adapted.varyings {
+            out.push_str(&format!("  varying {} {} location {}\n", varying.glsl_type, varying.name, varying.location));
+        }
+    }
+    let rendered = shadegrade::diag::render(&program.diagnostics, &submission.files, false);
+    out.push_str(&rendered.replace(&format!("{}/", data("").parent().unwrap().display()), ""));
+    out
+}
+
+#[test]
+fn every_dialect_pair_matches_its_snapshot() {
+    insta::glob!("data/glsl/*.vert", |path| {
+        let name = path.file_stem().unwrap().to_string_lossy().into_owned();
+        let (submission, program) = compile_pair(&name);
+        insta::assert_snapshot!(name.clone(), report(&submission, &program));
+    });
+}
+
+#[test]
+fn correct_shaders_of_every_dialect_compile_without_errors() {
+    for name in ["seed_ambient", "seed_diffuse", "legacy110", "compat120", "core330", "es300", "layouts", "fragdata"] {
+        let (submission, program) = compile_pair(name);
+        let errors: Vec<_> = program.diagnostics.iter().filter(|d| d.is_error()).collect();
+        assert!(program.linked(), "{name} did not link: {}", report(&submission, &program));
+        assert!(errors.is_empty(), "{name}: {errors:?}");
+    }
+}
+
+#[test]
+fn the_rewrite_keeps_every_line_in_place() {
+    for name in ["seed_diffuse", "legacy110", "compat120", "core330", "layouts", "err_semicolon"] {
+        for extension in ["vert", "frag"] {
+            let path = data(&format!("{name}.{extension}"));
+            let submission = submission_of(&[&path]);
+            let (stage, _) = glsl::compile_shader(&submission, 0);
+            let original = &submission.shaders[0].text;
+            let adapted = &stage.adapted.text;
+            let original_lines = original.lines().count();
+            // The student's lines come first, unmoved; only the new `main` follows them.
+            assert_eq!(adapted.lines().count(), original_lines + 1, "{name}.{extension}:\n{adapted}");
+            for (line_number, (adapted_line, original_line)) in adapted.lines().zip(original.lines()).enumerate() {
+                let start = adapted.lines().take(line_number).map(|line| line.len() + 1).sum::<usize>();
+                let mapped = stage.adapted.map[start.min(stage.adapted.map.len() - 1)] as usize;
+                let mapped_line = original[..mapped].matches('\n').count();
+                assert_eq!(mapped_line, line_number, "line {line_number} of {name}: {adapted_line:?} vs {original_line:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn std140_offsets_follow_the_rules() {
+    let (_, program) = compile_pair("layouts");
+    let offset = |name: &str| {
+        let uniform = program.vertex.uniforms.iter().find(|u| u.name == name).unwrap_or_else(|| panic!("{name}"));
+        (uniform.offset, uniform.size)
+    };
+    // float at 0, vec3 aligned to 16, float packs after the vec3, vec2 aligned to 8,
+    // float[3] has a 16-byte stride, vec4[2], mat3 as three vec4 columns, then the struct.
+    assert_eq!(offset("f"), (0, 4));
+    assert_eq!(offset("v3"), (16, 12));
+    assert_eq!(offset("g"), (28, 4));
+    assert_eq!(offset("v2"), (32, 8));
+    assert_eq!(offset("arr"), (48, 48));
+    assert_eq!(offset("v4s"), (96, 32));
+    assert_eq!(offset("m3"), (128, 48));
+    assert_eq!(offset("light").0, 176);
+    assert!(program.vertex.uniforms.iter().any(|u| u.name == "transform.mvp" && u.binding == 2));
+}
+
+#[test]
+fn a_missing_semicolon_is_reported_where_the_compiler_sees_it() {
+    let (_, program) = compile_pair("err_semicolon");
+    let error = program.diagnostics.iter().find(|d| d.is_error()).expect("an error");
+    // Like every GLSL compiler, naga sees the missing `;` at the next token: line 7, column 5.
+    assert_eq!((error.line, error.column), (7, 5), "{error:?}");
+    assert!(error.file.as_ref().unwrap().ends_with("err_semicolon.vert"));
+}
+
+#[test]
+fn internal_names_never_reach_the_student() {
+    for name in ["err_semicolon", "err_link", "err_fixed_function", "err_types"] {
+        let (submission, program) = compile_pair(name);
+        let rendered = shadegrade::diag::render(&program.diagnostics, &submission.files, false);
+        assert!(!program.diagnostics.is_empty(), "{name} has errors");
+        for internal in ["sg_", "naga_", "Expression [", "Function [", "Handle", "Identifier(", "Semicolon"] {
+            assert!(!rendered.contains(internal), "{name} shows {internal}:\n{rendered}");
+        }
+        for message in program.diagnostics.iter().map(|d| &d.message) {
+            let handle = message.match_indices('[').any(|(at, _)| {
+                let digits: String = message[at + 1..].chars().take_while(char::is_ascii_digit).collect();
+                !digits.is_empty() && message[at + 1 + digits.len()..].starts_with(']')
+            });
+            assert!(!handle, "{name} shows an IR handle: {message}");
+        }
+    }
+}
+
+#[test]
+fn link_errors_name_the_varying() {
+    let (_, program) = compile_pair("err_link");
+    let messages: Vec<_> = program.diagnostics.iter().map(|d| (d.line, d.message.as_str())).collect();
+    assert!(messages.iter().any(|(line, m)| *line == 2 && m.contains("`vColor` is `vec3`")), "{messages:?}");
+    assert!(messages.iter().any(|(line, m)| *line == 3 && m.contains("no output named `vNormal`")), "{messages:?}");
+    assert!(!program.linked());
+}
+
+#[test]
+fn fixed_function_state_gets_a_clear_error_naming_the_builtin() {
+    let (_, program) = compile_pair("err_fixed_function");
+    let errors: Vec<_> = program.diagnostics.iter().filter(|d| d.is_error()).map(|d| (d.line, d.message.clone())).collect();
+    assert!(errors.iter().any(|(line, m)| *line == 5 && m.contains("gl_LightSource")), "{errors:?}");
+    assert!(errors.iter().any(|(line, m)| *line == 6 && m.contains("gl_FrontMaterial")), "{errors:?}");
+    assert!(errors.iter().any(|(line, m)| *line == 2 && m.contains("textures are not supported")), "{errors:?}");
+    // gl_NormalMatrix, gl_Normal and ftransform() are modelled: no error names them.
+    assert!(!errors.iter().any(|(_, m)| m.contains("gl_NormalMatrix") || m.contains("ftransform")), "{errors:?}");
+}
+
+#[test]
+fn portability_warnings_follow_the_students_version() {
+    let (_, program) = compile_pair("portability");
+    let warnings: Vec<_> = program.diagnostics.iter().filter(|d| !d.is_error()).map(|d| (d.line, d.message.clone())).collect();
+    assert!(warnings.iter().any(|(line, m)| *line == 7 && m.contains("`inverse()`") && m.contains("1.40")), "{warnings:?}");
+    assert!(!warnings.iter().any(|(_, m)| m.contains("transpose")), "transpose is GLSL 1.20: {warnings:?}");
+    assert!(program.linked(), "a portability warning does not stop the compile");
+    // The lecture's own 1.40 code is portable.
+    let (_, seed) = compile_pair("seed_diffuse");
+    assert!(seed.diagnostics.iter().all(|d| !d.message.contains("inverse")), "{:?}", seed.diagnostics);
+}
+
+#[test]
+fn compatibility_builtins_become_inputs_a_scene_sets() {
+    let (_, program) = compile_pair("compat120");
+    let attributes: Vec<_> = program.vertex.adapted.attributes.iter().map(|a| a.name.as_str()).collect();
+    assert_eq!(attributes, ["gl_Normal", "gl_Vertex"]);
+    let uniforms: Vec<_> = program.vertex.uniforms.iter().map(|u| u.name.as_str()).collect();
+    for name in ["light_position", "gl_ModelViewMatrix", "gl_ModelViewProjectionMatrix", "gl_NormalMatrix"] {
+        assert!(uniforms.contains(&name), "{name} in {uniforms:?}");
+    }
+    // gl_FrontColor is clamped after the student's main, as legacy GL clamps it.
+    assert!(program.vertex.adapted.text.contains("clamp(sg_FrontColor, 0.0, 1.0)"));
+}
