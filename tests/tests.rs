@@ -2,3 +2,6 @@
 
 /// The GLSL rewrite, naga compile, reflection and link checks.
 mod glsl;
+
+/// Model loading (course format, Wavefront OBJ), vertex normals and the built-in teapot.
+mod model;
