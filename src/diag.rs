@@ -55,7 +55,14 @@ impl Diagnostic {
 
     /// A message with no position in any file.
     pub fn general(severity: Severity, message: impl Into<String>) -> Diagnostic {
-        Diagnostic { severity, file: None, line: 0, column: 0, message: message.into(), range: None }
+        Diagnostic {
+            severity,
+            file: None,
+            line: 0,
+            column: 0,
+            message: message.into(),
+            range: None,
+        }
     }
 
     pub fn is_error(&self) -> bool {
@@ -76,11 +83,7 @@ pub fn render(diagnostics: &[Diagnostic], files: &[SourceFile], color: bool) -> 
         .map(|file| database.add(file.path.display().to_string(), file.text.as_str()))
         .collect();
     let config = term::Config::default();
-    let mut out = if color {
-        termcolor::Buffer::ansi()
-    } else {
-        termcolor::Buffer::no_color()
-    };
+    let mut out = if color { termcolor::Buffer::ansi() } else { termcolor::Buffer::no_color() };
     for diagnostic in diagnostics {
         let level = match diagnostic.severity {
             Severity::Error => Level::Error,
@@ -95,7 +98,8 @@ pub fn render(diagnostics: &[Diagnostic], files: &[SourceFile], color: bool) -> 
         match (file_index, &diagnostic.range) {
             (Some(index), Some(range)) => {
                 let text_len = files[index].text.len();
-                let range = range.start.min(text_len)..range.end.min(text_len).max(range.start.min(text_len));
+                let range = range.start.min(text_len)
+                    ..range.end.min(text_len).max(range.start.min(text_len));
                 report = report.with_labels(vec![Label::primary(ids[index], range)]);
             }
             _ => {

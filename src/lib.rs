@@ -1,6 +1,34 @@
-//! shadegrade grades computer-graphics shader homework.
+//! shadegrade grades computer-graphics shader homework such as HW#22 of KNU's LEC23 (per-vertex
+//! Phong ambient and diffuse reflection with distance attenuation, on a teapot, in GLSL
+//! embedded in a C program).
+//!
+//! The data flows through the modules in this order:
+//! - [`intake`] finds the GLSL in a submission (C/C++ string literals, shader files) and the
+//!   student's own light and material values: a [`Submission`] of [`ShaderSource`]s, each with
+//!   a source map back to the student's file;
+//! - [`glsl`] rewrites legacy GLSL for naga without moving a line, compiles and validates it,
+//!   reflects uniforms (std140 offsets), attributes and varyings, and links the two stages
+//!   into a [`Program`];
+//! - [`model`] reads the course's `teapot.obj` format and Wavefront OBJ and builds the
+//!   project's own teapot;
+//! - [`report`] turns results into text and JSON; [`diag`] renders every [`Diagnostic`] at
+//!   the student's own file, line and column.
+//!
+//! ```no_run
+//! let submission = shadegrade::intake::load("submissions/alice.c".as_ref()).unwrap();
+//! let pair = shadegrade::intake::pick_pair(&submission, None, None).unwrap();
+//! let program = shadegrade::glsl::compile_program(&submission, pair.vertex, pair.fragment);
+//! print!("{}", shadegrade::diag::render(&program.diagnostics, &submission.files, false));
+//! ```
+
 pub mod diag;
 pub mod glsl;
 pub mod intake;
 pub mod model;
+pub mod report;
+pub mod scene;
 pub mod source;
+
+pub use diag::Diagnostic;
+pub use glsl::Program;
+pub use intake::{ShaderSource, Submission};

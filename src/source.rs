@@ -88,7 +88,10 @@ mod tests {
 
     #[test]
     fn positions_count_characters_and_survive_bad_bytes() {
-        let file = SourceFile::from_bytes("a.c", b"\xEF\xBB\xBFab\r\n\xB0\xA1x = 1;\n" /* two invalid bytes decode to two U+FFFD */);
+        let file = SourceFile::from_bytes(
+            "a.c",
+            b"\xEF\xBB\xBFab\r\n\xB0\xA1x = 1;\n", /* two invalid bytes decode to two U+FFFD */
+        );
         assert_eq!(file.text.as_bytes()[0], b'a');
         assert!(file.lossy);
         let x = file.text.find('x').unwrap();

@@ -13,7 +13,11 @@ pub fn submission_of(paths: &[&Path]) -> Submission {
     let mut submission = Submission::default();
     for (index, path) in paths.iter().enumerate() {
         let file = SourceFile::read(path).expect("test data is readable");
-        let stage = if path.extension().is_some_and(|ext| ext == "vert") { Stage::Vertex } else { Stage::Fragment };
+        let stage = if path.extension().is_some_and(|ext| ext == "vert") {
+            Stage::Vertex
+        } else {
+            Stage::Fragment
+        };
         submission.shaders.push(ShaderSource {
             stage,
             name: path.file_name().unwrap().to_string_lossy().into_owned(),
@@ -43,7 +47,11 @@ fn compile_pair(name: &str) -> (Submission, Program) {
 fn report(submission: &Submission, program: &Program) -> String {
     let mut out = String::new();
     for stage in [&program.vertex, &program.fragment] {
-        out.push_str(&format!("{}: compiled {}\n", glsl::stage_word(stage.stage), stage.compiled()));
+        out.push_str(&format!(
+            "{}: compiled {}\n",
+            glsl::stage_word(stage.stage),
+            stage.compiled()
+        ));
         for uniform in &stage.uniforms {
             out.push_str(&format!(
                 "  uniform {} {} binding {} offset {} size {}{}\n",
@@ -56,10 +64,16 @@ fn report(submission: &Submission, program: &Program) -> String {
             ));
         }
         for attribute in &stage.adapted.attributes {
-            out.push_str(&format!("  attribute {} {} location {}\n", attribute.glsl_type, attribute.name, attribute.location));
+            out.push_str(&format!(
+                "  attribute {} {} location {}\n",
+                attribute.glsl_type, attribute.name, attribute.location
+            ));
         }
         for varying in &stage.adapted.varyings {
-            out.push_str(&format!("  varying {} {} location {}\n", varying.glsl_type, varying.name, varying.location));
+            out.push_str(&format!(
+                "  varying {} {} location {}\n",
+                varying.glsl_type, varying.name, varying.location
+            ));
         }
     }
     let rendered = shadegrade::diag::render(&program.diagnostics, &submission.files, false);
@@ -78,7 +92,16 @@ fn every_dialect_pair_matches_its_snapshot() {
 
 #[test]
 fn correct_shaders_of_every_dialect_compile_without_errors() {
-    for name in ["seed_ambient", "seed_diffuse", "legacy110", "compat120", "core330", "es300", "layouts", "fragdata"] {
+    for name in [
+        "seed_ambient",
+        "seed_diffuse",
+        "legacy110",
+        "compat120",
+        "core330",
+        "es300",
+        "layouts",
+        "fragdata",
+    ] {
         let (submission, program) = compile_pair(name);
         let errors: Vec<_> = program.diagnostics.iter().filter(|d| d.is_error()).collect();
         assert!(program.linked(), "{name} did not link: {}", report(&submission, &program));
@@ -97,12 +120,22 @@ fn the_rewrite_keeps_every_line_in_place() {
             let adapted = &stage.adapted.text;
             let original_lines = original.lines().count();
             // The student's lines come first, unmoved; only the new `main` follows them.
-            assert_eq!(adapted.lines().count(), original_lines + 1, "{name}.{extension}:\n{adapted}");
-            for (line_number, (adapted_line, original_line)) in adapted.lines().zip(original.lines()).enumerate() {
-                let start = adapted.lines().take(line_number).map(|line| line.len() + 1).sum::<usize>();
+            assert_eq!(
+                adapted.lines().count(),
+                original_lines + 1,
+                "{name}.{extension}:\n{adapted}"
+            );
+            for (line_number, (adapted_line, original_line)) in
+                adapted.lines().zip(original.lines()).enumerate()
+            {
+                let start =
+                    adapted.lines().take(line_number).map(|line| line.len() + 1).sum::<usize>();
                 let mapped = stage.adapted.map[start.min(stage.adapted.map.len() - 1)] as usize;
                 let mapped_line = original[..mapped].matches('\n').count();
-                assert_eq!(mapped_line, line_number, "line {line_number} of {name}: {adapted_line:?} vs {original_line:?}");
+                assert_eq!(
+                    mapped_line, line_number,
+                    "line {line_number} of {name}: {adapted_line:?} vs {original_line:?}"
+                );
             }
         }
     }
@@ -112,7 +145,12 @@ fn the_rewrite_keeps_every_line_in_place() {
 fn std140_offsets_follow_the_rules() {
     let (_, program) = compile_pair("layouts");
     let offset = |name: &str| {
-        let uniform = program.vertex.uniforms.iter().find(|u| u.name == name).unwrap_or_else(|| panic!("{name}"));
+        let uniform = program
+            .vertex
+            .uniforms
+            .iter()
+            .find(|u| u.name == name)
+            .unwrap_or_else(|| panic!("{name}"));
         (uniform.offset, uniform.size)
     };
     // float at 0, vec3 aligned to 16, float packs after the vec3, vec2 aligned to 8,
@@ -143,12 +181,15 @@ fn internal_names_never_reach_the_student() {
         let (submission, program) = compile_pair(name);
         let rendered = shadegrade::diag::render(&program.diagnostics, &submission.files, false);
         assert!(!program.diagnostics.is_empty(), "{name} has errors");
-        for internal in ["sg_", "naga_", "Expression [", "Function [", "Handle", "Identifier(", "Semicolon"] {
+        for internal in
+            ["sg_", "naga_", "Expression [", "Function [", "Handle", "Identifier(", "Semicolon"]
+        {
             assert!(!rendered.contains(internal), "{name} shows {internal}:\n{rendered}");
         }
         for message in program.diagnostics.iter().map(|d| &d.message) {
             let handle = message.match_indices('[').any(|(at, _)| {
-                let digits: String = message[at + 1..].chars().take_while(char::is_ascii_digit).collect();
+                let digits: String =
+                    message[at + 1..].chars().take_while(char::is_ascii_digit).collect();
                 !digits.is_empty() && message[at + 1 + digits.len()..].starts_with(']')
             });
             assert!(!handle, "{name} shows an IR handle: {message}");
@@ -159,44 +200,240 @@ fn internal_names_never_reach_the_student() {
 #[test]
 fn link_errors_name_the_varying() {
     let (_, program) = compile_pair("err_link");
-    let messages: Vec<_> = program.diagnostics.iter().map(|d| (d.line, d.message.as_str())).collect();
-    assert!(messages.iter().any(|(line, m)| *line == 2 && m.contains("`vColor` is `vec3`")), "{messages:?}");
-    assert!(messages.iter().any(|(line, m)| *line == 3 && m.contains("no output named `vNormal`")), "{messages:?}");
+    let messages: Vec<_> =
+        program.diagnostics.iter().map(|d| (d.line, d.message.as_str())).collect();
+    assert!(
+        messages.iter().any(|(line, m)| *line == 2 && m.contains("`vColor` is `vec3`")),
+        "{messages:?}"
+    );
+    assert!(
+        messages.iter().any(|(line, m)| *line == 3 && m.contains("no output named `vNormal`")),
+        "{messages:?}"
+    );
     assert!(!program.linked());
 }
 
 #[test]
 fn fixed_function_state_gets_a_clear_error_naming_the_builtin() {
     let (_, program) = compile_pair("err_fixed_function");
-    let errors: Vec<_> = program.diagnostics.iter().filter(|d| d.is_error()).map(|d| (d.line, d.message.clone())).collect();
-    assert!(errors.iter().any(|(line, m)| *line == 5 && m.contains("gl_LightSource")), "{errors:?}");
-    assert!(errors.iter().any(|(line, m)| *line == 6 && m.contains("gl_FrontMaterial")), "{errors:?}");
-    assert!(errors.iter().any(|(line, m)| *line == 2 && m.contains("textures are not supported")), "{errors:?}");
+    let errors: Vec<_> = program
+        .diagnostics
+        .iter()
+        .filter(|d| d.is_error())
+        .map(|d| (d.line, d.message.clone()))
+        .collect();
+    assert!(
+        errors.iter().any(|(line, m)| *line == 5 && m.contains("gl_LightSource")),
+        "{errors:?}"
+    );
+    assert!(
+        errors.iter().any(|(line, m)| *line == 6 && m.contains("gl_FrontMaterial")),
+        "{errors:?}"
+    );
+    assert!(
+        errors.iter().any(|(line, m)| *line == 2 && m.contains("textures are not supported")),
+        "{errors:?}"
+    );
     // gl_NormalMatrix, gl_Normal and ftransform() are modelled: no error names them.
-    assert!(!errors.iter().any(|(_, m)| m.contains("gl_NormalMatrix") || m.contains("ftransform")), "{errors:?}");
+    assert!(
+        !errors.iter().any(|(_, m)| m.contains("gl_NormalMatrix") || m.contains("ftransform")),
+        "{errors:?}"
+    );
 }
 
 #[test]
 fn portability_warnings_follow_the_students_version() {
     let (_, program) = compile_pair("portability");
-    let warnings: Vec<_> = program.diagnostics.iter().filter(|d| !d.is_error()).map(|d| (d.line, d.message.clone())).collect();
-    assert!(warnings.iter().any(|(line, m)| *line == 7 && m.contains("`inverse()`") && m.contains("1.40")), "{warnings:?}");
-    assert!(!warnings.iter().any(|(_, m)| m.contains("transpose")), "transpose is GLSL 1.20: {warnings:?}");
+    let warnings: Vec<_> = program
+        .diagnostics
+        .iter()
+        .filter(|d| !d.is_error())
+        .map(|d| (d.line, d.message.clone()))
+        .collect();
+    assert!(
+        warnings
+            .iter()
+            .any(|(line, m)| *line == 7 && m.contains("`inverse()`") && m.contains("1.40")),
+        "{warnings:?}"
+    );
+    assert!(
+        !warnings.iter().any(|(_, m)| m.contains("transpose")),
+        "transpose is GLSL 1.20: {warnings:?}"
+    );
     assert!(program.linked(), "a portability warning does not stop the compile");
     // The lecture's own 1.40 code is portable.
     let (_, seed) = compile_pair("seed_diffuse");
-    assert!(seed.diagnostics.iter().all(|d| !d.message.contains("inverse")), "{:?}", seed.diagnostics);
+    assert!(
+        seed.diagnostics.iter().all(|d| !d.message.contains("inverse")),
+        "{:?}",
+        seed.diagnostics
+    );
 }
 
 #[test]
 fn compatibility_builtins_become_inputs_a_scene_sets() {
     let (_, program) = compile_pair("compat120");
-    let attributes: Vec<_> = program.vertex.adapted.attributes.iter().map(|a| a.name.as_str()).collect();
+    let attributes: Vec<_> =
+        program.vertex.adapted.attributes.iter().map(|a| a.name.as_str()).collect();
     assert_eq!(attributes, ["gl_Normal", "gl_Vertex"]);
     let uniforms: Vec<_> = program.vertex.uniforms.iter().map(|u| u.name.as_str()).collect();
-    for name in ["light_position", "gl_ModelViewMatrix", "gl_ModelViewProjectionMatrix", "gl_NormalMatrix"] {
+    for name in
+        ["light_position", "gl_ModelViewMatrix", "gl_ModelViewProjectionMatrix", "gl_NormalMatrix"]
+    {
         assert!(uniforms.contains(&name), "{name} in {uniforms:?}");
     }
     // gl_FrontColor is clamped after the student's main, as legacy GL clamps it.
     assert!(program.vertex.adapted.text.contains("clamp(sg_FrontColor, 0.0, 1.0)"));
+}
+
+/// The corpus of real submissions, when this checkout has it beside the project.
+pub fn corpus_submissions() -> Option<Vec<std::path::PathBuf>> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/corpus/submissions");
+    let mut folders: Vec<_> =
+        std::fs::read_dir(&root).ok()?.map(|entry| entry.unwrap().path()).collect();
+    folders.sort();
+    Some(folders)
+}
+
+/// What glslangValidator says of one extracted shader: `Ok` or its first error line.
+fn glslang_verdict(text: &str, stage: Stage) -> Result<(), String> {
+    let directory = std::env::temp_dir().join(format!("shadegrade-glslang-{}", std::process::id()));
+    std::fs::create_dir_all(&directory).unwrap();
+    let path = directory.join(if stage == Stage::Vertex { "shader.vert" } else { "shader.frag" });
+    std::fs::write(&path, text).unwrap();
+    // -d: a shader without #version is desktop GLSL 1.10, as a GL driver takes it (glslang's
+    // own default is ES 1.00).
+    let output = std::process::Command::new("glslangValidator").arg("-d").arg(&path).output().unwrap_or_else(|error| {
+        panic!("glslangValidator could not run ({error}): install Debian's glslang-tools (.ci/run does)")
+    });
+    if output.status.success() {
+        return Ok(());
+    }
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let first = stdout.lines().find(|line| line.starts_with("ERROR")).unwrap_or("error").to_owned();
+    Err(first.replace(&format!("{}", directory.display()), ""))
+}
+
+/// Every disagreement between glslang and shadegrade about a corpus shader being valid, with
+/// why it is intended. shadegrade calls a shader valid when it compiles with no error and no
+/// portability warning (a warning means a strict driver would reject it).
+/// Each rule matches a disagreement by (folder, shader name, shadegrade's first diagnostic,
+/// glslang's error), where an empty field matches anything.
+const KNOWN_DIFFERENCES: &[(&str, &str, &str, &str, &str)] = &[
+    (
+        "",
+        "",
+        "",
+        "'inverse' : no matching overloaded function",
+        "glslang adds inverse() only from GLSL 1.50; the GLSL 1.40 specification has it and Mesa \
+         accepts it under #version 140 (checked with Mesa 22.3), so shadegrade does not warn",
+    ),
+    (
+        "",
+        "",
+        "",
+        "'extraneous semicolon'",
+        "a `;` alone at global scope (the lecture's own `};` after main): glslang rejects it, Mesa \
+         accepts it, and so does shadegrade, or the lecture's code would not compile",
+    ),
+    (
+        "",
+        "",
+        "textures are not supported",
+        "",
+        "valid GLSL that samples a texture: HW#22 scenes have no images, so shadegrade cannot run it",
+    ),
+    (
+        "",
+        "",
+        "is fixed-function OpenGL state that shadegrade does not model",
+        "",
+        "valid compatibility-profile GLSL using the fixed-function light and material state, which \
+         shadegrade does not model (the course passes them as uniforms)",
+    ),
+    (
+        "gkjohnson",
+        "FRAGMENT_SHADER_SOURCE",
+        "",
+        "cannot convert from ' const int' to ' temp float'",
+        "an int literal assigned to a float under GLSL 1.10, which has no implicit conversions: naga \
+         converts silently and shadegrade does not yet warn (a known gap)",
+    ),
+    (
+        "",
+        "",
+        "inside a uniform struct is not supported by shadegrade yet",
+        "",
+        "valid GLSL with a `bool` member in a struct-typed uniform (the Sogang CSE4170 template): \
+         naga cannot put `bool` in a uniform buffer and the rewrite does not yet convert it (a known gap)",
+    ),
+];
+
+fn explains(
+    rule: &(&str, &str, &str, &str, &str),
+    difference: &(String, String, String, String),
+) -> bool {
+    let (folder, shader, ours, theirs, _) = rule;
+    difference.0.contains(folder)
+        && (shader.is_empty() || difference.1 == *shader)
+        && difference.2.contains(ours)
+        && difference.3.contains(theirs)
+}
+
+#[test]
+fn glslang_agrees_with_shadegrade_over_the_corpus_except_where_explained() {
+    let Some(folders) = corpus_submissions() else {
+        eprintln!("skipped: ../shared/corpus/submissions is not in this checkout");
+        return;
+    };
+    let mut table = String::new();
+    let mut differences = Vec::new();
+    let (mut agree, mut total) = (0, 0);
+    for folder in &folders {
+        let folder_name = folder.file_name().unwrap().to_string_lossy().into_owned();
+        let submission = shadegrade::intake::load(folder).expect("corpus folders are readable");
+        for (index, shader) in submission.shaders.iter().enumerate() {
+            let (stage, diagnostics) = glsl::compile_shader(&submission, index);
+            let ours = stage.compiled()
+                && diagnostics.iter().all(|d| d.severity != shadegrade::diag::Severity::Warning);
+            let theirs = glslang_verdict(&shader.text, shader.stage);
+            total += 1;
+            let first_ours = diagnostics
+                .first()
+                .map_or(String::new(), |d| format!("{}:{} {}", d.line, d.column, d.message));
+            table.push_str(&format!(
+                "{folder_name} | {} | shadegrade {} | glslang {}\n",
+                shader.name,
+                if ours { "ok" } else { "rejects" },
+                match &theirs {
+                    Ok(()) => "ok".to_owned(),
+                    Err(error) => format!("rejects ({error})"),
+                }
+            ));
+            if ours == theirs.is_ok() {
+                agree += 1;
+            } else {
+                differences.push((
+                    folder_name.clone(),
+                    shader.name.clone(),
+                    first_ours,
+                    theirs.err().unwrap_or_default(),
+                ));
+            }
+        }
+    }
+    eprintln!("{table}\nglslang and shadegrade agree on {agree} of {total} corpus shaders");
+    let unexplained: Vec<_> = differences
+        .iter()
+        .filter(|difference| !KNOWN_DIFFERENCES.iter().any(|rule| explains(rule, difference)))
+        .collect();
+    let stale: Vec<_> = KNOWN_DIFFERENCES
+        .iter()
+        .filter(|rule| !differences.iter().any(|difference| explains(rule, difference)))
+        .collect();
+    assert!(
+        unexplained.is_empty() && stale.is_empty(),
+        "unexplained disagreements (folder, shader, shadegrade's first diagnostic, glslang's error):\n{unexplained:#?}\n\
+         listed in KNOWN_DIFFERENCES but no longer different:\n{stale:#?}"
+    );
 }

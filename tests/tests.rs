@@ -5,3 +5,15 @@ mod glsl;
 
 /// Model loading (course format, Wavefront OBJ), vertex normals and the built-in teapot.
 mod model;
+
+/// Finding GLSL in submissions: literals, shader files, stages, source maps, student values.
+mod intake;
+
+/// Scene files: defaults, fit, and errors at the TOML line.
+mod scene;
+
+/// Rendered diagnostics of whole submissions, at the student's own lines.
+mod diagnostics;
+
+/// The binary as a user runs it.
+mod cli;

@@ -160,15 +160,19 @@ pub fn link_table(stages: &[(&str, &Scan, Stage)]) -> LinkTable {
     let mut block_names = Vec::new();
     for &(text, scan, stage) in stages {
         for declaration in &scan.declarations {
-            let is_varying = match (stage, declaration.storage) {
-                (_, Storage::Varying) => true,
-                (Stage::Vertex, Storage::Out) | (Stage::Fragment, Storage::In) => true,
-                _ => false,
-            };
+            let is_varying = matches!(
+                (stage, declaration.storage),
+                (_, Storage::Varying)
+                    | (Stage::Vertex, Storage::Out)
+                    | (Stage::Fragment, Storage::In)
+            );
             if !is_varying {
                 continue;
             }
-            let location = declaration.layout.as_ref().and_then(|layout| layout_location(&text[layout.clone()]));
+            let location = declaration
+                .layout
+                .as_ref()
+                .and_then(|layout| layout_location(&text[layout.clone()]));
             for declarator in &declaration.declarators {
                 let name = text[declarator.name.clone()].to_owned();
                 if let Some(location) = location {
@@ -181,16 +185,17 @@ pub fn link_table(stages: &[(&str, &Scan, Stage)]) -> LinkTable {
         }
         let uses_front_color = scan.tokens.iter().any(|token| {
             let name = word(text, token);
-            (stage == Stage::Vertex && name == "gl_FrontColor") || (stage == Stage::Fragment && name == "gl_Color")
+            (stage == Stage::Vertex && name == "gl_FrontColor")
+                || (stage == Stage::Fragment && name == "gl_Color")
         });
         if uses_front_color && !names.iter().any(|name| name == "gl_FrontColor") {
             names.push("gl_FrontColor".to_owned());
         }
         for (range, _) in &scan.uniform_blocks {
-            if let Some(name) = block_name(text, scan, range) {
-                if !block_names.contains(&name) {
-                    block_names.push(name);
-                }
+            if let Some(name) = block_name(text, scan, range)
+                && !block_names.contains(&name)
+            {
+                block_names.push(name);
             }
         }
     }
@@ -237,7 +242,10 @@ struct Edit {
 
 /// Blanks a range, keeping its line breaks, so nothing after it moves.
 fn blank(original: &str, range: Range<usize>) -> Edit {
-    let text = original[range.clone()].chars().map(|c| if c == '\n' || c == '\r' { c } else { ' ' }).collect();
+    let text = original[range.clone()]
+        .chars()
+        .map(|c| if c == '\n' || c == '\r' { c } else { ' ' })
+        .collect();
     Edit { range, text }
 }
 
@@ -302,8 +310,13 @@ pub fn adapt(text: &str, scan: &Scan, stage: Stage, link: &LinkTable) -> Adapted
     let mut attribute_locations_used: Vec<u32> = scan
         .declarations
         .iter()
-        .filter(|declaration| stage == Stage::Vertex && matches!(declaration.storage, Storage::In | Storage::Attribute))
-        .filter_map(|declaration| declaration.layout.as_ref().and_then(|layout| layout_location(&text[layout.clone()])))
+        .filter(|declaration| {
+            stage == Stage::Vertex
+                && matches!(declaration.storage, Storage::In | Storage::Attribute)
+        })
+        .filter_map(|declaration| {
+            declaration.layout.as_ref().and_then(|layout| layout_location(&text[layout.clone()]))
+        })
         .collect();
     let mut next_attribute_location = move || {
         let free = (0..).find(|location| !attribute_locations_used.contains(location)).unwrap_or(0);
@@ -312,18 +325,15 @@ pub fn adapt(text: &str, scan: &Scan, stage: Stage, link: &LinkTable) -> Adapted
     };
     for declaration in &scan.declarations {
         let type_text = &text[declaration.type_range.clone()];
-        let kept: String = declaration.kept_qualifiers.iter().map(|range| format!("{} ", &text[range.clone()])).collect();
+        let kept: String = declaration
+            .kept_qualifiers
+            .iter()
+            .map(|range| format!("{} ", &text[range.clone()]))
+            .collect();
         match (stage, declaration.storage) {
             (_, Storage::Uniform) => {
-                if type_text.starts_with("sampler") || type_text.contains("image") {
-                    let name = text[declaration.declarators[0].name.clone()].to_owned();
-                    adapted.problems.push(AdaptProblem {
-                        range: declaration.range.clone(),
-                        message: format!(
-                            "textures are not supported: `uniform {type_text} {name}` needs an image that HW#22 scenes do not provide"
-                        ),
-                        name,
-                    });
+                if is_texture_type(type_text) {
+                    // Reported once per shader with the other texture uses, below.
                     edits.push(blank(text, declaration.range.clone()));
                     continue;
                 }
@@ -342,14 +352,20 @@ pub fn adapt(text: &str, scan: &Scan, stage: Stage, link: &LinkTable) -> Adapted
                         name,
                         member,
                         glsl_type,
-                        initializer: declarator.initializer.as_ref().map(|range| text[range.clone()].trim().to_owned()),
+                        initializer: declarator
+                            .initializer
+                            .as_ref()
+                            .map(|range| text[range.clone()].trim().to_owned()),
                         declared_at: Some(declaration.range.clone()),
                     });
                 }
             }
             (Stage::Vertex, Storage::Attribute | Storage::In) => {
                 let mut replacement = String::new();
-                let explicit = declaration.layout.as_ref().and_then(|layout| layout_location(&text[layout.clone()]));
+                let explicit = declaration
+                    .layout
+                    .as_ref()
+                    .and_then(|layout| layout_location(&text[layout.clone()]));
                 for (index, declarator) in declaration.declarators.iter().enumerate() {
                     let location = match explicit {
                         Some(location) => location + index as u32,
@@ -362,11 +378,14 @@ pub fn adapt(text: &str, scan: &Scan, stage: Stage, link: &LinkTable) -> Adapted
                         location,
                         declared_at: declaration.range.clone(),
                     });
-                    replacement.push_str(&format!("layout(location = {location}) {kept}in {type_text} {name};"));
+                    replacement.push_str(&format!(
+                        "layout(location = {location}) {kept}in {type_text} {name};"
+                    ));
                 }
                 edits.push(replace_keeping_length(text, declaration.range.clone(), replacement));
             }
-            (Stage::Vertex, Storage::Varying | Storage::Out) | (Stage::Fragment, Storage::Varying | Storage::In) => {
+            (Stage::Vertex, Storage::Varying | Storage::Out)
+            | (Stage::Fragment, Storage::Varying | Storage::In) => {
                 let direction = if stage == Stage::Vertex { "out" } else { "in" };
                 let mut replacement = String::new();
                 for declarator in &declaration.declarators {
@@ -379,15 +398,19 @@ pub fn adapt(text: &str, scan: &Scan, stage: Stage, link: &LinkTable) -> Adapted
                         location,
                         declared_at: declaration.range.clone(),
                     });
-                    replacement
-                        .push_str(&format!("layout(location = {location}) {kept}{direction} {type_text} {name}{array};"));
+                    replacement.push_str(&format!(
+                        "layout(location = {location}) {kept}{direction} {type_text} {name}{array};"
+                    ));
                 }
                 edits.push(replace_keeping_length(text, declaration.range.clone(), replacement));
             }
             (Stage::Fragment, Storage::Out) => {
                 // The student's colour output becomes a plain global; the rewrite's own outputs
                 // carry it to the targets.
-                let start = declaration.layout.as_ref().map_or(declaration.range.start, |layout| layout.start);
+                let start = declaration
+                    .layout
+                    .as_ref()
+                    .map_or(declaration.range.start, |layout| layout.start);
                 edits.push(blank(text, start..declaration.type_start));
             }
             _ => {}
@@ -407,7 +430,9 @@ pub fn adapt(text: &str, scan: &Scan, stage: Stage, link: &LinkTable) -> Adapted
             continue;
         }
         let name = word(text, token);
-        if let Some(&(gl_name, ours, _, _)) = COMPATIBILITY_INPUTS.iter().find(|entry| entry.0 == name) {
+        if let Some(&(gl_name, ours, _, _)) =
+            COMPATIBILITY_INPUTS.iter().find(|entry| entry.0 == name)
+        {
             compatibility_uses.entry(gl_name).or_insert(token.range.clone());
             edits.push(Edit { range: token.range.clone(), text: ours.to_owned() });
         } else if name == "ftransform"
@@ -417,7 +442,10 @@ pub fn adapt(text: &str, scan: &Scan, stage: Stage, link: &LinkTable) -> Adapted
             compatibility_uses.entry("gl_ModelViewProjectionMatrix").or_insert(token.range.clone());
             compatibility_uses.entry("gl_Vertex").or_insert(token.range.clone());
             let range = token.range.start..tokens[index + 2].range.end;
-            edits.push(Edit { range, text: "(sg_ModelViewProjectionMatrix * sg_Vertex)".to_owned() });
+            edits.push(Edit {
+                range,
+                text: "(sg_ModelViewProjectionMatrix * sg_Vertex)".to_owned(),
+            });
             index += 3;
             continue;
         } else if stage == Stage::Fragment && name == "gl_FragColor" {
@@ -434,11 +462,25 @@ pub fn adapt(text: &str, scan: &Scan, stage: Stage, link: &LinkTable) -> Adapted
             edits.push(Edit { range, text: FRAG_COLOR.to_owned() });
             index += 4;
             continue;
-        } else if (stage == Stage::Vertex && name == "gl_FrontColor") || (stage == Stage::Fragment && name == "gl_Color") {
+        } else if (stage == Stage::Vertex && name == "gl_FrontColor")
+            || (stage == Stage::Fragment && name == "gl_Color")
+        {
             front_color_used.get_or_insert(token.range.clone());
             let ours = if stage == Stage::Vertex { FRONT_COLOR } else { FRONT_COLOR_VARYING };
             edits.push(Edit { range: token.range.clone(), text: ours.to_owned() });
-        } else if UNSUPPORTED_BUILTINS.contains(&name) || (stage == Stage::Vertex && name == "gl_Color") {
+        } else if is_texture_type(name) {
+            if !adapted.problems.iter().any(|problem| is_texture_type(&problem.name)) {
+                adapted.problems.push(AdaptProblem {
+                    range: token.range.clone(),
+                    message: format!(
+                        "textures are not supported: `{name}` needs an image, and the HW#22 scenes provide none"
+                    ),
+                    name: name.to_owned(),
+                });
+            }
+        } else if UNSUPPORTED_BUILTINS.contains(&name)
+            || (stage == Stage::Vertex && name == "gl_Color")
+        {
             if !adapted.problems.iter().any(|problem| problem.name == name) {
                 adapted.problems.push(AdaptProblem {
                     range: token.range.clone(),
@@ -452,7 +494,8 @@ pub fn adapt(text: &str, scan: &Scan, stage: Stage, link: &LinkTable) -> Adapted
         } else if bool_uniforms.iter().any(|bool_name| bool_name == name)
             && !loose_uniforms.iter().any(|d| d.range.contains(&token.range.start))
         {
-            edits.push(Edit { range: token.range.clone(), text: format!("(sg_bool_{name} != 0u)") });
+            edits
+                .push(Edit { range: token.range.clone(), text: format!("(sg_bool_{name} != 0u)") });
         }
         index += 1;
     }
@@ -485,7 +528,9 @@ pub fn adapt(text: &str, scan: &Scan, stage: Stage, link: &LinkTable) -> Adapted
     if let Some(first_use) = front_color_used.clone() {
         let location = varying_location("gl_FrontColor");
         let direction = if stage == Stage::Vertex { "out" } else { "in" };
-        prelude.push_str(&format!("layout(location = {location}) {direction} vec4 {FRONT_COLOR_VARYING}; "));
+        prelude.push_str(&format!(
+            "layout(location = {location}) {direction} vec4 {FRONT_COLOR_VARYING}; "
+        ));
         if stage == Stage::Vertex {
             prelude.push_str(&format!("vec4 {FRONT_COLOR} = vec4(0.0); "));
         }
@@ -497,7 +542,8 @@ pub fn adapt(text: &str, scan: &Scan, stage: Stage, link: &LinkTable) -> Adapted
         });
     }
 
-    let binding = if stage == Stage::Vertex { VERTEX_BLOCK_BINDING } else { FRAGMENT_BLOCK_BINDING };
+    let binding =
+        if stage == Stage::Vertex { VERTEX_BLOCK_BINDING } else { FRAGMENT_BLOCK_BINDING };
     if !adapted.uniforms.is_empty() {
         let members: String = adapted
             .uniforms
@@ -508,18 +554,32 @@ pub fn adapt(text: &str, scan: &Scan, stage: Stage, link: &LinkTable) -> Adapted
                 format!("{base} {}{array}; ", uniform.member)
             })
             .collect();
-        let block = format!("layout(std140, set = 0, binding = {binding}) uniform sg_Uniforms {{ {members}}};");
+        let block = format!(
+            "layout(std140, set = 0, binding = {binding}) uniform sg_Uniforms {{ {members}}};"
+        );
         // The block goes where the first loose uniform was declared, or after the last struct
         // that one of its members uses, so every type is declared before the block.
         let last_struct_end = scan
             .structs
             .iter()
-            .filter(|(name, _)| adapted.uniforms.iter().any(|uniform| split_array(&uniform.glsl_type).0 == name))
+            .filter(|(name, _)| {
+                adapted.uniforms.iter().any(|uniform| split_array(&uniform.glsl_type).0 == name)
+            })
             .map(|(_, range)| range.end)
             .max();
-        let host = loose_uniforms
+        // Of those, the last one before the first function, so that a `#define` between
+        // uniforms (`uniform Light lights[N_LIGHTS];`) is seen first as well.
+        let first_function =
+            scan.functions.iter().map(|(name, _)| name.start).min().unwrap_or(usize::MAX);
+        let candidates: Vec<_> = loose_uniforms
             .iter()
-            .find(|declaration| last_struct_end.is_none_or(|end| declaration.range.start >= end))
+            .filter(|declaration| last_struct_end.is_none_or(|end| declaration.range.start >= end))
+            .collect();
+        let host = candidates
+            .iter()
+            .rev()
+            .find(|declaration| declaration.range.start < first_function)
+            .or(candidates.first())
             .map(|declaration| declaration.range.clone());
         for declaration in &loose_uniforms {
             if Some(&declaration.range) != host.as_ref() {
@@ -541,7 +601,9 @@ pub fn adapt(text: &str, scan: &Scan, stage: Stage, link: &LinkTable) -> Adapted
         let binding = link.block_bindings.get(&name).copied().unwrap_or(FIRST_NAMED_BLOCK_BINDING);
         let ours = format!("layout(std140, set = 0, binding = {binding}) ");
         match layout {
-            Some(layout) => edits.push(Edit { range: layout.clone(), text: ours.trim_end().to_owned() }),
+            Some(layout) => {
+                edits.push(Edit { range: layout.clone(), text: ours.trim_end().to_owned() })
+            }
             None => edits.push(Edit { range: range.start..range.start, text: ours }),
         }
         adapted.blocks.push((name, binding));
@@ -558,7 +620,8 @@ pub fn adapt(text: &str, scan: &Scan, stage: Stage, link: &LinkTable) -> Adapted
         Stage::Vertex => {
             wrapper.push_str(&format!("void main() {{ {STUDENT_MAIN}(); "));
             if front_color_used.is_some() {
-                wrapper.push_str(&format!("{FRONT_COLOR_VARYING} = clamp({FRONT_COLOR}, 0.0, 1.0); "));
+                wrapper
+                    .push_str(&format!("{FRONT_COLOR_VARYING} = clamp({FRONT_COLOR}, 0.0, 1.0); "));
             }
             // GL's clip-space z is in [-w, w], wgpu's in [0, w].
             wrapper.push_str("gl_Position.z = 0.5 * (gl_Position.z + gl_Position.w); }\n");
@@ -607,6 +670,14 @@ fn replace_keeping_length(original: &str, range: Range<usize>, mut replacement: 
     Edit { range, text: replacement }
 }
 
+/// `sampler2D`, `samplerCube`, `sampler2DShadow`, `image2D`...: what needs a texture.
+fn is_texture_type(name: &str) -> bool {
+    let rest = name.strip_prefix('i').or_else(|| name.strip_prefix('u')).unwrap_or(name);
+    (rest.starts_with("sampler") && rest.len() > "sampler".len())
+        || (rest.starts_with("image")
+            && rest[5..].starts_with(|c: char| c.is_ascii_digit() || c == 'C' || c == 'B'))
+}
+
 /// `float[3]` -> (`float`, `[3]`).
 fn split_array(glsl_type: &str) -> (&str, &str) {
     match glsl_type.find('[') {
@@ -617,7 +688,8 @@ fn split_array(glsl_type: &str) -> (&str, &str) {
 
 /// The student's first fragment output, widened to vec4 as GL writes a smaller output.
 fn fragment_output_expression(text: &str, scan: &Scan) -> Option<String> {
-    let declaration = scan.declarations.iter().find(|declaration| declaration.storage == Storage::Out)?;
+    let declaration =
+        scan.declarations.iter().find(|declaration| declaration.storage == Storage::Out)?;
     let name = &text[declaration.declarators[0].name.clone()];
     let expression = match &text[declaration.type_range.clone()] {
         "vec4" => name.to_owned(),

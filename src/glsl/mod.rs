@@ -73,7 +73,9 @@ pub struct Program {
 impl Program {
     /// Both stages compiled and the link found no error.
     pub fn linked(&self) -> bool {
-        self.vertex.compiled() && self.fragment.compiled() && !self.diagnostics.iter().any(Diagnostic::is_error)
+        self.vertex.compiled()
+            && self.fragment.compiled()
+            && !self.diagnostics.iter().any(Diagnostic::is_error)
     }
 }
 
@@ -99,7 +101,8 @@ pub fn compile_program(submission: &Submission, vertex: usize, fragment: usize) 
     ]);
     let mut diagnostics = Vec::new();
     let vertex_stage = compile_stage(submission, vertex, &vertex_scan, &link, &mut diagnostics);
-    let fragment_stage = compile_stage(submission, fragment, &fragment_scan, &link, &mut diagnostics);
+    let fragment_stage =
+        compile_stage(submission, fragment, &fragment_scan, &link, &mut diagnostics);
     // GL links only what compiled; a link error on top of a compile error is noise.
     if vertex_stage.compiled() && fragment_stage.compiled() {
         link_check(submission, &vertex_stage, &fragment_stage, &mut diagnostics);
@@ -123,11 +126,21 @@ fn compile_stage(
 
     for problem in &adapted.problems {
         let range = extracted_to_file(source, problem.range.clone());
-        diagnostics.push(Diagnostic::at(Severity::Error, submission.file_of(source), range, problem.message.clone()));
+        diagnostics.push(Diagnostic::at(
+            Severity::Error,
+            submission.file_of(source),
+            range,
+            problem.message.clone(),
+        ));
     }
-    for warning in portability::check(&source.text, scan, source.stage) {
+    for warning in portability::check(&source.text, scan) {
         let range = extracted_to_file(source, warning.range);
-        diagnostics.push(Diagnostic::at(Severity::Warning, submission.file_of(source), range, warning.message));
+        diagnostics.push(Diagnostic::at(
+            Severity::Warning,
+            submission.file_of(source),
+            range,
+            warning.message,
+        ));
     }
     if !adapted.has_main {
         let end = source.text.len();
@@ -138,7 +151,8 @@ fn compile_stage(
             format!("the {} shader has no `main` function", stage_word(source.stage)),
         ));
     }
-    let is_covered = |message: &str| adapted.problems.iter().any(|problem| message.contains(&problem.name));
+    let is_covered =
+        |message: &str| adapted.problems.iter().any(|problem| message.contains(&problem.name));
 
     let mut stage = CompiledStage {
         stage: source.stage,
@@ -153,11 +167,19 @@ fn compile_stage(
         Ok(module) => module,
         Err(errors) => {
             for error in errors.errors {
-                let message = humanize(&error.kind.to_string());
+                let range = error.meta.to_range().unwrap_or(0..0);
+                let mut message = error.kind.to_string();
+                // "found TypeName(Type { .. })" is naga's token; the student's own text says it.
+                if let Some(at) = message.find(", found ")
+                    && let Some(found) =
+                        adapted.text.get(range.clone()).filter(|found| !found.trim().is_empty())
+                {
+                    message = format!("{}, found `{}`", &message[..at], found.trim());
+                }
+                let message = humanize(&message);
                 if is_covered(&message) {
                     continue;
                 }
-                let range = error.meta.to_range().unwrap_or(0..0);
                 diagnostics.push(at(Severity::Error, range, message));
             }
             return stage;
@@ -165,7 +187,8 @@ fn compile_stage(
     };
     stage.uniforms = reflect_uniforms(&module, &adapted);
     stage.buffer_sizes = buffer_sizes(&module);
-    let mut validator = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), capabilities());
+    let mut validator =
+        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), capabilities());
     match validator.validate(&module) {
         Ok(info) => {
             if adapted.problems.is_empty() && adapted.has_main {
@@ -176,7 +199,8 @@ fn compile_stage(
             let message = humanize(&error_chain(error.as_inner()));
             if !is_covered(&message) {
                 // The last span is the most specific one (NOTES.md).
-                let range = error.spans().last().and_then(|(span, _)| span.to_range()).unwrap_or(0..0);
+                let range =
+                    error.spans().last().and_then(|(span, _)| span.to_range()).unwrap_or(0..0);
                 diagnostics.push(at(Severity::Error, range, message));
             }
         }
@@ -256,7 +280,15 @@ pub fn humanize(message: &str) -> String {
         .replace("sg_Uniforms", "the uniforms")
         .replace("sg_", "gl_");
     // "Expression [46]", "Function [1]", "Type [3]": IR handles mean nothing to a student.
-    for kind in ["Expression", "Function", "Type", "Global variable", "Constant", "Local variable", "Argument"] {
+    for kind in [
+        "Expression",
+        "Function",
+        "Type",
+        "Global variable",
+        "Constant",
+        "Local variable",
+        "Argument",
+    ] {
         while let Some(start) = text.find(&format!("{kind} [")) {
             let after = start + kind.len() + 2;
             let Some(close) = text[after..].find(']') else { break };
@@ -267,6 +299,11 @@ pub fn humanize(message: &str) -> String {
         }
     }
     // Messages that name handles with nothing to replace them: say what they mean.
+    if text.contains("Uniform are not met") && text.contains("not host-shareable") {
+        return "a `bool` (or another type without a memory layout) inside a uniform struct is not \
+                supported by shadegrade yet: use `int` or `float` for that member"
+            .to_owned();
+    }
     if text.contains("doesn't match the type stored in") {
         return "the value's type does not match the variable's type (GLSL does not convert between \
                 vector sizes: write `vec3(...)`, `vec4(..., 1.0)` or `.xyz`)"
@@ -277,7 +314,10 @@ pub fn humanize(message: &str) -> String {
     while let Some(open) = rest.find('[') {
         let close = rest[open..].find(']').map(|close| open + close);
         match close {
-            Some(close) if close > open + 1 && rest[open + 1..close].chars().all(|c| c.is_ascii_digit()) => {
+            Some(close)
+                if close > open + 1
+                    && rest[open + 1..close].chars().all(|c| c.is_ascii_digit()) =>
+            {
                 cleaned.push_str(rest[..open].trim_end());
                 cleaned.push_str(" a value");
                 rest = &rest[close + 1..];
@@ -289,6 +329,13 @@ pub fn humanize(message: &str) -> String {
         }
     }
     cleaned.push_str(rest);
+    for (prefix, suffix) in
+        [("Unknown variable: ", "is not declared"), ("Unknown type: ", "is not a type GLSL knows")]
+    {
+        if let Some(name) = cleaned.strip_prefix(prefix) {
+            cleaned = format!("`{name}` {suffix}");
+        }
+    }
     // naga's token names, as a student reads them.
     let mut cleaned = cleaned.replace("  ", " ");
     for (token, shown) in [
@@ -308,7 +355,9 @@ pub fn humanize(message: &str) -> String {
         }
     }
     while let Some(start) = cleaned.find("Identifier(\"") {
-        let Some(end) = cleaned[start + 12..].find("\")").map(|end| start + 12 + end) else { break };
+        let Some(end) = cleaned[start + 12..].find("\")").map(|end| start + 12 + end) else {
+            break;
+        };
         let name = cleaned[start + 12..end].to_owned();
         cleaned.replace_range(start..end + 2, &format!("`{name}`"));
     }
@@ -323,20 +372,31 @@ fn reflect_uniforms(module: &naga::Module, adapted: &Adapted) -> Vec<Uniform> {
             continue;
         }
         let binding = global.binding.as_ref().map_or(0, |binding| binding.binding);
-        let naga::TypeInner::Struct { members, .. } = &module.types[global.ty].inner else { continue };
+        let naga::TypeInner::Struct { members, .. } = &module.types[global.ty].inner else {
+            continue;
+        };
         for member in members {
             let member_name = member.name.clone().unwrap_or_default();
             let declared = adapted.uniforms.iter().find(|uniform| uniform.member == member_name);
             let size = module.types[member.ty].inner.size(module.to_ctx());
             // Members of the student's own named blocks are reported with the block's name.
             let (name, glsl_type, initializer) = match (declared, &global.name) {
-                (Some(uniform), None) => (uniform.name.clone(), uniform.glsl_type.clone(), uniform.initializer.clone()),
+                (Some(uniform), None) => {
+                    (uniform.name.clone(), uniform.glsl_type.clone(), uniform.initializer.clone())
+                }
                 (_, Some(instance)) => {
                     (format!("{instance}.{member_name}"), type_name(module, member.ty), None)
                 }
                 (None, None) => (member_name.clone(), type_name(module, member.ty), None),
             };
-            uniforms.push(Uniform { name, glsl_type, binding, offset: member.offset, size, initializer });
+            uniforms.push(Uniform {
+                name,
+                glsl_type,
+                binding,
+                offset: member.offset,
+                size,
+                initializer,
+            });
         }
     }
     uniforms
@@ -379,7 +439,9 @@ pub fn type_name(module: &naga::Module, ty: naga::Handle<naga::Type>) -> String 
             (ScalarKind::Bool, _) => "bool".into(),
             _ => format!("{scalar:?}"),
         },
-        TypeInner::Vector { size: n, scalar } => format!("{}vec{}", scalar_prefix(*scalar), size(*n)),
+        TypeInner::Vector { size: n, scalar } => {
+            format!("{}vec{}", scalar_prefix(*scalar), size(*n))
+        }
         TypeInner::Matrix { columns, rows, scalar } if columns == rows => {
             format!("{}mat{}", scalar_prefix(*scalar), size(*columns))
         }
@@ -434,7 +496,8 @@ fn link_check(
         if let Some(other) = vertex.uniforms.iter().find(|other| other.name == uniform.name)
             && other.glsl_type != uniform.glsl_type
         {
-            let declared = fragment.adapted.uniforms.iter().find(|declared| declared.name == uniform.name);
+            let declared =
+                fragment.adapted.uniforms.iter().find(|declared| declared.name == uniform.name);
             if let Some(range) = declared.and_then(|declared| declared.declared_at.clone()) {
                 diagnostics.push(Diagnostic::at(
                     Severity::Error,

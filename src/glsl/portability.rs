@@ -3,13 +3,16 @@
 //! GLSL 1.40; Mesa says "no function with name 'inverse'"). Each is a warning with its line: the
 //! grade does not depend on it, but the student's program may not run on the course machines.
 //!
-//! The rules come from the GLSL specifications 1.10 to 4.60 and were checked against
+//! The rules come from the GLSL specifications 1.10 to 4.60 and were checked against Mesa 22.3
+//! (a compatibility-profile context, as freeglut gives the course's program) and against
 //! glslangValidator over the corpus (`tests/glsl.rs`, the oracle test, lists the differences).
+//! Deprecated features (`gl_FragColor`, `attribute`, `varying` under `#version 150` and later)
+//! are not warned about: only a forward-compatible context removes them, and both Mesa and
+//! glslang accept them.
 
 use std::ops::Range;
 
 use super::scan::{Scan, Storage, TokenKind};
-use crate::intake::Stage;
 
 pub struct Warning {
     /// Range in the extracted text.
@@ -44,10 +47,10 @@ fn version_text(version: u32) -> String {
 }
 
 /// Checks one extracted shader against the rules of its own `#version`.
-pub fn check(text: &str, scan: &Scan, stage: Stage) -> Vec<Warning> {
-    let (version, profile) = scan.version.as_ref().map_or((110, ""), |version| (version.1, version.2.as_str()));
+pub fn check(text: &str, scan: &Scan) -> Vec<Warning> {
+    let (version, profile) =
+        scan.version.as_ref().map_or((110, ""), |version| (version.1, version.2.as_str()));
     let es = profile == "es" || version == 100;
-    let compatibility = profile == "compatibility" || (version < 140 && !es);
     let mut warnings = Vec::new();
     let mut warned = Vec::new();
     let mut warn_once = |key: String, range: Range<usize>, message: String| {
@@ -57,7 +60,10 @@ pub fn check(text: &str, scan: &Scan, stage: Stage) -> Vec<Warning> {
         }
     };
     let shown = if scan.version.is_some() {
-        format!("`#version {version}{}`", if profile.is_empty() { String::new() } else { format!(" {profile}") })
+        format!(
+            "`#version {version}{}`",
+            if profile.is_empty() { String::new() } else { format!(" {profile}") }
+        )
     } else {
         "GLSL 1.10 (no `#version` line)".to_owned()
     };
@@ -67,10 +73,12 @@ pub fn check(text: &str, scan: &Scan, stage: Stage) -> Vec<Warning> {
         let word = &text[token.range.clone()];
         match token.kind {
             TokenKind::Identifier => {
-                let called = tokens.get(index + 1).is_some_and(|next| next.kind == TokenKind::Punct(b'('));
+                let called =
+                    tokens.get(index + 1).is_some_and(|next| next.kind == TokenKind::Punct(b'('));
                 if called
                     && !es
-                    && let Some(&(_, since)) = FUNCTIONS_SINCE.iter().find(|(name, _)| *name == word)
+                    && let Some(&(_, since)) =
+                        FUNCTIONS_SINCE.iter().find(|(name, _)| *name == word)
                     && version < since
                 {
                     warn_once(
@@ -83,24 +91,18 @@ pub fn check(text: &str, scan: &Scan, stage: Stage) -> Vec<Warning> {
                         ),
                     );
                 }
-                if word == "gl_FragColor" && stage == Stage::Fragment && !compatibility && !es {
+                if (word.starts_with("double")
+                    || word.starts_with("dvec")
+                    || word.starts_with("dmat"))
+                    && version < 400
+                {
                     warn_once(
-                        word.to_owned(),
+                        "double".to_owned(),
                         token.range.clone(),
                         format!(
-                            "`gl_FragColor` was removed from the core profile ({shown}): declare `out vec4 fragColor;` \
-                             or use a compatibility context"
+                            "`{word}` needs GLSL 4.00 or later; {shown} has no double-precision types"
                         ),
                     );
-                }
-                if word.starts_with("double") || word.starts_with("dvec") || word.starts_with("dmat") {
-                    if version < 400 {
-                        warn_once(
-                            "double".to_owned(),
-                            token.range.clone(),
-                            format!("`{word}` needs GLSL 4.00 or later; {shown} has no double-precision types"),
-                        );
-                    }
                 }
             }
             TokenKind::Number if version < 120 || es => {
@@ -109,7 +111,9 @@ pub fn check(text: &str, scan: &Scan, stage: Stage) -> Vec<Warning> {
                     warn_once(
                         "suffix".to_owned(),
                         token.range.clone(),
-                        format!("the float suffix in `{word}` is not in {shown} (it was added in GLSL 1.20)"),
+                        format!(
+                            "the float suffix in `{word}` is not in {shown} (it was added in GLSL 1.20)"
+                        ),
                     );
                 }
             }
@@ -134,13 +138,6 @@ pub fn check(text: &str, scan: &Scan, stage: Stage) -> Vec<Warning> {
                 ),
             );
         }
-        if matches!(declaration.storage, Storage::Attribute | Storage::Varying) && version >= 140 && !compatibility {
-            warn_once(
-                "attribute/varying".to_owned(),
-                declaration.range.clone(),
-                format!("`{storage_word}` was removed from the core profile ({shown}): use `in`/`out`"),
-            );
-        }
         if declaration.layout.is_some()
             && matches!(declaration.storage, Storage::In | Storage::Out)
             && version < 330
@@ -149,7 +146,9 @@ pub fn check(text: &str, scan: &Scan, stage: Stage) -> Vec<Warning> {
             warn_once(
                 "layout".to_owned(),
                 declaration.range.clone(),
-                format!("`layout(location = ...)` needs GLSL 3.30 or later (or an extension); {shown} rejects it"),
+                format!(
+                    "`layout(location = ...)` needs GLSL 3.30 or later (or an extension); {shown} rejects it"
+                ),
             );
         }
         if declaration.storage == Storage::Uniform

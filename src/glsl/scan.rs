@@ -51,7 +51,9 @@ pub fn tokenize(text: &str) -> Vec<Token> {
             }
             b'/' if bytes.get(index + 1) == Some(&b'*') => {
                 index += 2;
-                while index < bytes.len() && !(bytes[index] == b'*' && bytes.get(index + 1) == Some(&b'/')) {
+                while index < bytes.len()
+                    && !(bytes[index] == b'*' && bytes.get(index + 1) == Some(&b'/'))
+                {
                     index += 1;
                 }
                 index = (index + 2).min(bytes.len());
@@ -72,7 +74,9 @@ pub fn tokenize(text: &str) -> Vec<Token> {
                 tokens.push(Token { kind: TokenKind::Directive, range: start..end });
             }
             _ if byte.is_ascii_alphabetic() || byte == b'_' => {
-                while index < bytes.len() && (bytes[index].is_ascii_alphanumeric() || bytes[index] == b'_') {
+                while index < bytes.len()
+                    && (bytes[index].is_ascii_alphanumeric() || bytes[index] == b'_')
+                {
                     index += 1;
                 }
                 tokens.push(Token { kind: TokenKind::Identifier, range: start..index });
@@ -181,7 +185,10 @@ pub struct Scan {
 impl Scan {
     /// The range of the `main` function's name, if the shader defines it.
     pub fn main_name(&self, text: &str) -> Option<Range<usize>> {
-        self.functions.iter().map(|(name, _)| name.clone()).find(|name| &text[name.clone()] == "main")
+        self.functions
+            .iter()
+            .map(|(name, _)| name.clone())
+            .find(|name| &text[name.clone()] == "main")
     }
 }
 
@@ -232,8 +239,12 @@ pub fn scan(text: &str) -> Scan {
         let mut function_body = None;
         while end < tokens.len() {
             match tokens[end].kind {
-                TokenKind::Punct(b'{') | TokenKind::Punct(b'(') | TokenKind::Punct(b'[') => depth += 1,
-                TokenKind::Punct(b'}') | TokenKind::Punct(b')') | TokenKind::Punct(b']') => depth -= 1,
+                TokenKind::Punct(b'{') | TokenKind::Punct(b'(') | TokenKind::Punct(b'[') => {
+                    depth += 1
+                }
+                TokenKind::Punct(b'}') | TokenKind::Punct(b')') | TokenKind::Punct(b']') => {
+                    depth -= 1
+                }
                 TokenKind::Punct(b';') if depth <= 0 => break,
                 TokenKind::Directive if depth <= 0 => break,
                 _ => {}
@@ -327,7 +338,9 @@ fn classify_statement(text: &str, statement: &[Token], range: Range<usize>, scan
             "out" => storage = Storage::Out,
             "buffer" | "shared" => storage = Storage::Other,
             "const" | "inout" => {}
-            qualifier if QUALIFIERS_KEPT.contains(&qualifier) => kept_qualifiers.push(token.range.clone()),
+            qualifier if QUALIFIERS_KEPT.contains(&qualifier) => {
+                kept_qualifiers.push(token.range.clone())
+            }
             _ => break,
         }
         position += 1;
@@ -361,7 +374,8 @@ fn classify_statement(text: &str, statement: &[Token], range: Range<usize>, scan
         if name_token.kind != TokenKind::Identifier {
             break;
         }
-        let mut declarator = Declarator { name: name_token.range.clone(), array: None, initializer: None };
+        let mut declarator =
+            Declarator { name: name_token.range.clone(), array: None, initializer: None };
         position += 1;
         if statement.get(position).is_some_and(|t| t.kind == TokenKind::Punct(b'[')) {
             let open = position;
@@ -379,16 +393,21 @@ fn classify_statement(text: &str, statement: &[Token], range: Range<usize>, scan
             let mut depth = 0i32;
             while position < statement.len() {
                 match statement[position].kind {
-                    TokenKind::Punct(b'(') | TokenKind::Punct(b'{') | TokenKind::Punct(b'[') => depth += 1,
-                    TokenKind::Punct(b')') | TokenKind::Punct(b'}') | TokenKind::Punct(b']') => depth -= 1,
+                    TokenKind::Punct(b'(') | TokenKind::Punct(b'{') | TokenKind::Punct(b'[') => {
+                        depth += 1
+                    }
+                    TokenKind::Punct(b')') | TokenKind::Punct(b'}') | TokenKind::Punct(b']') => {
+                        depth -= 1
+                    }
                     TokenKind::Punct(b',') | TokenKind::Punct(b';') if depth == 0 => break,
                     _ => {}
                 }
                 position += 1;
             }
             if position > initializer_start {
-                declarator.initializer =
-                    Some(statement[initializer_start].range.start..statement[position - 1].range.end);
+                declarator.initializer = Some(
+                    statement[initializer_start].range.start..statement[position - 1].range.end,
+                );
             }
         }
         declarators.push(declarator);
@@ -448,7 +467,10 @@ mod tests {
         let scan = scan(text);
         assert_eq!(&text[scan.declarations[0].layout.clone().unwrap()], "layout (location = 0)");
         assert_eq!(&text[scan.declarations[1].declarators[0].array.clone().unwrap()], "[3]");
-        assert_eq!(&text[scan.declarations[2].declarators[0].initializer.clone().unwrap()], "false");
+        assert_eq!(
+            &text[scan.declarations[2].declarators[0].initializer.clone().unwrap()],
+            "false"
+        );
         assert_eq!(scan.uniform_blocks.len(), 1);
         assert_eq!(scan.structs[0].0, "S");
     }

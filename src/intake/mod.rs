@@ -2,7 +2,42 @@
 //! each with its stage and a source map back to the student's own file, and the light and
 //! material values the student's program hands to `glUniform*`.
 //!
-//! Tests: `tests/intake.rs` with inputs under `tests/data/intake/`.
+//! The modules follow the data:
+//! - `files`: which files are read (a folder sorted and recursive; for a single file, the
+//!   files it `#include`s or opens that lie next to it);
+//! - `lexer`, `conditionals`, `code`: a small C lexer (line splicing, comments, every string
+//!   literal form, raw strings, preprocessor lines), `#if` evaluation, statement helpers;
+//! - `embedded`: GLSL in C literals (adjacent, escaped, continued, raw, `STRINGIFY`) and the
+//!   file names the program mentions; `shader_file`: GLSL files and `#shader vertex` sections;
+//! - `stage`: the stage from a name or from the text; `assemble`: all of it into a
+//!   [`Submission`]; `values`: the student's uniform values; `pair`: [`pick_pair`].
+//!
+//! ```no_run
+//! let submission = shadegrade::intake::load("submissions/alice.c".as_ref()).unwrap();
+//! for shader in &submission.shaders {
+//!     let file = submission.file_of(shader);
+//!     let start = file.line_column(shader.map[0] as usize);
+//!     println!("{} {} at {}:{} ({})", shader.stage, shader.name, file.path.display(), start.line, shader.stage_reason);
+//! }
+//! let pair = shadegrade::intake::pick_pair(&submission, None, None).unwrap();
+//! println!("{}", pair.reason);
+//! ```
+//!
+//! Tests: `tests/intake.rs` with inputs under `tests/data/intake/`, and unit tests in
+//! `lexer`, `conditionals`, `stage` and `shader_file`.
+
+mod assemble;
+mod code;
+mod conditionals;
+mod embedded;
+mod files;
+mod lexer;
+mod pair;
+mod shader_file;
+mod stage;
+mod values;
+
+pub use pair::{PairChoice, PickError, pick_pair};
 
 use std::path::{Path, PathBuf};
 
@@ -15,6 +50,22 @@ use crate::source::SourceFile;
 pub enum Stage {
     Vertex,
     Fragment,
+}
+
+impl Stage {
+    /// `vertex` or `fragment`, as messages and JSON say it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Stage::Vertex => "vertex",
+            Stage::Fragment => "fragment",
+        }
+    }
+}
+
+impl std::fmt::Display for Stage {
+    fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        formatter.write_str(self.as_str())
+    }
 }
 
 /// One GLSL shader found in a submission, exactly as the student's program would hand it to
@@ -65,6 +116,38 @@ pub struct Submission {
     /// Notes and warnings from intake (a file that could not be read, an `fopen` of a file
     /// that is not in the submission, ...).
     pub diagnostics: Vec<Diagnostic>,
+    /// Every place the program names one of `shaders`, in file order: what [`pick_pair`] reads
+    /// to prefer the pair the program really uses.
+    pub references: Vec<ShaderReference>,
+}
+
+/// A place where the student's program names one of its shaders: a shader file's name in a
+/// literal (`fopen("phong.vert", "r")`, `InitShader("vshader53.glsl", ...)`, a `LoadShaders`
+/// table), or an embedded shader's variable (`glShaderSource(vs, 1, &vsSource, NULL)`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ShaderReference {
+    /// Index into [`Submission::shaders`].
+    pub shader: usize,
+    /// Index into [`Submission::files`] of the file that names it, and the byte range there.
+    pub file: usize,
+    pub range: std::ops::Range<usize>,
+    /// False in code that `#if` / `#ifdef` switches off.
+    pub active: bool,
+    /// The function it is passed to (`fopen`, `LoadShaders`, `glShaderSource`), or `#define`
+    /// / `#include` for a preprocessor line.
+    pub function: Option<String>,
+    /// The calls and initializer lists around it, outermost first. Two shaders named inside
+    /// the same one (and no other shader) are linked into one program.
+    pub brackets: Vec<Bracket>,
+}
+
+/// One call's parentheses or one initializer list around a [`ShaderReference`].
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Bracket {
+    /// Unique within a submission.
+    pub id: u32,
+    /// The function called, for parentheses; `None` for an initializer list.
+    pub callee: Option<String>,
 }
 
 impl Submission {
@@ -83,8 +166,9 @@ pub enum IntakeError {
     Unreadable { path: PathBuf, source: std::io::Error },
 }
 
-/// Reads a submission: a single file, or a folder searched recursively.
+/// Reads a submission: a single file (with the files it `#include`s or opens that lie next to
+/// it), or a folder searched recursively. Only a path that cannot be read at all is an error;
+/// a submission without shaders has an empty `shaders` and a diagnostic saying why.
 pub fn load(path: &Path) -> Result<Submission, IntakeError> {
-    let _ = path;
-    todo!("intake::load is being written")
+    assemble::load(path)
 }

@@ -1,0 +1,76 @@
+//! The `shadegrade` binary as a user runs it: exit codes, text and JSON output.
+
+use std::path::Path;
+use std::process::Command;
+
+fn shadegrade(args: &[&str]) -> (i32, String, String) {
+    let output = Command::new(env!("CARGO_BIN_EXE_shadegrade"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("the binary runs");
+    (
+        output.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&output.stdout).into_owned(),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn extract_lists_the_lectures_shaders_and_the_students_values() {
+    let (code, stdout, _) = shadegrade(&["extract", "submissions/kim_reference.c"]);
+    assert_eq!(code, 0, "{stdout}");
+    assert!(
+        stdout.contains("vertex shader `vsSource` at submissions/kim_reference.c:13"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("fragment shader `fsSource`"), "{stdout}");
+    assert!(stdout.contains("light_position = [2.0,2.0,-2.0,1.0]"), "{stdout}");
+    assert!(stdout.contains("uniform   vec4 light_att"), "{stdout}");
+}
+
+#[test]
+fn extract_json_has_the_contracts_fields() {
+    let (code, stdout, _) = shadegrade(&["extract", "submissions/kim_reference.c", "--json"]);
+    assert_eq!(code, 0);
+    let json: serde_json::Value = serde_json::from_str(&stdout).expect("one JSON document");
+    assert_eq!(json["path"], "submissions/kim_reference.c");
+    let shaders = json["shaders"].as_array().unwrap();
+    assert_eq!(shaders.len(), 2);
+    for field in ["stage", "file", "line", "compiled", "uniforms", "attributes"] {
+        assert!(shaders[0].get(field).is_some(), "missing {field}");
+    }
+    assert_eq!(shaders[0]["stage"], "vertex");
+    assert_eq!(shaders[0]["compiled"], true);
+    assert_eq!(json["values"]["light_ambient"], serde_json::json!([0.3, 0.3, 0.3, 1.0]));
+    assert!(json["diagnostics"].as_array().unwrap().is_empty());
+}
+
+#[test]
+fn extract_reports_a_compile_error_at_the_c_line_and_exits_1() {
+    let (code, stdout, _) =
+        shadegrade(&["extract", "submissions/lee_missing_semicolon.c", "--json"]);
+    assert_eq!(code, 1);
+    let json: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let error = &json["diagnostics"][0];
+    assert_eq!(error["severity"], "error");
+    assert_eq!(error["line"], 32);
+    assert_eq!(error["column"], 6);
+    assert!(error["file"].as_str().unwrap().ends_with("lee_missing_semicolon.c"));
+}
+
+#[test]
+fn adapted_shows_the_glsl_naga_compiles() {
+    let (_, stdout, _) = shadegrade(&["extract", "submissions/choi_glsl120.c", "--adapted"]);
+    assert!(stdout.contains("#version 450"), "{stdout}");
+    assert!(stdout.contains("layout(location = 0) in vec4 aPosition;"), "{stdout}");
+}
+
+#[test]
+fn a_missing_path_is_a_tool_error_with_exit_code_2() {
+    let (code, _, stderr) = shadegrade(&["extract", "no/such/file.c"]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("no/such/file.c"), "{stderr}");
+    assert!(Path::new(env!("CARGO_BIN_EXE_shadegrade")).exists());
+}

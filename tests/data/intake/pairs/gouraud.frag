@@ -1,0 +1,2 @@
+varying vec4 vColor;
+void main() { gl_FragColor = vColor; }

@@ -1,0 +1,3 @@
+uniform samplerCube sky;
+varying vec3 vTexCoord;
+void main() { gl_FragColor = textureCube(sky, vTexCoord); }

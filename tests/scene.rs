@@ -1,0 +1,78 @@
+//! Scene files: the DESIGN.md form, defaults, `fit`, and errors at the TOML line.
+
+use std::path::{Path, PathBuf};
+
+use shadegrade::scene::{self, ModelSource, SceneError};
+
+fn data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/scene").join(name)
+}
+
+/// The error of an invalid scene file as (line, column, message).
+fn error_of(name: &str) -> (u32, u32, String) {
+    match scene::load(&data(name)) {
+        Err(SceneError::Invalid { path, line, column, message }) => {
+            assert!(path.ends_with(name), "{path:?}");
+            (line, column, message)
+        }
+        other => panic!("{name}: expected an error at a line, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_lecture_scene_gets_the_defaults_and_a_fit() {
+    let scene = scene::load(&data("diffuse_ambient_1.toml")).unwrap();
+    assert_eq!(scene.model, ModelSource::Builtin);
+    assert_eq!(scene.resolution, [500, 500]);
+    assert_eq!(scene.fit, Some(scene::DEFAULT_FIT));
+    assert_eq!(scene.uniforms["light_position"], [2.0, 2.0, -2.0, 1.0]);
+    assert_eq!(scene.name, "diffuse_ambient_1");
+}
+
+#[test]
+fn fit_puts_the_whole_model_inside_the_view() {
+    let scene = scene::load(&data("diffuse_ambient_1.toml")).unwrap();
+    let mesh = scene.load_model().unwrap();
+    let uniforms = scene.uniforms_for(&mesh);
+    let scale = &uniforms["uscale"];
+    let translate = &uniforms["utranslate"];
+    let mut largest: f64 = 0.0;
+    for position in &mesh.positions {
+        // uscale * utranslate * p, with the column-major matrices as glUniformMatrix4fv takes them.
+        let translated: Vec<f64> =
+            (0..3).map(|axis| f64::from(position[axis]) + translate[12 + axis]).collect();
+        for axis in 0..3 {
+            let clip = scale[axis * 5] * translated[axis];
+            largest = largest.max(clip.abs());
+        }
+    }
+    assert!((largest - scene::DEFAULT_FIT).abs() < 1e-6, "largest coordinate {largest}");
+}
+
+#[test]
+fn explicit_matrices_turn_fit_off_and_models_resolve_beside_the_file() {
+    let scene = scene::load(&data("explicit_transform.toml")).unwrap();
+    assert_eq!(scene.fit, None);
+    assert_eq!(scene.resolution, [256, 128]);
+    assert!(matches!(&scene.model, ModelSource::File(path) if path.ends_with("course_good.obj")));
+    assert!(scene.load_model().is_ok());
+}
+
+#[test]
+fn errors_name_the_line_and_column() {
+    let cases = [
+        ("err_unknown_key.toml", 2, "unknown field `light_position`"),
+        ("err_length.toml", 3, "has 5 numbers"),
+        ("err_nan.toml", 2, "value 2 is not a finite number"),
+        ("err_model.toml", 1, "model `missing.obj` not found"),
+        ("err_fit_and_transform.toml", 1, "either fit or those uniforms"),
+        ("err_resolution.toml", 1, "resolution must be two whole numbers"),
+        ("err_syntax.toml", 1, ""),
+    ];
+    for (name, expected_line, expected_message) in cases {
+        let (line, column, message) = error_of(name);
+        assert_eq!(line, expected_line, "{name}: {message}");
+        assert!(column >= 1);
+        assert!(message.contains(expected_message), "{name}: {message}");
+    }
+}
