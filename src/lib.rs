@@ -25,6 +25,8 @@ pub mod diag;
 pub mod glsl;
 pub mod intake;
 pub mod model;
+pub mod render;
+pub mod reference;
 pub mod report;
 pub mod scene;
 pub mod source;

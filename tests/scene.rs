@@ -76,3 +76,45 @@ fn errors_name_the_line_and_column() {
         assert!(message.contains(expected_message), "{name}: {message}");
     }
 }
+
+#[test]
+fn the_builtin_rubric_has_the_lectures_scenes_and_the_extra_ones() {
+    let rubric = shadegrade::scene::rubric::Rubric::builtin();
+    assert_eq!(rubric.name, "hw22");
+    for name in [
+        "ambient_1",
+        "ambient_2",
+        "ambient_3",
+        "diffuse",
+        "diffuse_ambient_1",
+        "diffuse_ambient_2",
+        "diffuse_ambient_3",
+        "colored",
+        "quadratic",
+        "off_center",
+        "nonuniform_scale",
+    ] {
+        assert!(rubric.scene(name).is_some(), "scene {name}");
+    }
+    let lecture = rubric.scene("diffuse_ambient_3").unwrap();
+    assert_eq!(lecture.uniforms["light_position"], [1.0, 1.0, -1.0, 1.0]);
+    assert_eq!(lecture.uniforms["light_att"], [1.0, 1.0, 0.0, 1.0]);
+    // Explicit matrices where the placement matters; fit everywhere else.
+    assert_eq!(rubric.scene("off_center").unwrap().fit, None);
+    assert_eq!(rubric.scene("diffuse").unwrap().fit, Some(shadegrade::scene::DEFAULT_FIT));
+}
+
+#[test]
+fn rubric_errors_name_the_line_of_the_scene() {
+    let text = "name = \"x\"\n[[scene]]\nname = \"a\"\n[[scene]]\nname = \"a\"\n[scene.uniforms]\nk = [1, 2, 3, 4, 5]\n";
+    let error = shadegrade::scene::rubric::parse(Path::new("r.toml"), text).unwrap_err();
+    let SceneError::Invalid { line, message, .. } = error else { panic!("{error:?}") };
+    assert_eq!(line, 7, "{message}");
+    let text = "name = \"x\"\n[[scene]]\nname = \"a\"\n[[scene]]\nname = \"a\"\n";
+    let SceneError::Invalid { line, message, .. } =
+        shadegrade::scene::rubric::parse(Path::new("r.toml"), text).unwrap_err()
+    else {
+        panic!()
+    };
+    assert_eq!((line, message.contains("two scenes")), (5, true), "{message}");
+}

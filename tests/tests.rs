@@ -15,5 +15,9 @@ mod scene;
 /// Rendered diagnostics of whole submissions, at the student's own lines.
 mod diagnostics;
 
+/// The wgpu renderer and the GL contract (clip z, depth test, uniforms and attributes by name).
+mod render;
+
 /// The binary as a user runs it.
 mod cli;
+

@@ -39,6 +39,14 @@ pub(super) fn load(path: &Path) -> Result<Submission, IntakeError> {
     Ok(submission)
 }
 
+/// A submission made of files already in memory (the built-in reference shaders), assembled
+/// as a folder of those files would be.
+pub(super) fn from_files(path: &Path, files: Vec<SourceFile>) -> Submission {
+    let mut submission = Submission { path: path.to_owned(), files, ..Submission::default() };
+    assemble(&mut submission);
+    submission
+}
+
 /// Reads every C and shader file of a folder, then the other files the programs name
 /// (`fopen("shader.txt")`).
 fn read_folder(root: &Path, submission: &mut Submission) {

@@ -172,3 +172,9 @@ pub enum IntakeError {
 pub fn load(path: &Path) -> Result<Submission, IntakeError> {
     assemble::load(path)
 }
+
+/// A submission of files already in memory, such as the reference shaders built into the
+/// binary: found and staged exactly as if they were a folder on disk.
+pub fn from_files(path: &Path, files: Vec<SourceFile>) -> Submission {
+    assemble::from_files(path, files)
+}

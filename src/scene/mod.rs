@@ -14,10 +14,13 @@
 //! ```
 //!
 //! Every error names the TOML file, line and column: unknown keys, wrong lengths, non-finite
-//! numbers, a model that cannot be read. Tests: `tests/scene.rs`.
+//! numbers, a model that cannot be read. Rubrics, which list scenes, are in [`rubric`].
+//! Tests: `tests/scene.rs`.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+
+pub mod rubric;
 
 use serde::Deserialize;
 use toml::Spanned;

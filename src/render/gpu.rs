@@ -1,0 +1,1009 @@
+//! The wgpu renderer: one [`Renderer`] (instance, adapter, device, queue) per process, one
+//! [`Pipeline`] per student program reused for all its scenes, and an offscreen draw with
+//! readback into a [`Frame`].
+//!
+//! Backends: Vulkan first (lavapipe where there is no GPU), then GL (llvmpipe through EGL).
+//! Mesa warns `XDG_RUNTIME_DIR is invalid or not set` under Vulkan when that variable is unset;
+//! the warning is harmless. The library cannot set it (changing the environment is process-wide
+//! and `unsafe` in edition 2024, which `[lints]` forbids), so the CLI's callers and CI set it
+//! to a private folder.
+//!
+//! Every wgpu call that can fail runs inside error scopes, so a shader wgpu refuses or a failed
+//! draw is a [`RenderError`], never a panic.
+//!
+//! Tests: `tests/render.rs`.
+
+use std::borrow::Cow;
+use std::num::NonZeroU64;
+use std::sync::{Arc, Mutex, mpsc};
+use std::time::Duration;
+
+use wgpu::util::DeviceExt;
+
+use super::{
+    AttributeSource, Frame, PipelineOptions, RenderError, RenderInput, attribute_source,
+    pack_uniforms, uniform_buffer_sizes,
+};
+use crate::glsl::Program;
+
+/// GL's window: 8-bit UNORM, no sRGB encode (the course program writes linear values).
+const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+/// The unclamped copy of the colour (fragment output location 1), where the adapter renders
+/// it; else [`HALF_FLOAT_FORMAT`] (wgpu's GL backend on llvmpipe finds no float colour buffer
+/// extension in a core context and renders only half floats).
+const FLOAT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+const HALF_FLOAT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+/// Where the model is (fragment output location 2, added by [`with_coverage_output`]).
+const COVERAGE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R8Unorm;
+const COVERAGE_LOCATION: u32 = 2;
+const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// How long one draw may take before it counts as a hang (llvmpipe draws a teapot in
+/// milliseconds; only a shader that loops for very long gets near this).
+const RENDER_TIMEOUT: Duration = Duration::from_secs(60);
+
+/// The GPU, once per process: creating an instance and a device costs tens of milliseconds,
+/// the first time hundreds (NOTES.md).
+///
+/// Renders are serialized: the cached targets and each pipeline's uniform buffers are used by
+/// one render at a time (llvmpipe already uses every core for one draw).
+pub struct Renderer {
+    // Held for as long as the device, which was made from it.
+    _instance: wgpu::Instance,
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    info: wgpu::AdapterInfo,
+    /// [`FLOAT_FORMAT`] or [`HALF_FLOAT_FORMAT`].
+    float_format: wgpu::TextureFormat,
+    targets: Mutex<Option<Targets>>,
+    /// Errors outside any error scope land here instead of wgpu's default panic.
+    uncaptured: Arc<Mutex<Vec<String>>>,
+}
+
+impl std::fmt::Debug for Renderer {
+    fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        formatter
+            .debug_struct("Renderer")
+            .field("adapter", &self.description())
+            .finish_non_exhaustive()
+    }
+}
+
+impl Renderer {
+    /// The first adapter of Vulkan, else of GL; or of the backends `WGPU_BACKEND` names
+    /// (wgpu's convention: `vulkan`, `gl`, comma-separated), to compare them.
+    pub fn new() -> Result<Renderer, RenderError> {
+        match wgpu::Backends::from_env() {
+            Some(backends) => Renderer::with_backends(&[backends]),
+            None => Renderer::with_backends(&[wgpu::Backends::VULKAN, wgpu::Backends::GL]),
+        }
+    }
+
+    /// The first adapter found, trying the backends in this order.
+    pub fn with_backends(order: &[wgpu::Backends]) -> Result<Renderer, RenderError> {
+        let mut tried = Vec::new();
+        for &backends in order {
+            let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle();
+            descriptor.backends = backends;
+            // No API validation layers even in debug builds: wgpu validates every call itself,
+            // and the layers, where installed, make each draw much slower.
+            descriptor.flags = wgpu::InstanceFlags::empty().with_env();
+            let instance = wgpu::Instance::new(descriptor);
+            let adapter = match pollster::block_on(
+                instance.request_adapter(&wgpu::RequestAdapterOptions::default()),
+            ) {
+                Ok(adapter) => adapter,
+                Err(error) => {
+                    tried.push(format!("{}: {error}", backend_names(backends)));
+                    continue;
+                }
+            };
+            let info = adapter.get_info();
+            // Clip distances are the one optional feature `glsl` lets a shader use.
+            let required_features = adapter.features() & wgpu::Features::CLIP_DISTANCES;
+            let renders = |format| {
+                adapter
+                    .get_texture_format_features(format)
+                    .allowed_usages
+                    .contains(wgpu::TextureUsages::RENDER_ATTACHMENT)
+            };
+            let float_format = if renders(FLOAT_FORMAT) { FLOAT_FORMAT } else { HALF_FLOAT_FORMAT };
+            let descriptor = wgpu::DeviceDescriptor {
+                label: Some("shadegrade"),
+                required_features,
+                // The adapter's own limits, so the largest resolution it can render is allowed.
+                required_limits: adapter.limits(),
+                experimental_features: wgpu::ExperimentalFeatures::disabled(),
+                memory_hints: wgpu::MemoryHints::Performance,
+                trace: wgpu::Trace::Off,
+            };
+            let (device, queue) =
+                pollster::block_on(adapter.request_device(&descriptor)).map_err(|error| {
+                    RenderError::Device { adapter: describe(&info), message: error.to_string() }
+                })?;
+            let uncaptured = Arc::new(Mutex::new(Vec::new()));
+            let sink = Arc::clone(&uncaptured);
+            device.on_uncaptured_error(Arc::new(move |error: wgpu::Error| {
+                if let Ok(mut errors) = sink.lock() {
+                    errors.push(error.to_string());
+                }
+            }));
+            return Ok(Renderer {
+                _instance: instance,
+                device,
+                queue,
+                info,
+                float_format,
+                targets: Mutex::new(None),
+                uncaptured,
+            });
+        }
+        Err(RenderError::NoAdapter { tried: tried.join("; ") })
+    }
+
+    /// The adapter, backend and driver, as reports name the renderer:
+    /// `llvmpipe (LLVM 15.0.6, 256 bits) via Vulkan (driver llvmpipe, Mesa 22.3.6 (LLVM 15.0.6))`.
+    pub fn description(&self) -> String {
+        describe(&self.info)
+    }
+
+    /// The bits per channel of [`Frame::color`]'s values as rendered: 32, or 16 where the
+    /// adapter cannot render 32-bit floats (wgpu's GL backend on llvmpipe). Half floats keep
+    /// NaN and Inf and about 3 decimal digits.
+    pub fn float_bits(&self) -> u32 {
+        if self.float_format == FLOAT_FORMAT { 32 } else { 16 }
+    }
+
+    /// What wgpu says about the adapter.
+    pub fn adapter_info(&self) -> &wgpu::AdapterInfo {
+        &self.info
+    }
+
+    /// Builds the pipeline of a linked program: its shader modules, uniform buffers and the
+    /// vertex layout its attributes need.
+    pub fn pipeline(
+        &self,
+        program: &Program,
+        options: &PipelineOptions,
+    ) -> Result<Pipeline, RenderError> {
+        if !program.linked() {
+            return Err(RenderError::NotLinked);
+        }
+        if options.samples != 1 && options.samples != 4 {
+            return Err(RenderError::Samples(options.samples));
+        }
+        let (Some((vertex_module, _)), Some((fragment_module, _))) =
+            (&program.vertex.module, &program.fragment.module)
+        else {
+            return Err(RenderError::NotLinked);
+        };
+        let attributes = vertex_attributes(program, vertex_module, options)?;
+        let fragment_module = with_coverage_output(fragment_module)?;
+
+        let scopes = ErrorScopes::push(&self.device);
+        let vertex_shader = self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("student vertex shader"),
+            source: wgpu::ShaderSource::Naga(Cow::Owned(vertex_module.clone())),
+        });
+        let fragment_shader = self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("student fragment shader"),
+            source: wgpu::ShaderSource::Naga(Cow::Owned(fragment_module)),
+        });
+
+        // One bind group at set 0: binding 0 the vertex stage's loose uniforms, 1 the fragment
+        // stage's, 2 and up the student's named blocks (glsl::adapt).
+        let sizes = uniform_buffer_sizes(program);
+        let layout_entries: Vec<wgpu::BindGroupLayoutEntry> = sizes
+            .iter()
+            .map(|&(binding, size, vertex, fragment)| {
+                let mut visibility = wgpu::ShaderStages::NONE;
+                if vertex {
+                    visibility |= wgpu::ShaderStages::VERTEX;
+                }
+                if fragment {
+                    visibility |= wgpu::ShaderStages::FRAGMENT;
+                }
+                wgpu::BindGroupLayoutEntry {
+                    binding,
+                    visibility,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: NonZeroU64::new(u64::from(size)),
+                    },
+                    count: None,
+                }
+            })
+            .collect();
+        let bind_group_layout =
+            self.device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("uniforms"),
+                entries: &layout_entries,
+            });
+        let uniform_buffers: Vec<(u32, wgpu::Buffer)> = sizes
+            .iter()
+            .map(|&(binding, size, _, _)| {
+                let buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("uniform block"),
+                    size: u64::from(size),
+                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                });
+                (binding, buffer)
+            })
+            .collect();
+        let bind_entries: Vec<wgpu::BindGroupEntry> = uniform_buffers
+            .iter()
+            .map(|(binding, buffer)| wgpu::BindGroupEntry {
+                binding: *binding,
+                resource: buffer.as_entire_binding(),
+            })
+            .collect();
+        let bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("uniforms"),
+            layout: &bind_group_layout,
+            entries: &bind_entries,
+        });
+        let layout = self.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("student program"),
+            bind_group_layouts: &[Some(&bind_group_layout)],
+            immediate_size: 0,
+        });
+
+        // One interleaved vertex buffer: the default limit of 8 vertex buffers could be hit by
+        // a shader with many attributes, the limit of 16 attributes hardly.
+        let mut stride = 0;
+        let vertex_attributes: Vec<wgpu::VertexAttribute> = attributes
+            .iter()
+            .map(|attribute| {
+                let offset = stride;
+                stride += attribute.format.size();
+                wgpu::VertexAttribute {
+                    format: attribute.format,
+                    offset,
+                    shader_location: attribute.location,
+                }
+            })
+            .collect();
+        let buffer_layouts = [Some(wgpu::VertexBufferLayout {
+            array_stride: stride,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &vertex_attributes,
+        })];
+        let vertex_buffers: &[Option<wgpu::VertexBufferLayout>] =
+            if attributes.is_empty() { &[] } else { &buffer_layouts };
+
+        let create = |samples: u32, targets: &[Option<wgpu::ColorTargetState>]| {
+            self.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("student program"),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &vertex_shader,
+                    entry_point: Some("main"),
+                    compilation_options: wgpu::PipelineCompilationOptions::default(),
+                    buffers: vertex_buffers,
+                },
+                // GL: triangles, both faces drawn (no glEnable(GL_CULL_FACE) in the course).
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    strip_index_format: None,
+                    front_face: wgpu::FrontFace::Ccw,
+                    cull_mode: None,
+                    unclipped_depth: false,
+                    polygon_mode: wgpu::PolygonMode::Fill,
+                    conservative: false,
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    stencil: wgpu::StencilState::default(),
+                    bias: wgpu::DepthBiasState::default(),
+                }),
+                multisample: wgpu::MultisampleState {
+                    count: samples,
+                    mask: !0,
+                    alpha_to_coverage_enabled: false,
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module: &fragment_shader,
+                    entry_point: Some("main"),
+                    compilation_options: wgpu::PipelineCompilationOptions::default(),
+                    targets,
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let target = |format| {
+            Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })
+        };
+        let single =
+            create(1, &[target(COLOR_FORMAT), target(self.float_format), target(COVERAGE_FORMAT)]);
+        // With MSAA only the 8-bit image is multisampled: Rgba32Float is neither multisampled
+        // nor resolvable on every adapter. The outputs at locations 1 and 2 have no target in
+        // this pipeline, which wgpu allows (their values are dropped).
+        let multisampled =
+            (options.samples > 1).then(|| create(options.samples, &[target(COLOR_FORMAT)]));
+        if let Some(error) = scopes.pop() {
+            return Err(RenderError::Shader { message: error.to_string() });
+        }
+        Ok(Pipeline {
+            program: program.clone(),
+            single,
+            multisampled,
+            samples: options.samples,
+            bind_group,
+            uniform_buffers,
+            attributes,
+        })
+    }
+
+    /// Draws one scene with a program's pipeline and reads the images back.
+    pub fn render(
+        &self,
+        pipeline: &Pipeline,
+        input: &RenderInput<'_>,
+    ) -> Result<Frame, RenderError> {
+        let [width, height] = input.resolution;
+        let max = self.device.limits().max_texture_dimension_2d;
+        if width == 0 || height == 0 || width > max || height > max {
+            return Err(RenderError::Resolution { width, height, max });
+        }
+        let mesh = input.mesh;
+        if mesh.normals.len() != mesh.positions.len() {
+            return Err(RenderError::Mesh(format!(
+                "{} positions but {} normals (one normal per position is needed)",
+                mesh.positions.len(),
+                mesh.normals.len()
+            )));
+        }
+        if let Some(index) =
+            mesh.triangles.iter().flatten().find(|&&index| index as usize >= mesh.positions.len())
+        {
+            return Err(RenderError::Mesh(format!(
+                "a triangle uses vertex {index}, but there are only {} vertices",
+                mesh.positions.len()
+            )));
+        }
+        let uniforms = pack_uniforms(&pipeline.program, input.uniforms)?;
+
+        let mut cache = self.targets.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        let key = (width, height, pipeline.samples);
+        if cache.as_ref().is_none_or(|targets| targets.key != key) {
+            *cache = Some(Targets::new(&self.device, key, self.float_format));
+        }
+        let targets = cache.as_ref().expect("created above");
+
+        let scopes = ErrorScopes::push(&self.device);
+        for (binding, bytes) in &uniforms.buffers {
+            if let Some((_, buffer)) =
+                pipeline.uniform_buffers.iter().find(|(other, _)| other == binding)
+            {
+                self.queue.write_buffer(buffer, 0, bytes);
+            }
+        }
+        let draw = if mesh.triangles.is_empty() || mesh.positions.is_empty() {
+            None
+        } else {
+            let vertices = (!pipeline.attributes.is_empty()).then(|| {
+                self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("vertices"),
+                    contents: &vertex_bytes(&pipeline.attributes, mesh.positions, mesh.normals),
+                    usage: wgpu::BufferUsages::VERTEX,
+                })
+            });
+            let index_bytes: Vec<u8> =
+                mesh.triangles.iter().flatten().flat_map(|index| index.to_le_bytes()).collect();
+            let indices = self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("indices"),
+                contents: &index_bytes,
+                usage: wgpu::BufferUsages::INDEX,
+            });
+            Some((vertices, indices, mesh.triangles.len() as u32 * 3))
+        };
+
+        let background = input.background.map(f64::from);
+        let clear =
+            wgpu::Color { r: background[0], g: background[1], b: background[2], a: background[3] };
+        let attachment = |view, resolve_target, color| {
+            Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(color),
+                    store: wgpu::StoreOp::Store,
+                },
+            })
+        };
+        let depth_attachment = |view| {
+            Some(wgpu::RenderPassDepthStencilAttachment {
+                view,
+                // GL's glClearDepth(1.0); the depth image itself is never read back.
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            })
+        };
+        let record = |pass: &mut wgpu::RenderPass<'_>, render_pipeline: &wgpu::RenderPipeline| {
+            if let Some((vertices, indices, n_indices)) = &draw {
+                pass.set_pipeline(render_pipeline);
+                pass.set_bind_group(0, &pipeline.bind_group, &[]);
+                if let Some(vertices) = vertices {
+                    pass.set_vertex_buffer(0, vertices.slice(..));
+                }
+                pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..*n_indices, 0, 0..1);
+            }
+        };
+
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("single sample"),
+                color_attachments: &[
+                    attachment(&targets.color_view, None, clear),
+                    attachment(&targets.float_view, None, clear),
+                    attachment(&targets.coverage_view, None, wgpu::Color::TRANSPARENT),
+                ],
+                depth_stencil_attachment: depth_attachment(&targets.depth_view),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            record(&mut pass, &pipeline.single);
+        }
+        if let (Some(multisampled), Some((color_view, depth_view))) =
+            (&pipeline.multisampled, &targets.multisampled)
+        {
+            // The MSAA draw resolves into the same 8-bit texture, replacing the single-sample
+            // colour the first pass left there; float colour and coverage stay single-sample.
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("multisampled"),
+                color_attachments: &[attachment(color_view, Some(&targets.color_view), clear)],
+                depth_stencil_attachment: depth_attachment(depth_view),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            record(&mut pass, multisampled);
+        }
+        for readback in &targets.readbacks {
+            encoder.copy_texture_to_buffer(
+                wgpu::TexelCopyTextureInfo {
+                    texture: &readback.texture,
+                    mip_level: 0,
+                    origin: wgpu::Origin3d::ZERO,
+                    aspect: wgpu::TextureAspect::All,
+                },
+                wgpu::TexelCopyBufferInfo {
+                    buffer: &readback.buffer,
+                    layout: wgpu::TexelCopyBufferLayout {
+                        offset: 0,
+                        bytes_per_row: Some(readback.padded_row),
+                        rows_per_image: Some(height),
+                    },
+                },
+                wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+            );
+        }
+        self.queue.submit([encoder.finish()]);
+        let (sender, receiver) = mpsc::channel();
+        for readback in &targets.readbacks {
+            let sender = sender.clone();
+            readback.buffer.slice(..).map_async(wgpu::MapMode::Read, move |result| {
+                let _ = sender.send(result);
+            });
+        }
+        if let Some(error) = scopes.pop() {
+            *cache = None;
+            return Err(RenderError::Gpu { message: error.to_string() });
+        }
+        match self
+            .device
+            .poll(wgpu::PollType::Wait { submission_index: None, timeout: Some(RENDER_TIMEOUT) })
+        {
+            Ok(_) => {}
+            Err(wgpu::PollError::Timeout) => {
+                *cache = None;
+                return Err(RenderError::Timeout { seconds: RENDER_TIMEOUT.as_secs() });
+            }
+            Err(error) => {
+                *cache = None;
+                return Err(RenderError::Gpu { message: error.to_string() });
+            }
+        }
+        for _ in &targets.readbacks {
+            match receiver.try_recv() {
+                Ok(Ok(())) => {}
+                Ok(Err(error)) => {
+                    *cache = None;
+                    return Err(RenderError::Gpu {
+                        message: format!("reading the image back failed: {error}"),
+                    });
+                }
+                Err(_) => {
+                    *cache = None;
+                    return Err(RenderError::Gpu {
+                        message: "the image was not read back".to_owned(),
+                    });
+                }
+            }
+        }
+        let uncaptured: Vec<String> =
+            std::mem::take(&mut *self.uncaptured.lock().unwrap_or_else(|e| e.into_inner()));
+        if !uncaptured.is_empty() {
+            *cache = None;
+            return Err(RenderError::Gpu { message: uncaptured.join("; ") });
+        }
+
+        let [color_bytes, float_bytes, coverage_bytes] = &targets.readbacks;
+        let rgba8 = color_bytes.read_rows(width, height)?;
+        let float_rows = float_bytes.read_rows(width, height)?;
+        let color = if self.float_format == FLOAT_FORMAT {
+            let (channels, _) = float_rows.as_chunks::<4>();
+            let (pixels, _) = channels.as_chunks::<4>();
+            pixels.iter().map(|pixel| pixel.map(f32::from_le_bytes)).collect()
+        } else {
+            let (channels, _) = float_rows.as_chunks::<2>();
+            let (pixels, _) = channels.as_chunks::<4>();
+            pixels
+                .iter()
+                .map(|pixel| pixel.map(|half| half_to_f32(u16::from_le_bytes(half))))
+                .collect()
+        };
+        let coverage = coverage_bytes
+            .read_rows(width, height)?
+            .into_iter()
+            .map(|value| value >= 128)
+            .collect();
+        Ok(Frame {
+            width,
+            height,
+            rgba8,
+            color,
+            coverage,
+            unset_uniforms: uniforms.unset,
+            initialized_uniforms: uniforms.initialized,
+            unused_values: uniforms.unused,
+        })
+    }
+}
+
+/// A student program ready to draw, for any number of scenes.
+pub struct Pipeline {
+    program: Program,
+    single: wgpu::RenderPipeline,
+    multisampled: Option<wgpu::RenderPipeline>,
+    samples: u32,
+    bind_group: wgpu::BindGroup,
+    uniform_buffers: Vec<(u32, wgpu::Buffer)>,
+    attributes: Vec<AttributeBinding>,
+}
+
+impl std::fmt::Debug for Pipeline {
+    fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        formatter
+            .debug_struct("Pipeline")
+            .field("samples", &self.samples)
+            .field("attributes", &self.attributes)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Pipeline {
+    /// Every attribute of the vertex shader and what feeds it.
+    pub fn attributes(&self) -> &[AttributeBinding] {
+        &self.attributes
+    }
+
+    /// The attributes fed zeros: their names say neither position nor normal.
+    pub fn unbound_attributes(&self) -> Vec<&str> {
+        self.attributes
+            .iter()
+            .filter(|attribute| attribute.source == AttributeSource::Zero)
+            .map(|attribute| attribute.name.as_str())
+            .collect()
+    }
+
+    /// Samples per pixel of the 8-bit image.
+    pub fn samples(&self) -> u32 {
+        self.samples
+    }
+}
+
+/// One vertex shader input and the data that feeds it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AttributeBinding {
+    pub name: String,
+    pub glsl_type: String,
+    pub location: u32,
+    pub source: AttributeSource,
+    /// The vertex format, matching the declared type (`vec3` reads `Float32x3`).
+    pub format: wgpu::VertexFormat,
+}
+
+/// The vertex shader's inputs, from the naga entry point (the ground truth for locations and
+/// types), named from the rewrite's reflection.
+fn vertex_attributes(
+    program: &Program,
+    module: &naga::Module,
+    options: &PipelineOptions,
+) -> Result<Vec<AttributeBinding>, RenderError> {
+    let Some(entry) =
+        module.entry_points.iter().find(|entry| entry.stage == naga::ShaderStage::Vertex)
+    else {
+        return Err(RenderError::Shader {
+            message: "the vertex shader has no entry point".to_owned(),
+        });
+    };
+    let mut attributes = Vec::new();
+    for argument in &entry.function.arguments {
+        let Some(naga::Binding::Location { location, .. }) = argument.binding else { continue };
+        let declared = program
+            .vertex
+            .adapted
+            .attributes
+            .iter()
+            .find(|attribute| attribute.location == location);
+        let name = declared
+            .map_or_else(|| format!("location {location}"), |attribute| attribute.name.clone());
+        let glsl_type = declared.map_or_else(
+            || crate::glsl::type_name(module, argument.ty),
+            |attribute| attribute.glsl_type.clone(),
+        );
+        let format = vertex_format(&module.types[argument.ty].inner).ok_or_else(|| {
+            RenderError::UnsupportedAttribute { name: name.clone(), glsl_type: glsl_type.clone() }
+        })?;
+        let source =
+            options.attributes.get(&name).copied().unwrap_or_else(|| attribute_source(&name));
+        attributes.push(AttributeBinding { name, glsl_type, location, source, format });
+    }
+    attributes.sort_by_key(|attribute| attribute.location);
+    Ok(attributes)
+}
+
+fn vertex_format(inner: &naga::TypeInner) -> Option<wgpu::VertexFormat> {
+    use naga::{ScalarKind, TypeInner};
+    use wgpu::VertexFormat as F;
+    let (size, scalar) = match inner {
+        TypeInner::Scalar(scalar) => (1, *scalar),
+        TypeInner::Vector { size, scalar } => (*size as u8, *scalar),
+        _ => return None,
+    };
+    if scalar.width != 4 {
+        return None;
+    }
+    Some(match (scalar.kind, size) {
+        (ScalarKind::Float, 1) => F::Float32,
+        (ScalarKind::Float, 2) => F::Float32x2,
+        (ScalarKind::Float, 3) => F::Float32x3,
+        (ScalarKind::Float, 4) => F::Float32x4,
+        (ScalarKind::Sint, 1) => F::Sint32,
+        (ScalarKind::Sint, 2) => F::Sint32x2,
+        (ScalarKind::Sint, 3) => F::Sint32x3,
+        (ScalarKind::Sint, 4) => F::Sint32x4,
+        (ScalarKind::Uint, 1) => F::Uint32,
+        (ScalarKind::Uint, 2) => F::Uint32x2,
+        (ScalarKind::Uint, 3) => F::Uint32x3,
+        (ScalarKind::Uint, 4) => F::Uint32x4,
+        _ => return None,
+    })
+}
+
+/// The interleaved vertex data: per vertex, each attribute's components in location order.
+/// Positions are `(x, y, z, 1)` and normals `(x, y, z, 0)`, as the course program's vec4
+/// attributes get them; a shader declaring fewer components reads the first ones.
+fn vertex_bytes(
+    attributes: &[AttributeBinding],
+    positions: &[[f32; 3]],
+    normals: &[[f32; 3]],
+) -> Vec<u8> {
+    use wgpu::VertexFormat as F;
+    let stride: u64 = attributes.iter().map(|attribute| attribute.format.size()).sum();
+    let mut bytes = Vec::with_capacity(stride as usize * positions.len());
+    for (position, normal) in positions.iter().zip(normals) {
+        for attribute in attributes {
+            let value = match attribute.source {
+                AttributeSource::Position => [position[0], position[1], position[2], 1.0],
+                AttributeSource::Normal => [normal[0], normal[1], normal[2], 0.0],
+                AttributeSource::Zero => [0.0; 4],
+            };
+            let n_components = (attribute.format.size() / 4) as usize;
+            for &component in &value[..n_components] {
+                let word = match attribute.format {
+                    F::Sint32 | F::Sint32x2 | F::Sint32x3 | F::Sint32x4 => {
+                        (component as i32).to_le_bytes()
+                    }
+                    F::Uint32 | F::Uint32x2 | F::Uint32x3 | F::Uint32x4 => {
+                        (component.max(0.0) as u32).to_le_bytes()
+                    }
+                    _ => component.to_le_bytes(),
+                };
+                bytes.extend_from_slice(&word);
+            }
+        }
+    }
+    bytes
+}
+
+/// The fragment module with one more output, `1.0` at location [`COVERAGE_LOCATION`], so the
+/// coverage image says where a fragment was written whatever colour the student computed
+/// (black, NaN, the background's own colour) and honours `discard`.
+///
+/// naga's GLSL front end builds the entry point as a wrapper that calls the shader's `main`,
+/// loads the outputs, composes them into a struct and returns it. This adds a member to that
+/// struct and a component to the composition.
+fn with_coverage_output(module: &naga::Module) -> Result<naga::Module, RenderError> {
+    use naga::{Expression, Literal, Statement, TypeInner};
+    let unexpected = |what: &str| RenderError::Shader {
+        message: format!("unexpected fragment entry point: {what}"),
+    };
+    let mut module = module.clone();
+    let index = module
+        .entry_points
+        .iter()
+        .position(|entry| entry.stage == naga::ShaderStage::Fragment)
+        .ok_or_else(|| unexpected("none"))?;
+    let result_ty = module.entry_points[index]
+        .function
+        .result
+        .as_ref()
+        .ok_or_else(|| unexpected("no outputs"))?
+        .ty;
+    let TypeInner::Struct { mut members, span } = module.types[result_ty].inner.clone() else {
+        return Err(unexpected("outputs are not a struct"));
+    };
+    let float = module.types.insert(
+        naga::Type { name: None, inner: TypeInner::Scalar(naga::Scalar::F32) },
+        naga::Span::UNDEFINED,
+    );
+    members.push(naga::StructMember {
+        name: Some("sg_Coverage".to_owned()),
+        ty: float,
+        binding: Some(naga::Binding::Location {
+            location: COVERAGE_LOCATION,
+            interpolation: None,
+            sampling: None,
+            blend_src: None,
+            per_primitive: false,
+        }),
+        offset: span,
+    });
+    let outputs = module.types.insert(
+        naga::Type {
+            name: None,
+            inner: TypeInner::Struct { members, span: (span + 4).next_multiple_of(16) },
+        },
+        naga::Span::UNDEFINED,
+    );
+
+    let function = &mut module.entry_points[index].function;
+    let body = std::mem::take(&mut function.body);
+    let mut statements: Vec<(Statement, naga::Span)> = body.span_into_iter().collect();
+    let Some((Statement::Return { value: Some(returned) }, return_span)) = statements.pop() else {
+        return Err(unexpected("it does not end by returning its outputs"));
+    };
+    let Expression::Compose { components, .. } = function.expressions[returned].clone() else {
+        return Err(unexpected("its outputs are not composed"));
+    };
+    // A literal is never emitted; the new composition must be, after the literal it uses
+    // (naga's validator rejects an expression that uses a later one).
+    let one =
+        function.expressions.append(Expression::Literal(Literal::F32(1.0)), naga::Span::UNDEFINED);
+    let first_new = function.expressions.len();
+    let composed = function.expressions.append(
+        Expression::Compose {
+            ty: outputs,
+            components: components.into_iter().chain([one]).collect(),
+        },
+        naga::Span::UNDEFINED,
+    );
+    statements
+        .push((Statement::Emit(function.expressions.range_from(first_new)), naga::Span::UNDEFINED));
+    statements.push((Statement::Return { value: Some(composed) }, return_span));
+    let mut body = naga::Block::with_capacity(statements.len());
+    for (statement, span) in statements {
+        body.push(statement, span);
+    }
+    function.body = body;
+    if let Some(result) = function.result.as_mut() {
+        result.ty = outputs;
+    }
+    Ok(module)
+}
+
+/// The three images read back, each with its texture and a buffer to copy it into.
+struct Readback {
+    texture: wgpu::Texture,
+    buffer: wgpu::Buffer,
+    bytes_per_pixel: u32,
+    padded_row: u32,
+}
+
+impl Readback {
+    fn new(
+        device: &wgpu::Device,
+        width: u32,
+        height: u32,
+        format: wgpu::TextureFormat,
+        label: &str,
+    ) -> Readback {
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some(label),
+            size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let bytes_per_pixel = format.block_copy_size(None).expect("a colour format");
+        // A texture-to-buffer copy writes each row at a multiple of 256 bytes
+        // (COPY_BYTES_PER_ROW_ALIGNMENT): a 500-pixel RGBA8 row is 2000 bytes but takes 2048
+        // in the buffer, so rows are unpadded in `read_rows`.
+        let padded_row =
+            (width * bytes_per_pixel).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size: u64::from(padded_row) * u64::from(height),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        Readback { texture, buffer, bytes_per_pixel, padded_row }
+    }
+
+    /// The mapped image, rows tightly packed, row 0 at the top; unmaps the buffer.
+    fn read_rows(&self, width: u32, height: u32) -> Result<Vec<u8>, RenderError> {
+        let row = (width * self.bytes_per_pixel) as usize;
+        let mut bytes = Vec::with_capacity(row * height as usize);
+        {
+            let view = self.buffer.slice(..).get_mapped_range().map_err(|error| {
+                RenderError::Gpu { message: format!("reading the image back failed: {error}") }
+            })?;
+            for padded in view.chunks_exact(self.padded_row as usize) {
+                bytes.extend_from_slice(&padded[..row]);
+            }
+        }
+        self.buffer.unmap();
+        Ok(bytes)
+    }
+}
+
+/// Render targets and readback buffers for one resolution and sample count, kept between
+/// renders (a batch renders every scene at the same size).
+struct Targets {
+    key: (u32, u32, u32),
+    color_view: wgpu::TextureView,
+    float_view: wgpu::TextureView,
+    coverage_view: wgpu::TextureView,
+    depth_view: wgpu::TextureView,
+    /// The MSAA colour and depth views, when the pipeline asks for MSAA.
+    multisampled: Option<(wgpu::TextureView, wgpu::TextureView)>,
+    /// 8-bit colour, float colour, coverage, in that order.
+    readbacks: [Readback; 3],
+}
+
+impl Targets {
+    fn new(
+        device: &wgpu::Device,
+        key: (u32, u32, u32),
+        float_format: wgpu::TextureFormat,
+    ) -> Targets {
+        let (width, height, samples) = key;
+        let readbacks = [
+            Readback::new(device, width, height, COLOR_FORMAT, "color"),
+            Readback::new(device, width, height, float_format, "float color"),
+            Readback::new(device, width, height, COVERAGE_FORMAT, "coverage"),
+        ];
+        let attachment = |format, sample_count, label| {
+            device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+                    mip_level_count: 1,
+                    sample_count,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                    view_formats: &[],
+                })
+                .create_view(&wgpu::TextureViewDescriptor::default())
+        };
+        let view = |readback: &Readback| {
+            readback.texture.create_view(&wgpu::TextureViewDescriptor::default())
+        };
+        Targets {
+            key,
+            color_view: view(&readbacks[0]),
+            float_view: view(&readbacks[1]),
+            coverage_view: view(&readbacks[2]),
+            depth_view: attachment(DEPTH_FORMAT, 1, "depth"),
+            multisampled: (samples > 1).then(|| {
+                (
+                    attachment(COLOR_FORMAT, samples, "msaa color"),
+                    attachment(DEPTH_FORMAT, samples, "msaa depth"),
+                )
+            }),
+            readbacks,
+        }
+    }
+}
+
+/// Error scopes for every filter, so that a refused shader or a failed draw is returned as a
+/// value instead of reaching the uncaptured-error handler. Scopes are per thread: they are
+/// pushed and popped by the same call.
+struct ErrorScopes(Vec<wgpu::ErrorScopeGuard>);
+
+impl ErrorScopes {
+    fn push(device: &wgpu::Device) -> ErrorScopes {
+        ErrorScopes(
+            [
+                wgpu::ErrorFilter::OutOfMemory,
+                wgpu::ErrorFilter::Internal,
+                wgpu::ErrorFilter::Validation,
+            ]
+            .into_iter()
+            .map(|filter| device.push_error_scope(filter))
+            .collect(),
+        )
+    }
+
+    /// Pops the scopes, innermost first (as wgpu requires), and returns the first error.
+    fn pop(mut self) -> Option<wgpu::Error> {
+        let mut first = None;
+        while let Some(guard) = self.0.pop() {
+            let error = pollster::block_on(guard.pop());
+            first = first.or(error);
+        }
+        first
+    }
+}
+
+/// An IEEE 754 half float as f32 (exact: every half is an f32), NaN and Inf included.
+fn half_to_f32(half: u16) -> f32 {
+    let sign = if half & 0x8000 != 0 { -1.0 } else { 1.0 };
+    let exponent = i32::from((half >> 10) & 0x1f);
+    let mantissa = f32::from(half & 0x3ff);
+    match exponent {
+        0 => sign * mantissa * 2f32.powi(-24),
+        31 if mantissa == 0.0 => sign * f32::INFINITY,
+        31 => f32::NAN,
+        _ => sign * (1.0 + mantissa / 1024.0) * 2f32.powi(exponent - 15),
+    }
+}
+
+fn describe(info: &wgpu::AdapterInfo) -> String {
+    let backend = match info.backend {
+        wgpu::Backend::Vulkan => "Vulkan",
+        wgpu::Backend::Gl => "GL",
+        wgpu::Backend::Metal => "Metal",
+        wgpu::Backend::Dx12 => "DX12",
+        other => other.to_str(),
+    };
+    let mut description = format!("{} via {backend}", info.name);
+    let driver: Vec<&str> = [info.driver.as_str(), info.driver_info.as_str()]
+        .into_iter()
+        .filter(|part| !part.is_empty())
+        .collect();
+    if !driver.is_empty() {
+        description.push_str(&format!(" (driver {})", driver.join(", ")));
+    }
+    description
+}
+
+fn backend_names(backends: wgpu::Backends) -> String {
+    let mut names = Vec::new();
+    if backends.contains(wgpu::Backends::VULKAN) {
+        names.push("Vulkan");
+    }
+    if backends.contains(wgpu::Backends::GL) {
+        names.push("GL");
+    }
+    if names.is_empty() { format!("{backends:?}") } else { names.join("+") }
+}

@@ -1,0 +1,456 @@
+//! Rendering a student's program as the course's OpenGL program would show it: the one
+//! [`Frame`] type, the scene's input ([`RenderInput`]), and the GPU-independent half of the GL
+//! contract: which mesh data feeds which attribute ([`attribute_source`]), and how uniform values
+//! set by name become std140 bytes ([`pack_uniforms`]). [`gpu`] draws with wgpu.
+//!
+//! The GL contract (DESIGN.md) as this module keeps it:
+//! - attributes are bound by name: positions as `vec4(x, y, z, 1)`, normals as `vec4(x, y, z,
+//!   0)`, and a shader that declares fewer components gets the first ones; any other attribute
+//!   is fed zeros and listed by [`gpu::Pipeline::unbound_attributes`];
+//! - uniforms are set by name, in both stages at once (GL uniforms belong to the program); one
+//!   the scene does not set is zero, or its GLSL initializer as GL has it, and is listed in
+//!   [`Frame::unset_uniforms`]; a scene value no stage declares is listed in
+//!   [`Frame::unused_values`];
+//! - clip-space z in [-1, 1] (the rewrite in `glsl::adapt` remaps it for wgpu), y up, no face
+//!   culling, depth test LESS, the scene's clear color, an 8-bit UNORM target without sRGB
+//!   encoding, 500 x 500 unless the scene says otherwise;
+//! - image row 0 is the top row; colors are linear.
+//!
+//! Tests: `tests/render.rs` (packing and attribute names without a GPU; the rest on one).
+
+pub mod gpu;
+
+use std::collections::BTreeMap;
+
+use crate::glsl::{CompiledStage, Program, Uniform};
+
+pub use gpu::{Pipeline, Renderer};
+
+/// The resolution of a scene that does not set one, as the course's program opens its window.
+pub const DEFAULT_RESOLUTION: [u32; 2] = [500, 500];
+
+/// What is wrong when a program cannot be rendered. A student's program that renders wrongly is
+/// a [`Frame`], not an error; these are the cases where there is no frame to judge.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    /// No wgpu adapter on this machine: nothing can render.
+    #[error(
+        "no GPU adapter for wgpu ({tried}): install Debian's `mesa-vulkan-drivers` (lavapipe, \
+         Vulkan on the CPU) or `libegl-mesa0 libgl1-mesa-dri` (llvmpipe through EGL)"
+    )]
+    NoAdapter {
+        /// What was tried and what each try said.
+        tried: String,
+    },
+    /// An adapter was found but it gave no device.
+    #[error("the GPU adapter {adapter} gave no device: {message}")]
+    Device { adapter: String, message: String },
+    /// The program has a compile or link error, so there is nothing to run.
+    #[error("the shaders did not compile and link, so they cannot be rendered")]
+    NotLinked,
+    /// wgpu refused the compiled shaders or the pipeline built from them.
+    #[error("the GPU refused the shaders: {message}")]
+    Shader { message: String },
+    /// An attribute of a type no vertex buffer can feed (a matrix, a double).
+    #[error(
+        "attribute `{name}` has type `{glsl_type}`, which shadegrade cannot feed from the model"
+    )]
+    UnsupportedAttribute { name: String, glsl_type: String },
+    /// A scene value has the wrong number of components for the uniform's type.
+    #[error(
+        "uniform `{name}` is `{glsl_type}`, which takes {expected} numbers, but the scene gives {given}"
+    )]
+    UniformLength { name: String, glsl_type: String, expected: usize, given: usize },
+    /// The mesh is inconsistent (an index past the last vertex, a normal count that differs).
+    #[error("the mesh cannot be drawn: {0}")]
+    Mesh(String),
+    /// A resolution of zero or above what the adapter can render.
+    #[error("cannot render {width} x {height}: each side must be 1 to {max} pixels")]
+    Resolution { width: u32, height: u32, max: u32 },
+    /// A sample count other than 1 or 4 (what every wgpu adapter supports).
+    #[error("{0} samples per pixel: shadegrade renders with 1 or 4")]
+    Samples(u32),
+    /// The GPU reported an error while drawing or reading back.
+    #[error("the GPU failed while rendering: {message}")]
+    Gpu { message: String },
+    /// The GPU did not finish in time (a shader that loops for very long).
+    #[error("the GPU did not finish rendering within {seconds} s")]
+    Timeout { seconds: u64 },
+}
+
+/// Where an attribute's data comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AttributeSource {
+    /// The vertex position, `(x, y, z, 1)`.
+    Position,
+    /// The vertex normal, `(x, y, z, 0)`.
+    Normal,
+    /// Zeros: an attribute the course program does not feed.
+    Zero,
+}
+
+/// The data an attribute gets from its name, as the course programs name them: `aPosition`,
+/// `vPosition`, `position`, `aPos`, `gl_Vertex` or any name containing `pos` are positions;
+/// `aNormal`, `gl_Normal` or any name containing `norm` are normals; then a name containing
+/// `vert` (`aVertex`) is a position (checked after `norm`, so `vertexNormal` is a normal).
+/// Anything else gets zeros.
+pub fn attribute_source(name: &str) -> AttributeSource {
+    match name {
+        "aPosition" | "vPosition" | "position" | "aPos" | "gl_Vertex" => {
+            return AttributeSource::Position;
+        }
+        "aNormal" | "gl_Normal" => return AttributeSource::Normal,
+        _ => {}
+    }
+    let lower = name.to_ascii_lowercase();
+    if lower.contains("pos") {
+        AttributeSource::Position
+    } else if lower.contains("norm") {
+        AttributeSource::Normal
+    } else if lower.contains("vert") {
+        AttributeSource::Position
+    } else {
+        AttributeSource::Zero
+    }
+}
+
+/// How a program is turned into a pipeline.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PipelineOptions {
+    /// Samples per pixel for the 8-bit image: 1, or 4 for 4x MSAA (see [`Frame`] for what is
+    /// antialiased and what is not).
+    pub samples: u32,
+    /// Attribute name -> source, overriding [`attribute_source`] (a rubric's mapping).
+    pub attributes: BTreeMap<String, AttributeSource>,
+}
+
+impl Default for PipelineOptions {
+    fn default() -> Self {
+        PipelineOptions { samples: 1, attributes: BTreeMap::new() }
+    }
+}
+
+/// A mesh to draw, borrowed: one normal per position, triangles of 0-based indices.
+#[derive(Debug, Clone, Copy)]
+pub struct MeshRef<'a> {
+    pub positions: &'a [[f32; 3]],
+    pub normals: &'a [[f32; 3]],
+    pub triangles: &'a [[u32; 3]],
+}
+
+impl<'a> From<&'a crate::model::Mesh> for MeshRef<'a> {
+    fn from(mesh: &'a crate::model::Mesh) -> Self {
+        MeshRef { positions: &mesh.positions, normals: &mesh.normals, triangles: &mesh.triangles }
+    }
+}
+
+/// One scene for one program.
+#[derive(Debug, Clone, Copy)]
+pub struct RenderInput<'a> {
+    pub mesh: MeshRef<'a>,
+    /// Uniform values by GLSL name: vec4 = 4 numbers, mat4 = 16 and mat3 = 9 column-major (as
+    /// `glUniformMatrix4fv` takes them), float = 1, `float[3]` = 3, a struct its members' numbers
+    /// in order; `int`, `uint` and `bool` uniforms take numbers too (`bool`: non-zero is true).
+    pub uniforms: &'a BTreeMap<String, Vec<f32>>,
+    /// Width and height in pixels ([`DEFAULT_RESOLUTION`] when the scene sets none).
+    pub resolution: [u32; 2],
+    /// The clear color (`glClearColor`), linear RGBA.
+    pub background: [f32; 4],
+}
+
+/// One rendered image and what the scene left unset.
+///
+/// All three images are `width * height` pixels, row 0 at the top, tightly packed.
+///
+/// - `rgba8` is what GL's 8-bit window shows: the fragment colour clamped and quantized, with
+///   4x MSAA when the pipeline asked for it (resolved by the GPU).
+/// - `color` is the same colour before clamping and quantizing (NaN and Inf survive), one
+///   sample per pixel at the pixel center, whatever the MSAA setting: a float target cannot be
+///   resolved on every adapter, so with MSAA the program is drawn a second time without it.
+/// - `coverage` says where the model is, independent of its colour: the fragment stage gets
+///   one more output that writes 1 wherever a fragment survives the depth test and the
+///   student's `discard` (one sample per pixel, from the same draw as `color`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frame {
+    pub width: u32,
+    pub height: u32,
+    pub rgba8: Vec<u8>,
+    pub color: Vec<[f32; 4]>,
+    pub coverage: Vec<bool>,
+    /// Uniforms the shaders declare that the scene did not set (zero, or their initializer).
+    pub unset_uniforms: Vec<String>,
+    /// Those of `unset_uniforms` that took their GLSL initializer instead of zero.
+    pub initialized_uniforms: Vec<String>,
+    /// Scene values that no stage declares, ignored as GL ignores `glUniform` at location -1.
+    pub unused_values: Vec<String>,
+}
+
+impl Frame {
+    fn index(&self, x: u32, y: u32) -> usize {
+        assert!(
+            x < self.width && y < self.height,
+            "pixel ({x}, {y}) is outside {}x{}",
+            self.width,
+            self.height
+        );
+        (y * self.width + x) as usize
+    }
+
+    /// The 8-bit RGBA of pixel `(x, y)`, `y = 0` at the top.
+    pub fn rgba8_at(&self, x: u32, y: u32) -> [u8; 4] {
+        let index = self.index(x, y) * 4;
+        self.rgba8[index..index + 4].try_into().expect("four bytes")
+    }
+
+    /// The unclamped colour of pixel `(x, y)`.
+    pub fn color_at(&self, x: u32, y: u32) -> [f32; 4] {
+        self.color[self.index(x, y)]
+    }
+
+    /// Is the model drawn at pixel `(x, y)`?
+    pub fn covered(&self, x: u32, y: u32) -> bool {
+        self.coverage[self.index(x, y)]
+    }
+
+    /// How many pixels the model covers.
+    pub fn n_covered(&self) -> usize {
+        self.coverage.iter().filter(|&&covered| covered).count()
+    }
+}
+
+/// The uniform buffers of a program, filled from a scene's values.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct UniformBuffers {
+    /// Binding -> bytes, for every uniform buffer either stage uses, in binding order.
+    pub buffers: Vec<(u32, Vec<u8>)>,
+    /// See [`Frame::unset_uniforms`].
+    pub unset: Vec<String>,
+    /// See [`Frame::initialized_uniforms`].
+    pub initialized: Vec<String>,
+    /// See [`Frame::unused_values`].
+    pub unused: Vec<String>,
+}
+
+/// The size of every uniform buffer the program uses, by binding, with the stages that read
+/// it (a student's named block can be read by both).
+pub(crate) fn uniform_buffer_sizes(program: &Program) -> Vec<(u32, u32, bool, bool)> {
+    let mut sizes: BTreeMap<u32, (u32, bool, bool)> = BTreeMap::new();
+    for (stage, is_vertex) in [(&program.vertex, true), (&program.fragment, false)] {
+        for &(binding, size) in &stage.buffer_sizes {
+            let entry = sizes.entry(binding).or_insert((0, false, false));
+            entry.0 = entry.0.max(size);
+            if is_vertex {
+                entry.1 = true;
+            } else {
+                entry.2 = true;
+            }
+        }
+    }
+    // Uniform buffer bindings are read in 16-byte units under std140; a buffer of a block whose
+    // last member is a float must still be a multiple of 16 bytes long.
+    sizes
+        .into_iter()
+        .map(|(binding, (size, vertex, fragment))| {
+            (binding, size.next_multiple_of(16), vertex, fragment)
+        })
+        .collect()
+}
+
+/// One scalar of a uniform inside its buffer.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Slot {
+    offset: u32,
+    kind: SlotKind,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum SlotKind {
+    Float,
+    Sint,
+    Uint,
+    /// A GLSL `bool`, which the rewrite stores as `uint` (naga puts no `bool` in a buffer).
+    Bool,
+}
+
+/// The scalars of a value of type `ty` at `offset`, in the order a scene lists its numbers:
+/// vectors component by component, matrices column by column (each column at naga's column
+/// stride, 16 bytes for a std140 `mat3`), arrays element by element (at the array's stride,
+/// 16 bytes for a std140 `float[3]`), structs member by member.
+fn slots(
+    module: &naga::Module,
+    ty: naga::Handle<naga::Type>,
+    offset: u32,
+    is_bool: bool,
+    out: &mut Vec<Slot>,
+) {
+    use naga::TypeInner;
+    let kind_of = |scalar: naga::Scalar| match scalar.kind {
+        _ if is_bool => SlotKind::Bool,
+        naga::ScalarKind::Sint => SlotKind::Sint,
+        naga::ScalarKind::Uint => SlotKind::Uint,
+        naga::ScalarKind::Bool => SlotKind::Bool,
+        _ => SlotKind::Float,
+    };
+    match &module.types[ty].inner {
+        TypeInner::Scalar(scalar) => out.push(Slot { offset, kind: kind_of(*scalar) }),
+        TypeInner::Vector { size, scalar } => {
+            for component in 0..*size as u32 {
+                out.push(Slot { offset: offset + 4 * component, kind: kind_of(*scalar) });
+            }
+        }
+        TypeInner::Matrix { columns, rows, scalar } => {
+            let size = module.types[ty].inner.size(module.to_ctx());
+            let stride = size / *columns as u32;
+            for column in 0..*columns as u32 {
+                for row in 0..*rows as u32 {
+                    out.push(Slot {
+                        offset: offset + column * stride + 4 * row,
+                        kind: kind_of(*scalar),
+                    });
+                }
+            }
+        }
+        TypeInner::Array { base, size: naga::ArraySize::Constant(count), stride } => {
+            for element in 0..count.get() {
+                slots(module, *base, offset + element * stride, is_bool, out);
+            }
+        }
+        TypeInner::Struct { members, .. } => {
+            for member in members {
+                slots(module, member.ty, offset + member.offset, false, out);
+            }
+        }
+        _ => {}
+    }
+}
+
+/// The scalars of one reflected uniform, found in its stage's naga module by binding and offset.
+fn uniform_slots(stage: &CompiledStage, uniform: &Uniform) -> Vec<Slot> {
+    let mut out = Vec::new();
+    let Some((module, _)) = &stage.module else { return out };
+    for (_, global) in module.global_variables.iter() {
+        if global.space != naga::AddressSpace::Uniform
+            || global.binding.as_ref().map_or(0, |binding| binding.binding) != uniform.binding
+        {
+            continue;
+        }
+        let naga::TypeInner::Struct { members, .. } = &module.types[global.ty].inner else {
+            continue;
+        };
+        if let Some(member) = members.iter().find(|member| member.offset == uniform.offset) {
+            let is_bool = uniform.glsl_type.starts_with("bool");
+            slots(module, member.ty, uniform.offset, is_bool, &mut out);
+            return out;
+        }
+    }
+    out
+}
+
+/// The numbers of a simple GLSL initializer (`1.0`, `vec4(1.0, 0.5, 0.2, 1.0)`, `vec3(0.5)`,
+/// `mat3(1.0)`) as a scene would give them for a value of `expected` numbers; `None` for an
+/// initializer that is not made of literals (it is then zero, and listed as unset).
+fn initializer_values(text: &str, glsl_type: &str, expected: usize) -> Option<Vec<f32>> {
+    let literal = |part: &str| -> Option<f32> {
+        let part = part.trim().trim_end_matches(['f', 'F', 'u', 'U']);
+        match part {
+            "true" => Some(1.0),
+            "false" => Some(0.0),
+            _ => part.parse::<f32>().ok(),
+        }
+    };
+    let text = text.trim();
+    let arguments: Vec<f32> = match text.split_once('(') {
+        Some((_, rest)) => {
+            let inner = rest.strip_suffix(')')?;
+            inner.split(',').map(literal).collect::<Option<_>>()?
+        }
+        None => vec![literal(text)?],
+    };
+    if arguments.len() == expected {
+        return Some(arguments);
+    }
+    // GLSL's constructors from one number: a vector of copies, a matrix with it on the diagonal.
+    if arguments.len() == 1 {
+        let value = arguments[0];
+        let columns =
+            glsl_type.strip_prefix("mat").and_then(|size| size.chars().next()?.to_digit(10));
+        return Some(match columns {
+            Some(size) if expected == (size * size) as usize => {
+                let size = size as usize;
+                (0..expected)
+                    .map(|index| if index / size == index % size { value } else { 0.0 })
+                    .collect()
+            }
+            _ => vec![value; expected],
+        });
+    }
+    None
+}
+
+/// Fills the program's uniform buffers from a scene's values by GLSL name. A name declared in
+/// both stages is written to both. Values of the wrong length are an error naming the uniform.
+pub fn pack_uniforms(
+    program: &Program,
+    values: &BTreeMap<String, Vec<f32>>,
+) -> Result<UniformBuffers, RenderError> {
+    let mut packed = UniformBuffers::default();
+    let mut buffers: BTreeMap<u32, Vec<u8>> = uniform_buffer_sizes(program)
+        .into_iter()
+        .map(|(binding, size, _, _)| (binding, vec![0u8; size as usize]))
+        .collect();
+    let mut declared: Vec<&str> = Vec::new();
+    for stage in [&program.vertex, &program.fragment] {
+        for uniform in &stage.uniforms {
+            let slots = uniform_slots(stage, uniform);
+            let first_time = !declared.contains(&uniform.name.as_str());
+            if first_time {
+                declared.push(&uniform.name);
+            }
+            let numbers = match values.get(&uniform.name) {
+                Some(numbers) if numbers.len() == slots.len() => numbers.clone(),
+                Some(numbers) => {
+                    return Err(RenderError::UniformLength {
+                        name: uniform.name.clone(),
+                        glsl_type: uniform.glsl_type.clone(),
+                        expected: slots.len(),
+                        given: numbers.len(),
+                    });
+                }
+                None => {
+                    let initial = uniform
+                        .initializer
+                        .as_deref()
+                        .and_then(|text| initializer_values(text, &uniform.glsl_type, slots.len()));
+                    if first_time {
+                        packed.unset.push(uniform.name.clone());
+                        if initial.is_some() {
+                            packed.initialized.push(uniform.name.clone());
+                        }
+                    }
+                    match initial {
+                        Some(numbers) => numbers,
+                        None => continue,
+                    }
+                }
+            };
+            let Some(buffer) = buffers.get_mut(&uniform.binding) else { continue };
+            for (slot, number) in slots.iter().zip(numbers) {
+                let bytes = match slot.kind {
+                    SlotKind::Float => number.to_le_bytes(),
+                    SlotKind::Sint => (number.round() as i32).to_le_bytes(),
+                    SlotKind::Uint => (number.round().max(0.0) as u32).to_le_bytes(),
+                    SlotKind::Bool => u32::from(number != 0.0).to_le_bytes(),
+                };
+                let at = slot.offset as usize;
+                if let Some(target) = buffer.get_mut(at..at + 4) {
+                    target.copy_from_slice(&bytes);
+                }
+            }
+        }
+    }
+    packed.unused =
+        values.keys().filter(|name| !declared.contains(&name.as_str())).cloned().collect();
+    packed.buffers = buffers.into_iter().collect();
+    Ok(packed)
+}

@@ -1,0 +1,624 @@
+//! The wgpu renderer and the GL contract it keeps: the lecture's shaders against the lecture's
+//! formula computed here in f64, GL's clip-space z and depth test, unset and unused uniforms,
+//! attribute binding by name, std140 packing, NaN in the float image, MSAA, determinism.
+//! Shaders come from `tests/data/glsl/` (the lecture's) and `tests/data/render/`.
+//!
+//! The GPU tests need a wgpu adapter (lavapipe from `mesa-vulkan-drivers` is enough); without
+//! one they fail and say so. The packing and naming tests run without one.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use shadegrade::glsl::{self, Program};
+use shadegrade::intake::{ShaderSource, Stage, Submission};
+use shadegrade::render::{
+    AttributeSource, Frame, MeshRef, PipelineOptions, RenderError, RenderInput, Renderer,
+    attribute_source, pack_uniforms,
+};
+use shadegrade::source::SourceFile;
+
+/// A submission made of shader files given directly, with the identity source map (as
+/// `tests/glsl.rs` builds them).
+fn submission_of(paths: &[&Path]) -> Submission {
+    let mut submission = Submission::default();
+    for (index, path) in paths.iter().enumerate() {
+        let file = SourceFile::read(path).expect("test data is readable");
+        let stage = if path.extension().is_some_and(|ext| ext == "vert") {
+            Stage::Vertex
+        } else {
+            Stage::Fragment
+        };
+        submission.shaders.push(ShaderSource {
+            stage,
+            name: path.file_name().unwrap().to_string_lossy().into_owned(),
+            text: file.text.clone(),
+            file: index,
+            map: (0..file.text.len() as u32).collect(),
+            stage_reason: "test".into(),
+        });
+        submission.files.push(file);
+    }
+    submission
+}
+
+fn data(path: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(path)
+}
+
+/// Compiles a vertex and a fragment shader under `tests/data/`; they must link.
+fn program(vertex: &str, fragment: &str) -> Program {
+    let submission = submission_of(&[&data(vertex), &data(fragment)]);
+    let program = glsl::compile_program(&submission, 0, 1);
+    assert!(
+        program.linked(),
+        "{vertex} + {fragment} must compile and link:\n{}",
+        shadegrade::diag::render(&program.diagnostics, &submission.files, false)
+    );
+    program
+}
+
+/// The one renderer of this test binary. Without an adapter every GPU test fails, saying why.
+fn renderer() -> &'static Renderer {
+    static RENDERER: OnceLock<Result<Renderer, String>> = OnceLock::new();
+    match RENDERER.get_or_init(|| Renderer::new().map_err(|error| error.to_string())) {
+        Ok(renderer) => renderer,
+        Err(error) => panic!("this test renders with wgpu and needs an adapter: {error}"),
+    }
+}
+
+/// How far the float image may be from an f64 value: f32 arithmetic, or half floats where the
+/// adapter renders no 32-bit float target (wgpu's GL backend on llvmpipe).
+fn float_tolerance() -> f64 {
+    if renderer().float_bits() == 32 { 1e-4 } else { 2e-3 }
+}
+
+fn render(program: &Program, options: &PipelineOptions, input: &RenderInput<'_>) -> Frame {
+    let renderer = renderer();
+    let pipeline = renderer.pipeline(program, options).expect("pipeline");
+    renderer.render(&pipeline, input).expect("render")
+}
+
+/// A simple mesh owned by a test.
+struct TestMesh {
+    positions: Vec<[f32; 3]>,
+    normals: Vec<[f32; 3]>,
+    triangles: Vec<[u32; 3]>,
+}
+
+impl TestMesh {
+    fn as_ref(&self) -> MeshRef<'_> {
+        MeshRef { positions: &self.positions, normals: &self.normals, triangles: &self.triangles }
+    }
+}
+
+/// The square x, y in [-1, 1] at z = 0 facing the viewer and the lecture's light: GL's NDC
+/// looks along +z, so the normal towards the viewer is (0, 0, -1). Two triangles, split along
+/// the diagonal from (-1, -1) to (1, 1).
+fn quad() -> TestMesh {
+    TestMesh {
+        positions: vec![[-1.0, -1.0, 0.0], [1.0, -1.0, 0.0], [1.0, 1.0, 0.0], [-1.0, 1.0, 0.0]],
+        normals: vec![[0.0, 0.0, -1.0]; 4],
+        triangles: vec![[0, 1, 2], [0, 2, 3]],
+    }
+}
+
+const SCALE: f64 = 0.5;
+
+fn diag4(x: f32, y: f32, z: f32, w: f32) -> Vec<f32> {
+    vec![x, 0.0, 0.0, 0.0, 0.0, y, 0.0, 0.0, 0.0, 0.0, z, 0.0, 0.0, 0.0, 0.0, w]
+}
+
+/// The lecture's "Diffuse + Ambient (1)" values, with the quad scaled to half the view.
+fn lecture_values() -> BTreeMap<String, Vec<f32>> {
+    let s = SCALE as f32;
+    BTreeMap::from([
+        ("uscale".to_owned(), diag4(s, s, s, 1.0)),
+        ("utranslate".to_owned(), diag4(1.0, 1.0, 1.0, 1.0)),
+        ("light_position".to_owned(), vec![2.0, 2.0, -2.0, 1.0]),
+        ("light_ambient".to_owned(), vec![0.3, 0.3, 0.3, 1.0]),
+        ("light_diffuse".to_owned(), vec![1.0, 1.0, 1.0, 1.0]),
+        ("light_att".to_owned(), vec![1.0, 0.0, 0.0, 1.0]),
+        ("material_ambient".to_owned(), vec![1.0, 1.0, 1.0, 1.0]),
+        ("material_diffuse".to_owned(), vec![1.0, 1.0, 1.0, 1.0]),
+    ])
+}
+
+/// The lecture's per-vertex formula (seed_diffuse.vert) in f64 for a uniform scale and an
+/// identity translation, where `transpose(inverse(uscale * utranslate))` is `diag(1/s)`:
+/// `ambient + max(L.N, 0) * Ld * Md / (a + b d + c d^2)` with white light and material.
+fn lecture_vertex_color(position: [f32; 3], normal: [f32; 3]) -> f64 {
+    let p = position.map(|c| f64::from(c) * SCALE);
+    let n = normal.map(|c| f64::from(c) / SCALE);
+    let length = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    let n_length = length(n);
+    let n = n.map(|c| c / n_length);
+    let to_light = [2.0 - p[0], 2.0 - p[1], -2.0 - p[2]];
+    let d = length(to_light);
+    let l = to_light.map(|c| c / d);
+    let l_dot_n = (l[0] * n[0] + l[1] * n[1] + l[2] * n[2]).max(0.0);
+    let denominator = 1.0 + 0.0 * d + 0.0 * d * d;
+    0.3 + l_dot_n / denominator
+}
+
+/// The NDC of a pixel's center (y up, row 0 at the top).
+fn pixel_ndc(frame: &Frame, x: u32, y: u32) -> (f64, f64) {
+    let ndc_x = (f64::from(x) + 0.5) / f64::from(frame.width) * 2.0 - 1.0;
+    let ndc_y = 1.0 - (f64::from(y) + 0.5) / f64::from(frame.height) * 2.0;
+    (ndc_x, ndc_y)
+}
+
+/// The pixel whose center is nearest to an NDC point.
+fn ndc_pixel(frame: &Frame, x: f64, y: f64) -> (u32, u32) {
+    let px = ((x + 1.0) / 2.0 * f64::from(frame.width)) as u32;
+    let py = ((1.0 - y) / 2.0 * f64::from(frame.height)) as u32;
+    (px, py)
+}
+
+fn input<'a>(
+    mesh: &'a TestMesh,
+    uniforms: &'a BTreeMap<String, Vec<f32>>,
+    size: u32,
+) -> RenderInput<'a> {
+    RenderInput {
+        mesh: mesh.as_ref(),
+        uniforms,
+        resolution: [size, size],
+        background: [1.0, 1.0, 1.0, 1.0],
+    }
+}
+
+#[test]
+fn lecture_diffuse_matches_the_formula_at_every_pixel() {
+    let program = program("glsl/seed_diffuse.vert", "glsl/seed_diffuse.frag");
+    let mesh = quad();
+    let values = lecture_values();
+    let frame = render(&program, &PipelineOptions::default(), &input(&mesh, &values, 100));
+    assert_eq!((frame.width, frame.height), (100, 100));
+    assert_eq!(frame.rgba8.len(), 100 * 100 * 4);
+    assert!(frame.unset_uniforms.is_empty(), "{:?}", frame.unset_uniforms);
+    assert!(frame.unused_values.is_empty(), "{:?}", frame.unused_values);
+
+    let vertex_colors: Vec<f64> = mesh
+        .positions
+        .iter()
+        .zip(&mesh.normals)
+        .map(|(&p, &n)| lecture_vertex_color(p, n))
+        .collect();
+    // The light is at the top right: the colour must change across the quad, or this test
+    // would not see a flipped image.
+    assert!(vertex_colors[2] - vertex_colors[0] > 0.1, "{vertex_colors:?}");
+    let (mut n_inside, mut n_outside) = (0, 0);
+    for y in 0..frame.height {
+        for x in 0..frame.width {
+            let (ndc_x, ndc_y) = pixel_ndc(&frame, x, y);
+            // Model space of the pixel center.
+            let (mx, my) = (ndc_x / SCALE, ndc_y / SCALE);
+            let margin = 2.0 / f64::from(frame.width) / SCALE;
+            if mx.abs() < 1.0 - margin && my.abs() < 1.0 - margin {
+                // Barycentric interpolation in the triangle holding the point (GL interpolates
+                // per triangle, not bilinearly over the quad). Corners: 0 (-1,-1), 1 (1,-1),
+                // 2 (1,1), 3 (-1,1); triangle (0,1,2) is below the diagonal y = x.
+                let (u, v) = ((mx + 1.0) / 2.0, (my + 1.0) / 2.0);
+                let expected = if v <= u {
+                    (1.0 - u) * vertex_colors[0] + (u - v) * vertex_colors[1] + v * vertex_colors[2]
+                } else {
+                    (1.0 - v) * vertex_colors[0] + u * vertex_colors[2] + (v - u) * vertex_colors[3]
+                };
+                let pixel = frame.rgba8_at(x, y);
+                let color = frame.color_at(x, y);
+                for channel in 0..3 {
+                    let shown = f64::from(pixel[channel]) / 255.0;
+                    assert!(
+                        (shown - expected).abs() <= 1.0 / 255.0,
+                        "pixel ({x}, {y}) channel {channel}: {shown} but the formula gives {expected}"
+                    );
+                    assert!(
+                        (f64::from(color[channel]) - expected).abs() < float_tolerance(),
+                        "float pixel ({x}, {y}) channel {channel}: {} but the formula gives {expected}",
+                        color[channel]
+                    );
+                }
+                assert!(frame.covered(x, y), "pixel ({x}, {y}) is on the quad");
+                n_inside += 1;
+            } else if mx.abs() > 1.0 + margin || my.abs() > 1.0 + margin {
+                assert_eq!(frame.rgba8_at(x, y), [255; 4], "background pixel ({x}, {y})");
+                assert_eq!(frame.color_at(x, y), [1.0; 4], "float background pixel ({x}, {y})");
+                assert!(!frame.covered(x, y), "pixel ({x}, {y}) is background");
+                n_outside += 1;
+            }
+        }
+    }
+    assert!(n_inside > 2000 && n_outside > 7000, "{n_inside} inside, {n_outside} outside");
+    // The quad covers exactly a quarter of the view: its edges lie on pixel boundaries.
+    assert_eq!(frame.n_covered(), 50 * 50);
+}
+
+/// Triangles at a GL clip-space depth, `[x0, y0, x1, y1, x2, y2]`.
+fn triangles_at(triangles: &[([f32; 6], f32)]) -> TestMesh {
+    let mut mesh = TestMesh { positions: Vec::new(), normals: Vec::new(), triangles: Vec::new() };
+    for (corners, z) in triangles {
+        let first = mesh.positions.len() as u32;
+        for corner in corners.chunks(2) {
+            mesh.positions.push([corner[0], corner[1], *z]);
+            mesh.normals.push([0.0, 0.0, -1.0]);
+        }
+        mesh.triangles.push([first, first + 1, first + 2]);
+    }
+    mesh
+}
+
+#[test]
+fn clip_space_z_is_gl_s_and_the_nearer_fragment_wins() {
+    let program = program("render/depth.vert", "render/depth.frag");
+    let mesh = triangles_at(&[
+        // The near one is drawn first, so only the depth test keeps it in front.
+        ([-0.5, -0.5, 0.5, -0.5, 0.0, 0.5], -0.9),
+        ([-0.8, -0.8, 0.8, -0.8, 0.0, 0.8], 0.9),
+        // Inside GL's clip volume but outside wgpu's [0, w] without the rewrite's remap.
+        ([-0.95, 0.95, -0.6, 0.95, -0.95, 0.6], -0.95),
+        ([0.95, 0.95, 0.6, 0.95, 0.95, 0.6], 0.95),
+        // Outside GL's clip volume: clipped.
+        ([-0.95, -0.95, -0.6, -0.95, -0.95, -0.6], -1.05),
+        ([0.95, -0.95, 0.6, -0.95, 0.95, -0.6], 1.05),
+    ]);
+    let values = BTreeMap::new();
+    let frame = render(&program, &PipelineOptions::default(), &input(&mesh, &values, 100));
+    let at = |x: f64, y: f64| {
+        let (px, py) = ndc_pixel(&frame, x, y);
+        (frame.covered(px, py), frame.color_at(px, py)[0])
+    };
+    let (covered, shade) = at(0.0, 0.0);
+    assert!(
+        covered && (f64::from(shade) - 0.05).abs() < float_tolerance(),
+        "center: the z = -0.9 triangle, got {shade}"
+    );
+    let (covered, shade) = at(0.6, -0.7);
+    assert!(
+        covered && (f64::from(shade) - 0.95).abs() < float_tolerance(),
+        "the far triangle alone, got {shade}"
+    );
+    let (covered, shade) = at(-0.85, 0.85);
+    assert!(
+        covered && (f64::from(shade) - 0.025).abs() < float_tolerance(),
+        "z = -0.95 must be drawn, got {covered} {shade}"
+    );
+    let (covered, shade) = at(0.85, 0.85);
+    assert!(
+        covered && (f64::from(shade) - 0.975).abs() < float_tolerance(),
+        "z = 0.95 must be drawn, got {covered} {shade}"
+    );
+    assert!(!at(-0.85, -0.85).0, "z = -1.05 is outside GL's clip volume");
+    assert!(!at(0.85, -0.85).0, "z = 1.05 is outside GL's clip volume");
+}
+
+#[test]
+fn an_unset_uniform_is_zero_and_listed() {
+    let program = program("glsl/seed_ambient.vert", "glsl/seed_ambient.frag");
+    let mesh = quad();
+    let mut values = lecture_values();
+    values.remove("material_ambient");
+    let frame = render(&program, &PipelineOptions::default(), &input(&mesh, &values, 64));
+    assert_eq!(frame.unset_uniforms, ["material_ambient"]);
+    assert!(frame.initialized_uniforms.is_empty());
+    // The ambient shader declares none of the diffuse and light position values.
+    assert_eq!(
+        frame.unused_values,
+        ["light_att", "light_diffuse", "light_position", "material_diffuse"]
+    );
+    let (x, y) = (32, 32);
+    assert!(frame.covered(x, y));
+    assert_eq!(frame.rgba8_at(x, y), [0, 0, 0, 0], "light_ambient * 0 is black, alpha 0 included");
+    assert_eq!(frame.color_at(x, y), [0.0; 4]);
+    // Coverage does not depend on colour: the black model covers exactly its quarter.
+    assert_eq!(frame.n_covered(), 32 * 32);
+}
+
+#[test]
+fn renders_are_byte_identical() {
+    let program = program("glsl/seed_diffuse.vert", "glsl/seed_diffuse.frag");
+    let mesh = quad();
+    let values = lecture_values();
+    let renderer = renderer();
+    let pipeline = renderer.pipeline(&program, &PipelineOptions::default()).expect("pipeline");
+    let first = renderer.render(&pipeline, &input(&mesh, &values, 128)).expect("render");
+    // Another resolution in between, so the second render does not just reuse every target.
+    renderer.render(&pipeline, &input(&mesh, &values, 64)).expect("render");
+    let second = renderer.render(&pipeline, &input(&mesh, &values, 128)).expect("render");
+    assert_eq!(first.rgba8, second.rgba8);
+    let bits =
+        |frame: &Frame| frame.color.iter().flatten().map(|c| c.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&first), bits(&second));
+    assert_eq!(first.coverage, second.coverage);
+}
+
+#[test]
+fn nan_and_inf_reach_the_float_image() {
+    let program = program("render/depth.vert", "render/nan.frag");
+    let mesh = quad();
+    let values = BTreeMap::from([("zero".to_owned(), vec![0.0])]);
+    let frame = render(&program, &PipelineOptions::default(), &input(&mesh, &values, 32));
+    let color = frame.color_at(16, 16);
+    assert!(color[0].is_nan(), "0/0 must be NaN, got {color:?}");
+    assert_eq!(color[1], f32::INFINITY, "{color:?}");
+    assert_eq!(color[2], f32::NEG_INFINITY, "{color:?}");
+    assert_eq!(color[3], 1.0);
+    assert!(frame.covered(16, 16), "a NaN colour still covers its pixel");
+}
+
+#[test]
+fn the_adapter_is_named_with_its_backend() {
+    let description = renderer().description();
+    assert!(!description.trim().is_empty());
+    assert!(
+        description.contains(" via Vulkan") || description.contains(" via GL"),
+        "{description}"
+    );
+}
+
+#[test]
+fn msaa_smooths_the_8_bit_image_only() {
+    let program = program("render/depth.vert", "render/depth.frag");
+    // One slanted triangle at z = -0.9 (shade 0.05) on white.
+    let mesh = triangles_at(&[([-0.7, -0.6, 0.8, -0.3, -0.1, 0.75], -0.9)]);
+    let values = BTreeMap::new();
+    let single = render(&program, &PipelineOptions::default(), &input(&mesh, &values, 80));
+    let options = PipelineOptions { samples: 4, ..PipelineOptions::default() };
+    let multi = render(&program, &options, &input(&mesh, &values, 80));
+    let is_between = |frame: &Frame| {
+        frame.rgba8.chunks(4).filter(|pixel| pixel[0] > 20 && pixel[0] < 240).count()
+    };
+    assert_eq!(
+        is_between(&single),
+        0,
+        "without MSAA every pixel is the triangle or the background"
+    );
+    assert!(is_between(&multi) > 20, "the MSAA edges blend, got {}", is_between(&multi));
+    // The float image and the coverage are single-sample in both.
+    assert_eq!(single.coverage, multi.coverage);
+    assert_eq!(single.color, multi.color);
+    let (x, y) = ndc_pixel(&multi, 0.0, 0.0);
+    assert_eq!(single.rgba8_at(x, y), multi.rgba8_at(x, y));
+}
+
+#[test]
+fn attributes_are_bound_by_name_and_vec3_gets_xyz() {
+    let program = program("render/attributes.vert", "render/depth.frag");
+    let mesh = quad();
+    let values = BTreeMap::new();
+    let renderer = renderer();
+    let pipeline = renderer.pipeline(&program, &PipelineOptions::default()).expect("pipeline");
+    assert_eq!(pipeline.unbound_attributes(), ["aTexCoord"]);
+    let sources: Vec<_> =
+        pipeline.attributes().iter().map(|a| (a.name.as_str(), a.source)).collect();
+    assert!(sources.contains(&("aNormal", AttributeSource::Normal)), "{sources:?}");
+    assert!(sources.contains(&("aPosition", AttributeSource::Position)), "{sources:?}");
+    let frame = renderer.render(&pipeline, &input(&mesh, &values, 40)).expect("render");
+    // vec4(aNormal, 1) + vec4(aTexCoord = 0, 0, 0)
+    assert_eq!(frame.color_at(20, 20), [0.0, 0.0, -1.0, 1.0]);
+
+    // A rubric's mapping feeds the third attribute from the positions.
+    let options = PipelineOptions {
+        attributes: BTreeMap::from([("aTexCoord".to_owned(), AttributeSource::Position)]),
+        ..PipelineOptions::default()
+    };
+    let pipeline = renderer.pipeline(&program, &options).expect("pipeline");
+    assert!(pipeline.unbound_attributes().is_empty());
+    let frame = renderer.render(&pipeline, &input(&mesh, &values, 40)).expect("render");
+    let (x, y) = ndc_pixel(&frame, 0.5, 0.5);
+    let (ndc_x, ndc_y) = pixel_ndc(&frame, x, y);
+    let color = frame.color_at(x, y);
+    let tolerance = float_tolerance();
+    assert!(
+        (f64::from(color[0]) - ndc_x).abs() < tolerance
+            && (f64::from(color[1]) - ndc_y).abs() < tolerance,
+        "{color:?}"
+    );
+}
+
+#[test]
+fn a_wrong_length_value_names_the_uniform() {
+    let program = program("glsl/seed_diffuse.vert", "glsl/seed_diffuse.frag");
+    let mut values = lecture_values();
+    values.insert("light_position".to_owned(), vec![2.0, 2.0, -2.0]);
+    let error = pack_uniforms(&program, &values).unwrap_err();
+    assert!(
+        matches!(&error, RenderError::UniformLength { name, expected: 4, given: 3, .. } if name == "light_position"),
+        "{error:?}"
+    );
+    assert!(
+        error.to_string().contains("`light_position` is `vec4`, which takes 4 numbers"),
+        "{error}"
+    );
+}
+
+fn f32_at(bytes: &[u8], offset: usize) -> f32 {
+    f32::from_le_bytes(bytes[offset..offset + 4].try_into().unwrap())
+}
+
+fn u32_at(bytes: &[u8], offset: usize) -> u32 {
+    u32::from_le_bytes(bytes[offset..offset + 4].try_into().unwrap())
+}
+
+#[test]
+fn std140_packing_of_every_kind_of_uniform() {
+    // Offsets as reflected (tests/snapshots/tests__glsl__layouts@layouts.vert.snap).
+    let program = program("glsl/layouts.vert", "glsl/layouts.frag");
+    let numbers =
+        |from: usize, count: usize| (from..from + count).map(|n| n as f32).collect::<Vec<_>>();
+    let values = BTreeMap::from([
+        ("f".to_owned(), numbers(1, 1)),
+        ("v3".to_owned(), numbers(2, 3)),
+        ("g".to_owned(), numbers(5, 1)),
+        ("v2".to_owned(), numbers(6, 2)),
+        ("arr".to_owned(), numbers(8, 3)),
+        ("v4s".to_owned(), numbers(20, 8)),
+        ("m3".to_owned(), numbers(11, 9)),
+        ("light".to_owned(), numbers(30, 8)),
+        ("transform.mvp".to_owned(), numbers(40, 16)),
+    ]);
+    let packed = pack_uniforms(&program, &values).expect("packs");
+    assert!(packed.unset.is_empty() && packed.unused.is_empty(), "{packed:?}");
+    let bindings: Vec<u32> = packed.buffers.iter().map(|(binding, _)| *binding).collect();
+    assert_eq!(bindings, [0, 2]);
+    let block = &packed.buffers[0].1;
+    assert_eq!(block.len() % 16, 0);
+    let expect =
+        |offset: usize, value: f32| assert_eq!(f32_at(block, offset), value, "at byte {offset}");
+    expect(0, 1.0);
+    // vec3 is 12 bytes at a 16-byte boundary, and a float fits after it.
+    expect(16, 2.0);
+    expect(20, 3.0);
+    expect(24, 4.0);
+    expect(28, 5.0);
+    expect(32, 6.0);
+    expect(36, 7.0);
+    // float[3]: a 16-byte stride.
+    expect(48, 8.0);
+    expect(52, 0.0);
+    expect(64, 9.0);
+    expect(80, 10.0);
+    expect(96, 20.0);
+    expect(124, 27.0);
+    // mat3: three columns of three, each at a 16-byte stride.
+    for column in 0..3 {
+        for row in 0..3 {
+            expect(128 + 16 * column + 4 * row, (11 + 3 * column + row) as f32);
+        }
+        expect(128 + 16 * column + 12, 0.0);
+    }
+    // struct Light { vec4 position; vec3 color; float intensity; }
+    expect(176, 30.0);
+    expect(192, 34.0);
+    expect(204, 37.0);
+    let named = &packed.buffers[1].1;
+    assert_eq!(f32_at(named, 0), 40.0);
+    assert_eq!(f32_at(named, 60), 55.0);
+}
+
+#[test]
+fn bool_int_and_initializers_are_packed_as_gl_has_them() {
+    let program = program("render/uniforms.vert", "render/depth.frag");
+    let offset = |name: &str| {
+        program
+            .vertex
+            .uniforms
+            .iter()
+            .find(|uniform| uniform.name == name)
+            .map(|uniform| uniform.offset)
+            .unwrap() as usize
+    };
+    let values = BTreeMap::from([
+        ("lit".to_owned(), vec![1.0]),
+        ("count".to_owned(), vec![3.0]),
+        ("weights".to_owned(), vec![0.5, 0.25, 2.0]),
+        ("not_declared".to_owned(), vec![1.0]),
+    ]);
+    let packed = pack_uniforms(&program, &values).expect("packs");
+    assert_eq!(packed.unset, ["strength", "tint", "basis"]);
+    assert_eq!(packed.initialized, ["strength", "tint", "basis"]);
+    assert_eq!(packed.unused, ["not_declared"]);
+    let block = &packed.buffers[0].1;
+    assert_eq!(u32_at(block, offset("lit")), 1);
+    assert_eq!(
+        i32::from_le_bytes(block[offset("count")..offset("count") + 4].try_into().unwrap()),
+        3
+    );
+    assert_eq!(f32_at(block, offset("strength")), 0.5);
+    for component in 0..4 {
+        assert_eq!(f32_at(block, offset("tint") + 4 * component), 0.25);
+    }
+    // mat3(2.0): 2 on the diagonal, columns 16 bytes apart.
+    let basis = offset("basis");
+    for column in 0..3 {
+        for row in 0..3 {
+            let expected = if column == row { 2.0 } else { 0.0 };
+            assert_eq!(
+                f32_at(block, basis + 16 * column + 4 * row),
+                expected,
+                "basis[{column}][{row}]"
+            );
+        }
+    }
+    assert_eq!(f32_at(block, offset("weights") + 32), 2.0);
+
+    // And the GPU reads them: tint * strength * count * weights[2] + (basis * 1, 1).
+    let mesh = quad();
+    let frame = render(&program, &PipelineOptions::default(), &input(&mesh, &values, 16));
+    assert_eq!(frame.color_at(8, 8), [2.75, 2.75, 2.75, 1.75]);
+    assert_eq!(frame.initialized_uniforms, ["strength", "tint", "basis"]);
+}
+
+#[test]
+fn attribute_names_the_course_programs_use() {
+    for name in [
+        "aPosition",
+        "vPosition",
+        "position",
+        "aPos",
+        "gl_Vertex",
+        "inPosition",
+        "a_pos",
+        "aVertex",
+    ] {
+        assert_eq!(attribute_source(name), AttributeSource::Position, "{name}");
+    }
+    for name in ["aNormal", "gl_Normal", "vertexNormal", "in_Normal", "norm"] {
+        assert_eq!(attribute_source(name), AttributeSource::Normal, "{name}");
+    }
+    for name in ["aTexCoord", "aColor", "uv"] {
+        assert_eq!(attribute_source(name), AttributeSource::Zero, "{name}");
+    }
+}
+
+#[test]
+fn a_pipeline_wgpu_refuses_is_an_error_not_a_panic() {
+    let mut program = program("render/depth.vert", "render/depth.frag");
+    // A fragment input no vertex output feeds: naga validates each stage alone and takes it;
+    // wgpu's pipeline validation refuses it.
+    let (module, _) = program.fragment.module.as_mut().unwrap();
+    for argument in &mut module.entry_points[0].function.arguments {
+        if let Some(naga::Binding::Location { location, .. }) = &mut argument.binding {
+            *location = 7;
+        }
+    }
+    let error = renderer().pipeline(&program, &PipelineOptions::default()).unwrap_err();
+    assert!(matches!(error, RenderError::Shader { .. }), "{error:?}");
+    assert!(error.to_string().contains("not provided by the earlier stage"), "{error}");
+    // The renderer still works afterwards.
+    let program = self::program("render/depth.vert", "render/depth.frag");
+    let mesh = quad();
+    let frame = render(&program, &PipelineOptions::default(), &input(&mesh, &BTreeMap::new(), 8));
+    assert!(frame.covered(4, 4));
+}
+
+#[test]
+fn bad_input_is_an_error() {
+    let program = program("render/depth.vert", "render/depth.frag");
+    let renderer = renderer();
+    let error = renderer
+        .pipeline(&program, &PipelineOptions { samples: 2, ..PipelineOptions::default() })
+        .unwrap_err();
+    assert!(matches!(error, RenderError::Samples(2)), "{error:?}");
+    let pipeline = renderer.pipeline(&program, &PipelineOptions::default()).expect("pipeline");
+    let mut mesh = quad();
+    mesh.triangles.push([0, 1, 4]);
+    let values = BTreeMap::new();
+    let error = renderer.render(&pipeline, &input(&mesh, &values, 8)).unwrap_err();
+    assert!(error.to_string().contains("vertex 4, but there are only 4"), "{error}");
+    let mesh = quad();
+    let error = renderer.render(&pipeline, &input(&mesh, &values, 0)).unwrap_err();
+    assert!(matches!(error, RenderError::Resolution { width: 0, .. }), "{error:?}");
+    // An empty mesh is the background alone.
+    let empty = TestMesh { positions: Vec::new(), normals: Vec::new(), triangles: Vec::new() };
+    let frame = renderer.render(&pipeline, &input(&empty, &values, 8)).expect("render");
+    assert_eq!(frame.n_covered(), 0);
+    assert!(frame.rgba8.iter().all(|&byte| byte == 255));
+}
+
+#[test]
+fn one_renderer_serves_every_thread() {
+    fn shared<T: Send + Sync>() {}
+    shared::<Renderer>();
+    shared::<shadegrade::render::Pipeline>();
+}
