@@ -10,7 +10,12 @@
 //!   reflects uniforms (std140 offsets), attributes and varyings, and links the two stages
 //!   into a [`Program`];
 //! - [`model`] reads the course's `teapot.obj` format and Wavefront OBJ and builds the
-//!   project's own teapot;
+//!   project's own teapot; [`scene`] reads scene files and rubrics (the scenes a submission is
+//!   rendered under, validated before any rendering);
+//! - [`render`] draws a [`Program`] with wgpu offscreen under the GL contract (8-bit image,
+//!   unclamped float image, coverage); [`reference`](mod@reference) is the lecture's own program, rendered the
+//!   same way, and [`phong`] the same model in f64 on the CPU with a rasterizer of its own;
+//! - [`compare`] measures two images (FLIP, per-channel statistics, edge masks);
 //! - [`report`] turns results into text and JSON; [`diag`] renders every [`Diagnostic`] at
 //!   the student's own file, line and column.
 //!
@@ -21,12 +26,14 @@
 //! print!("{}", shadegrade::diag::render(&program.diagnostics, &submission.files, false));
 //! ```
 
+pub mod compare;
 pub mod diag;
 pub mod glsl;
 pub mod intake;
 pub mod model;
-pub mod render;
+pub mod phong;
 pub mod reference;
+pub mod render;
 pub mod report;
 pub mod scene;
 pub mod source;

@@ -239,7 +239,9 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
         eprintln!("note: the shaders do not declare `{name}`, so the scene's value is ignored");
     }
     for name in pipeline.unbound_attributes() {
-        eprintln!("note: attribute `{name}` is neither a position nor a normal, so it is zero");
+        eprintln!(
+            "note: attribute `{name}` is neither a position nor a normal, so it reads GL's default (0, 0, 0, 1)"
+        );
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -437,3 +437,24 @@ fn glslang_agrees_with_shadegrade_over_the_corpus_except_where_explained() {
          listed in KNOWN_DIFFERENCES but no longer different:\n{stale:#?}"
     );
 }
+
+#[test]
+fn glsl_110_warnings_name_what_1_20_added() {
+    let (_, program) = compile_pair("portability110");
+    let warnings: Vec<_> = program
+        .diagnostics
+        .iter()
+        .filter(|d| !d.is_error())
+        .map(|d| (d.line, d.column, d.message.clone()))
+        .collect();
+    assert!(
+        warnings.iter().any(|(line, column, m)| (*line, *column) == (7, 15)
+            && m.contains("`mat3(...)` of a matrix")),
+        "{warnings:?}"
+    );
+    assert!(
+        warnings.iter().any(|(line, _, m)| *line == 7 && m.contains("float suffix in `1.0f`")),
+        "{warnings:?}"
+    );
+    assert!(program.linked());
+}

@@ -567,7 +567,7 @@ fn attribute_names_the_course_programs_use() {
         assert_eq!(attribute_source(name), AttributeSource::Normal, "{name}");
     }
     for name in ["aTexCoord", "aColor", "uv"] {
-        assert_eq!(attribute_source(name), AttributeSource::Zero, "{name}");
+        assert_eq!(attribute_source(name), AttributeSource::Unfed, "{name}");
     }
 }
 

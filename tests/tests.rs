@@ -21,3 +21,8 @@ mod render;
 /// The binary as a user runs it.
 mod cli;
 
+/// The f64 reference: the lecture's formula, the CPU rasterizer, extremes and undefined scenes.
+mod phong;
+
+/// shadegrade against real OpenGL (Mesa over EGL) for the same scenes, in several dialects.
+mod fidelity;

@@ -121,6 +121,55 @@ pub fn check(text: &str, scan: &Scan) -> Vec<Warning> {
         }
     }
 
+    // GLSL 1.10 builds a matrix only from scalars and vectors: `mat3(uModelView)` needs 1.20.
+    if version < 120 && !es {
+        let matrices: Vec<&str> = scan
+            .declarations
+            .iter()
+            .filter(|declaration| text[declaration.type_range.clone()].starts_with("mat"))
+            .flat_map(|declaration| {
+                declaration.declarators.iter().map(|declarator| &text[declarator.name.clone()])
+            })
+            .collect();
+        for (index, token) in tokens.iter().enumerate() {
+            let word = &text[token.range.clone()];
+            let is_constructor = matches!(word, "mat2" | "mat3" | "mat4")
+                && tokens.get(index + 1).is_some_and(|next| next.kind == TokenKind::Punct(b'('));
+            let argument = tokens.get(index + 2).map(|argument| &text[argument.range.clone()]);
+            let from_matrix = argument.is_some_and(|name| {
+                matrices.contains(&name) || (name.starts_with("gl_") && name.ends_with("Matrix"))
+            });
+            let single_argument = {
+                let mut depth = 0;
+                let mut single = true;
+                for next in &tokens[(index + 1).min(tokens.len())..] {
+                    match next.kind {
+                        TokenKind::Punct(b'(') => depth += 1,
+                        TokenKind::Punct(b')') => {
+                            depth -= 1;
+                            if depth == 0 {
+                                break;
+                            }
+                        }
+                        TokenKind::Punct(b',') if depth == 1 => single = false,
+                        _ => {}
+                    }
+                }
+                single
+            };
+            if is_constructor && from_matrix && single_argument {
+                warn_once(
+                    "matrix from matrix".to_owned(),
+                    token.range.clone(),
+                    format!(
+                        "`{word}(...)` of a matrix is not in {shown}: GLSL 1.10 builds matrices only from \
+                         scalars and vectors (Mesa: \"cannot construct `{word}' from a matrix in GLSL 1.10\")"
+                    ),
+                );
+            }
+        }
+    }
+
     for declaration in &scan.declarations {
         let storage_word = match declaration.storage {
             Storage::In => "in",

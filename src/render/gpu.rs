@@ -605,7 +605,7 @@ impl Pipeline {
     pub fn unbound_attributes(&self) -> Vec<&str> {
         self.attributes
             .iter()
-            .filter(|attribute| attribute.source == AttributeSource::Zero)
+            .filter(|attribute| attribute.source == AttributeSource::Unfed)
             .map(|attribute| attribute.name.as_str())
             .collect()
     }
@@ -664,6 +664,23 @@ fn vertex_attributes(
         attributes.push(AttributeBinding { name, glsl_type, location, source, format });
     }
     attributes.sort_by_key(|attribute| attribute.location);
+    // A shader that names its normal `N` (or its position `p`): when exactly one attribute is
+    // left unbound and the mesh's normal (or position) is not used yet, that attribute is it.
+    for source in [AttributeSource::Position, AttributeSource::Normal] {
+        let unbound: Vec<usize> = (0..attributes.len())
+            .filter(|&index| {
+                attributes[index].source == AttributeSource::Unfed
+                    && !options.attributes.contains_key(&attributes[index].name)
+                    && matches!(
+                        attributes[index].format,
+                        wgpu::VertexFormat::Float32x3 | wgpu::VertexFormat::Float32x4
+                    )
+            })
+            .collect();
+        if unbound.len() == 1 && !attributes.iter().any(|attribute| attribute.source == source) {
+            attributes[unbound[0]].source = source;
+        }
+    }
     Ok(attributes)
 }
 
@@ -711,7 +728,8 @@ fn vertex_bytes(
             let value = match attribute.source {
                 AttributeSource::Position => [position[0], position[1], position[2], 1.0],
                 AttributeSource::Normal => [normal[0], normal[1], normal[2], 0.0],
-                AttributeSource::Zero => [0.0; 4],
+                // GL's current value of an attribute with no array enabled: (0, 0, 0, 1).
+                AttributeSource::Unfed => [0.0, 0.0, 0.0, 1.0],
             };
             let n_components = (attribute.format.size() / 4) as usize;
             for &component in &value[..n_components] {

@@ -86,15 +86,18 @@ pub enum AttributeSource {
     Position,
     /// The vertex normal, `(x, y, z, 0)`.
     Normal,
-    /// Zeros: an attribute the course program does not feed.
-    Zero,
+    /// An attribute the course program does not feed: GL's default current value
+    /// `(0, 0, 0, 1)`.
+    Unfed,
 }
 
 /// The data an attribute gets from its name, as the course programs name them: `aPosition`,
 /// `vPosition`, `position`, `aPos`, `gl_Vertex` or any name containing `pos` are positions;
 /// `aNormal`, `gl_Normal` or any name containing `norm` are normals; then a name containing
 /// `vert` (`aVertex`) is a position (checked after `norm`, so `vertexNormal` is a normal).
-/// Anything else gets zeros.
+/// Anything else gets GL's default `(0, 0, 0, 1)`, except that when a shader leaves exactly one
+/// float attribute unmatched and has no position (or no normal), that one gets it (a normal
+/// named `N`); the pipeline applies that rule, since it needs all the attributes.
 pub fn attribute_source(name: &str) -> AttributeSource {
     match name {
         "aPosition" | "vPosition" | "position" | "aPos" | "gl_Vertex" => {
@@ -111,7 +114,7 @@ pub fn attribute_source(name: &str) -> AttributeSource {
     } else if lower.contains("vert") {
         AttributeSource::Position
     } else {
-        AttributeSource::Zero
+        AttributeSource::Unfed
     }
 }
 
@@ -388,12 +391,55 @@ fn initializer_values(text: &str, glsl_type: &str, expected: usize) -> Option<Ve
     None
 }
 
+/// GL's fixed-function matrices as a compatibility-profile shader sees them: the model-view and
+/// projection matrices are identity until the program loads others, and the combined and
+/// normal matrices are derived from them (`gl_NormalMatrix` is the inverse transpose of the
+/// model-view's upper 3x3). Only what the program declares and the scene leaves out is added,
+/// so nothing here shows up as an unset or unused value.
+pub fn with_fixed_function_state(
+    program: &Program,
+    values: &BTreeMap<String, Vec<f32>>,
+) -> BTreeMap<String, Vec<f32>> {
+    use glam::{DMat3, DMat4};
+    let declared = |name: &str| {
+        [&program.vertex, &program.fragment]
+            .iter()
+            .any(|stage| stage.uniforms.iter().any(|uniform| uniform.name == name))
+    };
+    let matrix = |name: &str| {
+        values.get(name).filter(|numbers| numbers.len() == 16).map_or(DMat4::IDENTITY, |numbers| {
+            DMat4::from_cols_array(&std::array::from_fn(|i| f64::from(numbers[i])))
+        })
+    };
+    let model_view = matrix("gl_ModelViewMatrix");
+    let projection = matrix("gl_ProjectionMatrix");
+    let derived = [
+        ("gl_ModelViewMatrix", model_view.to_cols_array().to_vec()),
+        ("gl_ProjectionMatrix", projection.to_cols_array().to_vec()),
+        ("gl_ModelViewProjectionMatrix", (projection * model_view).to_cols_array().to_vec()),
+        (
+            "gl_NormalMatrix",
+            DMat3::from_mat4(model_view).inverse().transpose().to_cols_array().to_vec(),
+        ),
+    ];
+    let mut values = values.clone();
+    for (name, numbers) in derived {
+        if declared(name) && !values.contains_key(name) {
+            values
+                .insert(name.to_owned(), numbers.into_iter().map(|number| number as f32).collect());
+        }
+    }
+    values
+}
+
 /// Fills the program's uniform buffers from a scene's values by GLSL name. A name declared in
 /// both stages is written to both. Values of the wrong length are an error naming the uniform.
+/// Compatibility matrices the scene leaves out take GL's values ([`with_fixed_function_state`]).
 pub fn pack_uniforms(
     program: &Program,
     values: &BTreeMap<String, Vec<f32>>,
 ) -> Result<UniformBuffers, RenderError> {
+    let values = &with_fixed_function_state(program, values);
     let mut packed = UniformBuffers::default();
     let mut buffers: BTreeMap<u32, Vec<u8>> = uniform_buffer_sizes(program)
         .into_iter()

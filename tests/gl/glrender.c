@@ -6,11 +6,11 @@
  * Usage: glrender VERTEX.glsl FRAGMENT.glsl MODEL UNIFORMS OUT.rgba
  *   MODEL     the course's teapot.obj format: "NV NF", NV positions, NV normals, NF triangles
  *   UNIFORMS  lines "name v1 v2 ..." (the count and GL's reflected type decide the call),
- *             plus "@resolution W H" and "@background R G B A"
+ *             plus "@resolution W H", "@background R G B A" and
+ *             "@attribute NAME position|normal"
  *   OUT.rgba  W*H*4 bytes, row 0 at the top
  * Attributes are fed as the course program feeds them: positions as vec4 with w = 1 and
- * normals as vec4 with w = 0, bound by name (names with "pos" or "vert" get positions, names
- * with "norm" get normals), or through gl_Vertex/gl_Normal. Exit code 0 on success, 1 when a
+ * normals as vec4 with w = 0, bound by the names the @attribute lines give. Exit code 0 on success, 1 when a
  * shader does not compile or link (the log goes to stderr), 2 on a usage or system error. */
 #define GL_GLEXT_PROTOTYPES
 #include <EGL/egl.h>
@@ -48,14 +48,6 @@ static GLuint compile(GLenum stage, const char *path) {
     if (!ok) { fprintf(stderr, "%s: compile error\n%s", path, log); exit(1); }
     free(source);
     return shader;
-}
-
-static int contains_word(const char *name, const char *part) {
-    char lower[256];
-    size_t i;
-    for (i = 0; name[i] && i + 1 < sizeof lower; i++) lower[i] = (char)tolower((unsigned char)name[i]);
-    lower[i] = 0;
-    return strstr(lower, part) != NULL;
 }
 
 int main(int argc, char **argv) {
@@ -115,28 +107,29 @@ int main(int argc, char **argv) {
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buffers[2]);
     glBufferData(GL_ELEMENT_ARRAY_BUFFER, sizeof(GLuint) * 3 * n_faces, indices, GL_STATIC_DRAW);
 
-    GLint n_attributes = 0;
-    glGetProgramiv(program, GL_ACTIVE_ATTRIBUTES, &n_attributes);
-    for (GLint i = 0; i < n_attributes; i++) {
-        char name[256];
-        GLint size;
-        GLenum type;
-        glGetActiveAttrib(program, i, sizeof name, NULL, &size, &type, name);
-        int is_normal = contains_word(name, "norm");
-        GLuint buffer = buffers[is_normal ? 1 : 0];
-        glBindBuffer(GL_ARRAY_BUFFER, buffer);
+    /* Attributes by name, as "@attribute NAME position|normal" lines say (shadegrade's own
+     * binding, so both draw the same data); an attribute not named reads GL's default current
+     * value (0, 0, 0, 1). gl_Vertex and gl_Normal come through the fixed-function arrays. */
+    char *bindings = read_text(argv[4]);
+    for (char *line = strtok(bindings, "\n"); line; line = strtok(NULL, "\n")) {
+        char name[256], source[32];
+        if (sscanf(line, "@attribute %255s %31s", name, source) != 2) continue;
+        int is_normal = strcmp(source, "normal") == 0;
+        glBindBuffer(GL_ARRAY_BUFFER, buffers[is_normal ? 1 : 0]);
         if (strcmp(name, "gl_Vertex") == 0) {
             glEnableClientState(GL_VERTEX_ARRAY);
             glVertexPointer(4, GL_FLOAT, 0, 0);
         } else if (strcmp(name, "gl_Normal") == 0) {
             glEnableClientState(GL_NORMAL_ARRAY);
             glNormalPointer(GL_FLOAT, 4 * sizeof(GLfloat), 0);
-        } else if (strncmp(name, "gl_", 3) != 0) {
+        } else {
             GLint location = glGetAttribLocation(program, name);
+            if (location < 0) continue;
             glEnableVertexAttribArray(location);
             glVertexAttribPointer(location, 4, GL_FLOAT, GL_FALSE, 0, 0);
         }
     }
+    free(bindings);
 
     /* Uniforms by name, with GL's own reflected type deciding the call. */
     int width = 500, height = 500;
@@ -152,6 +145,7 @@ int main(int argc, char **argv) {
             consumed += used;
             n_values++;
         }
+        if (strcmp(name, "@attribute") == 0) continue;
         if (strcmp(name, "@resolution") == 0) { width = (int)values[0]; height = (int)values[1]; continue; }
         if (strcmp(name, "@background") == 0) { memcpy(background, values, sizeof background); continue; }
         if (strcmp(name, "gl_ModelViewMatrix") == 0) { glMatrixMode(GL_MODELVIEW); glLoadMatrixf(values); continue; }

@@ -12,7 +12,7 @@ uniform float light_att[3];
 void main()
 {
     vec4 p = uscale * utranslate * aPosition;
-    vec3 N = normalize(mat3(uscale * utranslate) * aNormal);
+    vec3 N = normalize((uscale * utranslate * vec4(aNormal, 0.0)).xyz);
     vec3 L = normalize(light_position.xyz - p.xyz);
     float d = length(light_position.xyz - p.xyz);
     float att = 1.0 / (light_att[0] + light_att[1] * d + light_att[2] * d * d);

@@ -1,0 +1,406 @@
+//! A small CPU rasterizer in f64 that follows the GPU's rules closely enough to match the wgpu
+//! renderer within a few edge pixels: it draws the reference image.
+//!
+//! The rules, in the order a triangle meets them:
+//! - **Clipping** in homogeneous clip space (Sutherland–Hodgman) against the near and far planes
+//!   `-w <= z <= w`, against `w > 0`, and against a guard band `|x|, |y| <= GUARD_BAND * w`, far
+//!   outside the viewport, so that window coordinates stay bounded while the pixels inside the
+//!   viewport are the ones an unclipped triangle would cover. Attributes are interpolated
+//!   linearly in clip space at the new vertices, which is what keeps them perspective-correct.
+//!   A new vertex is always computed from the vertex inside the plane, so two triangles that
+//!   share a clipped edge get bit-identical new vertices and stay watertight. The clipped
+//!   polygon is drawn as a fan.
+//! - **Viewport** as `glViewport(0, 0, w, h)`: `x_win = (x_ndc + 1) w / 2`,
+//!   `y_win = (y_ndc + 1) h / 2`, stored with image row 0 at the top (`row = h - 1 - y_pix`),
+//!   and depth `z_ndc / 2 + 1/2` (`glDepthRange(0, 1)`), clamped to [0, 1].
+//! - **Snapping**: window positions are rounded to 1/256 pixel ([`SUBPIXEL_BITS`] = 8, what
+//!   desktop Vulkan drivers report), and coverage is decided with exact integer edge functions,
+//!   so a sample on a shared edge is decided the same way from both sides.
+//! - **Coverage** at pixel centers (`+0.5`), with the top-left fill rule in image coordinates
+//!   (y down), which is Vulkan's and so wgpu's: a sample exactly on an edge belongs to the
+//!   triangle whose left edge, or horizontal top edge, it is on. Shared edges are drawn once,
+//!   there are no holes. Both windings are drawn (no face culling); zero-area triangles are not.
+//! - **Depth** is interpolated linearly in window space; the test is LESS against a buffer
+//!   cleared to 1.0, done before shading (the shader writes no depth, so this is what GL sees).
+//! - **Attributes** are interpolated perspective-correctly: screen barycentrics divided by each
+//!   vertex's `w`, renormalized.
+//!
+//! Colors are kept unclamped and linear; [`ReferenceImage::to_rgba8`] quantizes as an 8-bit
+//! UNORM target does.
+//!
+//! Tests: `tests/phong.rs` (fill rule, coverage counts, depth, clipping, perspective).
+
+use std::cmp::Ordering;
+use std::convert::Infallible;
+
+use glam::{DVec3, DVec4};
+
+/// Bits of subpixel precision that window coordinates are snapped to before coverage is decided.
+pub const SUBPIXEL_BITS: u32 = 8;
+
+/// Where, in NDC units, the guard band is: geometry with `|x_ndc|` or `|y_ndc|` beyond this is
+/// clipped in homogeneous space, geometry within it is limited by the raster bounding box only.
+pub const GUARD_BAND: f64 = 1024.0;
+
+const SUBPIXEL: i64 = 1 << SUBPIXEL_BITS;
+
+/// The smallest `w` a clipped vertex may have, so that the division by `w` is always defined.
+const MIN_W: f64 = f64::MIN_POSITIVE;
+
+/// The quantities a viewer's pixel probe shows at a covered pixel, interpolated from the vertices
+/// (per-vertex shading) or computed at the fragment (per-fragment shading); see
+/// [`super::VertexShade`] for each one's meaning.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ProbeSample {
+    /// `dot(L, N)`, before it is clamped at zero.
+    pub n_dot_l: f64,
+    /// `d`, the distance to the light.
+    pub distance: f64,
+    /// `1/(a + b d + c d^2)`.
+    pub attenuation: f64,
+    /// The ambient term.
+    pub ambient: DVec4,
+    /// The diffuse term, attenuated.
+    pub diffuse: DVec4,
+}
+
+/// One vertex as the rasterizer takes it: its clip-space position and what is interpolated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RasterVertex {
+    /// `gl_Position`.
+    pub clip: DVec4,
+    /// The vertex color (`vColor`), unclamped.
+    pub color: DVec4,
+    /// The probe quantities at the vertex.
+    pub probe: ProbeSample,
+    /// The lit position (`vPosition.xyz`), for per-fragment shading.
+    pub position: DVec3,
+    /// The unit normal `N`, for per-fragment shading (interpolated, it is no longer unit).
+    pub normal: DVec3,
+}
+
+impl RasterVertex {
+    const ZERO: RasterVertex = RasterVertex {
+        clip: DVec4::ZERO,
+        color: DVec4::ZERO,
+        probe: ProbeSample {
+            n_dot_l: 0.0,
+            distance: 0.0,
+            attenuation: 0.0,
+            ambient: DVec4::ZERO,
+            diffuse: DVec4::ZERO,
+        },
+        position: DVec3::ZERO,
+        normal: DVec3::ZERO,
+    };
+
+    /// The weighted sum of vertices, every field alike.
+    fn blend<const N: usize>(parts: [(f64, &RasterVertex); N]) -> RasterVertex {
+        let mut sum = RasterVertex::ZERO;
+        for (weight, vertex) in parts {
+            sum.clip += vertex.clip * weight;
+            sum.color += vertex.color * weight;
+            sum.probe.n_dot_l += vertex.probe.n_dot_l * weight;
+            sum.probe.distance += vertex.probe.distance * weight;
+            sum.probe.attenuation += vertex.probe.attenuation * weight;
+            sum.probe.ambient += vertex.probe.ambient * weight;
+            sum.probe.diffuse += vertex.probe.diffuse * weight;
+            sum.position += vertex.position * weight;
+            sum.normal += vertex.normal * weight;
+        }
+        sum
+    }
+}
+
+/// The reference's picture: one entry per pixel, row 0 at the top, `width * height` entries in
+/// each vector.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReferenceImage {
+    /// Columns.
+    pub width: u32,
+    /// Rows.
+    pub height: u32,
+    /// The color of the fragment that won the depth test, unclamped and linear; the clear color
+    /// where nothing was drawn.
+    pub color: Vec<DVec4>,
+    /// Whether any fragment was written to the pixel.
+    pub coverage: Vec<bool>,
+    /// The probe quantities of the winning fragment, at covered pixels.
+    pub probe: Vec<Option<ProbeSample>>,
+    /// The window depth of the winning fragment, 1.0 (the clear value) where none was.
+    pub depth: Vec<f64>,
+    /// How many fragments each pixel received before the depth test: 1 where one triangle
+    /// covers it, more where triangles overlap (tells overdraw from double coverage on edges).
+    pub fragment_count: Vec<u32>,
+}
+
+impl ReferenceImage {
+    fn cleared(width: u32, height: u32, background: DVec4) -> ReferenceImage {
+        let n_pixels = width as usize * height as usize;
+        ReferenceImage {
+            width,
+            height,
+            color: vec![background; n_pixels],
+            coverage: vec![false; n_pixels],
+            probe: vec![None; n_pixels],
+            depth: vec![1.0; n_pixels],
+            fragment_count: vec![0; n_pixels],
+        }
+    }
+
+    /// The index into the per-pixel vectors of column `x`, row `y` (from the top).
+    pub fn index(&self, x: u32, y: u32) -> usize {
+        y as usize * self.width as usize + x as usize
+    }
+
+    /// How many pixels are covered.
+    pub fn covered_count(&self) -> usize {
+        self.coverage.iter().filter(|&&covered| covered).count()
+    }
+
+    /// The image as an 8-bit UNORM target stores it, RGBA, row 0 first: each channel clamped to
+    /// [0, 1], then `round(x * 255)` (the GL and Vulkan float-to-normalized conversion; NaN,
+    /// which the reference never produces, would become 0). Uncovered pixels hold the clear
+    /// color, quantized the same way.
+    pub fn to_rgba8(&self) -> Vec<u8> {
+        self.color.iter().flat_map(|color| color.to_array().map(unorm8)).collect()
+    }
+}
+
+/// One channel as an 8-bit UNORM target stores it.
+pub fn unorm8(value: f64) -> u8 {
+    // `as` saturates and sends NaN to 0; the clamp has already bounded the value to 0..=255.
+    (value.clamp(0.0, 1.0) * 255.0).round() as u8
+}
+
+/// Draws `triangles` with the vertex colors and probe quantities interpolated (per-vertex
+/// shading), into a `resolution = [width, height]` image cleared to `background`.
+///
+/// Panics if a triangle names a vertex past the end of `vertices`.
+pub fn rasterize(
+    vertices: &[RasterVertex],
+    triangles: &[[u32; 3]],
+    resolution: [u32; 2],
+    background: DVec4,
+) -> ReferenceImage {
+    let Ok(image) =
+        rasterize_with::<Infallible>(vertices, triangles, resolution, background, |fragment, _| {
+            Ok((fragment.color, fragment.probe))
+        });
+    image
+}
+
+/// Draws `triangles` and shades each fragment that passes the depth test with `shade`, which
+/// gets the interpolated vertex and the pixel `[column, row from the top]` and returns the
+/// fragment's color and probe quantities, or an error that stops the drawing.
+///
+/// Panics if a triangle names a vertex past the end of `vertices`.
+pub fn rasterize_with<E>(
+    vertices: &[RasterVertex],
+    triangles: &[[u32; 3]],
+    resolution: [u32; 2],
+    background: DVec4,
+    mut shade: impl FnMut(&RasterVertex, [u32; 2]) -> Result<(DVec4, ProbeSample), E>,
+) -> Result<ReferenceImage, E> {
+    let [width, height] = resolution;
+    let mut image = ReferenceImage::cleared(width, height, background);
+    if width == 0 || height == 0 {
+        return Ok(image);
+    }
+    let mut polygon = Vec::with_capacity(16);
+    let mut scratch = Vec::with_capacity(16);
+    for corners in triangles {
+        polygon.clear();
+        polygon.extend(corners.map(|index| vertices[index as usize]));
+        clip_polygon(&mut polygon, &mut scratch);
+        if polygon.len() < 3 {
+            continue;
+        }
+        let screen: Vec<ScreenVertex> =
+            polygon.iter().map(|vertex| ScreenVertex::new(vertex.clip, width, height)).collect();
+        for i in 1..polygon.len() - 1 {
+            draw_triangle(
+                &mut image,
+                [&screen[0], &screen[i], &screen[i + 1]],
+                [&polygon[0], &polygon[i], &polygon[i + 1]],
+                &mut shade,
+            )?;
+        }
+    }
+    Ok(image)
+}
+
+/// The signed distances to the clip planes; a point is inside where all are `>= 0`. Each is
+/// linear in the clip-space position, which is what makes Sutherland–Hodgman exact here.
+const CLIP_PLANES: [fn(DVec4) -> f64; 7] = [
+    |clip| clip.z + clip.w,
+    |clip| clip.w - clip.z,
+    |clip| clip.w - MIN_W,
+    |clip| GUARD_BAND * clip.w + clip.x,
+    |clip| GUARD_BAND * clip.w - clip.x,
+    |clip| GUARD_BAND * clip.w + clip.y,
+    |clip| GUARD_BAND * clip.w - clip.y,
+];
+
+/// Clips the convex polygon in place against every plane of [`CLIP_PLANES`].
+fn clip_polygon(polygon: &mut Vec<RasterVertex>, scratch: &mut Vec<RasterVertex>) {
+    for plane in CLIP_PLANES {
+        if polygon.iter().all(|vertex| plane(vertex.clip) >= 0.0) {
+            continue;
+        }
+        scratch.clear();
+        for (i, current) in polygon.iter().enumerate() {
+            let next = &polygon[(i + 1) % polygon.len()];
+            let (current_distance, next_distance) = (plane(current.clip), plane(next.clip));
+            let current_inside = current_distance >= 0.0;
+            if current_inside {
+                scratch.push(*current);
+            }
+            if current_inside != (next_distance >= 0.0) {
+                // From the inside vertex towards the outside one, whichever way the edge runs,
+                // so both triangles of a shared edge compute the same point.
+                let (inside, outside, inside_distance, outside_distance) = if current_inside {
+                    (current, next, current_distance, next_distance)
+                } else {
+                    (next, current, next_distance, current_distance)
+                };
+                let t = inside_distance / (inside_distance - outside_distance);
+                scratch.push(RasterVertex::blend([(1.0 - t, inside), (t, outside)]));
+            }
+        }
+        std::mem::swap(polygon, scratch);
+        if polygon.len() < 3 {
+            return;
+        }
+    }
+}
+
+/// A clipped vertex in window space: snapped image coordinates (y down) in 1/256 pixel, depth,
+/// and `1/w` for perspective correction.
+struct ScreenVertex {
+    x: i64,
+    y: i64,
+    depth: f64,
+    inverse_w: f64,
+}
+
+impl ScreenVertex {
+    fn new(clip: DVec4, width: u32, height: u32) -> ScreenVertex {
+        let ndc = clip.truncate() / clip.w;
+        let x_window = (ndc.x + 1.0) * f64::from(width) / 2.0;
+        let y_window = (ndc.y + 1.0) * f64::from(height) / 2.0;
+        // Image y runs down from the top edge: row r's center is at r + 0.5, which is pixel row
+        // h - 1 - r of GL's window, whose center is at y_window = h - r - 0.5.
+        let y_image = f64::from(height) - y_window;
+        let snap = |value: f64| (value * SUBPIXEL as f64).round() as i64;
+        ScreenVertex {
+            x: snap(x_window),
+            y: snap(y_image),
+            depth: (ndc.z * 0.5 + 0.5).clamp(0.0, 1.0),
+            inverse_w: 1.0 / clip.w,
+        }
+    }
+}
+
+/// An edge function, oriented so that the triangle's interior is positive.
+struct Edge {
+    start: (i64, i64),
+    delta: (i64, i64),
+    sign: i128,
+    /// Whether samples exactly on the edge belong to this triangle (top-left rule).
+    owns_samples_on_edge: bool,
+}
+
+impl Edge {
+    fn new(start: &ScreenVertex, end: &ScreenVertex, sign: i128) -> Edge {
+        let delta = (end.x - start.x, end.y - start.y);
+        // The gradient of the oriented edge function is sign * (-dy, dx) and points inwards.
+        // A left edge has the interior towards +x; a top edge is horizontal with the interior
+        // towards +y (down in the image).
+        let is_left = sign * -i128::from(delta.1) > 0;
+        let is_top = delta.1 == 0 && sign * i128::from(delta.0) > 0;
+        Edge { start: (start.x, start.y), delta, sign, owns_samples_on_edge: is_left || is_top }
+    }
+
+    fn value(&self, x: i64, y: i64) -> i128 {
+        let to_sample = (i128::from(x - self.start.0), i128::from(y - self.start.1));
+        self.sign
+            * (i128::from(self.delta.0) * to_sample.1 - i128::from(self.delta.1) * to_sample.0)
+    }
+
+    fn covers(&self, value: i128) -> bool {
+        value > 0 || (value == 0 && self.owns_samples_on_edge)
+    }
+}
+
+/// The first pixel index whose sample (`index * 256 + 128`) is at or after `fixed`.
+fn first_sample_at_or_after(fixed: i64) -> i64 {
+    -(-(fixed - SUBPIXEL / 2)).div_euclid(SUBPIXEL)
+}
+
+/// The last pixel index whose sample is at or before `fixed`.
+fn last_sample_at_or_before(fixed: i64) -> i64 {
+    (fixed - SUBPIXEL / 2).div_euclid(SUBPIXEL)
+}
+
+fn draw_triangle<E>(
+    image: &mut ReferenceImage,
+    screen: [&ScreenVertex; 3],
+    vertices: [&RasterVertex; 3],
+    shade: &mut impl FnMut(&RasterVertex, [u32; 2]) -> Result<(DVec4, ProbeSample), E>,
+) -> Result<(), E> {
+    let [s0, s1, s2] = screen;
+    let doubled_area = Edge::new(s0, s1, 1).value(s2.x, s2.y);
+    if doubled_area == 0 {
+        return Ok(());
+    }
+    let sign = doubled_area.signum();
+    let doubled_area = doubled_area.abs() as f64;
+    // Edge i is opposite vertex i, so its value over the doubled area is vertex i's barycentric.
+    let edges = [Edge::new(s1, s2, sign), Edge::new(s2, s0, sign), Edge::new(s0, s1, sign)];
+
+    let min_x = s0.x.min(s1.x).min(s2.x);
+    let max_x = s0.x.max(s1.x).max(s2.x);
+    let min_y = s0.y.min(s1.y).min(s2.y);
+    let max_y = s0.y.max(s1.y).max(s2.y);
+    let columns = first_sample_at_or_after(min_x).max(0)
+        ..=last_sample_at_or_before(max_x).min(i64::from(image.width) - 1);
+    let rows = first_sample_at_or_after(min_y).max(0)
+        ..=last_sample_at_or_before(max_y).min(i64::from(image.height) - 1);
+
+    for row in rows {
+        let sample_y = row * SUBPIXEL + SUBPIXEL / 2;
+        for column in columns.clone() {
+            let sample_x = column * SUBPIXEL + SUBPIXEL / 2;
+            let values = edges.each_ref().map(|edge| edge.value(sample_x, sample_y));
+            if !edges.iter().zip(values).all(|(edge, value)| edge.covers(value)) {
+                continue;
+            }
+            // The bounds above keep row and column within the image, so they fit in u32.
+            let pixel = [column as u32, row as u32];
+            let index = image.index(pixel[0], pixel[1]);
+            image.fragment_count[index] += 1;
+            let barycentric = values.map(|value| value as f64 / doubled_area);
+            let depth =
+                (0..3).map(|i| barycentric[i] * screen[i].depth).sum::<f64>().clamp(0.0, 1.0);
+            // LESS: equal depths keep the earlier fragment, and a NaN depth never passes.
+            if depth.partial_cmp(&image.depth[index]) != Some(Ordering::Less) {
+                continue;
+            }
+            let perspective = [0, 1, 2].map(|i| barycentric[i] * screen[i].inverse_w);
+            let total: f64 = perspective.iter().sum();
+            let weights = perspective.map(|weight| weight / total);
+            let fragment = RasterVertex::blend([
+                (weights[0], vertices[0]),
+                (weights[1], vertices[1]),
+                (weights[2], vertices[2]),
+            ]);
+            let (color, probe) = shade(&fragment, pixel)?;
+            image.depth[index] = depth;
+            image.color[index] = color;
+            image.coverage[index] = true;
+            image.probe[index] = Some(probe);
+        }
+    }
+    Ok(())
+}
