@@ -185,6 +185,9 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
         Some(path) => shadegrade::model::load(path)?,
         None => scene.load_model()?,
     };
+    scene
+        .check_defined(&mesh)
+        .with_context(|| format!("scene {} cannot be rendered", scene.name))?;
     let uniforms: std::collections::BTreeMap<String, Vec<f32>> = scene
         .uniforms_for(&mesh)
         .into_iter()

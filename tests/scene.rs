@@ -118,3 +118,18 @@ fn rubric_errors_name_the_line_of_the_scene() {
     };
     assert_eq!((line, message.contains("two scenes")), (5, true), "{message}");
 }
+
+#[test]
+fn an_undefined_scene_is_an_error_not_a_nan_image() {
+    let scene = scene::load(&data("undefined_attenuation.toml")).unwrap();
+    let mesh = scene.load_model().unwrap();
+    let error = scene.check_defined(&mesh).unwrap_err();
+    assert!(
+        error.to_string().contains("light_att") || error.to_string().contains("attenuation"),
+        "{error}"
+    );
+    // Every rubric scene is defined on the built-in teapot.
+    for scene in &shadegrade::scene::rubric::Rubric::builtin().scenes {
+        scene.check_defined(&mesh).unwrap_or_else(|error| panic!("{}: {error}", scene.name));
+    }
+}

@@ -26,3 +26,6 @@ mod phong;
 
 /// shadegrade against real OpenGL (Mesa over EGL) for the same scenes, in several dialects.
 mod fidelity;
+
+/// The two forms of the reference (wgpu f32, CPU f64) agree, on rubric and random scenes.
+mod reference;

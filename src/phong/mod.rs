@@ -63,6 +63,26 @@ pub struct Lighting {
 }
 
 impl Lighting {
+    /// The lighting a scene's uniform values give, by GLSL name; a value the scene leaves out
+    /// is zero, as an unset uniform is in GL.
+    pub fn from_uniforms(uniforms: &std::collections::BTreeMap<String, Vec<f64>>) -> Lighting {
+        let value = |name: &str| -> [f64; 4] {
+            let mut value = [0.0; 4];
+            for (slot, number) in value.iter_mut().zip(uniforms.get(name).into_iter().flatten()) {
+                *slot = *number;
+            }
+            value
+        };
+        Lighting {
+            light_position: value("light_position"),
+            light_ambient: value("light_ambient"),
+            light_diffuse: value("light_diffuse"),
+            light_att: value("light_att"),
+            material_ambient: value("material_ambient"),
+            material_diffuse: value("material_diffuse"),
+        }
+    }
+
     /// The uniforms by their GLSL names, in declaration order (for messages and validation).
     pub fn named_values(&self) -> [(&'static str, [f64; 4]); 6] {
         [
@@ -107,6 +127,17 @@ impl Transform {
         Transform { uscale: DMat4::IDENTITY, utranslate: DMat4::IDENTITY };
 
     /// Builds the transform from two column-major arrays, as `glUniformMatrix4fv` takes them.
+    /// The transform a scene's `uscale` and `utranslate` give (identity where one is missing).
+    pub fn from_uniforms(uniforms: &std::collections::BTreeMap<String, Vec<f64>>) -> Transform {
+        let matrix = |name: &str| {
+            uniforms
+                .get(name)
+                .and_then(|numbers| <[f64; 16]>::try_from(numbers.as_slice()).ok())
+                .map_or(DMat4::IDENTITY, |numbers| DMat4::from_cols_array(&numbers))
+        };
+        Transform { uscale: matrix("uscale"), utranslate: matrix("utranslate") }
+    }
+
     pub fn from_cols_arrays(uscale: &[f64; 16], utranslate: &[f64; 16]) -> Transform {
         Transform {
             uscale: DMat4::from_cols_array(uscale),

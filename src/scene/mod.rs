@@ -275,6 +275,25 @@ impl Scene {
     }
 }
 
+impl Scene {
+    /// Is the HW#22 model defined everywhere on this mesh under this scene? An attenuation
+    /// denominator that is zero or negative at a vertex, a light on a vertex, a transform that
+    /// loses the normals: each is an error naming the value, never a NaN image. Scenes that do
+    /// not set `light_att` are not HW#22 lighting scenes and are not checked.
+    pub fn check_defined(&self, mesh: &Mesh) -> Result<(), crate::phong::UndefinedScene> {
+        let uniforms = self.uniforms_for(mesh);
+        if !uniforms.contains_key("light_att") {
+            return Ok(());
+        }
+        crate::phong::check_defined(
+            &crate::phong::Lighting::from_uniforms(&uniforms),
+            &crate::phong::Transform::from_uniforms(&uniforms),
+            mesh,
+            crate::phong::Interpolation::PerVertex,
+        )
+    }
+}
+
 /// `uscale` and `utranslate` (column-major) that fit a mesh into `fit` of the view.
 pub fn fit_transform(mesh: &Mesh, fit: f64) -> ([f64; 16], [f64; 16]) {
     let (min, max) = mesh.bounds();
