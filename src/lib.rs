@@ -29,6 +29,7 @@
 pub mod compare;
 pub mod diag;
 pub mod glsl;
+pub mod grade;
 pub mod intake;
 pub mod model;
 pub mod phong;

@@ -1,0 +1,8 @@
+//! Grading: one submission in isolation (intake, compile, render every rubric scene, run the
+//! checks, name the mistake), a batch of them in worker processes, and the result model.
+//!
+//! Tests: `tests/grade.rs`.
+
+pub mod result;
+
+pub use result::{BatchResult, CheckResult, MistakeResult, SceneImages, Status, SubmissionResult};
