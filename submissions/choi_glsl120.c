@@ -1,5 +1,8 @@
-/* HW#22 by Choi: GLSL 1.20 (attribute/varying); normals transformed by the model matrix,
-   which is right for the uniform scale this program uses. */
+/* HW#22 by Choi: GLSL 1.20 (attribute/varying, gl_FragColor).
+   What is wrong (wrong_normal_matrix): the normal is transformed by the model matrix
+   uscale * utranslate instead of transpose(inverse(uscale * utranslate)) (inverse() is not in
+   GLSL 1.20). That is right only for a uniform scale, like the 0.01 this program uses; under a
+   non-uniform scale the normals tilt the wrong way and the diffuse shading is wrong. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <GL/glew.h>

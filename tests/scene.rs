@@ -85,6 +85,7 @@ fn the_builtin_rubric_has_the_lectures_scenes_and_the_extra_ones() {
         "ambient_1",
         "ambient_2",
         "ambient_3",
+        "ambient_colored",
         "diffuse",
         "diffuse_ambient_1",
         "diffuse_ambient_2",
@@ -102,6 +103,9 @@ fn the_builtin_rubric_has_the_lectures_scenes_and_the_extra_ones() {
     // Explicit matrices where the placement matters; fit everywhere else.
     assert_eq!(rubric.scene("off_center").unwrap().fit, None);
     assert_eq!(rubric.scene("diffuse").unwrap().fit, Some(shadegrade::scene::DEFAULT_FIT));
+    let ids: Vec<&str> = rubric.checks.iter().map(|check| check.id.as_str()).collect();
+    assert_eq!(ids, ["compile", "visibility", "ambient", "diffuse", "attenuation", "naturalness"]);
+    assert_eq!(rubric.max_score(), 20.0);
 }
 
 #[test]

@@ -29,3 +29,9 @@ mod fidelity;
 
 /// The two forms of the reference (wgpu f32, CPU f64) agree, on rubric and random scenes.
 mod reference;
+
+/// Grading one submission: checks, calibration against the mistake catalogue, statuses.
+mod grade;
+
+/// The example class in submissions/ gets its expected verdicts.
+mod class;

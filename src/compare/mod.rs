@@ -90,3 +90,16 @@ pub fn difference(
         n_differing,
     }
 }
+
+/// The FLIP error map as an 8-bit RGBA heat map (magma: black is no difference, yellow-white
+/// is the largest), and its mean.
+pub fn flip_heat_map(reference: &[u8], test: &[u8], width: u32, height: u32) -> (Vec<u8>, f64) {
+    let map = flip_map(reference, test, width, height);
+    let mean = map.iter().map(|&value| f64::from(value)).sum::<f64>() / map.len().max(1) as f64;
+    let colours = nv_flip::FlipImageFloat::with_data(width, height, &map)
+        .apply_color_lut(&nv_flip::magma_lut())
+        .to_vec();
+    let rgba =
+        colours.chunks_exact(3).flat_map(|pixel| [pixel[0], pixel[1], pixel[2], 255]).collect();
+    (rgba, mean)
+}

@@ -3,6 +3,8 @@
 //!
 //! Tests: `tests/grade.rs`.
 
+pub mod one;
 pub mod result;
 
+pub use one::{GradeError, GradeOptions, Grader};
 pub use result::{BatchResult, CheckResult, MistakeResult, SceneImages, Status, SubmissionResult};

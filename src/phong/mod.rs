@@ -36,6 +36,7 @@
 //! extreme scales and distances, and a pseudo-random sweep over valid scenes).
 
 mod check;
+pub mod mistakes;
 pub mod raster;
 
 use glam::{DMat3, DMat4, DVec3, DVec4};

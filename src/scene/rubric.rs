@@ -21,7 +21,27 @@ pub struct Rubric {
     pub name: String,
     pub title: String,
     pub scenes: Vec<Scene>,
+    pub checks: Vec<Check>,
 }
+
+/// A check of the rubric: which scenes it looks at and what it is worth. What a check does is
+/// code (`src/checks/`, one file per id); what it is worth and where it looks is data.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Check {
+    /// One of [`CHECK_IDS`].
+    pub id: String,
+    #[serde(default)]
+    pub title: String,
+    pub points: f64,
+    /// Names of the rubric's scenes this check looks at.
+    #[serde(default)]
+    pub scenes: Vec<String>,
+}
+
+/// The checks shadegrade knows how to run.
+pub const CHECK_IDS: &[&str] =
+    &["compile", "visibility", "ambient", "diffuse", "attenuation", "naturalness"];
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -31,6 +51,8 @@ struct RubricToml {
     title: String,
     #[serde(rename = "scene", default)]
     scenes: Vec<SceneToml>,
+    #[serde(rename = "check", default)]
+    checks: Vec<toml::Spanned<Check>>,
 }
 
 impl Rubric {
@@ -38,6 +60,11 @@ impl Rubric {
     pub fn builtin() -> Rubric {
         parse(Path::new("rubric/hw22.toml"), HW22)
             .expect("the built-in rubric is valid (tests/scene.rs checks it)")
+    }
+
+    /// The total of the checks' points.
+    pub fn max_score(&self) -> f64 {
+        self.checks.iter().map(|check| check.points).sum()
     }
 
     /// A scene by name.
@@ -77,5 +104,40 @@ fn parse_file(file: &SourceFile) -> Result<Rubric, SceneError> {
         }
         scenes.push(scene);
     }
-    Ok(Rubric { name: rubric.name, title: rubric.title, scenes })
+    let mut checks = Vec::new();
+    for spanned in rubric.checks {
+        let invalid = |message: String| {
+            let position = file.line_column(spanned.span().start);
+            SceneError::Invalid {
+                path: file.path.clone(),
+                line: position.line,
+                column: position.column,
+                message,
+            }
+        };
+        let check = spanned.get_ref().clone();
+        if !CHECK_IDS.contains(&check.id.as_str()) {
+            return Err(invalid(format!(
+                "unknown check `{}`; the checks are: {}",
+                check.id,
+                CHECK_IDS.join(", ")
+            )));
+        }
+        if !(check.points.is_finite() && check.points >= 0.0) {
+            return Err(invalid(format!(
+                "check `{}`: points must be a number of 0 or more",
+                check.id
+            )));
+        }
+        if let Some(missing) =
+            check.scenes.iter().find(|name| !scenes.iter().any(|scene| &scene.name == *name))
+        {
+            return Err(invalid(format!(
+                "check `{}` names scene `{missing}`, which the rubric does not define",
+                check.id
+            )));
+        }
+        checks.push(check);
+    }
+    Ok(Rubric { name: rubric.name, title: rubric.title, scenes, checks })
 }

@@ -1,0 +1,231 @@
+//! The checks of a rubric, one file per check id, and the diagnosis of the mistake. Checks look
+//! only at images (the student's, the reference's in both its per-vertex and per-fragment
+//! forms, and the catalogue's variants): they never touch wgpu, and they say why they fail in a
+//! sentence a student understands.
+//!
+//! # Calibration
+//!
+//! A scene "matches" when, over the pixels both images cover (one pixel away from silhouettes),
+//! the mean RGB difference is at most [`MAX_MEAN_STEP`] 8-bit steps and at most
+//! [`MAX_BAD_FRACTION`] of the pixels differ by more than [`BAD_STEP`] steps. Measured on
+//! lavapipe and on llvmpipe over GL (Mesa 22.3.6), see `tests/grade.rs`:
+//! - the reference against itself: 0 / 0; GPU against the f64 CPU reference: at most one step;
+//! - per-fragment shading against the per-vertex reference: mean up to about 2.4 steps on the
+//!   teapot, which is why a student is compared with both forms and the closer one counts;
+//! - every catalogue mistake fails the check it targets by a wide margin (the smallest, the
+//!   linear-for-quadratic attenuation formula, differs by a mean of 10+ steps in `quadratic`).
+//!
+//! Tests: `tests/grade.rs`.
+
+mod ambient;
+mod attenuation;
+mod diagnose;
+mod diffuse;
+mod naturalness;
+mod visibility;
+
+pub use diagnose::{Diagnosis, diagnose};
+
+use crate::grade::CheckResult;
+use crate::render::Frame;
+use crate::scene::Scene;
+use crate::scene::rubric::Check;
+
+/// The largest mean RGB difference, in 8-bit steps, for a scene to match.
+pub const MAX_MEAN_STEP: f64 = 4.0;
+/// A pixel differing by more than this many steps in some channel is a "bad" pixel.
+pub const BAD_STEP: u8 = 24;
+/// The largest fraction of bad pixels for a scene to match.
+pub const MAX_BAD_FRACTION: f64 = 0.02;
+
+/// One scene's images.
+pub struct SceneEvidence<'a> {
+    pub scene: &'a Scene,
+    pub student: &'a Frame,
+    /// The reference program, per vertex (the lecture's code) and per fragment.
+    pub reference: &'a Frame,
+    pub reference_per_fragment: &'a Frame,
+}
+
+/// Everything the checks look at for one submission.
+pub struct Evidence<'a> {
+    pub scenes: Vec<SceneEvidence<'a>>,
+    /// The student's shaders under the student's own light and material values, if the
+    /// program sets them.
+    pub own_values: Option<&'a Frame>,
+}
+
+impl<'a> Evidence<'a> {
+    fn scene(&self, name: &str) -> Option<&SceneEvidence<'a>> {
+        self.scenes.iter().find(|evidence| evidence.scene.name == name)
+    }
+
+    fn scenes_of(&self, check: &Check) -> Vec<&SceneEvidence<'a>> {
+        check.scenes.iter().filter_map(|name| self.scene(name)).collect()
+    }
+}
+
+/// How a student's image of a scene compares with a reference image.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Agreement {
+    /// Mean RGB difference in 8-bit steps over the pixels both cover (away from silhouettes).
+    pub mean_step: f64,
+    /// Fraction of those pixels that differ by more than [`BAD_STEP`] in some channel.
+    pub bad_fraction: f64,
+    /// Mean signed difference per channel (student minus reference), in steps.
+    pub channel_bias: [f64; 3],
+    /// Pixels compared.
+    pub n_pixels: usize,
+}
+
+impl Agreement {
+    pub fn matches(&self) -> bool {
+        self.n_pixels > 0
+            && self.mean_step <= MAX_MEAN_STEP
+            && self.bad_fraction <= MAX_BAD_FRACTION
+    }
+}
+
+/// Compares colours over the pixels both frames cover, one pixel away from either silhouette.
+pub fn agreement(student: &Frame, reference: &Frame) -> Agreement {
+    let edges = crate::compare::edge_mask(
+        &[&student.coverage, &reference.coverage],
+        student.width,
+        student.height,
+        1,
+    );
+    let mut sum = 0.0;
+    let mut bias = [0.0; 3];
+    let mut bad = 0usize;
+    let mut n_pixels = 0usize;
+    for (index, &near_edge) in edges.iter().enumerate() {
+        if !(student.coverage[index] && reference.coverage[index]) || near_edge {
+            continue;
+        }
+        n_pixels += 1;
+        let a = &student.rgba8[index * 4..index * 4 + 3];
+        let b = &reference.rgba8[index * 4..index * 4 + 3];
+        let mut worst = 0u8;
+        for channel in 0..3 {
+            let difference = f64::from(a[channel]) - f64::from(b[channel]);
+            sum += difference.abs();
+            bias[channel] += difference;
+            worst = worst.max(a[channel].abs_diff(b[channel]));
+        }
+        if worst > BAD_STEP {
+            bad += 1;
+        }
+    }
+    let n = n_pixels.max(1) as f64;
+    Agreement {
+        mean_step: sum / (3.0 * n),
+        bad_fraction: bad as f64 / n,
+        channel_bias: bias.map(|value| value / n),
+        n_pixels,
+    }
+}
+
+/// The student's agreement with the closer of the two reference forms.
+pub fn best_agreement(evidence: &SceneEvidence) -> Agreement {
+    let per_vertex = agreement(evidence.student, evidence.reference);
+    let per_fragment = agreement(evidence.student, evidence.reference_per_fragment);
+    if per_fragment.mean_step < per_vertex.mean_step { per_fragment } else { per_vertex }
+}
+
+/// Runs every check of the rubric except `compile` (which the grader decides before rendering).
+pub fn run(checks: &[Check], evidence: &Evidence) -> Vec<CheckResult> {
+    checks
+        .iter()
+        .filter(|check| check.id != "compile")
+        .map(|check| match check.id.as_str() {
+            "visibility" => visibility::check(check, evidence),
+            "ambient" => ambient::check(check, evidence),
+            "diffuse" => diffuse::check(check, evidence),
+            "attenuation" => attenuation::check(check, evidence),
+            "naturalness" => naturalness::check(check, evidence),
+            other => unreachable!("the rubric validates check ids, and `{other}` is not one"),
+        })
+        .collect()
+}
+
+/// A check's result from the scenes that passed: points in proportion, a message for the
+/// first failing scene.
+fn from_scenes(
+    check: &Check,
+    outcomes: &[(String, Result<(), String>)],
+    success: &str,
+) -> CheckResult {
+    let total = outcomes.len().max(1) as f64;
+    let passed = outcomes.iter().filter(|(_, outcome)| outcome.is_ok()).count() as f64;
+    let failures: Vec<String> =
+        outcomes.iter().filter_map(|(_, outcome)| outcome.as_ref().err().cloned()).collect();
+    let message = match failures.as_slice() {
+        [] => success.to_owned(),
+        [only] => only.clone(),
+        [first, rest @ ..] => format!("{first} (and {} more scene(s) like it)", rest.len()),
+    };
+    CheckResult {
+        id: check.id.clone(),
+        score: round_points(check.points * passed / total),
+        max_score: check.points,
+        passed: failures.is_empty() && !outcomes.is_empty(),
+        message,
+    }
+}
+
+/// Points are reported to two decimals, so that JSON and CSV show the same numbers.
+fn round_points(points: f64) -> f64 {
+    (points * 100.0).round() / 100.0
+}
+
+/// A scene as a student knows it: its name and what it is.
+fn scene_words(scene: &Scene) -> String {
+    if scene.description.is_empty() {
+        format!("scene `{}`", scene.name)
+    } else {
+        format!("scene `{}` ({})", scene.name, scene.description)
+    }
+}
+
+/// Why colours differ, in words: which channel, too bright or too dark.
+fn colour_words(agreement: &Agreement) -> String {
+    let names = ["red", "green", "blue"];
+    let (channel, bias) = agreement
+        .channel_bias
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+        .map_or((0, 0.0), |(channel, bias)| (channel, *bias));
+    let direction = if bias > 0.0 { "too bright" } else { "too dark" };
+    let spread = agreement.channel_bias.iter().map(|b| b.abs()).fold(0.0, f64::max)
+        - agreement.channel_bias.iter().map(|b| b.abs()).fold(f64::MAX, f64::min);
+    if spread > 4.0 {
+        format!("mostly {direction} in {} (by {:.0}/255 on average)", names[channel], bias.abs())
+    } else {
+        format!(
+            "{:.1}/255 off on average, {:.0}% of the pixels by more than {BAD_STEP}/255",
+            agreement.mean_step,
+            100.0 * agreement.bad_fraction
+        )
+    }
+}
+
+/// The outcome of a colour comparison in one scene.
+fn colour_outcome(evidence: &SceneEvidence, what: &str) -> Result<(), String> {
+    let agreement = best_agreement(evidence);
+    if agreement.n_pixels == 0 {
+        return Err(format!(
+            "in {}, the model does not cover the pixels the reference covers",
+            scene_words(evidence.scene)
+        ));
+    }
+    if agreement.matches() {
+        Ok(())
+    } else {
+        Err(format!(
+            "in {}, {what} differs from the reference: {}",
+            scene_words(evidence.scene),
+            colour_words(&agreement)
+        ))
+    }
+}

@@ -1,0 +1,191 @@
+//! `naturalness`: what "if the shading doesn't look natural" means, as four tests worth a
+//! quarter of the points each: no NaN or Inf anywhere (from the float image, before the 8-bit
+//! target hides it); smooth, not faceted; the lit side faces the light; and the student's own
+//! light and material values show the shading clearly (not nearly black, not blown out).
+
+use super::{Evidence, from_scenes, scene_words};
+use crate::grade::CheckResult;
+use crate::render::Frame;
+use crate::scene::rubric::Check;
+
+/// A student's step between neighbouring pixels counts as an edge above this many 8-bit steps.
+const EDGE_STEP: u8 = 2;
+/// Faceted: more than this fraction of neighbouring pairs are edges the reference lacks.
+/// Measured on the built-in teapot at 500x500 in `diffuse_ambient_1`: the reference forms and
+/// the per-fragment reference against each other 0.000; flat shading 0.016.
+const MAX_EXTRA_EDGES: f64 = 0.005;
+/// The least correlation between the student's brightness and the reference's, in the scene lit
+/// by a point light only. Measured: reference forms 0.99+; light_vector_reversed below 0.
+const MIN_LIGHT_CORRELATION: f64 = 0.5;
+/// Own values: nearly black is every channel under 0.05; blown out is every channel over 0.98.
+const DARK_LIMIT: u8 = 13;
+const BRIGHT_LIMIT: u8 = 250;
+/// The shading is "not clear" when more than this fraction of the model is nearly black or
+/// blown out, or when its brightness spans less than [`MIN_CONTRAST`] (5th to 95th percentile).
+/// The lecture's own example values give 0% dark, under 20% blown out and a span of 0.5 or more.
+const MAX_LOST_FRACTION: f64 = 0.6;
+const MIN_CONTRAST: f64 = 0.1;
+
+fn finite(evidence: &Evidence) -> Result<(), String> {
+    for scene in &evidence.scenes {
+        let frame = scene.student;
+        let bad = (0..frame.color.len())
+            .filter(|&index| {
+                frame.coverage[index]
+                    && frame.color[index][..3].iter().any(|value| !value.is_finite())
+            })
+            .count();
+        if bad > 0 {
+            return Err(format!(
+                "in {}, {bad} pixel(s) are NaN or infinite: some computation divides by zero or normalizes a zero vector",
+                scene_words(scene.scene)
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The fraction of neighbouring pixel pairs (covered in both images) where the student's image
+/// steps by more than [`EDGE_STEP`] while the reference's changes by at most one step: edges
+/// the student has and the smooth reference does not, as triangle borders under flat shading.
+pub fn extra_edges(student: &Frame, reference: &Frame) -> f64 {
+    let (width, height) = (student.width as usize, student.height as usize);
+    let (mut extra, mut pairs) = (0usize, 0usize);
+    let step = |frame: &Frame, a: usize, b: usize| -> u8 {
+        (0..3).map(|c| frame.rgba8[a * 4 + c].abs_diff(frame.rgba8[b * 4 + c])).max().unwrap_or(0)
+    };
+    for y in 0..height {
+        for x in 0..width {
+            let here = y * width + x;
+            for there in [(x + 1 < width).then(|| here + 1), (y + 1 < height).then(|| here + width)]
+                .into_iter()
+                .flatten()
+            {
+                let covered = student.coverage[here]
+                    && student.coverage[there]
+                    && reference.coverage[here]
+                    && reference.coverage[there];
+                if !covered {
+                    continue;
+                }
+                pairs += 1;
+                if step(student, here, there) > EDGE_STEP && step(reference, here, there) <= 1 {
+                    extra += 1;
+                }
+            }
+        }
+    }
+    extra as f64 / pairs.max(1) as f64
+}
+
+fn smooth(evidence: &Evidence, scene_name: Option<&String>) -> Result<(), String> {
+    let Some(scene) = scene_name.and_then(|name| evidence.scene(name)) else { return Ok(()) };
+    let extra = extra_edges(scene.student, scene.reference)
+        .min(extra_edges(scene.student, scene.reference_per_fragment));
+    if extra > MAX_EXTRA_EDGES {
+        Err(format!(
+            "in {}, the shading steps between neighbouring pixels where the reference is smooth ({:.1}% of \
+             them): the teapot looks faceted; let the vertex colours be interpolated smoothly",
+            scene_words(scene.scene),
+            100.0 * extra
+        ))
+    } else {
+        Ok(())
+    }
+}
+
+fn luminance(frame: &Frame, index: usize) -> f64 {
+    let pixel = &frame.rgba8[index * 4..index * 4 + 3];
+    (0.2126 * f64::from(pixel[0]) + 0.7152 * f64::from(pixel[1]) + 0.0722 * f64::from(pixel[2]))
+        / 255.0
+}
+
+fn correlation(a: &Frame, b: &Frame) -> Option<f64> {
+    let indices: Vec<usize> =
+        (0..a.coverage.len()).filter(|&i| a.coverage[i] && b.coverage[i]).collect();
+    if indices.len() < 100 {
+        return None;
+    }
+    let n = indices.len() as f64;
+    let (mean_a, mean_b) = (
+        indices.iter().map(|&i| luminance(a, i)).sum::<f64>() / n,
+        indices.iter().map(|&i| luminance(b, i)).sum::<f64>() / n,
+    );
+    let (mut covariance, mut variance_a, mut variance_b) = (0.0, 0.0, 0.0);
+    for &i in &indices {
+        let (da, db) = (luminance(a, i) - mean_a, luminance(b, i) - mean_b);
+        covariance += da * db;
+        variance_a += da * da;
+        variance_b += db * db;
+    }
+    if variance_a < 1e-12 || variance_b < 1e-12 {
+        return Some(0.0);
+    }
+    Some(covariance / (variance_a * variance_b).sqrt())
+}
+
+fn lit_side(evidence: &Evidence, scene_name: Option<&String>) -> Result<(), String> {
+    let Some(scene) = scene_name.and_then(|name| evidence.scene(name)) else { return Ok(()) };
+    match correlation(scene.student, scene.reference) {
+        Some(value) if value < MIN_LIGHT_CORRELATION => Err(format!(
+            "in {}, the bright side of the teapot is not the side that faces the light (brightness \
+             correlates {value:.2} with the reference's): l must point from the surface to the light",
+            scene_words(scene.scene)
+        )),
+        _ => Ok(()),
+    }
+}
+
+fn own_values(frame: Option<&Frame>) -> Result<(), String> {
+    let Some(frame) = frame else { return Ok(()) };
+    let covered: Vec<usize> = (0..frame.coverage.len()).filter(|&i| frame.coverage[i]).collect();
+    if covered.is_empty() {
+        return Err("with your own light and material values, nothing is drawn".to_owned());
+    }
+    let n = covered.len() as f64;
+    let pixel = |i: usize| &frame.rgba8[i * 4..i * 4 + 3];
+    let dark =
+        covered.iter().filter(|&&i| pixel(i).iter().all(|&c| c < DARK_LIMIT)).count() as f64 / n;
+    let bright =
+        covered.iter().filter(|&&i| pixel(i).iter().all(|&c| c > BRIGHT_LIMIT)).count() as f64 / n;
+    let mut levels: Vec<f64> = covered.iter().map(|&i| luminance(frame, i)).collect();
+    levels.sort_by(f64::total_cmp);
+    let percentile = |p: f64| levels[((levels.len() - 1) as f64 * p) as usize];
+    let contrast = percentile(0.95) - percentile(0.05);
+    if dark > MAX_LOST_FRACTION {
+        Err(format!(
+            "with your own light and material values, {:.0}% of the teapot is nearly black: choose brighter \
+             light or material values so the shading shows clearly",
+            100.0 * dark
+        ))
+    } else if bright > MAX_LOST_FRACTION {
+        Err(format!(
+            "with your own light and material values, {:.0}% of the teapot is blown out to white: lower the \
+             light or material values so the shading shows clearly",
+            100.0 * bright
+        ))
+    } else if contrast < MIN_CONTRAST {
+        Err(format!(
+            "with your own light and material values, the shading barely varies across the teapot (a \
+             brightness span of {contrast:.2}): move the light or raise the diffuse term so it shows"
+        ))
+    } else {
+        Ok(())
+    }
+}
+
+pub fn check(check: &Check, evidence: &Evidence) -> CheckResult {
+    let outcomes = vec![
+        ("finite".to_owned(), finite(evidence)),
+        ("smooth".to_owned(), smooth(evidence, check.scenes.first())),
+        ("lit side".to_owned(), lit_side(evidence, check.scenes.get(1))),
+        ("own values".to_owned(), own_values(evidence.own_values)),
+    ];
+    let success = if evidence.own_values.is_some() {
+        "the shading looks natural: finite, smooth, lit from the light's side, and your own values show it clearly"
+    } else {
+        "the shading looks natural: finite, smooth and lit from the light's side (your program's own \
+         light and material values were not found, so they were not checked)"
+    };
+    from_scenes(check, &outcomes, success)
+}

@@ -1,0 +1,56 @@
+//! `visibility`: the whole model is in the window, where the reference puts it. Looks at
+//! coverage only, never colour: the silhouette against the reference's, and the window border
+//! for clipping.
+
+use super::{Evidence, from_scenes, scene_words};
+use crate::grade::CheckResult;
+use crate::render::Frame;
+use crate::scene::rubric::Check;
+
+/// The least overlap (intersection over union of the silhouettes) that counts as "where the
+/// reference puts it". Measured: the reference in both forms and every correct variant 1.000;
+/// transform_order 0.0 to 0.3 in the rubric's visibility scenes.
+pub const MIN_OVERLAP: f64 = 0.97;
+
+fn touches_border(frame: &Frame) -> bool {
+    let (width, height) = (frame.width as usize, frame.height as usize);
+    (0..width).any(|x| frame.coverage[x] || frame.coverage[(height - 1) * width + x])
+        || (0..height).any(|y| frame.coverage[y * width] || frame.coverage[y * width + width - 1])
+}
+
+pub fn check(check: &Check, evidence: &Evidence) -> CheckResult {
+    let outcomes: Vec<_> = evidence
+        .scenes_of(check)
+        .into_iter()
+        .map(|scene| {
+            let (student, reference) = (scene.student, scene.reference);
+            let both = student.coverage.iter().zip(&reference.coverage).filter(|(a, b)| **a && **b).count();
+            let either = student.coverage.iter().zip(&reference.coverage).filter(|(a, b)| **a || **b).count();
+            let overlap = both as f64 / either.max(1) as f64;
+            let outcome = if student.n_covered() == 0 {
+                Err(format!("in {}, nothing is drawn: the model is outside the window or has no area", scene_words(scene.scene)))
+            } else if touches_border(student) && !touches_border(reference) {
+                Err(format!(
+                    "in {}, the model reaches the window border, so part of it is cut off; \
+                     the entire model must be shown (check the order uscale * utranslate * aPosition)",
+                    scene_words(scene.scene)
+                ))
+            } else if overlap < MIN_OVERLAP {
+                Err(format!(
+                    "in {}, the model is not where the reference draws it (the silhouettes overlap {:.0}%): \
+                     check the transform uscale * utranslate * aPosition",
+                    scene_words(scene.scene),
+                    100.0 * overlap
+                ))
+            } else {
+                Ok(())
+            };
+            (scene.scene.name.clone(), outcome)
+        })
+        .collect();
+    from_scenes(
+        check,
+        &outcomes,
+        "the whole model is shown, in the same place and size as the reference's",
+    )
+}

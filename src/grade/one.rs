@@ -1,0 +1,540 @@
+//! One submission, graded in this process: intake, compile, render every rubric scene with the
+//! student's shaders, run the checks against the reference, name the mistake, write images.
+//!
+//! A [`Grader`] holds what every submission shares (the wgpu device, the reference's images of
+//! each scene, the catalogue variants' images once diagnosis first needs them) and is made once
+//! per process, so that start-up costs are paid once per worker, not once per student.
+//! Tests: `tests/grade.rs`.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use super::result::{
+    CheckResult, DiagnosticResult, MistakeResult, SceneImages, Status, SubmissionResult,
+};
+use crate::checks::{self, Diagnosis, Evidence, SceneEvidence};
+use crate::diag::{self, Diagnostic, Severity};
+use crate::model::Mesh;
+use crate::phong::mistakes::{self, Mistake};
+use crate::render::{Frame, PipelineOptions, RenderError, RenderInput, Renderer};
+use crate::scene::Scene;
+use crate::scene::rubric::Rubric;
+use crate::{glsl, intake, reference};
+
+/// What grading needs to know besides the submission.
+#[derive(Debug, Clone)]
+pub struct GradeOptions {
+    pub rubric: Rubric,
+    /// Where to write this submission's images (`OUT/<id>/`), if anywhere.
+    pub out_dir: Option<PathBuf>,
+    /// The vertex and fragment shaders to grade, by name, when a program has several.
+    pub vertex_name: Option<String>,
+    pub fragment_name: Option<String>,
+    /// Samples per pixel for the 8-bit images (1, or 4 for MSAA).
+    pub samples: u32,
+}
+
+impl GradeOptions {
+    pub fn new(rubric: Rubric) -> GradeOptions {
+        GradeOptions { rubric, out_dir: None, vertex_name: None, fragment_name: None, samples: 1 }
+    }
+}
+
+/// Why grading cannot start at all (the tool cannot run, not a student's fault).
+#[derive(Debug, thiserror::Error)]
+pub enum GradeError {
+    /// No adapter, or the reference does not render.
+    #[error(transparent)]
+    Render(#[from] RenderError),
+    /// A rubric scene's model cannot be read.
+    #[error(transparent)]
+    Model(#[from] crate::model::ModelError),
+    /// A rubric scene is undefined for the reference (a zero attenuation denominator, ...).
+    #[error("rubric scene {scene}: {error}")]
+    Undefined { scene: String, error: crate::phong::UndefinedScene },
+}
+
+/// One rubric scene, ready to render: its mesh and its uniform values.
+struct PreparedScene {
+    scene: Scene,
+    mesh: Mesh,
+    uniforms: BTreeMap<String, Vec<f32>>,
+}
+
+/// What every submission graded in one process shares.
+pub struct Grader {
+    pub options: GradeOptions,
+    renderer: Renderer,
+    scenes: Vec<PreparedScene>,
+    reference: Vec<Frame>,
+    reference_per_fragment: Vec<Frame>,
+    /// The catalogue variants' images per scene, rendered the first time diagnosis needs them.
+    variants: Option<Vec<(&'static Mistake, Vec<Frame>)>>,
+}
+
+fn to_f32(values: BTreeMap<String, Vec<f64>>) -> BTreeMap<String, Vec<f32>> {
+    values
+        .into_iter()
+        .map(|(name, values)| (name, values.into_iter().map(|value| value as f32).collect()))
+        .collect()
+}
+
+impl Grader {
+    /// Creates the device, prepares the rubric's scenes and renders the reference under each.
+    pub fn new(options: GradeOptions) -> Result<Grader, GradeError> {
+        let renderer = Renderer::new()?;
+        let mut scenes = Vec::new();
+        for scene in &options.rubric.scenes {
+            let mesh = scene.load_model()?;
+            scene
+                .check_defined(&mesh)
+                .map_err(|error| GradeError::Undefined { scene: scene.name.clone(), error })?;
+            let uniforms = to_f32(scene.uniforms_for(&mesh));
+            scenes.push(PreparedScene { scene: scene.clone(), mesh, uniforms });
+        }
+        let mut grader = Grader {
+            options,
+            renderer,
+            scenes,
+            reference: Vec::new(),
+            reference_per_fragment: Vec::new(),
+            variants: None,
+        };
+        grader.reference = grader.render_reference_program(&reference::submission())?;
+        grader.reference_per_fragment =
+            grader.render_reference_program(&reference::per_fragment_submission())?;
+        Ok(grader)
+    }
+
+    /// The adapter that renders, as `llvmpipe (...) via Vulkan (...)`.
+    pub fn renderer_description(&self) -> String {
+        self.renderer.description()
+    }
+
+    pub fn max_score(&self) -> f64 {
+        self.options.rubric.max_score()
+    }
+
+    fn render_reference_program(
+        &self,
+        submission: &intake::Submission,
+    ) -> Result<Vec<Frame>, RenderError> {
+        let pair = intake::pick_pair(submission, None, None)
+            .expect("the reference has one vertex and one fragment shader");
+        let program = glsl::compile_program(submission, pair.vertex, pair.fragment);
+        let pipeline = self.renderer.pipeline(&program, &self.pipeline_options())?;
+        self.scenes
+            .iter()
+            .map(|prepared| self.render(&pipeline, prepared, &prepared.uniforms))
+            .collect()
+    }
+
+    fn pipeline_options(&self) -> PipelineOptions {
+        PipelineOptions { samples: self.options.samples, ..PipelineOptions::default() }
+    }
+
+    fn render(
+        &self,
+        pipeline: &crate::render::Pipeline,
+        prepared: &PreparedScene,
+        uniforms: &BTreeMap<String, Vec<f32>>,
+    ) -> Result<Frame, RenderError> {
+        let input = RenderInput {
+            mesh: (&prepared.mesh).into(),
+            uniforms,
+            resolution: prepared.scene.resolution,
+            background: prepared.scene.background.map(|value| value as f32),
+        };
+        self.renderer.render(pipeline, &input)
+    }
+
+    /// Renders a student's scene, giving a uniform the student declared smaller than the scene's
+    /// value (`uniform vec3 light_position;`) the first components, as a note says.
+    fn render_student(
+        &self,
+        pipeline: &crate::render::Pipeline,
+        prepared: &PreparedScene,
+        uniforms: &BTreeMap<String, Vec<f32>>,
+        notes: &mut Vec<String>,
+    ) -> Result<Frame, RenderError> {
+        let mut uniforms = uniforms.clone();
+        loop {
+            match self.render(pipeline, prepared, &uniforms) {
+                Err(RenderError::UniformLength { name, glsl_type, expected, given })
+                    if expected < given =>
+                {
+                    let note = format!(
+                        "uniform `{name}` is `{glsl_type}` in your shader, so it gets the first {expected} of the scene's {given} numbers"
+                    );
+                    if !notes.contains(&note) {
+                        notes.push(note);
+                    }
+                    if let Some(values) = uniforms.get_mut(&name) {
+                        values.truncate(expected);
+                    }
+                }
+                result => return result,
+            }
+        }
+    }
+
+    /// Renders the catalogue's variants, once per process.
+    fn variants(&mut self) {
+        if self.variants.is_none() {
+            let mut variants = Vec::new();
+            for mistake in mistakes::CATALOGUE {
+                let (vertex, fragment) = mistake.shaders();
+                let submission =
+                    reference::from_shaders(&format!("mistake/{}", mistake.id), &vertex, &fragment);
+                // A variant that cannot render is left out of diagnosis rather than stopping it.
+                if let Ok(frames) = self.render_reference_program(&submission) {
+                    variants.push((mistake, frames));
+                }
+            }
+            self.variants = Some(variants);
+        }
+    }
+
+    /// Grades one submission. Never panics on student input and never fails: a broken
+    /// submission is a result with a status.
+    pub fn grade(&mut self, id: &str, path: &Path) -> SubmissionResult {
+        let started = Instant::now();
+        let mut result = SubmissionResult {
+            id: id.to_owned(),
+            path: path.to_owned(),
+            status: Status::Graded,
+            score: 0.0,
+            max_score: self.max_score(),
+            checks: Vec::new(),
+            mistakes: Vec::new(),
+            diagnostics: Vec::new(),
+            images: Vec::new(),
+            pair: String::new(),
+            seconds: 0.0,
+        };
+        self.grade_into(path, &mut result);
+        result.score = checks_round(result.checks.iter().map(|check| check.score).sum());
+        result.seconds = started.elapsed().as_secs_f64();
+        result
+    }
+
+    fn zero_checks(&self, result: &mut SubmissionResult, message: &str) {
+        for check in &self.options.rubric.checks {
+            let message = if check.id == "compile" {
+                message.to_owned()
+            } else {
+                "not checked: nothing could be rendered".to_owned()
+            };
+            result.checks.push(CheckResult {
+                id: check.id.clone(),
+                score: 0.0,
+                max_score: check.points,
+                passed: false,
+                message,
+            });
+        }
+    }
+
+    fn grade_into(&mut self, path: &Path, result: &mut SubmissionResult) {
+        let submission = match intake::load(path) {
+            Ok(submission) => submission,
+            Err(error) => {
+                result.status = Status::InvalidInput;
+                self.zero_checks(result, &error.to_string());
+                return;
+            }
+        };
+        result.diagnostics = diagnostics(&submission.diagnostics, &submission.files);
+        let pair = match intake::pick_pair(
+            &submission,
+            self.options.vertex_name.as_deref(),
+            self.options.fragment_name.as_deref(),
+        ) {
+            Ok(pair) => pair,
+            Err(error) => {
+                result.status = Status::NoShaders;
+                self.zero_checks(
+                    result,
+                    &format!("no vertex and fragment shader pair was found: {error}"),
+                );
+                return;
+            }
+        };
+        result.pair = pair.reason.clone();
+        let program = glsl::compile_program(&submission, pair.vertex, pair.fragment);
+        result.diagnostics.extend(diagnostics(&program.diagnostics, &submission.files));
+        if !program.linked() {
+            result.status = Status::CompileError;
+            let errors = program.diagnostics.iter().filter(|d| d.is_error()).count();
+            self.zero_checks(
+                result,
+                &format!("the shaders do not compile and link: {errors} error(s), each shown below at its line"),
+            );
+            return;
+        }
+        let pipeline = match self.renderer.pipeline(&program, &self.pipeline_options()) {
+            Ok(pipeline) => pipeline,
+            Err(error) => {
+                result.status = Status::CompileError;
+                self.zero_checks(
+                    result,
+                    &format!("the shaders compile but cannot be drawn: {error}"),
+                );
+                return;
+            }
+        };
+        let mut notes = Vec::new();
+        for name in pipeline.unbound_attributes() {
+            notes.push(format!(
+                "attribute `{name}` is neither a position nor a normal, so it reads (0, 0, 0, 1)"
+            ));
+        }
+        let mut frames = Vec::new();
+        for prepared in &self.scenes {
+            match self.render_student(&pipeline, prepared, &prepared.uniforms, &mut notes) {
+                Ok(frame) => frames.push(frame),
+                Err(error) => {
+                    result.status = Status::CompileError;
+                    self.zero_checks(
+                        result,
+                        &format!(
+                            "scene {} cannot be drawn with these shaders: {error}",
+                            prepared.scene.name
+                        ),
+                    );
+                    return;
+                }
+            }
+        }
+        if let Some(frame) = frames.first() {
+            for name in &frame.unset_uniforms {
+                if !["uscale", "utranslate"].contains(&name.as_str()) {
+                    notes.push(format!("uniform `{name}` is not set by the rubric's scenes, so it is zero (or its initializer)"));
+                }
+            }
+        }
+        let own_values = self.render_own_values(&submission, &pipeline, &mut notes);
+
+        let compile = self.options.rubric.checks.iter().find(|check| check.id == "compile");
+        if let Some(check) = compile {
+            result.checks.push(CheckResult {
+                id: check.id.clone(),
+                score: check.points,
+                max_score: check.points,
+                passed: true,
+                message: "both shaders were found, compile and link".to_owned(),
+            });
+        }
+        let evidence = Evidence {
+            scenes: self
+                .scenes
+                .iter()
+                .enumerate()
+                .map(|(index, prepared)| SceneEvidence {
+                    scene: &prepared.scene,
+                    student: &frames[index],
+                    reference: &self.reference[index],
+                    reference_per_fragment: &self.reference_per_fragment[index],
+                })
+                .collect(),
+            own_values: own_values.as_ref(),
+        };
+        let mut checks = checks::run(&self.options.rubric.checks, &evidence);
+        drop(evidence);
+
+        // Diagnosis, when a check of the formula fails.
+        let formula_failed = checks.iter().any(|check| !check.passed && check.id != "naturalness")
+            || checks.iter().any(|check| {
+                !check.passed
+                    && check.id == "naturalness"
+                    && !check.message.contains("your own light")
+            });
+        let non_finite = checks.iter().any(|check| check.message.contains("NaN or infinite"));
+        if non_finite {
+            result.mistakes.push(MistakeResult {
+                id: "nan_output".to_owned(),
+                message: mistakes::message_of("nan_output").unwrap_or_default().to_owned(),
+            });
+        } else if formula_failed {
+            self.variants();
+            let student: Vec<&Frame> = frames.iter().collect();
+            let reference: Vec<&Frame> = self.reference.iter().collect();
+            let variants: Vec<(&'static Mistake, Vec<&Frame>)> = self
+                .variants
+                .iter()
+                .flatten()
+                .map(|(mistake, frames)| (*mistake, frames.iter().collect()))
+                .collect();
+            match checks::diagnose(&student, &reference, &variants) {
+                Diagnosis::Mistake(mistake) => result.mistakes.push(MistakeResult {
+                    id: mistake.id.to_owned(),
+                    message: mistake.message.to_owned(),
+                }),
+                Diagnosis::Unexplained => {
+                    if let Some(check) = checks.iter_mut().find(|check| !check.passed) {
+                        check.message.push_str(
+                            "; no single common mistake explains your images: compare them with the reference's",
+                        );
+                    }
+                }
+            }
+        }
+        result.checks.extend(checks);
+        for note in notes {
+            result.diagnostics.push(DiagnosticResult {
+                severity: Severity::Note,
+                file: String::new(),
+                line: 0,
+                column: 0,
+                message: note,
+                rendered: String::new(),
+            });
+        }
+        if let Some(out) = self.options.out_dir.clone() {
+            result.images =
+                self.write_images(&out, &frames, own_values.as_ref(), &mut result.diagnostics);
+        }
+    }
+
+    /// The student's shaders under the student's own light and material values (the program's
+    /// `glUniform*` calls), on the built-in teapot, fitted unless the program sets uscale and
+    /// utranslate itself. `None` when the program sets no lighting value.
+    fn render_own_values(
+        &self,
+        submission: &intake::Submission,
+        pipeline: &crate::render::Pipeline,
+        notes: &mut Vec<String>,
+    ) -> Option<Frame> {
+        let lighting_names = [
+            "light_position",
+            "light_ambient",
+            "light_diffuse",
+            "light_att",
+            "material_ambient",
+            "material_diffuse",
+        ];
+        if !submission.values.iter().any(|value| lighting_names.contains(&value.name.as_str())) {
+            return None;
+        }
+        let template = self.scenes.first()?;
+        let mut scene = template.scene.clone();
+        scene.name = "own_values".to_owned();
+        scene.description = "your program's own light and material values".to_owned();
+        scene.uniforms = submission
+            .values
+            .iter()
+            .map(|value| (value.name.clone(), value.values.clone()))
+            .collect();
+        let has_transform =
+            scene.uniforms.contains_key("uscale") || scene.uniforms.contains_key("utranslate");
+        scene.fit = if has_transform { None } else { Some(crate::scene::DEFAULT_FIT) };
+        let mesh = crate::model::builtin_teapot();
+        let uniforms = to_f32(scene.uniforms_for(&mesh));
+        let prepared = PreparedScene { scene, mesh, uniforms };
+        self.render_student(pipeline, &prepared, &prepared.uniforms, notes).ok()
+    }
+
+    /// Writes each scene's student, reference and difference images into `out`.
+    fn write_images(
+        &self,
+        out: &Path,
+        frames: &[Frame],
+        own_values: Option<&Frame>,
+        diagnostics: &mut Vec<DiagnosticResult>,
+    ) -> Vec<SceneImages> {
+        let mut images = Vec::new();
+        if let Err(error) = std::fs::create_dir_all(out) {
+            diagnostics.push(note(format!(
+                "images were not written: cannot create {}: {error}",
+                out.display()
+            )));
+            return images;
+        }
+        let save = |name: &str, frame_rgba: &[u8], width: u32, height: u32| -> Result<(), String> {
+            let path = out.join(name);
+            let temporary = out.join(format!(".{name}.tmp"));
+            image::save_buffer_with_format(
+                &temporary,
+                frame_rgba,
+                width,
+                height,
+                image::ExtendedColorType::Rgba8,
+                image::ImageFormat::Png,
+            )
+            .and_then(|()| std::fs::rename(&temporary, &path).map_err(image::ImageError::IoError))
+            .map_err(|error| format!("cannot write {}: {error}", path.display()))
+        };
+        for ((prepared, student), reference) in self.scenes.iter().zip(frames).zip(&self.reference)
+        {
+            let name = &prepared.scene.name;
+            let (heat_map, flip_mean) = crate::compare::flip_heat_map(
+                &reference.rgba8,
+                &student.rgba8,
+                student.width,
+                student.height,
+            );
+            let files = [
+                (format!("{name}-student.png"), &student.rgba8),
+                (format!("{name}-reference.png"), &reference.rgba8),
+                (format!("{name}-difference.png"), &heat_map),
+            ];
+            let mut written = true;
+            for (file, rgba) in &files {
+                if let Err(message) = save(file, rgba, student.width, student.height) {
+                    diagnostics.push(note(message));
+                    written = false;
+                }
+            }
+            if written {
+                images.push(SceneImages {
+                    scene: name.clone(),
+                    student: files[0].0.clone(),
+                    reference: files[1].0.clone(),
+                    difference: files[2].0.clone(),
+                    flip_mean,
+                });
+            }
+        }
+        if let Some(frame) = own_values
+            && let Err(message) =
+                save("own_values-student.png", &frame.rgba8, frame.width, frame.height)
+        {
+            diagnostics.push(note(message));
+        }
+        images
+    }
+}
+
+fn note(message: String) -> DiagnosticResult {
+    DiagnosticResult {
+        severity: Severity::Note,
+        file: String::new(),
+        line: 0,
+        column: 0,
+        message,
+        rendered: String::new(),
+    }
+}
+
+/// Scores to two decimals, as the checks report them.
+fn checks_round(score: f64) -> f64 {
+    (score * 100.0).round() / 100.0
+}
+
+/// Diagnostics as JSON shows them, each also rendered with the student's source line.
+fn diagnostics(list: &[Diagnostic], files: &[crate::source::SourceFile]) -> Vec<DiagnosticResult> {
+    list.iter()
+        .map(|diagnostic| DiagnosticResult {
+            severity: diagnostic.severity,
+            file: diagnostic
+                .file
+                .as_ref()
+                .map_or_else(String::new, |path| path.display().to_string()),
+            line: diagnostic.line,
+            column: diagnostic.column,
+            message: diagnostic.message.clone(),
+            rendered: diag::render(std::slice::from_ref(diagnostic), files, false),
+        })
+        .collect()
+}
