@@ -107,3 +107,28 @@ fn broken_input_is_a_status_not_a_failure() {
     assert_eq!((diagnostic.line, diagnostic.column), (32, 6));
     assert!(diagnostic.rendered.contains("float denom"), "{}", diagnostic.rendered);
 }
+
+#[test]
+fn grading_is_deterministic_but_for_the_time_taken() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("submissions/lim_no_diffuse_clamp.c");
+    let mut first = grade("lim", &path);
+    let mut second = grade("lim", &path);
+    first.seconds = 0.0;
+    second.seconds = 0.0;
+    assert_eq!(serde_json::to_string(&first).unwrap(), serde_json::to_string(&second).unwrap());
+}
+
+#[test]
+fn garbage_and_empty_input_are_statuses() {
+    let folder = Path::new(env!("CARGO_TARGET_TMPDIR")).join("grade").join("garbage");
+    std::fs::create_dir_all(&folder).unwrap();
+    let bytes: Vec<u8> = (0..4096u32).map(|i| (i.wrapping_mul(2654435761) >> 13) as u8).collect();
+    std::fs::write(folder.join("main.c"), bytes).unwrap();
+    let result = grade("garbage", &folder);
+    assert_eq!(result.status, Status::NoShaders, "{}", summary(&result));
+    assert_eq!(result.checks.len(), 6);
+    assert!(result.checks.iter().all(|check| check.score == 0.0));
+    let empty = Path::new(env!("CARGO_TARGET_TMPDIR")).join("grade").join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    assert_eq!(grade("empty", &empty).status, Status::NoShaders);
+}

@@ -33,5 +33,8 @@ mod reference;
 /// Grading one submission: checks, calibration against the mistake catalogue, statuses.
 mod grade;
 
+/// The report writers: results.json, grades.csv, Gradescope, feedback, report.html (and Chromium).
+mod report;
+
 /// The example class in submissions/ gets its expected verdicts.
 mod class;

@@ -56,10 +56,26 @@ pub enum GradeError {
 }
 
 /// One rubric scene, ready to render: its mesh and its uniform values.
-struct PreparedScene {
-    scene: Scene,
-    mesh: Mesh,
-    uniforms: BTreeMap<String, Vec<f32>>,
+pub struct PreparedScene {
+    pub scene: Scene,
+    pub mesh: Mesh,
+    /// The scene's uniforms with `fit` applied, as the renderer takes them.
+    pub uniforms: BTreeMap<String, Vec<f32>>,
+}
+
+/// Where the time of the last graded submission went, in seconds (for `bench`; not part of
+/// the result, which stays the same from run to run).
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct StageTimes {
+    pub intake: f64,
+    pub compile: f64,
+    pub pipeline: f64,
+    /// Drawing and reading back every scene (wgpu does both in one submission).
+    pub render: f64,
+    /// The checks and diagnosis (image comparisons, and the variants' renders the first time).
+    pub checks: f64,
+    /// Writing PNGs and FLIP heat maps, when an output folder is given.
+    pub images: f64,
 }
 
 /// What every submission graded in one process shares.
@@ -71,6 +87,9 @@ pub struct Grader {
     reference_per_fragment: Vec<Frame>,
     /// The catalogue variants' images per scene, rendered the first time diagnosis needs them.
     variants: Option<Vec<(&'static Mistake, Vec<Frame>)>>,
+    times: StageTimes,
+    /// The student's images of the last graded submission, one per scene.
+    last_frames: Vec<Frame>,
 }
 
 fn to_f32(values: BTreeMap<String, Vec<f64>>) -> BTreeMap<String, Vec<f32>> {
@@ -100,6 +119,8 @@ impl Grader {
             reference: Vec::new(),
             reference_per_fragment: Vec::new(),
             variants: None,
+            times: StageTimes::default(),
+            last_frames: Vec::new(),
         };
         grader.reference = grader.render_reference_program(&reference::submission())?;
         grader.reference_per_fragment =
@@ -114,6 +135,32 @@ impl Grader {
 
     pub fn max_score(&self) -> f64 {
         self.options.rubric.max_score()
+    }
+
+    /// The device everything renders with.
+    pub fn renderer(&self) -> &Renderer {
+        &self.renderer
+    }
+
+    /// The rubric's scenes, ready to render, in rubric order.
+    pub fn scenes(&self) -> &[PreparedScene] {
+        &self.scenes
+    }
+
+    /// The reference's images of each scene (per vertex, the lecture's program).
+    pub fn reference_frames(&self) -> &[Frame] {
+        &self.reference
+    }
+
+    /// The student's images of each scene from the last [`Grader::grade`] (empty when it did
+    /// not get as far as rendering).
+    pub fn last_frames(&self) -> &[Frame] {
+        &self.last_frames
+    }
+
+    /// Where the time of the last [`Grader::grade`] went.
+    pub fn last_stage_times(&self) -> StageTimes {
+        self.times
     }
 
     fn render_reference_program(
@@ -237,7 +284,17 @@ impl Grader {
     }
 
     fn grade_into(&mut self, path: &Path, result: &mut SubmissionResult) {
-        let submission = match intake::load(path) {
+        self.times = StageTimes::default();
+        self.last_frames.clear();
+        let mut clock = Instant::now();
+        let mut lap = move || {
+            let seconds = clock.elapsed().as_secs_f64();
+            clock = Instant::now();
+            seconds
+        };
+        let loaded = intake::load(path);
+        self.times.intake = lap();
+        let submission = match loaded {
             Ok(submission) => submission,
             Err(error) => {
                 result.status = Status::InvalidInput;
@@ -263,6 +320,7 @@ impl Grader {
         };
         result.pair = pair.reason.clone();
         let program = glsl::compile_program(&submission, pair.vertex, pair.fragment);
+        self.times.compile = lap();
         result.diagnostics.extend(diagnostics(&program.diagnostics, &submission.files));
         if !program.linked() {
             result.status = Status::CompileError;
@@ -273,7 +331,9 @@ impl Grader {
             );
             return;
         }
-        let pipeline = match self.renderer.pipeline(&program, &self.pipeline_options()) {
+        let pipeline = self.renderer.pipeline(&program, &self.pipeline_options());
+        self.times.pipeline = lap();
+        let pipeline = match pipeline {
             Ok(pipeline) => pipeline,
             Err(error) => {
                 result.status = Status::CompileError;
@@ -315,6 +375,7 @@ impl Grader {
             }
         }
         let own_values = self.render_own_values(&submission, &pipeline, &mut notes);
+        self.times.render = lap();
 
         let compile = self.options.rubric.checks.iter().find(|check| check.id == "compile");
         if let Some(check) = compile {
@@ -381,6 +442,7 @@ impl Grader {
             }
         }
         result.checks.extend(checks);
+        self.times.checks = lap();
         for note in notes {
             result.diagnostics.push(DiagnosticResult {
                 severity: Severity::Note,

@@ -1,5 +1,12 @@
 //! Reports: the only place that turns results into text, JSON or files for people and tools.
 //!
-//! Tests: `tests/cli.rs` runs the binary and checks what it prints.
+//! Tests: `tests/report.rs` (every writer, and the HTML in headless Chromium) and `tests/cli.rs`.
 
+pub mod csv;
 pub mod extract;
+pub mod feedback;
+pub mod files;
+pub mod gradescope;
+pub mod html;
+pub mod json;
+pub mod labels;

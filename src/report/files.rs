@@ -1,0 +1,69 @@
+//! Writing the reports of a batch to disk: `results.json`, `grades.csv`, `report.html` in the
+//! output folder, and `feedback.txt` and the Gradescope `results.json` in each submission's
+//! own folder. Every file is written atomically (to `NAME.tmp`, then renamed), so a reader
+//! never sees half a report and an interrupted run leaves the previous one in place.
+//!
+//! Tests: `tests/report.rs`.
+
+use std::ffi::OsString;
+use std::fs;
+use std::io::{self, Write};
+use std::path::{Component, Path, PathBuf};
+
+use crate::grade::BatchResult;
+
+use super::{csv, feedback, gradescope, html, json};
+
+/// Writes `bytes` to `path` by writing `path.tmp` and renaming it over `path`.
+/// The parent folder must exist.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    let mut temporary = OsString::from(path.as_os_str());
+    temporary.push(".tmp");
+    let temporary = PathBuf::from(temporary);
+    let written = (|| {
+        let mut file = fs::File::create(&temporary)?;
+        file.write_all(bytes)?;
+        file.sync_all()?;
+        fs::rename(&temporary, path)
+    })();
+    if written.is_err() {
+        let _ = fs::remove_file(&temporary);
+    }
+    written
+}
+
+/// Whether `id` names one folder inside the output folder (not `..`, no separators).
+fn is_single_component(id: &str) -> bool {
+    let mut components = Path::new(id).components();
+    matches!(components.next(), Some(Component::Normal(_))) && components.next().is_none()
+}
+
+/// Writes every report of `batch` under `out` (created when missing): `results.json`,
+/// `grades.csv`, `report.html`, and `<id>/feedback.txt` and `<id>/results.json` (Gradescope)
+/// for each submission. A submission whose id is not a plain folder name gets no folder of
+/// its own; the error that says so comes after everything else was written.
+pub fn write_all(out: &Path, batch: &BatchResult) -> io::Result<()> {
+    fs::create_dir_all(out)?;
+    write_atomic(&out.join("results.json"), json::to_json(batch).as_bytes())?;
+    write_atomic(&out.join("grades.csv"), csv::grades_csv(batch).as_bytes())?;
+    write_atomic(&out.join("report.html"), html::report_html(batch).as_bytes())?;
+    let mut refused = Vec::new();
+    for submission in &batch.submissions {
+        if !is_single_component(&submission.id) {
+            refused.push(submission.id.clone());
+            continue;
+        }
+        let folder = out.join(&submission.id);
+        fs::create_dir_all(&folder)?;
+        write_atomic(&folder.join("feedback.txt"), feedback::feedback_text(submission).as_bytes())?;
+        write_atomic(&folder.join("results.json"), gradescope::to_json(submission).as_bytes())?;
+    }
+    if refused.is_empty() {
+        Ok(())
+    } else {
+        Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            format!("submission ids that are not folder names got no folder: {refused:?}"),
+        ))
+    }
+}

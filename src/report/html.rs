@@ -1,0 +1,476 @@
+//! `report.html`: the page an instructor opens (offline, no scripts) to look at a whole class:
+//! a header with the rubric, renderer, class size and mean score, a legend, and a table with
+//! one row per student: status, score, a cell per check (its message as a tooltip), the named
+//! mistakes, and thumbnails of reference | student | difference for the scenes that differ
+//! most (all scenes one click away).
+//!
+//! The report is written at `OUT/report.html` and images are linked relative to it, as
+//! `<id>/<file>`. Everything from a submission (ids, paths, file names, messages,
+//! diagnostics) is escaped with [`escape_html`], in text and in attributes, and every URL is
+//! built with [`relative_url`], which percent-encodes each path segment.
+//!
+//! Tests: `tests/report.rs` (including a headless Chromium screenshot).
+
+use std::fmt::Write as _;
+
+use crate::diag::Severity;
+use crate::grade::{BatchResult, CheckResult, SceneImages, Status, SubmissionResult};
+
+use super::{csv, labels};
+
+/// Scenes shown as thumbnails in a row before "all scenes": the ones that differ most.
+/// One keeps a row short enough to see a dozen students at once.
+const SCENES_SHOWN: usize = 1;
+/// Thumbnail width in CSS pixels.
+const THUMBNAIL_WIDTH: u32 = 64;
+
+/// `text` safe in HTML text and in a double- or single-quoted attribute value.
+pub fn escape_html(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for character in text.chars() {
+        match character {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            other => out.push(other),
+        }
+    }
+    out
+}
+
+/// One URL path segment: every byte outside `A-Z a-z 0-9 - _ . ~` percent-encoded (UTF-8),
+/// so `/`, `?`, `#`, `:`, spaces, quotes and `<` can neither end the segment nor the attribute.
+pub fn encode_path_segment(segment: &str) -> String {
+    let mut out = String::with_capacity(segment.len());
+    for byte in segment.bytes() {
+        if byte.is_ascii_alphanumeric() || matches!(byte, b'-' | b'_' | b'.' | b'~') {
+            out.push(byte as char);
+        } else {
+            let _ = write!(out, "%{byte:02X}");
+        }
+    }
+    out
+}
+
+/// The URL of `file` (relative to the submission's folder, `/`-separated) from the report,
+/// which sits beside the submission folders: `<id>/<file>`, each segment percent-encoded.
+/// The id is one segment whatever it contains, so it cannot start a scheme such as
+/// `javascript:`; a `.` or `..` segment (never a real name inside the output folder, and
+/// percent-encoding does not stop a browser from resolving it) becomes `_`, so a link never
+/// leaves the output folder.
+pub fn relative_url(id: &str, file: &str) -> String {
+    let segment = |text: &str| match text {
+        "." | ".." => "_".to_string(),
+        other => encode_path_segment(other),
+    };
+    let mut url = segment(id);
+    for part in file.split('/') {
+        url.push('/');
+        url.push_str(&segment(part));
+    }
+    url
+}
+
+/// The whole page.
+pub fn report_html(batch: &BatchResult) -> String {
+    let columns = csv::check_columns(batch);
+    let mut page = String::new();
+    let title = format!(
+        "shadegrade: {} ({} submission{})",
+        batch.rubric,
+        batch.submissions.len(),
+        if batch.submissions.len() == 1 { "" } else { "s" }
+    );
+    let _ = write!(
+        page,
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+         <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
+         <title>{}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n",
+        escape_html(&title)
+    );
+    header(&mut page, batch);
+    page.push_str("<main>\n<table class=\"class\">\n<thead>\n<tr><th>Student</th><th>Status</th>");
+    page.push_str("<th>Score</th>");
+    for id in &columns {
+        let max = batch
+            .submissions
+            .iter()
+            .flat_map(|submission| &submission.checks)
+            .find(|check| &check.id == id)
+            .map(|check| check.max_score)
+            .unwrap_or(0.0);
+        let _ = write!(
+            page,
+            "<th class=\"check-head\" title=\"{}\">{}<small>{} pt</small></th>",
+            escape_html(labels::check_title(id)),
+            escape_html(id),
+            labels::points(max),
+        );
+    }
+    page.push_str(
+        "<th>Mistakes</th><th class=\"scenes-head\">Scenes: reference | student | difference \
+         <small>(the most different; all on a click)</small></th></tr>\n</thead>\n<tbody>\n",
+    );
+    for submission in &batch.submissions {
+        row(&mut page, submission, &columns);
+    }
+    page.push_str("</tbody>\n");
+    footer_row(&mut page, batch, &columns);
+    page.push_str("</table>\n</main>\n");
+    let _ = write!(
+        page,
+        "<footer>Written by {} {}. Images are linked relative to this file: keep it beside the \
+         submission folders. Each student's folder also holds <code>feedback.txt</code> and \
+         Gradescope's <code>results.json</code>.</footer>\n</body>\n</html>\n",
+        escape_html(&batch.tool),
+        escape_html(&batch.version),
+    );
+    page
+}
+
+fn header(page: &mut String, batch: &BatchResult) {
+    let count = batch.submissions.len();
+    let mean = if count == 0 {
+        "no submissions".to_string()
+    } else {
+        let mean =
+            batch.submissions.iter().map(|submission| submission.score).sum::<f64>() / count as f64;
+        let percent = if batch.max_score > 0.0 {
+            format!(" ({:.0}%)", 100.0 * mean / batch.max_score)
+        } else {
+            String::new()
+        };
+        format!("{} / {}{percent}", labels::points(mean), labels::points(batch.max_score))
+    };
+    let full = batch.submissions.iter().filter(|submission| labels::full_marks(submission)).count();
+    let mut not_graded = Vec::new();
+    for status in [
+        Status::CompileError,
+        Status::NoShaders,
+        Status::Timeout,
+        Status::Crashed,
+        Status::InvalidInput,
+    ] {
+        let n = batch.submissions.iter().filter(|submission| submission.status == status).count();
+        if n > 0 {
+            not_graded.push(format!("{n} {}", labels::status_label(status)));
+        }
+    }
+    let not_graded = if not_graded.is_empty() { "none".to_string() } else { not_graded.join(", ") };
+    let _ = write!(
+        page,
+        "<header>\n<h1>shadegrade report <span class=\"rubric\">{rubric}</span></h1>\n\
+         <dl class=\"facts\">\n\
+         <div><dt>Rubric</dt><dd>{rubric}</dd></div>\n\
+         <div><dt>Renderer</dt><dd>{renderer}</dd></div>\n\
+         <div><dt>Class size</dt><dd>{count}</dd></div>\n\
+         <div><dt>Mean score</dt><dd>{mean}</dd></div>\n\
+         <div><dt>Full marks</dt><dd>{full}</dd></div>\n\
+         <div><dt>Not graded</dt><dd>{not_graded}</dd></div>\n\
+         </dl>\n\
+         <div class=\"legend\">\
+         <span class=\"chip pass\">&#10003; passed</span>\
+         <span class=\"chip partial\">&#189; partial</span>\
+         <span class=\"chip fail\">&#10007; failed</span>\
+         <span class=\"chip none\">&#8212; not run</span>\
+         <span class=\"hint\">Hover a check for its message.</span>\
+         <span class=\"heat\"><span class=\"heat-label\">difference (FLIP)</span>\
+         <span class=\"heat-end\">0</span><span class=\"heat-bar\"></span>\
+         <span class=\"heat-end\">1</span></span>\
+         </div>\n</header>\n",
+        rubric = escape_html(&batch.rubric),
+        renderer = escape_html(&batch.renderer),
+    );
+}
+
+fn row(page: &mut String, submission: &SubmissionResult, columns: &[String]) {
+    let status = labels::status_id(submission.status);
+    let _ = write!(page, "<tr class=\"student status-{status}\">");
+
+    // Student: the id links to the feedback the student gets.
+    let _ = write!(
+        page,
+        "<td class=\"id\"><a href=\"{}\">{}</a>",
+        escape_html(&relative_url(&submission.id, "feedback.txt")),
+        escape_html(&submission.id),
+    );
+    let path = submission.path.to_string_lossy();
+    if !path.is_empty() {
+        let _ = write!(page, "<div class=\"path\">{}</div>", escape_html(&path));
+    }
+    page.push_str("</td>");
+
+    // Status, with the diagnostics one click away.
+    let _ = write!(
+        page,
+        "<td class=\"status\"><span class=\"badge {status}\">{}</span>",
+        labels::status_label(submission.status)
+    );
+    if !submission.diagnostics.is_empty() {
+        let mut counts = Vec::new();
+        for (severity, word) in
+            [(Severity::Error, "error"), (Severity::Warning, "warning"), (Severity::Note, "note")]
+        {
+            let n = submission.diagnostics.iter().filter(|d| d.severity == severity).count();
+            if n > 0 {
+                counts.push(format!("{n} {word}{}", if n == 1 { "" } else { "s" }));
+            }
+        }
+        let _ = write!(page, "<details><summary>{}</summary><pre>", counts.join(", "));
+        for (index, diagnostic) in submission.diagnostics.iter().enumerate() {
+            if index > 0 {
+                page.push_str("\n\n");
+            }
+            page.push_str(&escape_html(&labels::diagnostic_text(diagnostic)));
+        }
+        page.push_str("</pre></details>");
+    }
+    page.push_str("</td>");
+
+    // Score, with a bar.
+    let fraction = if submission.max_score > 0.0 {
+        (submission.score / submission.max_score).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let fraction = if fraction.is_finite() { fraction } else { 0.0 };
+    let _ = write!(
+        page,
+        "<td class=\"score\"><b>{}</b> / {}<div class=\"bar\"><span style=\"width:{:.1}%\">\
+         </span></div></td>",
+        labels::points(submission.score),
+        labels::points(submission.max_score),
+        100.0 * fraction,
+    );
+
+    for id in columns {
+        match submission.checks.iter().find(|check| &check.id == id) {
+            Some(check) => check_cell(page, submission, check),
+            None => page.push_str("<td class=\"check none\" title=\"not run\">&#8212;</td>"),
+        }
+    }
+
+    page.push_str("<td class=\"mistakes\">");
+    if submission.mistakes.is_empty() {
+        page.push_str("<span class=\"muted\">&#8212;</span>");
+    }
+    for mistake in &submission.mistakes {
+        let _ = write!(
+            page,
+            "<details><summary><code>{}</code></summary><p>{}</p></details>",
+            escape_html(&mistake.id),
+            escape_html(&mistake.message),
+        );
+    }
+    page.push_str("</td>");
+
+    page.push_str("<td class=\"scenes\">");
+    scenes_cell(page, submission);
+    page.push_str("</td></tr>\n");
+}
+
+fn check_cell(page: &mut String, submission: &SubmissionResult, check: &CheckResult) {
+    let (class, mark) = if check.passed {
+        ("pass", "&#10003;")
+    } else if check.score > 0.0 {
+        ("partial", "&#189;")
+    } else {
+        ("fail", "&#10007;")
+    };
+    let mut tooltip = check.message.clone();
+    for mistake in labels::mistakes_for_check(submission, check) {
+        tooltip.push_str(&format!("\nLikely mistake: {}", mistake.id));
+    }
+    let _ = write!(
+        page,
+        "<td class=\"check {class}\" title=\"{}\">{mark} {}/{}</td>",
+        escape_html(&tooltip),
+        labels::points(check.score),
+        labels::points(check.max_score),
+    );
+}
+
+fn scenes_cell(page: &mut String, submission: &SubmissionResult) {
+    if submission.images.is_empty() {
+        page.push_str("<span class=\"muted\">no images</span>");
+        return;
+    }
+    // Most different first; a NaN mean (a broken image) counts as the most different.
+    let mut order: Vec<&SceneImages> = submission.images.iter().collect();
+    order.sort_by(|a, b| {
+        let key = |scene: &SceneImages| {
+            if scene.flip_mean.is_nan() { f64::INFINITY } else { scene.flip_mean }
+        };
+        key(b).total_cmp(&key(a))
+    });
+    page.push_str("<div class=\"strip top\">");
+    for scene in order.iter().take(SCENES_SHOWN) {
+        scene_figure(page, &submission.id, scene);
+    }
+    page.push_str("</div>");
+    if order.len() > SCENES_SHOWN {
+        let _ = write!(
+            page,
+            "<details class=\"all-scenes\"><summary>all {} scenes</summary><div class=\"strip\">",
+            order.len()
+        );
+        for scene in &submission.images {
+            scene_figure(page, &submission.id, scene);
+        }
+        page.push_str("</div></details>");
+    }
+}
+
+fn scene_figure(page: &mut String, id: &str, scene: &SceneImages) {
+    let flip_class = if scene.flip_mean.is_nan() || scene.flip_mean > 0.1 {
+        "flip high"
+    } else if scene.flip_mean > 0.02 {
+        "flip mid"
+    } else {
+        "flip low"
+    };
+    page.push_str("<figure class=\"scene\"><div class=\"trio\">");
+    for (file, what) in [
+        (&scene.reference, "reference"),
+        (&scene.student, "student"),
+        (&scene.difference, "difference"),
+    ] {
+        let url = escape_html(&relative_url(id, file));
+        let _ = write!(
+            page,
+            "<a href=\"{url}\"><img src=\"{url}\" loading=\"lazy\" width=\"{THUMBNAIL_WIDTH}\" \
+             alt=\"{}\" title=\"{}\"></a>",
+            escape_html(&format!("{} {what}", scene.scene)),
+            escape_html(&format!("{}: {what} ({file})", scene.scene)),
+        );
+    }
+    let _ = write!(
+        page,
+        "</div><figcaption>{} <span class=\"{flip_class}\">FLIP {:.3}</span></figcaption></figure>",
+        escape_html(&scene.scene),
+        scene.flip_mean,
+    );
+}
+
+fn footer_row(page: &mut String, batch: &BatchResult, columns: &[String]) {
+    if batch.submissions.is_empty() {
+        return;
+    }
+    page.push_str("<tfoot><tr><th colspan=\"3\">Passed by</th>");
+    for id in columns {
+        let run = batch
+            .submissions
+            .iter()
+            .filter_map(|submission| submission.checks.iter().find(|check| &check.id == id));
+        let (passed, total) = run
+            .fold((0, 0), |(passed, total), check| (passed + usize::from(check.passed), total + 1));
+        let _ = write!(page, "<td class=\"tally\">{passed} / {total}</td>");
+    }
+    page.push_str("<td></td><td></td></tr></tfoot>\n");
+}
+
+/// The page's style sheet: system fonts, sticky table header, pass/fail colors, and the
+/// magma color scale of FLIP's heat maps for the legend.
+const STYLE: &str = r#"
+:root {
+  color-scheme: light; --line: #d9dce1; --muted: #6b7280;
+  --pass: #e3f3e6; --pass-ink: #1b6e2d; --fail: #fbe4e2; --fail-ink: #a3201a;
+  --partial: #fff1d6; --partial-ink: #7a4c00;
+}
+* { box-sizing: border-box; }
+body {
+  margin: 0; color: #1f2328; background: #f6f7f9;
+  font: 14px/1.4 system-ui, -apple-system, "Segoe UI", Roboto, "Noto Sans", sans-serif;
+}
+header { padding: 16px 24px 12px; background: #fff; border-bottom: 1px solid var(--line); }
+h1 { margin: 0 0 10px; font-size: 20px; font-weight: 650; }
+h1 .rubric { font-weight: 500; color: var(--muted); }
+.facts { display: flex; flex-wrap: wrap; gap: 8px 28px; margin: 0 0 12px; }
+.facts div { min-width: 90px; }
+.facts dt { font-size: 11px; letter-spacing: .04em; text-transform: uppercase; color: #6b7280; }
+.facts dd { margin: 0; font-size: 15px; font-weight: 600; }
+.legend { display: flex; flex-wrap: wrap; align-items: center; gap: 8px; font-size: 12px; }
+.chip { padding: 2px 8px; border-radius: 10px; font-weight: 600; }
+.chip.pass { background: var(--pass); color: var(--pass-ink); }
+.chip.partial { background: var(--partial); color: var(--partial-ink); }
+.chip.fail { background: var(--fail); color: var(--fail-ink); }
+.chip.none { background: #eceef1; color: var(--muted); }
+.hint { color: var(--muted); margin-right: 16px; }
+.heat { display: inline-flex; align-items: center; gap: 6px; }
+.heat-label { color: var(--muted); }
+.heat-end { font-variant-numeric: tabular-nums; }
+.heat-bar {
+  display: inline-block; width: 180px; height: 12px; border: 1px solid #0002; border-radius: 2px;
+  background: linear-gradient(to right, #000004, #1c1044, #4f127b, #812581, #b5367a, #e55964,
+    #fb8761, #fec287, #fcfdbf);
+}
+main { padding: 16px 24px; overflow-x: auto; }
+table.class {
+  border-collapse: separate; border-spacing: 0; background: #fff;
+  border: 1px solid var(--line); border-radius: 6px;
+}
+th, td { padding: 6px 10px; border-bottom: 1px solid var(--line); text-align: left; }
+td { vertical-align: top; }
+thead th {
+  position: sticky; top: 0; z-index: 1; background: #f0f2f5; font-size: 12px;
+  white-space: nowrap; vertical-align: bottom;
+}
+th small { display: block; font-weight: 400; color: var(--muted); }
+thead th.scenes-head { white-space: normal; }
+.check-head { text-align: center; }
+tfoot th, tfoot td { background: #f0f2f5; font-size: 12px; border-bottom: 0; }
+td.id { font-weight: 600; min-width: 150px; max-width: 220px; overflow-wrap: break-word; }
+td.id a { color: inherit; }
+.path { font-weight: 400; font-size: 11px; color: var(--muted); overflow-wrap: anywhere; }
+.badge {
+  display: inline-block; padding: 1px 8px; border-radius: 10px; font-size: 12px;
+  font-weight: 600; white-space: nowrap; background: #eceef1; color: #374151;
+}
+.badge.graded { background: #e7eefb; color: #1d4ed8; }
+.badge.compile_error { background: var(--fail); color: var(--fail-ink); }
+.badge.timeout, .badge.crashed { background: var(--partial); color: var(--partial-ink); }
+td.status details { margin-top: 4px; font-size: 12px; }
+pre {
+  margin: 4px 0 0; padding: 6px 8px; max-width: 460px; overflow-x: auto; white-space: pre;
+  background: #1f2328; color: #e6edf3; border-radius: 4px;
+  font: 11px/1.35 ui-monospace, SFMono-Regular, Menlo, Consolas, monospace;
+}
+td.score { white-space: nowrap; font-variant-numeric: tabular-nums; }
+td.score b { font-size: 15px; }
+.bar { width: 80px; height: 5px; margin-top: 4px; background: #e5e7eb; border-radius: 3px; }
+.bar span { display: block; height: 100%; background: #2563eb; border-radius: 3px; }
+td.check {
+  text-align: center; white-space: nowrap; font-weight: 600;
+  font-variant-numeric: tabular-nums; cursor: help;
+}
+td.check.pass { background: var(--pass); color: var(--pass-ink); }
+td.check.partial { background: var(--partial); color: var(--partial-ink); }
+td.check.fail { background: var(--fail); color: var(--fail-ink); }
+td.check.none { color: var(--muted); cursor: default; }
+td.tally { text-align: center; font-variant-numeric: tabular-nums; }
+td.mistakes { min-width: 220px; max-width: 260px; font-size: 12px; }
+td.mistakes summary code { white-space: nowrap; }
+td.mistakes details + details { margin-top: 4px; }
+td.mistakes p { margin: 4px 0 0; }
+code {
+  padding: 0 3px; background: #f0f2f5; border-radius: 3px;
+  font: 12px ui-monospace, SFMono-Regular, Menlo, Consolas, monospace;
+}
+summary { cursor: pointer; }
+td.scenes { min-width: 230px; }
+.strip { display: flex; flex-wrap: wrap; gap: 10px; }
+.strip.top { flex-wrap: nowrap; }
+figure.scene { margin: 0; }
+.trio { display: flex; gap: 2px; }
+.trio img { display: block; background: #fff; border: 1px solid var(--line); }
+figcaption { font-size: 11px; color: var(--muted); margin-top: 2px; }
+.flip { font-variant-numeric: tabular-nums; margin-left: 4px; }
+.flip.high { color: var(--fail-ink); font-weight: 600; }
+.flip.mid { color: var(--partial-ink); }
+.all-scenes { margin-top: 6px; font-size: 12px; }
+.all-scenes .strip { margin-top: 6px; }
+.muted { color: var(--muted); font-size: 12px; }
+footer { padding: 0 24px 24px; color: var(--muted); font-size: 12px; }
+"#;

@@ -1,0 +1,712 @@
+//! The report writers on a hand-built class: `results.json` (the DESIGN.md contract),
+//! `grades.csv` (RFC 4180, formula defense), Gradescope's `results.json`, the student's
+//! `feedback.txt` and `report.html` (escaping, percent-encoded image paths), and the HTML
+//! page as headless Chromium renders it (screenshot and DOM).
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use shadegrade::diag::Severity;
+use shadegrade::grade::result::DiagnosticResult;
+use shadegrade::grade::{
+    BatchResult, CheckResult, MistakeResult, SceneImages, Status, SubmissionResult,
+};
+use shadegrade::report::{csv, feedback, files, gradescope, html, json};
+
+const HOSTILE: &str = "\"><script>alert(1)</script>";
+const HOSTILE_ESCAPED: &str = "&quot;&gt;&lt;script&gt;alert(1)&lt;/script&gt;";
+const HOSTILE_ENCODED: &str = "%22%3E%3Cscript%3Ealert%281%29%3C%2Fscript%3E";
+/// A student whose id has a space and an apostrophe, and one image file name with a space,
+/// `#`, `?` and quotes: it must still resolve (the screenshot test looks for its green).
+const ERIN: &str = "erin o'neil";
+const ERIN_FILE: &str = "a b#c?\"q\".png";
+const FORMULA: &str = "=1+1,\"x\"";
+
+/// The rubric's checks: id and points (20 in all).
+const CHECKS: [(&str, f64); 6] = [
+    ("compile", 2.0),
+    ("visibility", 2.0),
+    ("ambient", 4.0),
+    ("diffuse", 4.0),
+    ("attenuation", 4.0),
+    ("naturalness", 4.0),
+];
+
+/// All six checks, passed with full points except those in `lost` (id, score, message).
+fn checks(lost: &[(&str, f64, &str)]) -> Vec<CheckResult> {
+    CHECKS
+        .iter()
+        .map(|&(id, max_score)| match lost.iter().find(|(lost_id, ..)| *lost_id == id) {
+            Some(&(_, score, message)) => CheckResult {
+                id: id.into(),
+                score,
+                max_score,
+                passed: false,
+                message: message.into(),
+            },
+            None => CheckResult {
+                id: id.into(),
+                score: max_score,
+                max_score,
+                passed: true,
+                message: format!("The {id} term matches the reference."),
+            },
+        })
+        .collect()
+}
+
+fn scene(name: &str, student: &str, flip_mean: f64) -> SceneImages {
+    SceneImages {
+        scene: name.into(),
+        student: student.into(),
+        reference: format!("{name}-reference.png"),
+        difference: format!("{name}-difference.png"),
+        flip_mean,
+    }
+}
+
+fn scenes(flip_means: [f64; 3]) -> Vec<SceneImages> {
+    ["ambient_1", "diffuse", "diffuse_ambient_2"]
+        .iter()
+        .zip(flip_means)
+        .map(|(name, flip)| scene(name, &format!("{name}-student.png"), flip))
+        .collect()
+}
+
+fn submission(id: &str, status: Status, score: f64) -> SubmissionResult {
+    SubmissionResult {
+        id: id.into(),
+        path: PathBuf::from(format!("submissions/{id}.c")),
+        status,
+        score,
+        max_score: 20.0,
+        checks: Vec::new(),
+        mistakes: Vec::new(),
+        diagnostics: Vec::new(),
+        images: Vec::new(),
+        pair: String::new(),
+        seconds: 1.5,
+    }
+}
+
+const CAROL_RENDERED: &str = "\
+error: Unknown variable: gl_FragColr
+   ┌─ submissions/carol.c:14:5
+   │
+14 │     gl_FragColr = color;
+   │     ^^^^^^^^^^^
+";
+
+/// The class: full marks, a mistake, a compile error, a timeout, hostile strings, a formula.
+fn class() -> BatchResult {
+    let mut alice = submission("alice", Status::Graded, 20.0);
+    alice.checks = checks(&[]);
+    alice.images = scenes([0.004, 0.011, 0.009]);
+    alice.pair = "vsSource and fsSource: the only pair".into();
+
+    let mut erin = submission(ERIN, Status::Graded, 18.0);
+    erin.checks =
+        checks(&[("naturalness", 2.0, "The shading is faceted: one color per triangle.")]);
+    erin.mistakes = vec![MistakeResult {
+        id: "flat_shading".into(),
+        message: "Normals are per face; use the vertex normals (aNormal).".into(),
+    }];
+    erin.images = scenes([0.01, 0.02, 0.03]);
+    erin.images[1].student = ERIN_FILE.into();
+    erin.images[1].flip_mean = 0.4;
+
+    let mut bob = submission("bob", Status::Graded, 16.0);
+    bob.checks = checks(&[(
+        "attenuation",
+        0.0,
+        "With a quadratic attenuation term the ambient part darkens too.",
+    )]);
+    bob.mistakes = vec![MistakeResult {
+        id: "attenuation_on_ambient".into(),
+        message: "The attenuation multiplies the ambient term; apply it to the diffuse term only."
+            .into(),
+    }];
+    bob.diagnostics = vec![DiagnosticResult {
+        severity: Severity::Warning,
+        file: "submissions/bob.c".into(),
+        line: 12,
+        column: 5,
+        message: "inverse() needs #version 140".into(),
+        rendered: String::new(),
+    }];
+    bob.images = scenes([0.01, 0.02, 0.25]);
+
+    let mut carol = submission("carol", Status::CompileError, 0.0);
+    carol.checks = vec![CheckResult {
+        id: "compile".into(),
+        score: 0.0,
+        max_score: 2.0,
+        passed: false,
+        message: "The fragment shader does not compile.".into(),
+    }];
+    carol.diagnostics = vec![DiagnosticResult {
+        severity: Severity::Error,
+        file: "submissions/carol.c".into(),
+        line: 14,
+        column: 5,
+        message: "Unknown variable: gl_FragColr".into(),
+        rendered: CAROL_RENDERED.into(),
+    }];
+
+    let dave = submission("dave", Status::Timeout, 0.0);
+
+    let mut hostile = submission(HOSTILE, Status::Graded, 12.0);
+    hostile.checks =
+        checks(&[("diffuse", 0.0, "</td><script>alert(3)</script>"), ("attenuation", 4.0, "ok")]);
+    hostile.checks[4].passed = false;
+    hostile.mistakes = vec![MistakeResult {
+        id: "<b>no_diffuse_clamp</b>".into(),
+        message: "<img src=x onerror=alert(2)>".into(),
+    }];
+    hostile.diagnostics = vec![DiagnosticResult {
+        severity: Severity::Error,
+        file: format!("{HOSTILE}.c"),
+        line: 1,
+        column: 1,
+        message: "<script>alert(4)</script>".into(),
+        rendered: String::new(),
+    }];
+    hostile.images = vec![scene("ambient_1", &format!("{HOSTILE}.png"), 0.5)];
+
+    let mut formula = submission(FORMULA, Status::InvalidInput, 0.0);
+    formula.path = PathBuf::from("-2+3");
+
+    BatchResult {
+        tool: "shadegrade".into(),
+        version: "0.1.0".into(),
+        rubric: "hw22".into(),
+        max_score: 20.0,
+        renderer: "wgpu Vulkan: llvmpipe (LLVM 15.0.6, 256 bits)".into(),
+        submissions: vec![alice, erin, bob, carol, dave, hostile, formula],
+    }
+}
+
+fn by_id<'a>(batch: &'a BatchResult, id: &str) -> &'a SubmissionResult {
+    batch.submissions.iter().find(|submission| submission.id == id).unwrap()
+}
+
+/// A fresh, empty folder for one test.
+fn scratch(name: &str) -> PathBuf {
+    let directory = Path::new(env!("CARGO_TARGET_TMPDIR")).join("report").join(name);
+    let _ = std::fs::remove_dir_all(&directory);
+    std::fs::create_dir_all(&directory).unwrap();
+    directory
+}
+
+// ---------------------------------------------------------------- results.json
+
+#[test]
+fn json_round_trips_and_has_the_design_fields() {
+    let batch = class();
+    let text = json::to_json(&batch);
+    assert_eq!(json::from_json(&text).unwrap(), batch);
+    assert!(text.contains("\n  \"tool\""), "pretty-printed: {text}");
+
+    let document: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for field in ["tool", "version", "rubric", "max_score", "renderer", "submissions"] {
+        assert!(document.get(field).is_some(), "missing {field}");
+    }
+    assert_eq!(document["rubric"], "hw22");
+    assert_eq!(document["max_score"], 20.0);
+    let submissions = document["submissions"].as_array().unwrap();
+    assert_eq!(submissions.len(), 7);
+    for submission in submissions {
+        for field in
+            ["id", "path", "status", "score", "max_score", "checks", "mistakes", "diagnostics"]
+        {
+            assert!(submission.get(field).is_some(), "missing {field}");
+        }
+    }
+    let statuses: Vec<&str> =
+        submissions.iter().map(|submission| submission["status"].as_str().unwrap()).collect();
+    assert_eq!(
+        statuses,
+        ["graded", "graded", "graded", "compile_error", "timeout", "graded", "invalid_input"]
+    );
+    let check = &submissions[0]["checks"][0];
+    for field in ["id", "score", "max_score", "passed", "message"] {
+        assert!(check.get(field).is_some(), "missing check field {field}");
+    }
+    assert_eq!(submissions[2]["mistakes"][0]["id"], "attenuation_on_ambient");
+    assert!(submissions[2]["mistakes"][0]["message"].is_string());
+    let diagnostic = &submissions[3]["diagnostics"][0];
+    assert_eq!(diagnostic["severity"], "error");
+    assert_eq!(diagnostic["file"], "submissions/carol.c");
+    assert_eq!(diagnostic["line"], 14);
+    assert_eq!(diagnostic["column"], 5);
+    assert_eq!(diagnostic["message"], "Unknown variable: gl_FragColr");
+    assert_eq!(submissions[5]["id"], HOSTILE, "JSON keeps the id as it is");
+}
+
+// ---------------------------------------------------------------- grades.csv
+
+/// An RFC 4180 reader, to check what a spreadsheet would see: rows of fields.
+fn read_csv(text: &str) -> Vec<Vec<String>> {
+    let mut rows = Vec::new();
+    let mut row = Vec::new();
+    let mut field = String::new();
+    let mut quoted = false;
+    let mut characters = text.chars().peekable();
+    while let Some(character) = characters.next() {
+        match (quoted, character) {
+            (true, '"') if characters.peek() == Some(&'"') => {
+                characters.next();
+                field.push('"');
+            }
+            (true, '"') => quoted = false,
+            (true, other) => field.push(other),
+            (false, '"') if field.is_empty() => quoted = true,
+            (false, ',') => row.push(std::mem::take(&mut field)),
+            (false, '\r') => {
+                assert_eq!(characters.next(), Some('\n'), "CR only before LF");
+                row.push(std::mem::take(&mut field));
+                rows.push(std::mem::take(&mut row));
+            }
+            (false, '\n') => panic!("a bare LF ends a row: {text:?}"),
+            (false, other) => field.push(other),
+        }
+    }
+    assert!(field.is_empty() && row.is_empty() && !quoted, "the last row ends in CRLF");
+    rows
+}
+
+#[test]
+fn csv_has_one_row_per_student_and_a_column_per_check() {
+    let batch = class();
+    let text = csv::grades_csv(&batch);
+    let rows = read_csv(&text);
+    assert_eq!(
+        rows[0],
+        [
+            "id",
+            "status",
+            "score",
+            "max_score",
+            "compile",
+            "visibility",
+            "ambient",
+            "diffuse",
+            "attenuation",
+            "naturalness",
+            "mistakes"
+        ]
+    );
+    assert_eq!(rows.len(), 1 + batch.submissions.len());
+    assert!(rows.iter().all(|row| row.len() == 11), "{rows:?}");
+    assert_eq!(rows[1], ["alice", "graded", "20", "20", "2", "2", "4", "4", "4", "4", ""]);
+    assert_eq!(
+        rows[3],
+        ["bob", "graded", "16", "20", "2", "2", "4", "4", "0", "4", "attenuation_on_ambient"]
+    );
+    // A compile error has only the compile check: the other cells are empty.
+    assert_eq!(rows[4], ["carol", "compile_error", "0", "20", "0", "", "", "", "", "", ""]);
+    assert_eq!(rows[5][..4], ["dave", "timeout", "0", "20"]);
+    // The hostile id comes back as it is; a comma and a quote are quoted, quotes doubled.
+    assert_eq!(rows[6][0], HOSTILE);
+    assert!(text.contains("\r\n\"\"\"><script>alert(1)</script>\",graded,12,"), "{text}");
+    assert_eq!(rows[6][10], "<b>no_diffuse_clamp</b>");
+    // A field that a spreadsheet would run as a formula is text.
+    assert_eq!(rows[7][0], format!("'{FORMULA}"));
+    assert!(text.contains("\r\n\"'=1+1,\"\"x\"\"\",invalid_input,"), "{text}");
+}
+
+#[test]
+fn csv_fields_are_quoted_and_defended() {
+    assert_eq!(csv::field("plain"), "plain");
+    assert_eq!(csv::field("a,b"), "\"a,b\"");
+    assert_eq!(csv::field("say \"hi\""), "\"say \"\"hi\"\"\"");
+    assert_eq!(csv::field("two\nlines"), "\"two\nlines\"");
+    assert_eq!(csv::field("=SUM(A1:A9)"), "'=SUM(A1:A9)");
+    assert_eq!(csv::field("+1"), "'+1");
+    assert_eq!(csv::field("-1"), "'-1");
+    assert_eq!(csv::field("@cmd"), "'@cmd");
+    assert_eq!(csv::field("\t=1"), "'\t=1");
+    assert_eq!(csv::field("=1,2"), "\"'=1,2\"");
+    assert_eq!(csv::field("a=1"), "a=1");
+    let mut mistakes = class();
+    mistakes.submissions[0].mistakes = vec![
+        MistakeResult { id: "missing_ambient".into(), message: String::new() },
+        MistakeResult { id: "missing_diffuse".into(), message: String::new() },
+    ];
+    let rows = read_csv(&csv::grades_csv(&mistakes));
+    assert_eq!(rows[1][10], "missing_ambient;missing_diffuse");
+}
+
+// ---------------------------------------------------------------- Gradescope
+
+#[test]
+fn gradescope_has_the_specs_fields_and_one_test_per_check() {
+    let batch = class();
+    for submission in &batch.submissions {
+        let document: serde_json::Value =
+            serde_json::from_str(&gradescope::to_json(submission)).unwrap();
+        for field in ["score", "output", "output_format", "tests", "stdout_visibility"] {
+            assert!(document.get(field).is_some(), "{}: missing {field}", submission.id);
+        }
+        assert_eq!(document["output_format"], "text");
+        assert_eq!(document["stdout_visibility"], "visible");
+        for test in document["tests"].as_array().unwrap() {
+            for field in ["name", "score", "max_score", "status", "output"] {
+                assert!(test.get(field).is_some(), "{}: missing test {field}", submission.id);
+            }
+            let status = test["status"].as_str().unwrap();
+            assert!(status == "passed" || status == "failed", "{status}");
+        }
+    }
+
+    let alice = gradescope::results(by_id(&batch, "alice"));
+    assert_eq!(alice.score, 20.0);
+    assert_eq!(alice.tests.len(), 6);
+    assert!(alice.tests.iter().all(|test| test.status == "passed"));
+    assert_eq!(alice.tests[0].name, "compile: shaders found, compile and link");
+    assert_eq!(alice.tests.iter().map(|test| test.max_score).sum::<f64>(), 20.0);
+
+    let bob = gradescope::results(by_id(&batch, "bob"));
+    assert_eq!(bob.score, 16.0);
+    let attenuation = bob.tests.iter().find(|test| test.name.starts_with("attenuation: ")).unwrap();
+    assert_eq!((attenuation.status.as_str(), attenuation.score), ("failed", 0.0));
+    assert!(attenuation.output.starts_with("With a quadratic attenuation term"));
+    assert!(attenuation.output.contains("attenuation_on_ambient"), "{}", attenuation.output);
+    assert!(attenuation.output.contains("apply it to the diffuse term only"));
+    // The hint is under the check it explains, not under every check.
+    let diffuse = bob.tests.iter().find(|test| test.name.starts_with("diffuse: ")).unwrap();
+    assert!(!diffuse.output.contains("attenuation_on_ambient"));
+    assert!(bob.output.contains("16 / 20"), "{}", bob.output);
+    assert!(bob.output.contains("inverse() needs #version 140"), "warnings are shown too");
+}
+
+#[test]
+fn gradescope_scores_an_ungraded_submission_zero_with_its_diagnostics() {
+    let batch = class();
+    let carol = gradescope::results(by_id(&batch, "carol"));
+    assert_eq!(carol.score, 0.0);
+    assert!(carol.output.contains("compile error"), "{}", carol.output);
+    assert!(carol.output.contains("gl_FragColr = color;"), "rendered diagnostic: {}", carol.output);
+    assert!(carol.output.contains("submissions/carol.c:14:5"));
+    assert_eq!(carol.tests.len(), 1);
+    assert_eq!(carol.tests[0].status, "failed");
+
+    // A timeout has no checks: one failed test says so, worth the whole assignment.
+    let dave = gradescope::results(by_id(&batch, "dave"));
+    assert_eq!(dave.score, 0.0);
+    assert_eq!(dave.tests.len(), 1);
+    assert_eq!(dave.tests[0].status, "failed");
+    assert_eq!(dave.tests[0].max_score, 20.0);
+    assert!(dave.tests[0].name.starts_with("timeout"));
+    assert!(dave.output.contains("time limit"), "{}", dave.output);
+
+    // Not graded means 0, whatever score the submission carries.
+    let mut crashed = by_id(&batch, "alice").clone();
+    crashed.status = Status::Crashed;
+    assert_eq!(gradescope::results(&crashed).score, 0.0);
+}
+
+// ---------------------------------------------------------------- feedback.txt
+
+#[test]
+fn feedback_shows_score_checks_mistake_diagnostics_and_images() {
+    let batch = class();
+    let alice = feedback::feedback_text(by_id(&batch, "alice"));
+    assert!(alice.starts_with("shadegrade feedback for alice\n"), "{alice}");
+    assert!(alice.contains("Score: 20 / 20 (graded)"), "{alice}");
+    assert!(alice.contains("Full marks"));
+    for (id, _) in CHECKS {
+        assert!(alice.contains(&format!("PASS  {id}")), "{id}: {alice}");
+    }
+    assert!(alice.contains("The ambient term matches the reference."));
+    assert!(alice.contains("diffuse_ambient_2  (FLIP mean 0.009)"), "{alice}");
+    assert!(alice.contains("reference:  ambient_1-reference.png"));
+    assert!(alice.contains("yours:      ambient_1-student.png"));
+    assert!(alice.contains("difference: ambient_1-difference.png"));
+    assert!(alice.contains("vsSource and fsSource"));
+
+    let bob = feedback::feedback_text(by_id(&batch, "bob"));
+    assert!(bob.contains("Score: 16 / 20 (graded)"), "{bob}");
+    assert!(
+        bob.contains("Likely mistake\n  attenuation_on_ambient\n    The attenuation multiplies")
+    );
+    assert!(bob.contains("FAIL  attenuation"));
+    assert!(bob.contains("0 / 4"));
+    assert!(bob.contains("-> likely mistake: attenuation_on_ambient"));
+    assert!(bob.contains("warning: submissions/bob.c:12:5: inverse() needs #version 140"), "{bob}");
+    assert!(bob.lines().all(|line| line.chars().count() <= 88), "wrapped: {bob}");
+
+    let carol = feedback::feedback_text(by_id(&batch, "carol"));
+    assert!(carol.contains("Score: 0 / 20 (compile error)"), "{carol}");
+    assert!(carol.contains("do not compile or link"));
+    assert!(carol.contains("  14 │     gl_FragColr = color;"), "rendered, indented: {carol}");
+    assert!(!carol.contains("Images"), "no images, no section");
+
+    let dave = feedback::feedback_text(by_id(&batch, "dave"));
+    assert!(dave.contains("(timeout)") && dave.contains("time limit"), "{dave}");
+}
+
+// ---------------------------------------------------------------- report.html
+
+/// Every `src="..."` value in `page`.
+fn sources(page: &str) -> Vec<&str> {
+    page.split("src=\"").skip(1).map(|rest| &rest[..rest.find('"').unwrap()]).collect()
+}
+
+#[test]
+fn html_escapes_every_student_string() {
+    assert_eq!(
+        html::escape_html("<a href='x'>\"&\"</a>"),
+        "&lt;a href=&#39;x&#39;&gt;&quot;&amp;&quot;&lt;/a&gt;"
+    );
+    assert_eq!(html::encode_path_segment("a b#c?\"q\".png"), "a%20b%23c%3F%22q%22.png");
+    assert_eq!(html::encode_path_segment("javascript:x/y"), "javascript%3Ax%2Fy");
+    assert_eq!(html::encode_path_segment("김민수.png"), "%EA%B9%80%EB%AF%BC%EC%88%98.png");
+    assert_eq!(html::relative_url("..", "../x.png"), "_/_/x.png", "never out of the folder");
+    assert_eq!(html::relative_url("alice", "./a.png"), "alice/_/a.png");
+    assert_eq!(
+        html::relative_url(HOSTILE, "images/a.png"),
+        format!("{HOSTILE_ENCODED}/images/a.png")
+    );
+
+    let batch = class();
+    let page = html::report_html(&batch);
+    assert!(!page.to_lowercase().contains("<script"), "unescaped script");
+    assert!(!page.contains("<img src=x"), "unescaped markup from a mistake");
+    assert!(!page.contains("<b>no_diffuse_clamp"), "unescaped markup from a mistake id");
+    assert!(page.contains(HOSTILE_ESCAPED), "the hostile id as text");
+    assert!(page.contains("&lt;img src=x onerror=alert(2)&gt;"));
+    assert!(
+        page.contains("&lt;/td&gt;&lt;script&gt;alert(3)&lt;/script&gt;"),
+        "check message in the tooltip"
+    );
+    assert!(page.contains("&lt;script&gt;alert(4)&lt;/script&gt;"), "diagnostic");
+    // The hostile file name has a '/': it stays a separator, everything around it is encoded.
+    assert!(page.contains(&format!(
+        "src=\"{HOSTILE_ENCODED}/%22%3E%3Cscript%3Ealert%281%29%3C/script%3E.png\""
+    )));
+    assert!(page.contains("src=\"erin%20o%27neil/a%20b%23c%3F%22q%22.png\""), "{page}");
+    for source in sources(&page) {
+        assert!(
+            source.bytes().all(|byte| byte.is_ascii_alphanumeric() || b"%-_.~/".contains(&byte)),
+            "an image source outside the safe set: {source}"
+        );
+    }
+}
+
+#[test]
+fn html_has_a_header_and_one_row_per_student() {
+    let batch = class();
+    let page = html::report_html(&batch);
+    assert!(page.starts_with("<!DOCTYPE html>"));
+    assert_eq!(page.matches("<tr class=\"student").count(), batch.submissions.len());
+    assert!(page.contains("<dt>Rubric</dt><dd>hw22</dd>"));
+    assert!(page.contains("<dt>Renderer</dt><dd>wgpu Vulkan: llvmpipe"));
+    assert!(page.contains("<dt>Class size</dt><dd>7</dd>"));
+    // (20 + 18 + 16 + 0 + 0 + 12 + 0) / 7 = 9.43
+    assert!(page.contains("<dt>Mean score</dt><dd>9.43 / 20 (47%)</dd>"), "{page}");
+    assert!(page.contains("<dt>Full marks</dt><dd>1</dd>"));
+    assert!(page.contains("1 compile error, 1 timeout, 1 invalid input"));
+    assert!(page.contains("class=\"heat-bar\""), "the FLIP legend");
+    let pass = "<td class=\"check pass\" title=\"The compile term matches the reference.\">\
+                &#10003; 2/2</td>";
+    assert!(page.contains(pass), "{page}");
+    let fail = "<td class=\"check fail\" title=\"With a quadratic attenuation term the ambient \
+                part darkens too.\nLikely mistake: attenuation_on_ambient\">&#10007; 0/4</td>";
+    assert!(page.contains(fail), "{page}");
+    assert!(page.contains("class=\"check partial\""), "erin's 2 of 4");
+    assert!(page.contains("<summary><code>attenuation_on_ambient</code></summary>"));
+    assert!(page.contains("gl_FragColr = color;"), "carol's diagnostic");
+    // Thumbnails: the scenes that differ most first, then all of them.
+    assert!(
+        page.contains("src=\"bob/diffuse_ambient_2-student.png\" loading=\"lazy\" width=\"64\"")
+    );
+    assert!(page.contains("all 3 scenes"));
+    assert!(
+        page.contains("<tfoot><tr><th colspan=\"3\">Passed by</th><td class=\"tally\">4 / 5</td>"),
+        "{page}"
+    );
+}
+
+// ---------------------------------------------------------------- files
+
+#[test]
+fn write_all_writes_every_report_atomically() {
+    let out = scratch("write_all");
+    let mut batch = class();
+    let error = files::write_all(&out, &batch).unwrap_err();
+    assert!(error.to_string().contains("script"), "the hostile id has a '/': {error}");
+    for name in ["results.json", "grades.csv", "report.html"] {
+        assert!(out.join(name).is_file(), "{name}");
+    }
+    batch.submissions.retain(|submission| submission.id != HOSTILE);
+    files::write_all(&out, &batch).unwrap();
+    let results = std::fs::read_to_string(out.join("results.json")).unwrap();
+    assert_eq!(json::from_json(&results).unwrap(), batch);
+    for id in ["alice", ERIN, "carol", FORMULA] {
+        assert!(out.join(id).join("feedback.txt").is_file(), "{id}");
+        let gradescope = std::fs::read_to_string(out.join(id).join("results.json")).unwrap();
+        assert!(gradescope.contains("\"stdout_visibility\""), "{id}");
+    }
+    let leftovers: Vec<_> = walk(&out).into_iter().filter(|path| path.ends_with(".tmp")).collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+
+    files::write_atomic(&out.join("x.txt"), b"one").unwrap();
+    files::write_atomic(&out.join("x.txt"), b"two").unwrap();
+    assert_eq!(std::fs::read(out.join("x.txt")).unwrap(), b"two");
+    assert!(files::write_atomic(&out.join("missing/x.txt"), b"x").is_err());
+    assert!(!out.join("missing").exists());
+}
+
+fn walk(directory: &Path) -> Vec<String> {
+    let mut found = Vec::new();
+    for entry in std::fs::read_dir(directory).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            found.extend(walk(&path));
+        } else {
+            found.push(path.to_string_lossy().into_owned());
+        }
+    }
+    found
+}
+
+// ---------------------------------------------------------------- Chromium
+
+/// Runs headless Chromium on `url` with `arguments` and a fresh profile `name`; its stdout.
+fn chromium(directory: &Path, name: &str, arguments: &[String], url: &str) -> String {
+    let profile = directory.join(format!("profile-{name}"));
+    let _ = std::fs::remove_dir_all(&profile);
+    let mut command = Command::new("chromium");
+    command
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--hide-scrollbars",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .args(arguments)
+        .arg(url)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+    let mut child = match command.spawn() {
+        Ok(child) => child,
+        Err(error) => panic!(
+            "headless Chromium is needed for this test and did not start ({error}): \
+             apt-get install chromium"
+        ),
+    };
+    let read = |mut pipe: Box<dyn Read + Send>| {
+        std::thread::spawn(move || {
+            let mut bytes = Vec::new();
+            let _ = pipe.read_to_end(&mut bytes);
+            String::from_utf8_lossy(&bytes).into_owned()
+        })
+    };
+    let stdout = read(Box::new(child.stdout.take().unwrap()));
+    let stderr = read(Box::new(child.stderr.take().unwrap()));
+    // Chromium exits within seconds; a stuck one fails the test instead of hanging it.
+    let deadline = Instant::now() + Duration::from_secs(90);
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if Instant::now() > deadline {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("chromium {arguments:?} did not finish in 90 s");
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    let (stdout, stderr) = (stdout.join().unwrap(), stderr.join().unwrap());
+    assert!(status.success(), "chromium {arguments:?} failed ({status}): {stderr}");
+    let _ = std::fs::remove_dir_all(&profile);
+    stdout
+}
+
+/// A `file://` URL of an absolute path, each segment percent-encoded.
+fn file_url(path: &Path) -> String {
+    let path = path.to_str().expect("a UTF-8 temporary path");
+    let segments: Vec<String> = path.split('/').map(html::encode_path_segment).collect();
+    format!("file://{}", segments.join("/"))
+}
+
+/// Placeholder renders: a shaded disc on white for reference and student, a magma-dark
+/// difference, and solid green for erin's oddly named file (found again in the screenshot).
+fn write_placeholders(out: &Path, batch: &BatchResult) {
+    for submission in &batch.submissions {
+        if submission.id == HOSTILE {
+            continue; // Its id holds a '/': it can have no folder, its images stay missing.
+        }
+        for scene in &submission.images {
+            let folder = out.join(&submission.id);
+            std::fs::create_dir_all(&folder).unwrap();
+            let student = scene.student.clone();
+            for (file, kind) in [(&scene.reference, 0), (&student, 1), (&scene.difference, 2)] {
+                let image = image::RgbImage::from_fn(48, 48, |x, y| {
+                    let (dx, dy) = (x as f32 - 24.0, y as f32 - 24.0);
+                    let inside = dx * dx + dy * dy < 18.0 * 18.0;
+                    let shade = (200.0 - 2.0 * (dx + dy)).clamp(40.0, 255.0) as u8;
+                    match (kind, inside) {
+                        (1, _) if file.as_str() == ERIN_FILE => image::Rgb([0, 255, 0]),
+                        (2, true) => image::Rgb([120, 28, 109]),
+                        (2, false) => image::Rgb([0, 0, 4]),
+                        (0, true) => image::Rgb([shade, shade, shade]),
+                        (1, true) => image::Rgb([shade, shade / 2, shade / 2]),
+                        _ => image::Rgb([255, 255, 255]),
+                    }
+                });
+                image.save(folder.join(file)).unwrap();
+            }
+        }
+    }
+}
+
+#[test]
+fn chromium_renders_the_report_and_runs_no_student_script() {
+    let out = scratch("chromium");
+    let batch = class();
+    let report = out.join("report.html");
+    files::write_atomic(&report, html::report_html(&batch).as_bytes()).unwrap();
+    write_placeholders(&out, &batch);
+    let url = file_url(&report);
+
+    let dom = chromium(&out, "dom", &["--dump-dom".to_string()], &url);
+    assert_eq!(dom.matches("<tr class=\"student").count(), batch.submissions.len(), "{dom}");
+    assert!(!dom.to_lowercase().contains("<script"), "a student's script became an element: {dom}");
+    // The hostile id is text in the page (a DOM serializer escapes < and > in text).
+    assert!(dom.contains("\"&gt;&lt;script&gt;alert(1)&lt;/script&gt;"), "{dom}");
+    assert!(dom.contains("&lt;img src=x onerror=alert(2)&gt;"));
+
+    let screenshot = out.join("report.png");
+    chromium(
+        &out,
+        "screenshot",
+        &[format!("--screenshot={}", screenshot.display()), "--window-size=1400,900".to_string()],
+        &url,
+    );
+    let image = image::open(&screenshot).expect("a PNG screenshot").to_rgb8();
+    assert_eq!(image.dimensions(), (1400, 900));
+    let not_white = image.pixels().filter(|pixel| pixel.0 != [255, 255, 255]).count();
+    assert!(not_white > 10_000, "the screenshot is blank ({not_white} non-white pixels)");
+    // Erin's image (space, '#', '?' and quotes in its name, in a folder with a space and an
+    // apostrophe) is solid green: finding it means its percent-encoded URL resolved.
+    let green = image
+        .pixels()
+        .filter(|pixel| pixel.0[1] > 240 && pixel.0[0] < 20 && pixel.0[2] < 20)
+        .count();
+    assert!(
+        green > 40 * 40,
+        "erin's image did not load ({green} green pixels): see {}",
+        screenshot.display()
+    );
+}
