@@ -96,3 +96,25 @@ fn every_example_submission_gets_its_expected_verdict() {
     eprintln!("{table}");
     assert!(wrong.is_empty(), "verdicts differ:\n{}\n{table}", wrong.join("\n"));
 }
+
+#[test]
+fn the_corpus_graded_as_one_class_gives_every_folder_a_status() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/corpus/submissions");
+    let Ok(entries) = std::fs::read_dir(&root) else {
+        eprintln!("skipped: ../shared/corpus/submissions is not in this checkout");
+        return;
+    };
+    let mut folders: Vec<_> = entries.map(|entry| entry.unwrap().path()).collect();
+    folders.sort();
+    let mut table = String::new();
+    for folder in &folders {
+        let id = folder.file_name().unwrap().to_string_lossy().into_owned();
+        let result = crate::grade::grade(&id, folder);
+        let named: Vec<&str> = result.mistakes.iter().map(|m| m.id.as_str()).collect();
+        table.push_str(&format!("{id} | {:?} | {}/{} | {named:?}\n", result.status, result.score, result.max_score));
+        assert!(result.score >= 0.0 && result.score <= result.max_score, "{id}: {}", result.score);
+        assert_eq!(result.checks.len(), 6, "{id}: every check has a verdict");
+    }
+    eprintln!("{table}");
+    assert_eq!(table.lines().count(), folders.len());
+}

@@ -103,3 +103,17 @@ pub fn flip_heat_map(reference: &[u8], test: &[u8], width: u32, height: u32) -> 
         colours.chunks_exact(3).flat_map(|pixel| [pixel[0], pixel[1], pixel[2], 255]).collect();
     (rgba, mean)
 }
+
+/// A cheap difference image: the largest RGB channel difference per pixel as grey (white is
+/// 255 steps), and the mean of that difference from 0 to 1 (the `fast` preset's stand-in for
+/// FLIP).
+pub fn difference_heat_map(reference: &[u8], test: &[u8]) -> (Vec<u8>, f64) {
+    let mut sum = 0.0;
+    let mut image = Vec::with_capacity(reference.len());
+    for (a, b) in reference.chunks_exact(4).zip(test.chunks_exact(4)) {
+        let step = (0..3).map(|channel| a[channel].abs_diff(b[channel])).max().unwrap_or(0);
+        sum += f64::from(step) / 255.0;
+        image.extend_from_slice(&[step, step, step, 255]);
+    }
+    (image, sum / (reference.len() / 4).max(1) as f64)
+}

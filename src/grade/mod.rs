@@ -6,5 +6,5 @@
 pub mod one;
 pub mod result;
 
-pub use one::{GradeError, GradeOptions, Grader, PreparedScene, StageTimes};
+pub use one::{GradeError, GradeOptions, Grader, PreparedScene, Quality, StageTimes};
 pub use result::{BatchResult, CheckResult, MistakeResult, SceneImages, Status, SubmissionResult};

@@ -31,13 +31,48 @@ pub struct GradeOptions {
     /// The vertex and fragment shaders to grade, by name, when a program has several.
     pub vertex_name: Option<String>,
     pub fragment_name: Option<String>,
-    /// Samples per pixel for the 8-bit images (1, or 4 for MSAA).
-    pub samples: u32,
+    pub quality: Quality,
 }
 
 impl GradeOptions {
     pub fn new(rubric: Rubric) -> GradeOptions {
-        GradeOptions { rubric, out_dir: None, vertex_name: None, fragment_name: None, samples: 1 }
+        GradeOptions { rubric, out_dir: None, vertex_name: None, fragment_name: None, quality: Quality::Standard }
+    }
+}
+
+/// The speed-accuracy presets (`--quality`). What each costs and how often its verdict differs
+/// from `exact` is measured by `shadegrade bench` (README).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum Quality {
+    /// Half the scene's resolution (250 x 250 for HW#22), one sample per pixel, plain
+    /// per-pixel differences for the difference images instead of FLIP.
+    Fast,
+    /// The scene's resolution, one sample per pixel, FLIP difference images.
+    #[default]
+    Standard,
+    /// The scene's resolution with 4x multisampling for the 8-bit images, FLIP difference images.
+    Exact,
+}
+
+impl Quality {
+    /// Samples per pixel for the 8-bit images.
+    pub fn samples(self) -> u32 {
+        if self == Quality::Exact { 4 } else { 1 }
+    }
+
+    /// The resolution a scene is rendered at.
+    pub fn resolution(self, scene: [u32; 2]) -> [u32; 2] {
+        match self {
+            Quality::Fast => scene.map(|side| (side / 2).max(16)),
+            Quality::Standard | Quality::Exact => scene,
+        }
+    }
+
+    /// Difference images by FLIP (perceptual, about 0.1 s for 500 x 500) or by plain per-pixel
+    /// difference.
+    pub fn flip_images(self) -> bool {
+        self != Quality::Fast
     }
 }
 
@@ -178,7 +213,7 @@ impl Grader {
     }
 
     fn pipeline_options(&self) -> PipelineOptions {
-        PipelineOptions { samples: self.options.samples, ..PipelineOptions::default() }
+        PipelineOptions { samples: self.options.quality.samples(), ..PipelineOptions::default() }
     }
 
     fn render(
@@ -190,7 +225,7 @@ impl Grader {
         let input = RenderInput {
             mesh: (&prepared.mesh).into(),
             uniforms,
-            resolution: prepared.scene.resolution,
+            resolution: self.options.quality.resolution(prepared.scene.resolution),
             background: prepared.scene.background.map(|value| value as f32),
         };
         self.renderer.render(pipeline, &input)
@@ -411,12 +446,23 @@ impl Grader {
                     && check.id == "naturalness"
                     && !check.message.contains("your own light")
             });
+        // A program that does not declare the course's uniforms (another course's homework,
+        // or renamed uniforms) is not diagnosed: no catalogue mistake is about names.
+        let ignored: Vec<String> = frames.first().map_or_else(Vec::new, |frame| frame.unused_values.clone());
         let non_finite = checks.iter().any(|check| check.message.contains("NaN or infinite"));
         if non_finite {
             result.mistakes.push(MistakeResult {
                 id: "nan_output".to_owned(),
                 message: mistakes::message_of("nan_output").unwrap_or_default().to_owned(),
             });
+        } else if formula_failed && !ignored.is_empty() {
+            let names: Vec<String> = ignored.iter().map(|name| format!("`{name}`")).collect();
+            if let Some(check) = checks.iter_mut().find(|check| !check.passed) {
+                check.message.push_str(&format!(
+                    "; your shaders do not declare {}, which the course program sets, so those values never reach them",
+                    names.join(", ")
+                ));
+            }
         } else if formula_failed {
             self.variants();
             let student: Vec<&Frame> = frames.iter().collect();
@@ -530,12 +576,11 @@ impl Grader {
         for ((prepared, student), reference) in self.scenes.iter().zip(frames).zip(&self.reference)
         {
             let name = &prepared.scene.name;
-            let (heat_map, flip_mean) = crate::compare::flip_heat_map(
-                &reference.rgba8,
-                &student.rgba8,
-                student.width,
-                student.height,
-            );
+            let (heat_map, flip_mean) = if self.options.quality.flip_images() {
+                crate::compare::flip_heat_map(&reference.rgba8, &student.rgba8, student.width, student.height)
+            } else {
+                crate::compare::difference_heat_map(&reference.rgba8, &student.rgba8)
+            };
             let files = [
                 (format!("{name}-student.png"), &student.rgba8),
                 (format!("{name}-reference.png"), &reference.rgba8),
