@@ -39,6 +39,7 @@ pub mod render;
 pub mod report;
 pub mod scene;
 pub mod source;
+pub mod viewer;
 
 pub use diag::Diagnostic;
 pub use glsl::Program;

@@ -28,6 +28,18 @@ enum Command {
     /// Render one scene with a submission's shaders (or the reference's) to a PNG, as the
     /// course's OpenGL program would show it.
     Render(RenderArgs),
+    /// Grade one submission, as a student checks their work before handing it in: each check
+    /// with its points and why, the likely mistake, diagnostics at your own lines, and images.
+    Check(CheckArgs),
+    /// Grade a class: every entry (file or folder) of each DIR is one student's submission,
+    /// graded in worker processes, each with a time limit.
+    Grade(GradeArgs),
+    /// Open the viewer: reference, student and difference side by side, with a pixel probe,
+    /// live light and material sliders, and live reload when a submission changes on disk.
+    View(ViewArgs),
+    /// Serve grading requests from stdin (JSON lines) for `grade`; not for people.
+    #[command(hide = true)]
+    Worker(WorkerArgs),
 }
 
 /// Which vertex and fragment shader to use when a program has several.
@@ -39,6 +51,40 @@ struct PairArgs {
     /// The fragment shader to use, by variable or file name.
     #[arg(long = "fs", value_name = "NAME")]
     fragment: Option<String>,
+}
+
+#[derive(Args)]
+struct ViewArgs {
+    /// Submissions (files or folders), class folders, or a graded `grade --out` folder.
+    #[arg(default_value = "submissions")]
+    paths: Vec<PathBuf>,
+    /// The rubric (default: the built-in HW#22 rubric).
+    #[arg(long, value_name = "FILE")]
+    rubric: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct CheckArgs {
+    /// The submission: a .c/.cpp/.h file, a shader file, or a folder.
+    path: PathBuf,
+    #[command(flatten)]
+    pair: PairArgs,
+    /// Print the JSON document of DESIGN.md instead of text.
+    #[arg(long)]
+    json: bool,
+    /// Also write Gradescope's results.json here (for a Gradescope autograder).
+    #[arg(long, value_name = "FILE")]
+    gradescope: Option<PathBuf>,
+    /// Write the images (student, reference, difference per scene), feedback.txt and
+    /// results.json into this folder.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// The rubric (default: the built-in HW#22 rubric).
+    #[arg(long, value_name = "FILE")]
+    rubric: Option<PathBuf>,
+    /// Speed against accuracy (README: what each costs).
+    #[arg(long, value_enum, default_value_t)]
+    quality: shadegrade::grade::Quality,
 }
 
 #[derive(Args)]
@@ -85,6 +131,56 @@ struct RenderArgs {
     float_out: Option<PathBuf>,
 }
 
+#[derive(Args)]
+struct GradeArgs {
+    /// Class folders: every entry of each (a file or a folder, not hidden) is one submission,
+    /// named by its file name.
+    #[arg(required = true, value_name = "DIR")]
+    dirs: Vec<PathBuf>,
+    /// Write results.json, grades.csv, report.html, and a folder per submission here.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Grade this many submissions in parallel, each in its own worker process (default: the
+    /// number of CPUs).
+    #[arg(short, long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    jobs: Option<u32>,
+    /// The time limit per submission; a submission that takes longer (a shader that loops
+    /// forever) is a timeout and scores 0.
+    #[arg(long, value_name = "SECS", default_value = "60", value_parser = parse_seconds)]
+    timeout: std::time::Duration,
+    /// Keep the results already in --out for submissions that have not changed since, and
+    /// grade only the others (an interrupted run goes on where it stopped).
+    #[arg(long, requires = "out")]
+    resume: bool,
+    /// Print one JSON document (every result) instead of the summary table.
+    #[arg(long)]
+    json: bool,
+    /// The rubric (default: the built-in HW#22 rubric).
+    #[arg(long, value_name = "FILE")]
+    rubric: Option<PathBuf>,
+    /// Speed against accuracy: resolution, samples and image comparison (README).
+    #[arg(long, value_enum, default_value_t)]
+    quality: shadegrade::grade::Quality,
+    #[command(flatten)]
+    pair: PairArgs,
+}
+
+#[derive(Args)]
+struct WorkerArgs {
+    /// The worker configuration: JSON text, or a file that holds it.
+    #[arg(long, value_name = "JSON|FILE")]
+    config: String,
+}
+
+/// A positive number of seconds (`60`, `0.5`).
+fn parse_seconds(text: &str) -> Result<std::time::Duration, String> {
+    let seconds: f64 = text.trim().parse().map_err(|_| format!("`{text}` is not a number"))?;
+    if !(seconds.is_finite() && seconds > 0.0 && seconds < 1e9) {
+        return Err(format!("the time limit must be a positive number of seconds, not {text}"));
+    }
+    Ok(std::time::Duration::from_secs_f64(seconds))
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli) {
@@ -114,6 +210,16 @@ fn write_stdout(text: &str) -> anyhow::Result<()> {
 fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
         Command::Render(args) => render(args),
+        Command::Check(args) => check(args),
+        Command::View(args) => {
+            shadegrade::viewer::run(shadegrade::viewer::ViewOptions {
+                paths: args.paths,
+                rubric: args.rubric,
+            })?;
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Grade(args) => grade(args),
+        Command::Worker(args) => worker(args),
         Command::Extract(args) => {
             let submission = shadegrade::intake::load(&args.path)?;
             let report = shadegrade::report::extract::build(
@@ -209,9 +315,10 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
             background: scene.background.map(|value| value as f32),
         },
     )?;
+    // A window shows the colour, never the shader's alpha: the PNG is opaque.
     image::save_buffer(
         &args.output,
-        &frame.rgba8,
+        &shadegrade::compare::opaque(&frame.rgba8),
         frame.width,
         frame.height,
         image::ExtendedColorType::Rgba8,
@@ -261,4 +368,274 @@ fn write_pfm(path: &std::path::Path, frame: &shadegrade::render::Frame) -> std::
         }
     }
     std::fs::write(path, bytes)
+}
+
+fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
+    use anyhow::Context;
+    use shadegrade::grade::{BatchResult, GradeOptions, Grader};
+    use shadegrade::report;
+
+    let rubric = match &args.rubric {
+        Some(path) => shadegrade::scene::rubric::load(path)?,
+        None => shadegrade::scene::rubric::Rubric::builtin(),
+    };
+    let mut options = GradeOptions::new(rubric.clone());
+    options.out_dir = args.out.clone();
+    options.vertex_name = args.pair.vertex.clone();
+    options.fragment_name = args.pair.fragment.clone();
+    options.quality = args.quality;
+    let mut grader = Grader::new(options)?;
+    let id = args
+        .path
+        .file_name()
+        .map_or_else(|| "submission".to_owned(), |name| name.to_string_lossy().into_owned());
+    let result = grader.grade(&id, &args.path);
+    let batch = BatchResult {
+        tool: "shadegrade".to_owned(),
+        version: env!("CARGO_PKG_VERSION").to_owned(),
+        rubric: rubric.name.clone(),
+        max_score: rubric.max_score(),
+        renderer: grader.renderer_description(),
+        submissions: vec![result.clone()],
+    };
+    if let Some(path) = &args.gradescope {
+        report::files::write_atomic(path, report::gradescope::to_json(&result).as_bytes())
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    if let Some(out) = &args.out {
+        std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+        report::files::write_atomic(
+            &out.join("results.json"),
+            report::json::to_json(&batch).as_bytes(),
+        )?;
+        report::files::write_atomic(
+            &out.join("feedback.txt"),
+            report::feedback::feedback_text(&result).as_bytes(),
+        )?;
+    }
+    let text = if args.json {
+        report::json::to_json(&batch)
+    } else {
+        let mut text = report::feedback::feedback_text(&result);
+        if let Some(out) = &args.out {
+            text.push_str(&format!(
+                "\nImages, feedback.txt and results.json are in {}\n",
+                out.display()
+            ));
+        }
+        if use_color() { colorize(&text) } else { text }
+    };
+    write_stdout(&text)?;
+    Ok(ExitCode::from(batch.exit_code()))
+}
+
+/// Green passes, red failures, for a terminal.
+fn colorize(text: &str) -> String {
+    text.replace("PASS", "\x1b[32mPASS\x1b[0m").replace("FAIL", "\x1b[31mFAIL\x1b[0m")
+}
+
+fn grade(args: GradeArgs) -> anyhow::Result<ExitCode> {
+    use anyhow::Context;
+    use shadegrade::grade::batch::{self, BatchOptions, GradeConfig};
+
+    let grade = GradeConfig {
+        rubric: args.rubric.clone(),
+        vertex_name: args.pair.vertex.clone(),
+        fragment_name: args.pair.fragment.clone(),
+        quality: args.quality,
+    };
+    // The rubric is checked here, before any worker starts, so that a broken one is one error.
+    grade.load_rubric()?;
+    let entries = class_entries(&args.dirs, args.out.as_deref())?;
+    if entries.is_empty() {
+        anyhow::bail!(
+            "no submissions in {}",
+            args.dirs.iter().map(|dir| dir.display().to_string()).collect::<Vec<_>>().join(", ")
+        );
+    }
+    if let Some(out) = &args.out {
+        std::fs::create_dir_all(out)
+            .with_context(|| format!("cannot create the output folder {}", out.display()))?;
+    }
+    let options = BatchOptions {
+        jobs: args.jobs.map_or_else(batch::default_jobs, |jobs| jobs as usize),
+        timeout: args.timeout,
+        resume: args.resume,
+        out: args.out.clone(),
+        grade,
+        program: None,
+        worker_log: args.out.as_ref().map(|out| out.join("worker.log")),
+    };
+    let mut bar = ProgressBar::new();
+    let result = batch::run(&entries, &options, |progress| bar.show(&progress));
+    bar.finish();
+    let batch = result?;
+    if let Some(out) = &args.out {
+        shadegrade::report::files::write_all(out, &batch)
+            .with_context(|| format!("cannot write the reports in {}", out.display()))?;
+    }
+    let text =
+        if args.json { shadegrade::report::json::to_json(&batch) } else { summary_table(&batch) };
+    write_stdout(&text)?;
+    Ok(ExitCode::from(batch.exit_code()))
+}
+
+/// The submissions of the class folders, in order: each folder's entries sorted by name,
+/// hidden ones and the output folder left out; an id met again gets `-2`, `-3`, ...
+fn class_entries(
+    dirs: &[PathBuf],
+    out: Option<&std::path::Path>,
+) -> anyhow::Result<Vec<(String, PathBuf)>> {
+    use anyhow::Context;
+
+    let out = out.and_then(|out| std::fs::canonicalize(out).ok());
+    let mut entries: Vec<(String, PathBuf)> = Vec::new();
+    let mut taken = std::collections::HashSet::new();
+    for dir in dirs {
+        let listing = std::fs::read_dir(dir)
+            .with_context(|| format!("cannot read the class folder {}", dir.display()))?;
+        let mut names = Vec::new();
+        for entry in listing {
+            let entry =
+                entry.with_context(|| format!("cannot read the class folder {}", dir.display()))?;
+            names.push(entry.file_name());
+        }
+        names.sort();
+        for name in names {
+            let path = dir.join(&name);
+            let id = name.to_string_lossy().into_owned();
+            if id.starts_with('.')
+                || out
+                    .as_ref()
+                    .is_some_and(|out| std::fs::canonicalize(&path).ok().as_ref() == Some(out))
+            {
+                continue;
+            }
+            let mut unique = id.clone();
+            let mut suffix = 2;
+            while !taken.insert(unique.clone()) {
+                unique = format!("{id}-{suffix}");
+                suffix += 1;
+            }
+            entries.push((unique, path));
+        }
+    }
+    Ok(entries)
+}
+
+/// One table row per submission: id, status, score, the mistakes named.
+fn summary_table(batch: &shadegrade::grade::BatchResult) -> String {
+    use shadegrade::report::labels;
+
+    let rows: Vec<[String; 4]> = batch
+        .submissions
+        .iter()
+        .map(|submission| {
+            let mistakes: Vec<&str> =
+                submission.mistakes.iter().map(|mistake| mistake.id.as_str()).collect();
+            [
+                submission.id.clone(),
+                labels::status_label(submission.status).to_owned(),
+                format!(
+                    "{}/{}",
+                    labels::points(submission.score),
+                    labels::points(submission.max_score)
+                ),
+                mistakes.join(", "),
+            ]
+        })
+        .collect();
+    let header = ["id", "status", "score", "mistakes"].map(str::to_owned);
+    let mut widths = [0; 3];
+    for row in std::iter::once(&header).chain(&rows) {
+        for (width, cell) in widths.iter_mut().zip(row) {
+            *width = (*width).max(cell.chars().count());
+        }
+    }
+    let mut text = String::new();
+    for row in std::iter::once(&header).chain(&rows) {
+        let line = format!(
+            "{:<w0$}  {:<w1$}  {:>w2$}  {}",
+            row[0],
+            row[1],
+            row[2],
+            row[3],
+            w0 = widths[0],
+            w1 = widths[1],
+            w2 = widths[2]
+        );
+        text.push_str(line.trim_end());
+        text.push('\n');
+    }
+    let full = batch.submissions.iter().filter(|submission| labels::full_marks(submission)).count();
+    text.push_str(&format!(
+        "{} submission(s): {full} with full marks, {} lost points; rubric {}, rendered with {}\n",
+        batch.submissions.len(),
+        batch.submissions.len() - full,
+        batch.rubric,
+        batch.renderer
+    ));
+    text
+}
+
+/// The progress of `grade` on stderr: one line redrawn with `\r` on a terminal
+/// (`[ 12/30]  40% graded alice (17.5/20)`), else one plain line per submission.
+struct ProgressBar {
+    terminal: bool,
+    /// Characters of the line drawn last, to blank what a shorter line leaves.
+    drawn: usize,
+}
+
+impl ProgressBar {
+    fn new() -> ProgressBar {
+        ProgressBar { terminal: std::io::stderr().is_terminal(), drawn: 0 }
+    }
+
+    fn show(&mut self, progress: &shadegrade::grade::Progress<'_>) {
+        use shadegrade::report::labels;
+
+        let submission = progress.submission;
+        let width = progress.total.to_string().len();
+        let line = format!(
+            "[{:>width$}/{}] {:>3}% {} {} ({}/{})",
+            progress.done,
+            progress.total,
+            progress.done * 100 / progress.total.max(1),
+            if progress.resumed { "kept" } else { labels::status_label(submission.status) },
+            submission.id,
+            labels::points(submission.score),
+            labels::points(submission.max_score)
+        );
+        if self.terminal {
+            let length = line.chars().count();
+            eprint!("\r{line}{}", " ".repeat(self.drawn.saturating_sub(length)));
+            self.drawn = length;
+        } else {
+            eprintln!("{line}");
+        }
+    }
+
+    fn finish(&mut self) {
+        if self.terminal && self.drawn > 0 {
+            eprintln!();
+            self.drawn = 0;
+        }
+    }
+}
+
+/// The hidden `worker` subcommand: grades what `grade` sends on stdin. Only JSON lines go to
+/// stdout; everything else a worker has to say goes to stderr.
+fn worker(args: WorkerArgs) -> anyhow::Result<ExitCode> {
+    use anyhow::Context;
+
+    let text = if args.config.trim_start().starts_with('{') {
+        args.config.clone()
+    } else {
+        std::fs::read_to_string(&args.config)
+            .with_context(|| format!("cannot read the worker config {}", args.config))?
+    };
+    let config: shadegrade::grade::WorkerConfig =
+        serde_json::from_str(&text).context("the worker config is not valid")?;
+    shadegrade::grade::batch::serve(&config, std::io::stdin().lock(), std::io::stdout())?;
+    Ok(ExitCode::SUCCESS)
 }

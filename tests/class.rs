@@ -111,7 +111,10 @@ fn the_corpus_graded_as_one_class_gives_every_folder_a_status() {
         let id = folder.file_name().unwrap().to_string_lossy().into_owned();
         let result = crate::grade::grade(&id, folder);
         let named: Vec<&str> = result.mistakes.iter().map(|m| m.id.as_str()).collect();
-        table.push_str(&format!("{id} | {:?} | {}/{} | {named:?}\n", result.status, result.score, result.max_score));
+        table.push_str(&format!(
+            "{id} | {:?} | {}/{} | {named:?}\n",
+            result.status, result.score, result.max_score
+        ));
         assert!(result.score >= 0.0 && result.score <= result.max_score, "{id}: {}", result.score);
         assert_eq!(result.checks.len(), 6, "{id}: every check has a verdict");
     }

@@ -74,3 +74,34 @@ fn a_missing_path_is_a_tool_error_with_exit_code_2() {
     assert!(stderr.contains("no/such/file.c"), "{stderr}");
     assert!(Path::new(env!("CARGO_BIN_EXE_shadegrade")).exists());
 }
+
+#[test]
+fn check_grades_one_file_and_writes_the_gradescope_file() {
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cli-check");
+    let _ = std::fs::remove_dir_all(&out);
+    let gradescope = out.join("gradescope.json");
+    std::fs::create_dir_all(&out).unwrap();
+    let (code, stdout, stderr) = shadegrade(&[
+        "check",
+        "submissions/oh_attenuation_missing.c",
+        "--gradescope",
+        gradescope.to_str().unwrap(),
+        "--out",
+        out.join("images").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "points were lost: {stdout}{stderr}");
+    assert!(stdout.contains("attenuation_missing"), "{stdout}");
+    assert!(stdout.contains("FAIL  attenuation"), "{stdout}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&gradescope).unwrap()).unwrap();
+    assert_eq!(json["score"], 16.0);
+    assert_eq!(json["tests"].as_array().unwrap().len(), 6);
+    for file in ["results.json", "feedback.txt", "diffuse_ambient_2-difference.png"] {
+        assert!(out.join("images").join(file).is_file(), "{file}");
+    }
+    let (code, stdout, _) = shadegrade(&["check", "submissions/kim_reference.c", "--json"]);
+    assert_eq!(code, 0, "full marks");
+    let json: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(json["submissions"][0]["score"], 20.0);
+    assert_eq!(json["rubric"], "hw22");
+}

@@ -38,3 +38,9 @@ mod report;
 
 /// The example class in submissions/ gets its expected verdicts.
 mod class;
+
+/// Batch grading in worker processes: order, timeouts, crashes, resume, the CLI.
+mod batch;
+
+/// The viewer without its window: view transform, probe, sliders, list, reload, kittest snapshots.
+mod viewer;

@@ -117,3 +117,10 @@ pub fn difference_heat_map(reference: &[u8], test: &[u8]) -> (Vec<u8>, f64) {
     }
     (image, sum / (reference.len() / 4).max(1) as f64)
 }
+
+/// The image as a GL window shows it: the colour with alpha 255. A shader's alpha output is
+/// written to the 8-bit target but a window without blending never shows it, so the PNGs a
+/// person looks at are opaque.
+pub fn opaque(rgba: &[u8]) -> Vec<u8> {
+    rgba.chunks_exact(4).flat_map(|pixel| [pixel[0], pixel[1], pixel[2], 255]).collect()
+}

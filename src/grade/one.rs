@@ -36,13 +36,29 @@ pub struct GradeOptions {
 
 impl GradeOptions {
     pub fn new(rubric: Rubric) -> GradeOptions {
-        GradeOptions { rubric, out_dir: None, vertex_name: None, fragment_name: None, quality: Quality::Standard }
+        GradeOptions {
+            rubric,
+            out_dir: None,
+            vertex_name: None,
+            fragment_name: None,
+            quality: Quality::Standard,
+        }
     }
 }
 
 /// The speed-accuracy presets (`--quality`). What each costs and how often its verdict differs
 /// from `exact` is measured by `shadegrade bench` (README).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize, clap::ValueEnum)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+    clap::ValueEnum,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Quality {
     /// Half the scene's resolution (250 x 250 for HW#22), one sample per pixel, plain
@@ -261,6 +277,12 @@ impl Grader {
         }
     }
 
+    /// Renders the catalogue's variants now rather than at the first diagnosis (a worker does
+    /// this at start-up, so no student's time limit pays for it).
+    pub fn prepare_diagnosis(&mut self) {
+        self.variants();
+    }
+
     /// Renders the catalogue's variants, once per process.
     fn variants(&mut self) {
         if self.variants.is_none() {
@@ -402,10 +424,13 @@ impl Grader {
                 }
             }
         }
-        if let Some(frame) = frames.first() {
-            for name in &frame.unset_uniforms {
-                if !["uscale", "utranslate"].contains(&name.as_str()) {
-                    notes.push(format!("uniform `{name}` is not set by the rubric's scenes, so it is zero (or its initializer)"));
+        // A uniform no scene sets stays zero everywhere: say so (one a scene leaves out on
+        // purpose, such as light_position in the ambient scenes, is set by another).
+        if let Some(first) = frames.first() {
+            for name in &first.unset_uniforms {
+                let never_set = frames.iter().all(|frame| frame.unset_uniforms.contains(name));
+                if never_set && !["uscale", "utranslate"].contains(&name.as_str()) {
+                    notes.push(format!("uniform `{name}` is not set by any of the rubric's scenes, so it is zero (or its initializer)"));
                 }
             }
         }
@@ -448,7 +473,8 @@ impl Grader {
             });
         // A program that does not declare the course's uniforms (another course's homework,
         // or renamed uniforms) is not diagnosed: no catalogue mistake is about names.
-        let ignored: Vec<String> = frames.first().map_or_else(Vec::new, |frame| frame.unused_values.clone());
+        let ignored: Vec<String> =
+            frames.first().map_or_else(Vec::new, |frame| frame.unused_values.clone());
         let non_finite = checks.iter().any(|check| check.message.contains("NaN or infinite"));
         if non_finite {
             result.mistakes.push(MistakeResult {
@@ -577,13 +603,20 @@ impl Grader {
         {
             let name = &prepared.scene.name;
             let (heat_map, flip_mean) = if self.options.quality.flip_images() {
-                crate::compare::flip_heat_map(&reference.rgba8, &student.rgba8, student.width, student.height)
+                crate::compare::flip_heat_map(
+                    &reference.rgba8,
+                    &student.rgba8,
+                    student.width,
+                    student.height,
+                )
             } else {
                 crate::compare::difference_heat_map(&reference.rgba8, &student.rgba8)
             };
+            let (student_image, reference_image) =
+                (crate::compare::opaque(&student.rgba8), crate::compare::opaque(&reference.rgba8));
             let files = [
-                (format!("{name}-student.png"), &student.rgba8),
-                (format!("{name}-reference.png"), &reference.rgba8),
+                (format!("{name}-student.png"), &student_image),
+                (format!("{name}-reference.png"), &reference_image),
                 (format!("{name}-difference.png"), &heat_map),
             ];
             let mut written = true;

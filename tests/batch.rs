@@ -1,0 +1,499 @@
+//! Batch grading in worker processes (`shadegrade grade`, `grade::batch`): input order with
+//! several workers, determinism, garbage and empty submissions, a shader that loops for ever,
+//! a worker that hangs or is killed, `--resume`, the worker protocol, and the exit codes.
+//!
+//! Hangs and crashes are real, with no hook in the product: a submission that is a FIFO makes
+//! the worker block in `read`, a fragment shader whose loop never ends keeps llvmpipe busy,
+//! and the test kills a worker itself as the out-of-memory killer would.
+
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+use serde_json::Value;
+use shadegrade::grade::batch::{self, BatchOptions, Fnv1a64};
+use shadegrade::grade::{Status, SubmissionResult};
+
+const BINARY: &str = env!("CARGO_BIN_EXE_shadegrade");
+
+/// A fresh folder for one test, under the target folder.
+fn scratch(name: &str) -> PathBuf {
+    let folder = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("batch-{}", std::process::id()))
+        .join(name);
+    let _ = fs::remove_dir_all(&folder);
+    fs::create_dir_all(&folder).unwrap();
+    folder
+}
+
+/// Copies an example submission into a class folder under a student's id.
+fn copy_example(class: &Path, example: &str, id: &str) {
+    let from = Path::new(env!("CARGO_MANIFEST_DIR")).join("submissions").join(example);
+    fs::copy(&from, class.join(id)).unwrap_or_else(|error| panic!("{}: {error}", from.display()));
+}
+
+/// Bytes that are no C program: the same every run (a fixed linear congruential generator).
+fn garbage(path: &Path) {
+    let mut state: u32 = 12345;
+    let bytes: Vec<u8> = (0..4096)
+        .map(|_| {
+            state = state.wrapping_mul(1_103_515_245).wrapping_add(12345);
+            (state >> 16) as u8
+        })
+        .collect();
+    fs::write(path, bytes).unwrap();
+}
+
+fn mkfifo(path: &Path) {
+    let status = Command::new("mkfifo").arg(path).status().expect("mkfifo runs");
+    assert!(status.success(), "mkfifo {}", path.display());
+}
+
+/// A class: two good programs, random bytes, an empty folder, and a hidden file to skip.
+fn small_class(name: &str) -> PathBuf {
+    let class = scratch(name).join("class");
+    fs::create_dir_all(class.join("dana_empty")).unwrap();
+    copy_example(&class, "kim_reference.c", "alice.c");
+    copy_example(&class, "choi_glsl120.c", "bora.c");
+    garbage(&class.join("chul_garbage.c"));
+    fs::write(class.join(".DS_Store"), "hidden").unwrap();
+    class
+}
+
+fn shadegrade(args: &[&str]) -> Output {
+    Command::new(BINARY)
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("the binary runs")
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+/// `grade ... --json`: the exit code and the document.
+fn grade_json(args: &[&str]) -> (i32, Value) {
+    let mut all = vec!["grade", "--json"];
+    all.extend_from_slice(args);
+    let output = shadegrade(&all);
+    let stdout = text(&output.stdout);
+    let json = serde_json::from_str(&stdout).unwrap_or_else(|error| {
+        panic!("not one JSON document ({error}):\n{stdout}\nstderr:\n{}", text(&output.stderr))
+    });
+    (output.status.code().unwrap_or(-1), json)
+}
+
+fn path_arg(path: &Path) -> &str {
+    path.to_str().expect("test paths are UTF-8")
+}
+
+/// The document with every `seconds` zeroed: the only field that may differ between runs.
+fn without_seconds(mut json: Value) -> Value {
+    for submission in json["submissions"].as_array_mut().unwrap() {
+        submission["seconds"] = Value::from(0.0);
+    }
+    json
+}
+
+fn submission<'a>(json: &'a Value, id: &str) -> &'a Value {
+    json["submissions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|submission| submission["id"] == id)
+        .unwrap_or_else(|| panic!("no submission {id} in {json:#}"))
+}
+
+fn ids(json: &Value) -> Vec<String> {
+    json["submissions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|submission| submission["id"].as_str().unwrap().to_owned())
+        .collect()
+}
+
+#[test]
+fn a_class_is_graded_in_input_order_and_the_same_with_one_or_two_workers() {
+    let class = small_class("order");
+    let (code, one) = grade_json(&[path_arg(&class), "--jobs", "1"]);
+    let (code_two, two) = grade_json(&[path_arg(&class), "--jobs", "2"]);
+    assert_eq!((code, code_two), (1, 1), "points were lost: exit code 1");
+    assert_eq!(ids(&two), ["alice.c", "bora.c", "chul_garbage.c", "dana_empty"]);
+    assert_eq!(without_seconds(one), without_seconds(two.clone()));
+
+    assert_eq!(two["tool"], "shadegrade");
+    assert_eq!(two["rubric"], "hw22");
+    assert_eq!(two["max_score"], 20.0);
+    assert!(two["renderer"].as_str().unwrap().contains("llvmpipe"), "{}", two["renderer"]);
+    let alice = submission(&two, "alice.c");
+    assert_eq!(alice["status"], "graded");
+    assert_eq!(alice["score"], 20.0, "{alice:#}");
+    assert_eq!(alice["path"], path_arg(&class.join("alice.c")));
+    assert_eq!(submission(&two, "bora.c")["status"], "graded");
+    for id in ["chul_garbage.c", "dana_empty"] {
+        let broken = submission(&two, id);
+        assert_eq!(broken["status"], "no_shaders", "{broken:#}");
+        assert_eq!(broken["score"], 0.0);
+    }
+}
+
+#[test]
+fn a_shader_that_loops_for_ever_times_out_and_the_next_submission_is_graded() {
+    // `i += 0` never reaches 4. llvmpipe cuts every loop off after 65535 iterations, so on this
+    // renderer the loop does end, after about 6 s per 500x500 draw on two cores (a real GPU
+    // hangs); either way no submission takes longer than the limit.
+    let class = scratch("endless_loop").join("class");
+    fs::create_dir_all(&class).unwrap();
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/batch/endless_loop.c");
+    fs::copy(&data, class.join("a_loop.c")).unwrap();
+    copy_example(&class, "lee_missing_semicolon.c", "b_lee.c");
+    let (code, json) = grade_json(&[path_arg(&class), "--jobs", "1", "--timeout", "2"]);
+    assert_eq!(code, 1);
+    let looping = submission(&json, "a_loop.c");
+    assert_eq!(looping["status"], "timeout", "{looping:#}");
+    assert_eq!(looping["score"], 0.0);
+    assert_eq!(looping["max_score"], 20.0);
+    let compile = &looping["checks"][0];
+    assert_eq!(compile["id"], "compile");
+    assert_eq!(compile["passed"], false);
+    let message = compile["message"].as_str().unwrap();
+    assert!(message.contains("after 2 s") && message.contains("loops forever"), "{message}");
+    // The worker that was killed was replaced: the next submission got a real verdict.
+    assert_eq!(submission(&json, "b_lee.c")["status"], "compile_error");
+}
+
+#[test]
+fn a_worker_that_hangs_outside_any_shader_times_out_too() {
+    // Reading a FIFO nobody writes to blocks for ever: a hang in the worker itself.
+    let class = scratch("fifo_hang").join("class");
+    fs::create_dir_all(&class).unwrap();
+    mkfifo(&class.join("a_fifo"));
+    copy_example(&class, "lee_missing_semicolon.c", "b_lee.c");
+    garbage(&class.join("c_garbage.c"));
+    let (code, json) = grade_json(&[path_arg(&class), "--jobs", "2", "--timeout", "1.5"]);
+    assert_eq!(code, 1);
+    let fifo = submission(&json, "a_fifo");
+    assert_eq!(fifo["status"], "timeout", "{fifo:#}");
+    assert_eq!(fifo["seconds"], 1.5);
+    assert!(fifo["checks"][0]["message"].as_str().unwrap().contains("after 1.5 s"));
+    assert_eq!(submission(&json, "b_lee.c")["status"], "compile_error");
+    assert_eq!(submission(&json, "c_garbage.c")["status"], "no_shaders");
+}
+
+/// The pids of the processes whose parent is `parent` (from `/proc/PID/stat`).
+fn children(parent: u32) -> Vec<u32> {
+    let mut pids = Vec::new();
+    for entry in fs::read_dir("/proc").unwrap().flatten() {
+        let Some(pid) = entry.file_name().to_str().and_then(|name| name.parse::<u32>().ok()) else {
+            continue;
+        };
+        let Ok(stat) = fs::read_to_string(entry.path().join("stat")) else { continue };
+        // `pid (command) state ppid ...`; the command may hold spaces and parentheses.
+        let after_command = &stat[stat.rfind(')').map_or(0, |end| end + 1)..];
+        if after_command.split_whitespace().nth(1).and_then(|ppid| ppid.parse().ok())
+            == Some(parent)
+        {
+            pids.push(pid);
+        }
+    }
+    pids
+}
+
+#[test]
+fn a_worker_killed_from_outside_is_a_crash_of_that_submission_only() {
+    use std::os::unix::fs::OpenOptionsExt;
+
+    let out_root = scratch("killed");
+    let class = out_root.join("class");
+    fs::create_dir_all(&class).unwrap();
+    let fifo = class.join("a_fifo");
+    mkfifo(&fifo);
+    copy_example(&class, "lee_missing_semicolon.c", "b_lee.c");
+    let grade = Command::new(BINARY)
+        .args(["grade", "--json", "--jobs", "1", "--timeout", "120", path_arg(&class)])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+
+    // Opening the FIFO without blocking succeeds once the worker has it open for reading:
+    // then the worker is waiting for bytes in `read`, grading a_fifo.
+    const O_NONBLOCK: i32 = 0o4000;
+    // A generous wait, not a measurement: the worker first builds its Grader (reference and
+    // catalogue images), which on a loaded two-core machine takes a while.
+    let deadline = Instant::now() + Duration::from_secs(300);
+    let writer = loop {
+        match fs::OpenOptions::new().write(true).custom_flags(O_NONBLOCK).open(&fifo) {
+            Ok(writer) => break writer,
+            Err(_) if Instant::now() < deadline => std::thread::sleep(Duration::from_millis(20)),
+            Err(error) => panic!("the worker never opened the FIFO: {error}"),
+        }
+    };
+    let workers = children(grade.id());
+    assert_eq!(workers.len(), 1, "one worker with --jobs 1: {workers:?}");
+    let killed = Command::new("kill").args(["-KILL", &workers[0].to_string()]).status().unwrap();
+    assert!(killed.success());
+    let output = grade.wait_with_output().unwrap();
+    drop(writer);
+
+    assert_eq!(output.status.code(), Some(1), "{}", text(&output.stderr));
+    let json: Value = serde_json::from_slice(&output.stdout).unwrap();
+    let crashed = submission(&json, "a_fifo");
+    assert_eq!(crashed["status"], "crashed", "{crashed:#}");
+    assert_eq!(crashed["score"], 0.0);
+    let message = crashed["checks"][0]["message"].as_str().unwrap();
+    assert!(message.contains("crashed") && message.contains("SIGKILL"), "{message}");
+    assert_eq!(submission(&json, "b_lee.c")["status"], "compile_error");
+}
+
+/// Modification times of every `resume.json` under `out`, by submission id.
+fn stored_times(out: &Path) -> Vec<(String, std::time::SystemTime)> {
+    let mut times: Vec<_> = fs::read_dir(out)
+        .unwrap()
+        .flatten()
+        .filter_map(|entry| {
+            let modified = fs::metadata(entry.path().join("resume.json")).ok()?.modified().ok()?;
+            Some((entry.file_name().to_string_lossy().into_owned(), modified))
+        })
+        .collect();
+    times.sort();
+    times
+}
+
+#[test]
+fn resume_keeps_what_was_graded_and_grades_what_changed() {
+    let root = scratch("resume");
+    let class = root.join("class");
+    let out = root.join("out");
+    fs::create_dir_all(class.join("dana_empty")).unwrap();
+    copy_example(&class, "lee_missing_semicolon.c", "alice.c");
+    garbage(&class.join("bora.c"));
+    let (out_arg, class_arg) = (path_arg(&out), path_arg(&class));
+
+    let (_, first) = grade_json(&[class_arg, "--out", out_arg, "--jobs", "2"]);
+    assert_eq!(ids(&first), ["alice.c", "bora.c", "dana_empty"]);
+    let on_disk: Value =
+        serde_json::from_str(&fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    assert_eq!(on_disk, first, "results.json is the document --json prints");
+    for id in ["alice.c", "bora.c", "dana_empty"] {
+        for file in ["resume.json", "feedback.txt", "results.json"] {
+            assert!(out.join(id).join(file).is_file(), "{id}/{file}");
+        }
+    }
+    assert!(out.join("grades.csv").is_file() && out.join("report.html").is_file());
+    let times = stored_times(&out);
+    assert_eq!(times.len(), 3);
+
+    // Nothing changed: nothing is graded again (not even a worker starts), so every result,
+    // `seconds` included, is the stored one and no resume.json is written again.
+    std::thread::sleep(Duration::from_millis(20));
+    let (_, second) = grade_json(&[class_arg, "--out", out_arg, "--resume"]);
+    assert_eq!(second, first);
+    assert_eq!(stored_times(&out), times);
+
+    // One submission changed: only it is graded again.
+    copy_example(&class, "lee_missing_semicolon.c", "bora.c");
+    let (_, third) = grade_json(&[class_arg, "--out", out_arg, "--resume"]);
+    assert_eq!(submission(&third, "bora.c")["status"], "compile_error");
+    assert_eq!(submission(&third, "alice.c"), submission(&first, "alice.c"));
+    assert_eq!(submission(&third, "dana_empty"), submission(&first, "dana_empty"));
+    let after = stored_times(&out);
+    assert_eq!(after[0], times[0]);
+    assert_ne!(after[1], times[1], "bora.c was graded again");
+    assert_eq!(after[2], times[2]);
+
+    // Without --resume everything is graded again.
+    let (_, fourth) = grade_json(&[class_arg, "--out", out_arg]);
+    assert_eq!(without_seconds(fourth), without_seconds(third));
+    assert!(stored_times(&out).iter().zip(&after).all(|(now, before)| now.1 != before.1));
+}
+
+#[test]
+fn the_library_reports_progress_once_per_submission_and_returns_input_order() {
+    let class = scratch("library");
+    let missing = class.join("no_such_file.c");
+    copy_example(&class, "lee_missing_semicolon.c", "lee.c");
+    garbage(&class.join("garbage.c"));
+    let entries: Vec<(String, PathBuf)> = vec![
+        ("z_missing".into(), missing),
+        ("lee".into(), class.join("lee.c")),
+        ("garbage".into(), class.join("garbage.c")),
+    ];
+    let options = BatchOptions { jobs: 2, program: Some(BINARY.into()), ..BatchOptions::default() };
+    let mut seen = Vec::new();
+    let batch = batch::run(&entries, &options, |progress| {
+        assert_eq!(progress.total, 3);
+        assert!(!progress.resumed);
+        seen.push((progress.done, progress.submission.id.clone()));
+    })
+    .unwrap();
+    let order: Vec<&str> = batch.submissions.iter().map(|result| result.id.as_str()).collect();
+    assert_eq!(order, ["z_missing", "lee", "garbage"]);
+    assert_eq!(seen.iter().map(|(done, _)| *done).collect::<Vec<_>>(), [1, 2, 3]);
+    let mut seen_ids: Vec<&str> = seen.iter().map(|(_, id)| id.as_str()).collect();
+    seen_ids.sort();
+    assert_eq!(seen_ids, ["garbage", "lee", "z_missing"]);
+    let statuses: Vec<Status> = batch.submissions.iter().map(|result| result.status).collect();
+    assert_eq!(statuses, [Status::InvalidInput, Status::CompileError, Status::NoShaders]);
+    assert_eq!(batch.exit_code(), 1);
+
+    let duplicate = vec![entries[1].clone(), entries[1].clone()];
+    let error = batch::run(&duplicate, &options, |_| {}).unwrap_err();
+    assert!(error.to_string().contains("two submissions have the id `lee`"), "{error}");
+}
+
+#[test]
+fn a_worker_that_cannot_start_stops_the_batch() {
+    // `false` exits at once, as a worker does when it finds no adapter.
+    let options = BatchOptions { program: Some("false".into()), ..BatchOptions::default() };
+    let entries = vec![("lee".to_owned(), PathBuf::from("submissions/lee_missing_semicolon.c"))];
+    let error = batch::run(&entries, &options, |_| panic!("nothing was graded")).unwrap_err();
+    let message = error.to_string();
+    assert!(message.contains("could not start") && message.contains("exit status: 1"), "{message}");
+}
+
+#[test]
+fn a_worker_speaks_json_lines_only() {
+    let lee = Path::new(env!("CARGO_MANIFEST_DIR")).join("submissions/lee_missing_semicolon.c");
+    let requests = format!(
+        "{}\n\n{}\n",
+        serde_json::json!({"id": "lee", "path": lee}),
+        serde_json::json!({"id": "nobody", "path": "no/such/file.c"})
+    );
+    let mut worker = Command::new(BINARY)
+        .args(["worker", "--config", r#"{"grade": {"rubric": null}}"#])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    worker.stdin.take().unwrap().write_all(requests.as_bytes()).unwrap();
+    let output = worker.wait_with_output().unwrap();
+    assert!(output.status.success(), "{}", text(&output.stderr));
+    let stdout = text(&output.stdout);
+    let lines: Vec<Value> = stdout
+        .lines()
+        .map(|line| serde_json::from_str(line).unwrap_or_else(|_| panic!("not JSON: {line}")))
+        .collect();
+    assert_eq!(lines.len(), 3, "{stdout}");
+    assert!(lines[0]["ready"]["renderer"].is_string(), "{}", lines[0]);
+    let first: SubmissionResult = serde_json::from_value(lines[1]["result"].clone()).unwrap();
+    assert_eq!((first.id.as_str(), first.status), ("lee", Status::CompileError));
+    let second: SubmissionResult = serde_json::from_value(lines[2]["result"].clone()).unwrap();
+    assert_eq!((second.id.as_str(), second.status), ("nobody", Status::InvalidInput));
+
+    let broken = shadegrade(&["worker", "--config", r#"{"grade": {"rubric": "no/such.toml"}}"#]);
+    assert_eq!(broken.status.code(), Some(2));
+    assert!(broken.stdout.is_empty());
+}
+
+#[test]
+fn grade_prints_a_table_and_exits_0_only_when_everyone_has_full_marks() {
+    let class = scratch("table").join("class");
+    fs::create_dir_all(&class).unwrap();
+    copy_example(&class, "kim_reference.c", "kim.c");
+    let output = shadegrade(&["grade", path_arg(&class)]);
+    let stdout = text(&output.stdout);
+    assert_eq!(output.status.code(), Some(0), "{stdout}{}", text(&output.stderr));
+    assert!(stdout.lines().next().unwrap().starts_with("id "), "{stdout}");
+    assert!(stdout.contains("kim.c") && stdout.contains("20/20"), "{stdout}");
+    // Not a terminal: one plain progress line per submission.
+    let stderr = text(&output.stderr);
+    assert!(stderr.contains("[1/1] 100% graded kim.c (20/20)"), "{stderr}");
+
+    copy_example(&class, "lee_missing_semicolon.c", "lee.c");
+    let output = shadegrade(&["grade", path_arg(&class)]);
+    let stdout = text(&output.stdout);
+    assert_eq!(output.status.code(), Some(1), "{stdout}");
+    let lee = stdout.lines().find(|line| line.starts_with("lee.c")).unwrap();
+    assert!(lee.contains("compile error") && lee.contains("0/20"), "{stdout}");
+}
+
+#[test]
+fn folders_are_listed_by_name_without_hidden_entries_or_the_output_folder() {
+    let root = scratch("listing");
+    let (first, second) = (root.join("monday"), root.join("tuesday"));
+    for class in [&first, &second] {
+        fs::create_dir_all(class).unwrap();
+        garbage(&class.join("same.c"));
+    }
+    garbage(&first.join("another.c"));
+    fs::write(first.join(".hidden.c"), "").unwrap();
+    let out = first.join("graded");
+    fs::create_dir_all(&out).unwrap();
+    let args = [path_arg(&first), path_arg(&second), "--out", path_arg(&out)];
+    let (_, json) = grade_json(&args);
+    assert_eq!(ids(&json), ["another.c", "same.c", "same.c-2"]);
+    assert_eq!(submission(&json, "same.c-2")["path"], path_arg(&second.join("same.c")));
+    assert!(out.join("same.c-2").join("resume.json").is_file());
+}
+
+#[test]
+fn what_stops_the_tool_is_exit_code_2() {
+    let root = scratch("errors");
+    let class = root.join("class");
+    fs::create_dir_all(&class).unwrap();
+    let empty = root.join("empty");
+    fs::create_dir_all(&empty).unwrap();
+    garbage(&class.join("a.c"));
+    let rubric = root.join("broken.toml");
+    fs::write(&rubric, "name = \"hw\"\n[[scene]\n").unwrap();
+    let class_arg = path_arg(&class);
+    for (args, says) in [
+        (vec!["grade", "no/such/class"], "no/such/class"),
+        (vec!["grade", path_arg(&empty)], "no submissions"),
+        (vec!["grade", class_arg, "--rubric", path_arg(&rubric)], "broken.toml"),
+        (vec!["grade", class_arg, "--resume"], "--out"),
+        (vec!["grade", class_arg, "--jobs", "0"], "jobs"),
+        (vec!["grade", class_arg, "--timeout", "0"], "positive"),
+        (vec!["grade", class_arg, "--timeout", "soon"], "not a number"),
+        (vec!["grade"], "DIR"),
+    ] {
+        let output = shadegrade(&args);
+        let stderr = text(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(says), "{args:?} should say {says}: {stderr}");
+        assert!(output.stdout.is_empty(), "{args:?}");
+    }
+}
+
+#[test]
+fn fnv1a_matches_the_published_test_vectors() {
+    for (input, expected) in [
+        ("", 0xcbf2_9ce4_8422_2325_u64),
+        ("a", 0xaf63_dc4c_8601_ec8c),
+        ("foobar", 0x8594_4171_f739_67e8),
+    ] {
+        let mut hasher = Fnv1a64::new();
+        hasher.write(input.as_bytes());
+        assert_eq!(hasher.finish(), expected, "{input:?}");
+    }
+}
+
+#[test]
+fn a_fingerprint_follows_contents_and_names_not_place_or_time() {
+    let root = scratch("fingerprint");
+    let (one, two) = (root.join("one"), root.join("two"));
+    for folder in [&one, &two] {
+        fs::create_dir_all(folder.join("shaders")).unwrap();
+        fs::write(folder.join("main.c"), "int main() {}").unwrap();
+        fs::write(folder.join("shaders/phong.vert"), "void main() {}").unwrap();
+    }
+    assert_eq!(batch::fingerprint(&one), batch::fingerprint(&two), "same files, other place");
+    let before = batch::fingerprint(&one);
+    fs::write(one.join("main.c"), "int main() {}").unwrap();
+    assert_eq!(batch::fingerprint(&one), before, "rewritten with the same bytes");
+    fs::write(two.join("shaders/phong.vert"), "void main() { }").unwrap();
+    assert_ne!(batch::fingerprint(&two), before, "contents changed");
+    fs::write(two.join("shaders/phong.vert"), "void main() {}").unwrap();
+    fs::rename(two.join("shaders/phong.vert"), two.join("shaders/phong.frag")).unwrap();
+    assert_ne!(batch::fingerprint(&two), before, "a file renamed");
+    // A FIFO is never opened (that would block).
+    mkfifo(&one.join("pipe"));
+    assert_ne!(batch::fingerprint(&one), before);
+}
