@@ -26,6 +26,7 @@
 //! print!("{}", shadegrade::diag::render(&program.diagnostics, &submission.files, false));
 //! ```
 
+pub mod bench;
 pub mod checks;
 pub mod compare;
 pub mod diag;

@@ -37,6 +37,10 @@ enum Command {
     /// Open the viewer: reference, student and difference side by side, with a pixel probe,
     /// live light and material sliders, and live reload when a submission changes on disk.
     View(ViewArgs),
+    /// Measure the speed-accuracy trade: each quality preset's cost and how often its verdicts
+    /// differ from `exact`, cost growth with resolution, mesh size and jobs, and the peer
+    /// (real OpenGL, one process per image).
+    Bench(BenchArgs),
     /// Serve grading requests from stdin (JSON lines) for `grade`; not for people.
     #[command(hide = true)]
     Worker(WorkerArgs),
@@ -51,6 +55,25 @@ struct PairArgs {
     /// The fragment shader to use, by variable or file name.
     #[arg(long = "fs", value_name = "NAME")]
     fragment: Option<String>,
+}
+
+#[derive(Args)]
+struct BenchArgs {
+    /// The class to grade (default: the example class).
+    #[arg(default_value = "submissions")]
+    submissions: PathBuf,
+    /// A short run: fewer sizes and repetitions (what CI runs).
+    #[arg(long)]
+    small: bool,
+    /// Leave out the real-OpenGL peer.
+    #[arg(long)]
+    no_peer: bool,
+    /// Print the report as JSON.
+    #[arg(long)]
+    json: bool,
+    /// Also write the plot of time against disagreement (SVG) here.
+    #[arg(long, value_name = "FILE.svg")]
+    plot: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -211,6 +234,28 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
         Command::Render(args) => render(args),
         Command::Check(args) => check(args),
+        Command::Bench(args) => {
+            let options = shadegrade::bench::BenchOptions {
+                submissions: args.submissions,
+                small: args.small,
+                peer: !args.no_peer,
+                ..Default::default()
+            };
+            let report = shadegrade::bench::run(&options)?;
+            if let Some(path) = &args.plot {
+                shadegrade::report::files::write_atomic(
+                    path,
+                    shadegrade::bench::plot_svg(&report).as_bytes(),
+                )?;
+            }
+            let text = if args.json {
+                serde_json::to_string_pretty(&report)? + "\n"
+            } else {
+                shadegrade::bench::to_text(&report)
+            };
+            write_stdout(&text)?;
+            Ok(ExitCode::SUCCESS)
+        }
         Command::View(args) => {
             shadegrade::viewer::run(shadegrade::viewer::ViewOptions {
                 paths: args.paths,

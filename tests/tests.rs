@@ -42,5 +42,8 @@ mod class;
 /// Batch grading in worker processes: order, timeouts, crashes, resume, the CLI.
 mod batch;
 
+/// `bench`: every preset timed and compared with exact, growth tables, the peer, text and SVG.
+mod bench;
+
 /// The viewer without its window: view transform, probe, sliders, list, reload, kittest snapshots.
 mod viewer;

@@ -529,6 +529,8 @@ impl Grader {
             result.images =
                 self.write_images(&out, &frames, own_values.as_ref(), &mut result.diagnostics);
         }
+        self.times.images = lap();
+        self.last_frames = frames;
     }
 
     /// The student's shaders under the student's own light and material values (the program's

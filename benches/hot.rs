@@ -1,0 +1,171 @@
+//! Micro-benchmarks of grading's hot functions (criterion): FLIP and the plain difference at
+//! 512 x 512, the f64 CPU reference rasterizer on the built-in teapot, naga compiling the
+//! reference pair, and one wgpu render of the teapot at 512 x 512 (skipped, saying why, when
+//! there is no adapter). Measurements, not tests: CI only compiles them.
+//!
+//! `cargo bench --bench hot -- --quick`; the whole pipeline is measured by `shadegrade bench`
+//! (`src/bench/`). With `SHADEGRADE_BENCH_REPORT=DIR` set, this binary instead runs that whole
+//! bench (`bench::run` over `submissions/`, in the release build `cargo bench` makes) and
+//! writes `DIR/bench.txt`, `DIR/bench.json` and `DIR/bench.svg`; `SHADEGRADE_BENCH_SMALL=1`
+//! picks the small setting.
+
+use std::collections::BTreeMap;
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group};
+use shadegrade::phong::{self, Interpolation, Lighting, Transform};
+use shadegrade::render::{PipelineOptions, RenderInput, Renderer};
+use shadegrade::scene::rubric::Rubric;
+use shadegrade::{compare, glsl, intake, reference};
+
+const SIDE: u32 = 512;
+
+/// The rubric's first scene on the built-in teapot: its uniforms with fit applied.
+fn scene() -> (shadegrade::scene::Scene, shadegrade::model::Mesh, BTreeMap<String, Vec<f64>>) {
+    let scene = Rubric::builtin().scenes.into_iter().next().expect("a rubric has scenes");
+    let mesh = scene.load_model().expect("the built-in teapot loads");
+    let uniforms = scene.uniforms_for(&mesh);
+    (scene, mesh, uniforms)
+}
+
+fn reference_image(interpolation: Interpolation) -> phong::ReferenceImage {
+    let (scene, mesh, uniforms) = scene();
+    phong::render_reference(
+        &mesh.positions,
+        &mesh.normals,
+        &mesh.triangles,
+        &Lighting::from_uniforms(&uniforms),
+        &Transform::from_uniforms(&uniforms),
+        [SIDE, SIDE],
+        scene.background,
+        interpolation,
+    )
+    .expect("the rubric's scene is defined")
+}
+
+fn images(c: &mut Criterion) {
+    // Two different images of one scene, as a student's and the reference's are.
+    let per_vertex = reference_image(Interpolation::PerVertex);
+    let per_fragment = reference_image(Interpolation::PerFragment);
+    let (a, b) = (per_vertex.to_rgba8(), per_fragment.to_rgba8());
+    let edges = compare::edge_mask(&[&per_vertex.coverage, &per_fragment.coverage], SIDE, SIDE, 1);
+    let mut group = c.benchmark_group("images 512x512");
+    group.sample_size(10);
+    group.bench_function("flip_map", |bench| {
+        bench.iter(|| compare::flip_map(black_box(&a), black_box(&b), SIDE, SIDE))
+    });
+    group.bench_function("difference (FLIP included)", |bench| {
+        bench.iter(|| compare::difference(black_box(&a), black_box(&b), SIDE, SIDE, &edges))
+    });
+    group.bench_function("difference_heat_map (fast)", |bench| {
+        bench.iter(|| compare::difference_heat_map(black_box(&a), black_box(&b)))
+    });
+    group.bench_function("flip_heat_map (standard's difference image)", |bench| {
+        bench.iter(|| compare::flip_heat_map(black_box(&a), black_box(&b), SIDE, SIDE))
+    });
+    // One PNG of a scene image as the grader writes it (image's default PNG settings), and
+    // with the fastest compression.
+    group.bench_function("png encode (default)", |bench| {
+        bench.iter(|| encode_png(black_box(&a), image::codecs::png::CompressionType::Default))
+    });
+    group.bench_function("png encode (fast)", |bench| {
+        bench.iter(|| encode_png(black_box(&a), image::codecs::png::CompressionType::Fast))
+    });
+    group.bench_function("edge_mask", |bench| {
+        bench.iter(|| {
+            compare::edge_mask(&[&per_vertex.coverage, &per_fragment.coverage], SIDE, SIDE, 1)
+        })
+    });
+    group.bench_function("render_reference (f64 CPU, per vertex)", |bench| {
+        bench.iter(|| reference_image(black_box(Interpolation::PerVertex)))
+    });
+    group.finish();
+}
+
+fn encode_png(rgba: &[u8], compression: image::codecs::png::CompressionType) -> Vec<u8> {
+    use image::ImageEncoder;
+    let mut bytes = Vec::new();
+    image::codecs::png::PngEncoder::new_with_quality(
+        &mut bytes,
+        compression,
+        image::codecs::png::FilterType::Adaptive,
+    )
+    .write_image(rgba, SIDE, SIDE, image::ExtendedColorType::Rgba8)
+    .expect("a PNG encodes");
+    bytes
+}
+
+fn compile(c: &mut Criterion) {
+    let submission = reference::submission();
+    let pair = intake::pick_pair(&submission, None, None).expect("the reference pair");
+    c.bench_function("naga compile_program (reference pair)", |bench| {
+        bench.iter(|| glsl::compile_program(black_box(&submission), pair.vertex, pair.fragment))
+    });
+}
+
+fn render(c: &mut Criterion) {
+    let renderer = match Renderer::new() {
+        Ok(renderer) => renderer,
+        Err(error) => {
+            println!("wgpu render 512x512: skipped, no adapter: {error}");
+            return;
+        }
+    };
+    println!("wgpu adapter: {}", renderer.description());
+    let submission = reference::submission();
+    let pair = intake::pick_pair(&submission, None, None).expect("the reference pair");
+    let program = glsl::compile_program(&submission, pair.vertex, pair.fragment);
+    let (scene, mesh, uniforms) = scene();
+    let uniforms: BTreeMap<String, Vec<f32>> = uniforms
+        .into_iter()
+        .map(|(name, values)| (name, values.into_iter().map(|v| v as f32).collect()))
+        .collect();
+    let input = RenderInput {
+        mesh: (&mesh).into(),
+        uniforms: &uniforms,
+        resolution: [SIDE, SIDE],
+        background: scene.background.map(|value| value as f32),
+    };
+    let mut group = c.benchmark_group("wgpu render 512x512");
+    group.sample_size(20);
+    for samples in [1, 4] {
+        let pipeline = renderer
+            .pipeline(&program, &PipelineOptions { samples, ..PipelineOptions::default() })
+            .expect("the reference's pipeline");
+        // llvmpipe compiles the shaders at the first draw.
+        renderer.render(&pipeline, &input).expect("the reference renders");
+        group.bench_function(format!("teapot, {samples} sample(s)"), |bench| {
+            bench.iter(|| renderer.render(&pipeline, black_box(&input)).expect("renders"))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(hot, images, compile, render);
+
+/// The whole bench in this (release) build, written to `dir`.
+fn full_report(dir: &std::path::Path) {
+    let options = shadegrade::bench::BenchOptions {
+        submissions: std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("submissions"),
+        small: std::env::var_os("SHADEGRADE_BENCH_SMALL").is_some(),
+        worker_program: Some(env!("CARGO_BIN_EXE_shadegrade").into()),
+        ..shadegrade::bench::BenchOptions::default()
+    };
+    let report = shadegrade::bench::run(&options).unwrap_or_else(|error| panic!("{error}"));
+    let text = shadegrade::bench::to_text(&report);
+    std::fs::create_dir_all(dir).expect("the report folder");
+    std::fs::write(dir.join("bench.txt"), &text).expect("bench.txt");
+    let json = serde_json::to_string_pretty(&report).expect("the report serializes");
+    std::fs::write(dir.join("bench.json"), json).expect("bench.json");
+    std::fs::write(dir.join("bench.svg"), shadegrade::bench::plot_svg(&report)).expect("bench.svg");
+    print!("{text}");
+}
+
+fn main() {
+    if let Some(dir) = std::env::var_os("SHADEGRADE_BENCH_REPORT") {
+        full_report(std::path::Path::new(&dir));
+        return;
+    }
+    hot();
+    Criterion::default().configure_from_args().final_summary();
+}

@@ -1,0 +1,276 @@
+//! The peer to beat: a grader script that draws each scene image with one process of a C
+//! program over the machine's real OpenGL (`tests/gl/glrender.c`, Mesa llvmpipe over EGL,
+//! surfaceless), built here with gcc. It only draws; shadegrade also compares and diagnoses.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+
+use super::{PeerReport, PresetReport, median, to_f32};
+use crate::grade::{GradeOptions, Grader, Quality};
+use crate::render::{
+    AttributeSource, Pipeline, PipelineOptions, RenderError, RenderInput, Renderer,
+};
+use crate::scene::rubric::Rubric;
+use crate::{glsl, intake, model};
+
+/// The peer's source, built into the binary so that `bench` runs outside the repository.
+const GLRENDER_C: &str = include_str!("../../tests/gl/glrender.c");
+
+/// The submission the peer draws when the class has it: the lecture's own program.
+const PREFERRED: &str = "kim_reference";
+
+pub(super) struct PeerInput<'a> {
+    pub renderer: &'a Renderer,
+    pub rubric: &'a Rubric,
+    pub entries: &'a [(String, PathBuf)],
+    /// The `standard` preset's measurements, when it was measured.
+    pub standard: Option<&'a PresetReport>,
+    pub startup_standard: Option<f64>,
+    pub repetitions: usize,
+    pub scratch: &'a Path,
+}
+
+/// Times the peer on one submission; a report with `available: false` and the reason when it
+/// cannot run here.
+pub(super) fn measure(input: PeerInput<'_>) -> PeerReport {
+    match try_measure(&input) {
+        Ok(report) => report,
+        Err(reason) => PeerReport { reason: Some(reason), ..PeerReport::default() },
+    }
+}
+
+fn try_measure(input: &PeerInput<'_>) -> Result<PeerReport, String> {
+    let folder = input.scratch.join("peer");
+    std::fs::create_dir_all(&folder)
+        .map_err(|error| format!("cannot create {}: {error}", folder.display()))?;
+    let glrender = build(&folder)?;
+
+    // The submission: the lecture's program if the class has it, else the first that
+    // `standard` graded.
+    let graded = |id: &str| {
+        input.standard.is_none_or(|standard| {
+            standard
+                .submissions
+                .iter()
+                .any(|timing| timing.id == id && timing.status == crate::grade::Status::Graded)
+        })
+    };
+    let (id, path) = input
+        .entries
+        .iter()
+        .find(|(id, _)| id == PREFERRED)
+        .or_else(|| input.entries.iter().find(|(id, _)| graded(id)))
+        .ok_or("no submission of the class compiles, so there is nothing to draw")?;
+    let submission = intake::load(path).map_err(|error| format!("{id}: {error}"))?;
+    let pair = intake::pick_pair(&submission, None, None)
+        .map_err(|error| format!("{id}: no shader pair: {error}"))?;
+    let program = glsl::compile_program(&submission, pair.vertex, pair.fragment);
+    if !program.linked() {
+        return Err(format!("{id} does not compile, so there is nothing to draw"));
+    }
+    let pipeline = input
+        .renderer
+        .pipeline(&program, &PipelineOptions::default())
+        .map_err(|error| format!("{id}: {error}"))?;
+
+    // Everything the peer's processes read, written before the clock starts (a real script
+    // has the files on disk already).
+    let write = |path: &Path, bytes: &[u8]| {
+        std::fs::write(path, bytes)
+            .map_err(|error| format!("cannot write {}: {error}", path.display()))
+    };
+    let vertex_path = folder.join("shader.vert");
+    let fragment_path = folder.join("shader.frag");
+    write(&vertex_path, submission.shaders[pair.vertex].text.as_bytes())?;
+    write(&fragment_path, submission.shaders[pair.fragment].text.as_bytes())?;
+    let mut jobs = Vec::new();
+    for (index, scene) in input.rubric.scenes.iter().enumerate() {
+        let mesh = scene.load_model().map_err(|error| error.to_string())?;
+        let uniforms = to_f32(scene.uniforms_for(&mesh));
+        let background = scene.background.map(|value| value as f32);
+        let model_path = folder.join(format!("model-{index}.txt"));
+        let mut text = Vec::new();
+        model::write_course_format(&mesh, &mut text).map_err(|error| error.to_string())?;
+        write(&model_path, &text)?;
+        let uniforms_path = folder.join(format!("uniforms-{index}.txt"));
+        write(
+            &uniforms_path,
+            uniforms_file(&pipeline, &uniforms, scene.resolution, background).as_bytes(),
+        )?;
+        let out_path = folder.join(format!("image-{index}.rgba"));
+        jobs.push((scene, mesh, uniforms, background, model_path, uniforms_path, out_path));
+    }
+
+    let mut totals = Vec::new();
+    for _ in 0..input.repetitions.max(1) {
+        let started = Instant::now();
+        for (scene, _, _, _, model_path, uniforms_path, out_path) in &jobs {
+            let output = Command::new(&glrender)
+                .arg(&vertex_path)
+                .arg(&fragment_path)
+                .arg(model_path)
+                .arg(uniforms_path)
+                .arg(out_path)
+                .env("XDG_RUNTIME_DIR", &folder)
+                .output()
+                .map_err(|error| format!("cannot run the peer: {error}"))?;
+            if !output.status.success() {
+                return Err(format!(
+                    "the peer failed on scene {} of {id} (real OpenGL needs Debian's libegl-mesa0 \
+                     libgl1-mesa-dri): {}",
+                    scene.name,
+                    String::from_utf8_lossy(&output.stderr).trim()
+                ));
+            }
+        }
+        totals.push(started.elapsed().as_secs_f64());
+    }
+    let peer_seconds = median(&mut totals);
+
+    // Both drew the same thing: compare each peer image with shadegrade's.
+    let mut max_mean_channel_difference: f64 = 0.0;
+    for (scene, mesh, uniforms, background, _, _, out_path) in &jobs {
+        let peer_image =
+            std::fs::read(out_path).map_err(|error| format!("{}: {error}", out_path.display()))?;
+        let render_input = RenderInput {
+            mesh: mesh.into(),
+            uniforms,
+            resolution: scene.resolution,
+            background: *background,
+        };
+        let frame = render_fitting(input.renderer, &pipeline, render_input)
+            .map_err(|error| format!("{id}: scene {}: {error}", scene.name))?;
+        if peer_image.len() != frame.rgba8.len() {
+            return Err(format!("the peer's image of scene {} has the wrong size", scene.name));
+        }
+        max_mean_channel_difference =
+            max_mean_channel_difference.max(mean_channel_difference(&peer_image, &frame.rgba8));
+    }
+
+    let (shadegrade_seconds, startup) = shadegrade_time(input, id, path)?;
+    let images = jobs.len();
+    Ok(PeerReport {
+        available: true,
+        reason: None,
+        submission: id.clone(),
+        images,
+        peer_seconds,
+        peer_per_image_seconds: peer_seconds / images.max(1) as f64,
+        shadegrade_seconds,
+        shadegrade_startup_seconds: startup,
+        ratio: shadegrade_seconds / peer_seconds,
+        ratio_with_startup: (startup + shadegrade_seconds) / peer_seconds,
+        max_mean_channel_difference,
+    })
+}
+
+/// Builds glrender with gcc, saying which Debian package is missing when it cannot.
+fn build(folder: &Path) -> Result<PathBuf, String> {
+    let source = folder.join("glrender.c");
+    std::fs::write(&source, GLRENDER_C)
+        .map_err(|error| format!("cannot write {}: {error}", source.display()))?;
+    let binary = folder.join("glrender");
+    let output = Command::new("gcc")
+        .args(["-O2", "-o"])
+        .arg(&binary)
+        .arg(&source)
+        .args(["-lEGL", "-lGL"])
+        .output()
+        .map_err(|error| format!("gcc cannot run ({error}): install Debian's gcc"))?;
+    if !output.status.success() {
+        let log = String::from_utf8_lossy(&output.stderr);
+        let missing = if log.contains("EGL/egl.h") || log.contains("-lEGL") {
+            "libegl-dev"
+        } else if log.contains("GL/gl.h") || log.contains("-lGL") {
+            "libgl-dev"
+        } else {
+            "libegl-dev libgl-dev"
+        };
+        let first_lines: Vec<&str> = log.lines().take(3).collect();
+        return Err(format!(
+            "building glrender.c failed: install Debian's {missing} ({})",
+            first_lines.join(" / ")
+        ));
+    }
+    Ok(binary)
+}
+
+/// The peer's uniforms file: resolution, clear color, attribute bindings as shadegrade binds
+/// them, then one line per uniform.
+fn uniforms_file(
+    pipeline: &Pipeline,
+    uniforms: &BTreeMap<String, Vec<f32>>,
+    resolution: [u32; 2],
+    background: [f32; 4],
+) -> String {
+    let mut lines = format!(
+        "@resolution {} {}\n@background {} {} {} {}\n",
+        resolution[0], resolution[1], background[0], background[1], background[2], background[3]
+    );
+    for binding in pipeline.attributes() {
+        match binding.source {
+            AttributeSource::Position => {
+                lines.push_str(&format!("@attribute {} position\n", binding.name));
+            }
+            AttributeSource::Normal => {
+                lines.push_str(&format!("@attribute {} normal\n", binding.name));
+            }
+            AttributeSource::Unfed => {}
+        }
+    }
+    for (name, values) in uniforms {
+        let numbers: Vec<String> = values.iter().map(|value| format!("{value:.9}")).collect();
+        lines.push_str(&format!("{name} {}\n", numbers.join(" ")));
+    }
+    lines
+}
+
+/// Renders, giving a uniform declared smaller than the scene's value its first components, as
+/// the grader (and GL's `glUniform3fv` of the first three numbers) does.
+fn render_fitting(
+    renderer: &Renderer,
+    pipeline: &Pipeline,
+    input: RenderInput<'_>,
+) -> Result<crate::render::Frame, RenderError> {
+    let mut uniforms = input.uniforms.clone();
+    loop {
+        match renderer.render(pipeline, &RenderInput { uniforms: &uniforms, ..input }) {
+            Err(RenderError::UniformLength { name, expected, given, .. }) if expected < given => {
+                if let Some(values) = uniforms.get_mut(&name) {
+                    values.truncate(expected);
+                }
+            }
+            result => return result,
+        }
+    }
+}
+
+/// The mean absolute RGB difference in 8-bit steps.
+fn mean_channel_difference(a: &[u8], b: &[u8]) -> f64 {
+    let mut sum = 0u64;
+    for (a, b) in a.chunks_exact(4).zip(b.chunks_exact(4)) {
+        sum += (0..3).map(|channel| u64::from(a[channel].abs_diff(b[channel]))).sum::<u64>();
+    }
+    sum as f64 / (3 * (a.len() / 4).max(1)) as f64
+}
+
+/// shadegrade `standard` on the submission: from the preset's measurements when there are
+/// some, else from a grader built here (graded twice, the second timed, as a warm worker).
+fn shadegrade_time(input: &PeerInput<'_>, id: &str, path: &Path) -> Result<(f64, f64), String> {
+    if let (Some(standard), Some(startup)) = (input.standard, input.startup_standard)
+        && let Some(timing) = standard.submissions.iter().find(|timing| timing.id == id)
+    {
+        return Ok((timing.seconds, startup));
+    }
+    let mut options = GradeOptions::new(input.rubric.clone());
+    options.quality = Quality::Standard;
+    options.out_dir = Some(input.scratch.join("peer").join("shadegrade"));
+    let started = Instant::now();
+    let mut grader = Grader::new(options).map_err(|error| error.to_string())?;
+    let startup = started.elapsed().as_secs_f64();
+    grader.grade(id, path);
+    let seconds = grader.grade(id, path).seconds;
+    Ok((seconds, startup))
+}

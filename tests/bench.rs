@@ -1,0 +1,122 @@
+//! `bench::run` on the small setting over three example submissions with every preset and the
+//! peer: the report is complete and consistent, its text and SVG name what they show. No
+//! timing is asserted (times are measurements, never expectations).
+//!
+//! The peer (`tests/gl/glrender.c`) is built with gcc against Debian's `libegl-dev libgl-dev`
+//! (`.ci/run` installs them); without them this test fails and says so.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use shadegrade::bench::{self, BenchOptions};
+use shadegrade::grade::Quality;
+
+const SUBSET: [&str; 3] =
+    ["kim_reference.c", "oh_attenuation_missing.c", "lee_missing_semicolon.c"];
+
+fn class() -> PathBuf {
+    let folder =
+        Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("bench-{}", std::process::id()));
+    let _ = fs::remove_dir_all(&folder);
+    fs::create_dir_all(&folder).unwrap();
+    for name in SUBSET {
+        let from = Path::new(env!("CARGO_MANIFEST_DIR")).join("submissions").join(name);
+        fs::copy(&from, folder.join(name)).unwrap_or_else(|e| panic!("{}: {e}", from.display()));
+    }
+    folder
+}
+
+#[test]
+fn the_small_bench_reports_every_preset_growth_and_the_peer() {
+    let folder = class();
+    let options = BenchOptions {
+        submissions: folder.clone(),
+        presets: vec![Quality::Fast, Quality::Standard, Quality::Exact],
+        small: true,
+        peer: true,
+        worker_program: Some(PathBuf::from(env!("CARGO_BIN_EXE_shadegrade"))),
+    };
+    let report = bench::run(&options).unwrap_or_else(|error| panic!("bench failed: {error}"));
+    let _ = fs::remove_dir_all(&folder);
+
+    let ids = ["kim_reference", "lee_missing_semicolon", "oh_attenuation_missing"];
+    assert_eq!(report.submissions, ids);
+    assert_eq!(report.repetitions, 1);
+    assert!(!report.machine.cpu.is_empty() && report.machine.cores >= 1);
+    assert!(!report.machine.adapter.is_empty());
+
+    // Every preset timed, over every submission; exact agrees with itself.
+    let presets: Vec<Quality> = report.presets.iter().map(|preset| preset.preset).collect();
+    assert_eq!(presets, [Quality::Fast, Quality::Standard, Quality::Exact]);
+    for preset in &report.presets {
+        let name = bench::preset_name(preset.preset);
+        let timed: Vec<&str> = preset.submissions.iter().map(|t| t.id.as_str()).collect();
+        assert_eq!(timed, ids, "{name}");
+        assert!(preset.startup_seconds > 0.0 && preset.class_seconds > 0.0, "{name}");
+        assert!(preset.submissions.iter().all(|timing| timing.seconds > 0.0), "{name}");
+        assert!(bench::stage_total(&preset.stages) > 0.0, "{name}");
+        for fraction in [preset.verdicts_differ, preset.scores_differ, preset.mistakes_differ] {
+            assert!((0.0..=1.0).contains(&fraction), "{name}: {fraction}");
+        }
+        // The fractions count the listed disagreements (6 checks per submission).
+        let checks = preset.disagreements.iter().filter(|d| d.what.starts_with("check:")).count();
+        assert!((preset.verdicts_differ * 18.0 - checks as f64).abs() < 1e-9, "{name}");
+        let scores = preset.disagreements.iter().filter(|d| d.what == "score").count();
+        assert!((preset.scores_differ * 3.0 - scores as f64).abs() < 1e-9, "{name}");
+        assert!(preset.unstable.is_empty(), "{name}: {:?}", preset.unstable);
+    }
+    let exact = &report.presets[2];
+    assert_eq!(
+        (exact.verdicts_differ, exact.scores_differ, exact.mistakes_differ),
+        (0.0, 0.0, 0.0)
+    );
+    assert!(exact.disagreements.is_empty());
+    assert_eq!(exact.samples, 4);
+    assert_eq!(report.presets[0].resolution, [250, 250]);
+
+    // Growth tables have their sizes.
+    let sides: Vec<u32> = report.resolution_growth.iter().map(|point| point.side).collect();
+    assert_eq!(sides, [256, 512]);
+    let triangles: Vec<usize> = report.mesh_growth.iter().map(|point| point.triangles).collect();
+    assert_eq!(triangles.len(), 2);
+    assert!((500..2_000).contains(&triangles[0]), "about 1k triangles: {triangles:?}");
+    assert!((5_000..20_000).contains(&triangles[1]), "about 10k triangles: {triangles:?}");
+    assert_eq!(report.class_growth.skipped, None);
+    let jobs: Vec<(usize, usize)> =
+        report.class_growth.points.iter().map(|point| (point.jobs, point.submissions)).collect();
+    assert_eq!(jobs, [(1, 3), (2, 3)]);
+
+    // The peer drew the same 12 images as shadegrade.
+    let peer = &report.peer;
+    assert!(
+        peer.available,
+        "the peer is not available: {} (CI installs gcc libegl-dev libgl-dev libegl-mesa0 \
+         libgl1-mesa-dri)",
+        peer.reason.as_deref().unwrap_or("no reason given")
+    );
+    assert_eq!(peer.submission, "kim_reference");
+    assert_eq!(peer.images, 12);
+    assert!(peer.peer_seconds > 0.0 && peer.shadegrade_seconds > 0.0);
+    assert!(peer.ratio.is_finite() && peer.ratio > 0.0);
+    assert!(peer.max_mean_channel_difference < 0.5, "{}", peer.max_mean_channel_difference);
+
+    // The text and the picture name what they show.
+    let text = bench::to_text(&report);
+    for needle in
+        ["fast", "standard", "exact", "stages", "resolution", "mesh size", "jobs", "ratio"]
+    {
+        assert!(text.contains(needle), "the text lacks `{needle}`:\n{text}");
+    }
+    let svg = bench::plot_svg(&report);
+    // Shown with `--nocapture`; the picture stays under the target folder to look at.
+    println!("{text}");
+    let _ = fs::write(Path::new(env!("CARGO_TARGET_TMPDIR")).join("bench.svg"), &svg);
+    assert!(svg.starts_with("<svg"), "{svg}");
+    assert!(svg.trim_end().ends_with("</svg>"));
+    for label in ["fast", "standard", "exact"] {
+        assert!(svg.contains(&format!(">{label}</text>")), "the SVG lacks the label {label}");
+    }
+    assert_eq!(svg.matches("<text").count(), svg.matches("</text>").count());
+    assert!(!svg.contains("NaN") && !svg.contains("inf"), "a coordinate is not finite");
+    serde_json::to_string(&report).expect("the report serializes");
+}
