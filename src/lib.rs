@@ -16,8 +16,13 @@
 //!   unclamped float image, coverage); [`reference`](mod@reference) is the lecture's own program, rendered the
 //!   same way, and [`phong`] the same model in f64 on the CPU with a rasterizer of its own;
 //! - [`compare`] measures two images (FLIP, per-channel statistics, edge masks);
-//! - [`report`] turns results into text and JSON; [`diag`] renders every [`Diagnostic`] at
-//!   the student's own file, line and column.
+//! - [`checks`] judge a student's images against the reference's, one file per rubric check,
+//!   and name the catalogue mistake that explains them;
+//! - [`grade`] grades one submission in a process-wide `Grader` and a class in worker
+//!   processes, into the result model of DESIGN.md's JSON;
+//! - [`report`] turns results into text, JSON, CSV, HTML and Gradescope files; [`diag`]
+//!   renders every [`Diagnostic`] at the student's own file, line and column;
+//! - [`viewer`] (`shadegrade view`) and [`bench`] (`shadegrade bench`) sit on top of grading.
 //!
 //! ```no_run
 //! let submission = shadegrade::intake::load("submissions/alice.c".as_ref()).unwrap();
