@@ -22,7 +22,7 @@
 //!   processes, into the result model of DESIGN.md's JSON;
 //! - [`report`] turns results into text, JSON, CSV, HTML and Gradescope files; [`diag`]
 //!   renders every [`Diagnostic`] at the student's own file, line and column;
-//! - [`viewer`] (`shadegrade view`) and [`bench`] (`shadegrade bench`) sit on top of grading.
+//! - [`viewer`] (`shadegrade view`) and [`bench`](mod@bench) (`shadegrade bench`) sit on top of grading.
 //!
 //! ```no_run
 //! let submission = shadegrade::intake::load("submissions/alice.c".as_ref()).unwrap();

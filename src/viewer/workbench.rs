@@ -1,5 +1,5 @@
 //! The viewer's GPU side, without a window: a [`Workbench`] owns its own
-//! [`Grader`](crate::grade::Grader) and grades a submission with it, then keeps the student's
+//! [`Grader`] and grades a submission with it, then keeps the student's
 //! compiled program so that a scene can be re-rendered live with the sliders' values, beside
 //! the reference and the FLIP difference, and the CPU reference for the probe.
 //!
