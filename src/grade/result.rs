@@ -69,7 +69,8 @@ pub struct SceneImages {
     pub student: String,
     pub reference: String,
     pub difference: String,
-    /// FLIP mean of the student's image against the reference's.
+    /// Mean of the difference map: FLIP for the `standard` and `exact` presets; for `fast`, the
+    /// plain per-pixel difference from 0 to 1 (its difference image is plain too).
     pub flip_mean: f64,
 }
 
