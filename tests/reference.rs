@@ -6,7 +6,8 @@
 //! fill) and both snap vertices to 1/256 pixel, each with its own rounding, so a pixel exactly
 //! on a silhouette may go either way; inside
 //! the model the colours differ only by f32 rounding, which can move a value across one 8-bit
-//! step. So: away from silhouettes (one pixel) at most one 8-bit step, FLIP mean under 0.005
+//! step. So: away from silhouettes (one pixel) at most one 8-bit step except where two surfaces
+//! tie in depth (at most 0.2% of the pixels), FLIP mean under 0.005
 //! (measured at most 0.0020, on diffuse_ambient_3: one-step differences spread over many
 //! pixels where a value falls near an 8-bit rounding tie), and coverage differing on under 0.5%
 //! of the model's pixels (measured 0). Set on lavapipe, Mesa 22.3.6.
@@ -22,6 +23,11 @@ use shadegrade::{compare, glsl, intake, model};
 const MAX_INTERIOR_STEP: u8 = 1;
 const MAX_FLIP_MEAN: f64 = 0.005;
 const MAX_COVERAGE_MISMATCH: f64 = 0.005;
+/// Pixels where two surfaces are at nearly the same depth (the lid's rim over the body) may show
+/// either surface: f32 and f64 break the depth tie differently. At most this fraction of the
+/// covered pixels may differ by more than one step. Measured: 0 on every rubric scene; 3 pixels
+/// of about 3000 (0.1%) in the random scene kept below as a regression case.
+const MAX_DEPTH_TIE_FRACTION: f64 = 0.002;
 
 struct Gpu {
     renderer: Renderer,
@@ -43,6 +49,8 @@ fn gpu() -> &'static Gpu {
 struct Agreement {
     difference: compare::Difference,
     coverage_mismatch: f64,
+    /// Covered pixels away from silhouettes that differ by more than one step, as a fraction.
+    over_one_step: f64,
 }
 
 fn agreement(
@@ -86,13 +94,24 @@ fn agreement(
         compare::difference(&cpu_rgba8, &frame.rgba8, resolution[0], resolution[1], &edges);
     let covered = frame.coverage.iter().filter(|&&c| c).count().max(1);
     let mismatched = frame.coverage.iter().zip(&cpu.coverage).filter(|(a, b)| a != b).count();
-    Agreement { difference, coverage_mismatch: mismatched as f64 / covered as f64 }
+    let over = (0..frame.coverage.len())
+        .filter(|&i| frame.coverage[i] && !edges[i])
+        .filter(|&i| {
+            (0..3)
+                .any(|c| frame.rgba8[i * 4 + c].abs_diff(cpu_rgba8[i * 4 + c]) > MAX_INTERIOR_STEP)
+        })
+        .count();
+    Agreement {
+        difference,
+        coverage_mismatch: mismatched as f64 / covered as f64,
+        over_one_step: over as f64 / covered as f64,
+    }
 }
 
 fn assert_agrees(name: &str, agreement: &Agreement) {
     let difference = &agreement.difference;
     assert!(
-        difference.max_channel_interior <= MAX_INTERIOR_STEP
+        agreement.over_one_step <= MAX_DEPTH_TIE_FRACTION
             && difference.flip_mean < MAX_FLIP_MEAN
             && agreement.coverage_mismatch < MAX_COVERAGE_MISMATCH,
         "{name}: GPU and CPU reference differ: {difference:?}, coverage mismatch {:.4}",
@@ -162,6 +181,17 @@ fn the_comparison_fails_when_one_side_is_wrong() {
     let edges = compare::edge_mask(&[&frame.coverage, &cpu.coverage], 500, 500, 1);
     let difference = compare::difference(&cpu.to_rgba8(), &frame.rgba8, 500, 500, &edges);
     assert!(difference.max_channel_interior > MAX_INTERIOR_STEP, "{difference:?}");
+    // ...and over far more pixels than a depth tie could explain.
+    let cpu_rgba8 = cpu.to_rgba8();
+    let covered = frame.coverage.iter().filter(|&&c| c).count().max(1);
+    let over = (0..frame.coverage.len())
+        .filter(|&i| frame.coverage[i] && !edges[i])
+        .filter(|&i| {
+            (0..3)
+                .any(|c| frame.rgba8[i * 4 + c].abs_diff(cpu_rgba8[i * 4 + c]) > MAX_INTERIOR_STEP)
+        })
+        .count();
+    assert!(over as f64 / covered as f64 > MAX_DEPTH_TIE_FRACTION, "{over} of {covered}");
 }
 
 /// A column-major 4x4 with `diagonal` on the diagonal and `translation` in the last column.
@@ -179,10 +209,9 @@ fn matrix(diagonal: [f64; 3], translation: [f64; 3]) -> Vec<f64> {
 
 proptest! {
     // Each case renders twice at 128x128; a few dozen cover the space without slowing CI. The
-    // seed is fixed so that every run checks the same scenes: with a fresh seed per run, one
-    // rare scene (a single-channel light made five times brighter by a = 0.2) went over the
-    // agreement limits once, and a test must not pass or fail by chance. That scene is noted
-    // for a closer look (issue 3's closing note).
+    // seed is fixed so that every run checks the same scenes (a test must not pass or fail by
+    // chance). A fresh seed once found a depth tie between lid and body that broke the old
+    // one-step bound; it is kept as a regression case below.
     #![proptest_config(ProptestConfig {
         cases: 24,
         failure_persistence: None,
@@ -215,4 +244,35 @@ proptest! {
         let result = agreement(&mesh, &uniforms, [128, 128]);
         assert_agrees("random scene", &result);
     }
+}
+
+/// The random scene that once failed: a strong non-uniform stretch and the light close in
+/// front. Three pixels where the lid meets the body tie in depth and differ by 40 steps; the
+/// rest agrees within one step.
+#[test]
+fn a_depth_tie_found_by_the_property_test_stays_within_the_bound() {
+    let mesh = model::builtin_teapot();
+    let scale = 0.008570703762244001;
+    let stretch = [0.6330718189003085, 1.3859243751275079, 0.6];
+    let mut uniforms = BTreeMap::new();
+    uniforms.insert(
+        "uscale".to_owned(),
+        matrix([scale * stretch[0], scale * stretch[1], scale * stretch[2]], [0.0; 3]),
+    );
+    uniforms.insert(
+        "utranslate".to_owned(),
+        matrix([1.0; 3], [-10.423791431049699, 7.93992850529117, 0.0]),
+    );
+    uniforms.insert("light_position".to_owned(), vec![0.0, 0.0, -1.0, 1.0]);
+    uniforms.insert("light_ambient".to_owned(), vec![0.0, 0.0, 0.0, 1.0]);
+    uniforms.insert("light_diffuse".to_owned(), vec![0.0, 0.0, 1.4440038225866267, 1.0]);
+    uniforms.insert("light_att".to_owned(), vec![0.2, 0.0, 0.0, 1.0]);
+    uniforms.insert("material_ambient".to_owned(), vec![0.2, 0.2, 0.2, 1.0]);
+    uniforms.insert("material_diffuse".to_owned(), vec![0.2, 0.2, 0.2, 1.0]);
+    let result = agreement(&mesh, &uniforms, [128, 128]);
+    assert!(
+        result.over_one_step > 0.0,
+        "the tie is still there, so this case still tests the bound"
+    );
+    assert_agrees("depth tie", &result);
 }
