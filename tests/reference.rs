@@ -53,6 +53,20 @@ struct Agreement {
     over_one_step: f64,
 }
 
+/// The fraction of covered pixels, away from `edges`, where the two images differ by more than
+/// one step in some channel.
+fn over_one_step(frame: &shadegrade::render::Frame, cpu_rgba8: &[u8], edges: &[bool]) -> f64 {
+    let covered = frame.coverage.iter().filter(|&&c| c).count().max(1);
+    let over = (0..frame.coverage.len())
+        .filter(|&i| frame.coverage[i] && !edges[i])
+        .filter(|&i| {
+            (0..3)
+                .any(|c| frame.rgba8[i * 4 + c].abs_diff(cpu_rgba8[i * 4 + c]) > MAX_INTERIOR_STEP)
+        })
+        .count();
+    over as f64 / covered as f64
+}
+
 fn agreement(
     mesh: &model::Mesh,
     uniforms: &BTreeMap<String, Vec<f64>>,
@@ -94,17 +108,10 @@ fn agreement(
         compare::difference(&cpu_rgba8, &frame.rgba8, resolution[0], resolution[1], &edges);
     let covered = frame.coverage.iter().filter(|&&c| c).count().max(1);
     let mismatched = frame.coverage.iter().zip(&cpu.coverage).filter(|(a, b)| a != b).count();
-    let over = (0..frame.coverage.len())
-        .filter(|&i| frame.coverage[i] && !edges[i])
-        .filter(|&i| {
-            (0..3)
-                .any(|c| frame.rgba8[i * 4 + c].abs_diff(cpu_rgba8[i * 4 + c]) > MAX_INTERIOR_STEP)
-        })
-        .count();
     Agreement {
         difference,
         coverage_mismatch: mismatched as f64 / covered as f64,
-        over_one_step: over as f64 / covered as f64,
+        over_one_step: over_one_step(&frame, &cpu_rgba8, &edges),
     }
 }
 
@@ -182,16 +189,8 @@ fn the_comparison_fails_when_one_side_is_wrong() {
     let difference = compare::difference(&cpu.to_rgba8(), &frame.rgba8, 500, 500, &edges);
     assert!(difference.max_channel_interior > MAX_INTERIOR_STEP, "{difference:?}");
     // ...and over far more pixels than a depth tie could explain.
-    let cpu_rgba8 = cpu.to_rgba8();
-    let covered = frame.coverage.iter().filter(|&&c| c).count().max(1);
-    let over = (0..frame.coverage.len())
-        .filter(|&i| frame.coverage[i] && !edges[i])
-        .filter(|&i| {
-            (0..3)
-                .any(|c| frame.rgba8[i * 4 + c].abs_diff(cpu_rgba8[i * 4 + c]) > MAX_INTERIOR_STEP)
-        })
-        .count();
-    assert!(over as f64 / covered as f64 > MAX_DEPTH_TIE_FRACTION, "{over} of {covered}");
+    let over = over_one_step(&frame, &cpu.to_rgba8(), &edges);
+    assert!(over > MAX_DEPTH_TIE_FRACTION, "{over}");
 }
 
 /// A column-major 4x4 with `diagonal` on the diagonal and `translation` in the last column.

@@ -174,7 +174,7 @@ fn from_scenes(
 }
 
 /// Points are reported to two decimals, so that JSON and CSV show the same numbers.
-fn round_points(points: f64) -> f64 {
+pub(crate) fn round_points(points: f64) -> f64 {
     (points * 100.0).round() / 100.0
 }
 

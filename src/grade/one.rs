@@ -318,7 +318,7 @@ impl Grader {
             seconds: 0.0,
         };
         self.grade_into(path, &mut result);
-        result.score = checks_round(result.checks.iter().map(|check| check.score).sum());
+        result.score = checks::round_points(result.checks.iter().map(|check| check.score).sum());
         result.seconds = started.elapsed().as_secs_f64();
         result
     }
@@ -657,11 +657,6 @@ fn note(message: String) -> DiagnosticResult {
         message,
         rendered: String::new(),
     }
-}
-
-/// Scores to two decimals, as the checks report them.
-fn checks_round(score: f64) -> f64 {
-    (score * 100.0).round() / 100.0
 }
 
 /// Diagnostics as JSON shows them, each also rendered with the student's source line.
