@@ -10,7 +10,7 @@ use shadegrade::phong::mistakes::CATALOGUE;
 use shadegrade::scene::rubric::Rubric;
 
 /// One grader for the whole test binary: the device and the reference images are made once.
-fn grader() -> &'static Mutex<Grader> {
+pub fn grader() -> &'static Mutex<Grader> {
     static GRADER: OnceLock<Mutex<Grader>> = OnceLock::new();
     GRADER.get_or_init(|| {
         Mutex::new(
@@ -25,7 +25,7 @@ pub fn grade(id: &str, path: &Path) -> SubmissionResult {
 }
 
 /// Writes shaders as files of a submission folder and grades it.
-fn grade_shaders(name: &str, vertex: &str, fragment: &str) -> SubmissionResult {
+pub fn grade_shaders(name: &str, vertex: &str, fragment: &str) -> SubmissionResult {
     let folder = Path::new(env!("CARGO_TARGET_TMPDIR")).join("grade").join(name);
     std::fs::create_dir_all(&folder).unwrap();
     std::fs::write(folder.join("shader.vert"), vertex).unwrap();

@@ -347,6 +347,88 @@ fn nan_and_inf_reach_the_float_image() {
 }
 
 #[test]
+fn non_finite_rgb_is_flagged_with_or_without_the_float_image() {
+    let program = program("render/depth.vert", "render/nonfinite.frag");
+    let mesh = quad();
+    let cases = [
+        ("0/0 in red", [0.0, 0.0, 1.0], true),
+        ("1/0 in red", [1.0, 0.0, 1.0], true),
+        ("finite", [1.0, 1.0, 1.0], false),
+        ("NaN in alpha only", [1.0, 1.0, 0.0], false),
+    ];
+    for float_image in [true, false] {
+        let options = PipelineOptions { float_image, ..PipelineOptions::default() };
+        for (what, [a, zero, w], flagged) in cases {
+            let values = BTreeMap::from([
+                ("a".to_owned(), vec![a]),
+                ("zero".to_owned(), vec![zero]),
+                ("w".to_owned(), vec![w]),
+            ]);
+            let frame = render(&program, &options, &input(&mesh, &values, 32));
+            assert_eq!(frame.non_finite.len(), 32 * 32);
+            let covered = frame.coverage.iter().filter(|&&covered| covered).count();
+            assert!(covered > 0, "{what}: the quad is drawn");
+            let n_flagged = frame.non_finite.iter().filter(|&&flag| flag).count();
+            assert_eq!(
+                n_flagged,
+                if flagged { covered } else { 0 },
+                "{what}, float image {float_image}"
+            );
+            assert_eq!(frame.color.is_empty(), !float_image, "{what}");
+            if float_image {
+                let red = frame.color_at(16, 16)[0];
+                assert_eq!(!red.is_finite(), flagged, "{what}: the float image agrees ({red})");
+            }
+        }
+    }
+}
+
+#[test]
+fn bounds_hold_every_covered_pixel_and_no_more() {
+    let program = program("render/depth.vert", "render/depth.frag");
+    let triangle = triangles_at(&[([-0.5, -0.25, 0.25, -0.25, 0.0, 0.5], 0.0)]);
+    let values = BTreeMap::new();
+    let frame = render(&program, &PipelineOptions::default(), &input(&triangle, &values, 64));
+    let bounds = frame.bounds.expect("the triangle is drawn");
+    for y in 0..64 {
+        for x in 0..64 {
+            let inside = (bounds.x0..bounds.x1).contains(&x) && (bounds.y0..bounds.y1).contains(&y);
+            assert!(inside || !frame.covered(x, y), "({x}, {y}) is covered outside {bounds:?}");
+        }
+    }
+    let row_covered = |y: u32| (0..64).any(|x| frame.covered(x, y));
+    let column_covered = |x: u32| (0..64).any(|y| frame.covered(x, y));
+    assert!(row_covered(bounds.y0) && row_covered(bounds.y1 - 1), "{bounds:?} is tight in y");
+    assert!(column_covered(bounds.x0) && column_covered(bounds.x1 - 1), "{bounds:?} is tight in x");
+    // NDC -0.5..0.25 across 64 pixels is columns 16..40; -0.25..0.5 up is rows 16..40.
+    assert!((15..=17).contains(&bounds.x0) && (39..=41).contains(&bounds.x1), "{bounds:?}");
+    assert!((15..=17).contains(&bounds.y0) && (39..=41).contains(&bounds.y1), "{bounds:?}");
+
+    let nothing = triangles_at(&[]);
+    let empty = render(&program, &PipelineOptions::default(), &input(&nothing, &values, 16));
+    assert_eq!(empty.bounds, None);
+}
+
+#[test]
+fn bounds_union_intersection_and_growth() {
+    use shadegrade::render::Bounds;
+    let a = Bounds { x0: 2, y0: 3, x1: 6, y1: 5 };
+    let b = Bounds { x0: 4, y0: 0, x1: 9, y1: 4 };
+    assert_eq!(Bounds::union(Some(a), Some(b)), Some(Bounds { x0: 2, y0: 0, x1: 9, y1: 5 }));
+    assert_eq!(Bounds::union(None, Some(b)), Some(b));
+    assert_eq!(Bounds::intersection(Some(a), Some(b)), Some(Bounds { x0: 4, y0: 3, x1: 6, y1: 4 }));
+    let apart = Bounds { x0: 6, y0: 3, x1: 8, y1: 5 };
+    assert_eq!(Bounds::intersection(Some(a), Some(apart)), None, "touching is not overlapping");
+    assert_eq!(Bounds::intersection(Some(a), None), None);
+    assert_eq!(a.grown(3, 8, 7), Bounds { x0: 0, y0: 0, x1: 8, y1: 7 });
+    let rows: Vec<_> = a.rows(10).collect();
+    assert_eq!(rows, vec![32..36, 42..46]);
+    let mask: Vec<bool> = (0..40).map(|index| [13, 26, 34].contains(&index)).collect();
+    assert_eq!(Bounds::of(&mask, 10), Some(Bounds { x0: 3, y0: 1, x1: 7, y1: 4 }));
+    assert_eq!(Bounds::of(&[false; 12], 4), None);
+}
+
+#[test]
 fn the_adapter_is_named_with_its_backend() {
     let description = renderer().description();
     assert!(!description.trim().is_empty());

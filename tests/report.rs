@@ -11,7 +11,8 @@ use std::time::{Duration, Instant};
 use shadegrade::diag::Severity;
 use shadegrade::grade::result::DiagnosticResult;
 use shadegrade::grade::{
-    BatchResult, CheckResult, MistakeResult, SceneImages, Status, SubmissionResult,
+    BatchResult, CheckResult, DifferenceMetric, MistakeResult, SceneImages, Status,
+    SubmissionResult,
 };
 use shadegrade::report::{csv, feedback, files, gradescope, html, json};
 
@@ -63,16 +64,21 @@ fn scene(name: &str, student: &str, flip_mean: f64) -> SceneImages {
         student: student.into(),
         reference: format!("{name}-reference.png"),
         difference: format!("{name}-difference.png"),
-        flip_mean,
+        difference_metric: DifferenceMetric::Flip,
+        difference_mean: flip_mean,
     }
 }
 
-fn scenes(flip_means: [f64; 3]) -> Vec<SceneImages> {
-    ["ambient_1", "diffuse", "diffuse_ambient_2"]
+/// Three scenes as `standard` writes them: the first matches (a plain difference image), the
+/// other two got FLIP.
+fn scenes(means: [f64; 3]) -> Vec<SceneImages> {
+    let mut scenes: Vec<SceneImages> = ["ambient_1", "diffuse", "diffuse_ambient_2"]
         .iter()
-        .zip(flip_means)
-        .map(|(name, flip)| scene(name, &format!("{name}-student.png"), flip))
-        .collect()
+        .zip(means)
+        .map(|(name, mean)| scene(name, &format!("{name}-student.png"), mean))
+        .collect();
+    scenes[0].difference_metric = DifferenceMetric::Absolute;
+    scenes
 }
 
 fn submission(id: &str, status: Status, score: f64) -> SubmissionResult {
@@ -115,7 +121,7 @@ fn class() -> BatchResult {
     }];
     erin.images = scenes([0.01, 0.02, 0.03]);
     erin.images[1].student = ERIN_FILE.into();
-    erin.images[1].flip_mean = 0.4;
+    erin.images[1].difference_mean = 0.4;
 
     let mut bob = submission("bob", Status::Graded, 16.0);
     bob.checks = checks(&[(
@@ -422,6 +428,7 @@ fn feedback_shows_score_checks_mistake_diagnostics_and_images() {
     }
     assert!(alice.contains("The ambient term matches the reference."));
     assert!(alice.contains("diffuse_ambient_2  (FLIP mean 0.009)"), "{alice}");
+    assert!(alice.contains("ambient_1  (difference mean 0.004)"), "{alice}");
     assert!(alice.contains("reference:  ambient_1-reference.png"));
     assert!(alice.contains("yours:      ambient_1-student.png"));
     assert!(alice.contains("difference: ambient_1-difference.png"));
@@ -497,6 +504,31 @@ fn html_escapes_every_student_string() {
 }
 
 #[test]
+fn html_shows_the_flip_scenes_first_then_by_mean() {
+    let mut dana = submission("dana", Status::Graded, 12.0);
+    dana.checks = checks(&[]);
+    dana.images = vec![
+        scene("ambient_1", "ambient_1-student.png", 0.5),
+        scene("diffuse", "diffuse-student.png", 0.01),
+        scene("quadratic", "quadratic-student.png", 0.2),
+    ];
+    // A plain difference image of a larger mean still comes after the FLIP ones: under
+    // `standard` the FLIP scenes are those that do not match.
+    dana.images[0].difference_metric = DifferenceMetric::Absolute;
+    let mut batch = class();
+    batch.submissions = vec![dana.clone()];
+    let first_shown = |batch: &BatchResult| {
+        let page = html::report_html(batch);
+        let start = page.find("src=\"dana/").expect("a thumbnail") + "src=\"dana/".len();
+        page[start..].split('-').next().unwrap_or_default().to_owned()
+    };
+    assert_eq!(first_shown(&batch), "quadratic", "the largest FLIP mean");
+    dana.images.remove(2);
+    batch.submissions = vec![dana];
+    assert_eq!(first_shown(&batch), "diffuse", "a FLIP scene before a plain one");
+}
+
+#[test]
 fn html_has_a_header_and_one_row_per_student() {
     let batch = class();
     let page = html::report_html(&batch);
@@ -519,6 +551,12 @@ fn html_has_a_header_and_one_row_per_student() {
     assert!(page.contains("class=\"check partial\""), "erin's 2 of 4");
     assert!(page.contains("<summary><code>attenuation_on_ambient</code></summary>"));
     assert!(page.contains("gl_FragColr = color;"), "carol's diagnostic");
+    // Captions name the metric of each difference image.
+    assert!(page.contains("FLIP 0.009</span>"), "{page}");
+    assert!(
+        page.contains("title=\"mean of the largest channel difference per pixel (0 identical, 1 = 255 steps)\">difference 0.004</span>"),
+        "{page}"
+    );
     // Thumbnails: the scenes that differ most first, then all of them.
     assert!(
         page.contains("src=\"bob/diffuse_ambient_2-student.png\" loading=\"lazy\" width=\"64\"")

@@ -21,6 +21,9 @@ mod render;
 /// The binary as a user runs it.
 mod cli;
 
+/// Image comparisons: edge masks within a region, FLIP over the models' bounds.
+mod compare;
+
 /// The f64 reference: the lecture's formula, the CPU rasterizer, extremes and undefined scenes.
 mod phong;
 

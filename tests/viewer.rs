@@ -220,6 +220,8 @@ fn frame(rgba8: [[u8; 4]; 4], color: [[f32; 4]; 4], coverage: [bool; 4]) -> Fram
         rgba8: rgba8.concat(),
         color: color.to_vec(),
         coverage: coverage.to_vec(),
+        non_finite: vec![false; 4],
+        bounds: shadegrade::render::Bounds::of(&coverage, 2),
         unset_uniforms: Vec::new(),
         initialized_uniforms: Vec::new(),
         unused_values: Vec::new(),

@@ -124,8 +124,8 @@ pub struct PresetReport {
     /// The resolution and samples of the rubric's first scene under this preset.
     pub resolution: [u32; 2],
     pub samples: u32,
-    /// Difference images by FLIP (else plain per-pixel differences).
-    pub flip_images: bool,
+    /// Which difference images are FLIP (the others are plain per-pixel differences).
+    pub flip_images: crate::grade::FlipImages,
     /// Building the grader: device, reference images of every scene.
     pub startup_seconds: f64,
     /// The first pass over the class, which also renders the catalogue's variants once (the

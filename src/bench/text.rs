@@ -3,6 +3,7 @@
 use std::fmt::Write;
 
 use super::{BenchReport, preset_name, stage_total};
+use crate::grade::FlipImages;
 
 /// A table: a header and rows of cells; the first column is left-aligned, the others right.
 struct Table {
@@ -113,7 +114,12 @@ pub fn to_text(report: &BenchReport) -> String {
             preset_name(preset.preset).to_owned(),
             format!("{}x{}", preset.resolution[0], preset.resolution[1]),
             preset.samples.to_string(),
-            if preset.flip_images { "FLIP" } else { "plain" }.to_owned(),
+            match preset.flip_images {
+                FlipImages::None => "plain",
+                FlipImages::Mismatched => "FLIP where mismatched",
+                FlipImages::All => "FLIP",
+            }
+            .to_owned(),
             secs(preset.startup_seconds),
             secs(preset.median_seconds),
             secs(preset.mean_seconds),

@@ -5,6 +5,7 @@
 
 use super::{Evidence, colour_outcome, from_scenes};
 use crate::grade::CheckResult;
+use crate::render::Bounds;
 use crate::scene::rubric::Check;
 
 /// The scenes whose difference tests the law (they differ only in light_att.y).
@@ -19,7 +20,9 @@ const MAX_LAW_ERROR: f64 = 0.1;
 fn law_ratio(evidence: &Evidence) -> Option<f64> {
     let (first, second) = (evidence.scene(LAW_SCENES.0)?, evidence.scene(LAW_SCENES.1)?);
     let (mut student, mut reference) = (0.0, 0.0);
-    for index in 0..first.student.coverage.len() {
+    let frames = [first.student, second.student, first.reference, second.reference];
+    let region = frames.iter().map(|frame| frame.bounds).reduce(Bounds::intersection)??;
+    for index in region.rows(first.student.width).flatten() {
         let covered = [first.student, second.student, first.reference, second.reference]
             .iter()
             .all(|frame| frame.coverage[index]);

@@ -4,7 +4,7 @@
 //! reference, is named. If none is, diagnosis says so rather than guess.
 
 use crate::phong::mistakes::Mistake;
-use crate::render::Frame;
+use crate::render::{Bounds, Frame};
 
 /// A variant must be this much closer than the reference (ratio of total mean differences)...
 const MAX_RATIO_TO_REFERENCE: f64 = 0.5;
@@ -23,18 +23,28 @@ pub enum Diagnosis {
 /// The mean difference between two frames over the pixels either covers: uncovered pixels count
 /// with the background, so a misplaced model is far from a well-placed one.
 fn distance(a: &Frame, b: &Frame) -> f64 {
-    let mut sum = 0.0;
+    let mut sum = 0u64;
     let mut n = 0usize;
-    for index in 0..a.coverage.len() {
-        if !(a.coverage[index] || b.coverage[index]) {
-            continue;
-        }
-        n += 1;
-        for channel in 0..3 {
-            sum += f64::from(a.rgba8[index * 4 + channel].abs_diff(b.rgba8[index * 4 + channel]));
+    // Either covers a pixel only inside the union of their bounds.
+    if let Some(region) = Bounds::union(a.bounds, b.bounds) {
+        for row in region.rows(a.width) {
+            let pixels = row.start * 4..row.end * 4;
+            let covered = a.coverage[row.clone()].iter().zip(&b.coverage[row]);
+            for ((pa, pb), (&in_a, &in_b)) in a.rgba8[pixels.clone()]
+                .chunks_exact(4)
+                .zip(b.rgba8[pixels].chunks_exact(4))
+                .zip(covered)
+            {
+                if in_a || in_b {
+                    n += 1;
+                    sum += u64::from(pa[0].abs_diff(pb[0]))
+                        + u64::from(pa[1].abs_diff(pb[1]))
+                        + u64::from(pa[2].abs_diff(pb[2]));
+                }
+            }
         }
     }
-    sum / (3 * n.max(1)) as f64
+    sum as f64 / (3 * n.max(1)) as f64
 }
 
 /// `student[i]`, `reference[i]` and each variant's `[i]` are the images of scene i.
@@ -43,21 +53,28 @@ pub fn diagnose(
     reference: &[&Frame],
     variants: &[(&'static Mistake, Vec<&Frame>)],
 ) -> Diagnosis {
-    let total = |frames: &[&Frame]| -> f64 {
-        student.iter().zip(frames).map(|(s, r)| distance(s, r)).sum()
-    };
-    let reference_distance = total(reference);
-    let best = variants
-        .iter()
-        .map(|(mistake, frames)| (*mistake, total(frames)))
-        .min_by(|a, b| a.1.total_cmp(&b.1));
-    match best {
-        Some((mistake, distance))
-            if distance <= MAX_RATIO_TO_REFERENCE * reference_distance
-                && distance / student.len().max(1) as f64 <= MAX_MEAN_STEP =>
-        {
-            Diagnosis::Mistake(mistake)
+    let reference_distance: f64 = student.iter().zip(reference).map(|(s, r)| distance(s, r)).sum();
+    // Only a variant under both limits can be named, so a variant's sum over the scenes stops as
+    // soon as it passes them or the best so far: the same answer as summing every variant over
+    // every scene, at a fraction of the comparisons.
+    let limit = (MAX_RATIO_TO_REFERENCE * reference_distance)
+        .min(MAX_MEAN_STEP * student.len().max(1) as f64);
+    let mut best: Option<(&'static Mistake, f64)> = None;
+    for (mistake, frames) in variants {
+        let bound = best.map_or(limit, |(_, distance)| distance);
+        let mut total = 0.0;
+        for (s, v) in student.iter().zip(frames) {
+            total += distance(s, v);
+            if total > bound {
+                break;
+            }
         }
-        _ => Diagnosis::Unexplained,
+        if total <= bound && best.is_none_or(|(_, distance)| total < distance) {
+            best = Some((mistake, total));
+        }
+    }
+    match best {
+        Some((mistake, _)) => Diagnosis::Mistake(mistake),
+        None => Diagnosis::Unexplained,
     }
 }

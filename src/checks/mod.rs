@@ -26,8 +26,10 @@ mod visibility;
 
 pub use diagnose::{Diagnosis, diagnose};
 
+use std::sync::OnceLock;
+
 use crate::grade::CheckResult;
-use crate::render::Frame;
+use crate::render::{Bounds, Frame};
 use crate::scene::Scene;
 use crate::scene::rubric::Check;
 
@@ -45,6 +47,19 @@ pub struct SceneEvidence<'a> {
     /// The reference program, per vertex (the lecture's code) and per fragment.
     pub reference: &'a Frame,
     pub reference_per_fragment: &'a Frame,
+    /// [`best_agreement`], computed the first time a check asks.
+    best: OnceLock<Agreement>,
+}
+
+impl<'a> SceneEvidence<'a> {
+    pub fn new(
+        scene: &'a Scene,
+        student: &'a Frame,
+        reference: &'a Frame,
+        reference_per_fragment: &'a Frame,
+    ) -> SceneEvidence<'a> {
+        SceneEvidence { scene, student, reference, reference_per_fragment, best: OnceLock::new() }
+    }
 }
 
 /// Everything the checks look at for one submission.
@@ -88,48 +103,68 @@ impl Agreement {
 
 /// Compares colours over the pixels both frames cover, one pixel away from either silhouette.
 pub fn agreement(student: &Frame, reference: &Frame) -> Agreement {
-    let edges = crate::compare::edge_mask(
-        &[&student.coverage, &reference.coverage],
-        student.width,
-        student.height,
-        1,
-    );
-    let mut sum = 0.0;
-    let mut bias = [0.0; 3];
+    let mut sum = 0u64;
+    let mut bias = [0i64; 3];
     let mut bad = 0usize;
     let mut n_pixels = 0usize;
-    for (index, &near_edge) in edges.iter().enumerate() {
-        if !(student.coverage[index] && reference.coverage[index]) || near_edge {
-            continue;
-        }
-        n_pixels += 1;
-        let a = &student.rgba8[index * 4..index * 4 + 3];
-        let b = &reference.rgba8[index * 4..index * 4 + 3];
-        let mut worst = 0u8;
-        for channel in 0..3 {
-            let difference = f64::from(a[channel]) - f64::from(b[channel]);
-            sum += difference.abs();
-            bias[channel] += difference;
-            worst = worst.max(a[channel].abs_diff(b[channel]));
-        }
-        if worst > BAD_STEP {
-            bad += 1;
+    // Both cover a pixel only inside both frames' bounds.
+    if let Some(region) = Bounds::intersection(student.bounds, reference.bounds) {
+        let edges = crate::compare::edge_mask_within(
+            &[&student.coverage, &reference.coverage],
+            student.width,
+            student.height,
+            1,
+            region,
+        );
+        let near_edge = edges.chunks_exact(region.width() as usize);
+        for (row, near_edge) in region.rows(student.width).zip(near_edge) {
+            let pixels = row.start * 4..row.end * 4;
+            let (a, b) = (&student.rgba8[pixels.clone()], &reference.rgba8[pixels]);
+            let covered = student.coverage[row.clone()].iter().zip(&reference.coverage[row]);
+            for (((a, b), (&in_a, &in_b)), &near_edge) in
+                a.chunks_exact(4).zip(b.chunks_exact(4)).zip(covered).zip(near_edge)
+            {
+                if !(in_a && in_b) || near_edge {
+                    continue;
+                }
+                n_pixels += 1;
+                let mut worst = 0u8;
+                for channel in 0..3 {
+                    let difference = i64::from(a[channel]) - i64::from(b[channel]);
+                    sum += difference.unsigned_abs();
+                    bias[channel] += difference;
+                    worst = worst.max(a[channel].abs_diff(b[channel]));
+                }
+                if worst > BAD_STEP {
+                    bad += 1;
+                }
+            }
         }
     }
     let n = n_pixels.max(1) as f64;
     Agreement {
-        mean_step: sum / (3.0 * n),
+        mean_step: sum as f64 / (3.0 * n),
         bad_fraction: bad as f64 / n,
-        channel_bias: bias.map(|value| value / n),
+        channel_bias: bias.map(|value| value as f64 / n),
         n_pixels,
     }
 }
 
-/// The student's agreement with the closer of the two reference forms.
+/// The student's agreement with the closer of the two reference forms (computed once per
+/// scene, however many checks look at it).
 pub fn best_agreement(evidence: &SceneEvidence) -> Agreement {
-    let per_vertex = agreement(evidence.student, evidence.reference);
-    let per_fragment = agreement(evidence.student, evidence.reference_per_fragment);
-    if per_fragment.mean_step < per_vertex.mean_step { per_fragment } else { per_vertex }
+    *evidence.best.get_or_init(|| {
+        let per_vertex = agreement(evidence.student, evidence.reference);
+        let per_fragment = agreement(evidence.student, evidence.reference_per_fragment);
+        if per_fragment.mean_step < per_vertex.mean_step { per_fragment } else { per_vertex }
+    })
+}
+
+/// Whether the student's image of a scene matches the reference's: the model in the same
+/// place ([`visibility::overlap`]) with the same colours ([`best_agreement`]).
+pub fn scene_matches(evidence: &SceneEvidence) -> bool {
+    visibility::overlap(evidence.student, evidence.reference) >= visibility::MIN_OVERLAP
+        && best_agreement(evidence).matches()
 }
 
 /// Runs every check of the rubric except `compile` (which the grader decides before rendering).

@@ -5,7 +5,7 @@
 
 use super::{Evidence, from_scenes, scene_words};
 use crate::grade::CheckResult;
-use crate::render::Frame;
+use crate::render::{Bounds, Frame};
 use crate::scene::rubric::Check;
 
 /// A student's step between neighbouring pixels counts as an edge above this many 8-bit steps.
@@ -29,11 +29,11 @@ const MIN_CONTRAST: f64 = 0.1;
 fn finite(evidence: &Evidence) -> Result<(), String> {
     for scene in &evidence.scenes {
         let frame = scene.student;
-        let bad = (0..frame.color.len())
-            .filter(|&index| {
-                frame.coverage[index]
-                    && frame.color[index][..3].iter().any(|value| !value.is_finite())
-            })
+        let bad = frame
+            .coverage
+            .iter()
+            .zip(&frame.non_finite)
+            .filter(|&(&covered, &non_finite)| covered && non_finite)
             .count();
         if bad > 0 {
             return Err(format!(
@@ -49,15 +49,18 @@ fn finite(evidence: &Evidence) -> Result<(), String> {
 /// steps by more than [`EDGE_STEP`] while the reference's changes by at most one step: edges
 /// the student has and the smooth reference does not, as triangle borders under flat shading.
 pub fn extra_edges(student: &Frame, reference: &Frame) -> f64 {
-    let (width, height) = (student.width as usize, student.height as usize);
+    let width = student.width as usize;
     let (mut extra, mut pairs) = (0usize, 0usize);
     let step = |frame: &Frame, a: usize, b: usize| -> u8 {
         (0..3).map(|c| frame.rgba8[a * 4 + c].abs_diff(frame.rgba8[b * 4 + c])).max().unwrap_or(0)
     };
-    for y in 0..height {
-        for x in 0..width {
+    // Both pixels of a pair are covered in both images only inside both frames' bounds.
+    let Some(region) = Bounds::intersection(student.bounds, reference.bounds) else { return 0.0 };
+    let (x0, x1, y1) = (region.x0 as usize, region.x1 as usize, region.y1 as usize);
+    for y in region.y0 as usize..y1 {
+        for x in x0..x1 {
             let here = y * width + x;
-            for there in [(x + 1 < width).then(|| here + 1), (y + 1 < height).then(|| here + width)]
+            for there in [(x + 1 < x1).then(|| here + 1), (y + 1 < y1).then(|| here + width)]
                 .into_iter()
                 .flatten()
             {
@@ -101,8 +104,9 @@ fn luminance(frame: &Frame, index: usize) -> f64 {
 }
 
 fn correlation(a: &Frame, b: &Frame) -> Option<f64> {
+    let region = Bounds::intersection(a.bounds, b.bounds)?;
     let indices: Vec<usize> =
-        (0..a.coverage.len()).filter(|&i| a.coverage[i] && b.coverage[i]).collect();
+        region.rows(a.width).flatten().filter(|&i| a.coverage[i] && b.coverage[i]).collect();
     if indices.len() < 100 {
         return None;
     }
@@ -138,7 +142,12 @@ fn lit_side(evidence: &Evidence, scene_name: Option<&String>) -> Result<(), Stri
 
 fn own_values(frame: Option<&Frame>) -> Result<(), String> {
     let Some(frame) = frame else { return Ok(()) };
-    let covered: Vec<usize> = (0..frame.coverage.len()).filter(|&i| frame.coverage[i]).collect();
+    let covered: Vec<usize> = frame
+        .bounds
+        .map_or_else(Vec::new, |bounds| bounds.rows(frame.width).flatten().collect())
+        .into_iter()
+        .filter(|&i| frame.coverage[i])
+        .collect();
     if covered.is_empty() {
         return Err("with your own light and material values, nothing is drawn".to_owned());
     }

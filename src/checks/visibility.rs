@@ -4,7 +4,7 @@
 
 use super::{Evidence, from_scenes, scene_words};
 use crate::grade::CheckResult;
-use crate::render::Frame;
+use crate::render::{Bounds, Frame};
 use crate::scene::rubric::Check;
 
 /// The least overlap (intersection over union of the silhouettes) that counts as "where the
@@ -18,15 +18,26 @@ fn touches_border(frame: &Frame) -> bool {
         || (0..height).any(|y| frame.coverage[y * width] || frame.coverage[y * width + width - 1])
 }
 
+/// Intersection over union of two frames' silhouettes (0 when neither draws anything).
+pub fn overlap(a: &Frame, b: &Frame) -> f64 {
+    let Some(region) = Bounds::union(a.bounds, b.bounds) else { return 0.0 };
+    let (mut both, mut either) = (0usize, 0usize);
+    for row in region.rows(a.width) {
+        for (&in_a, &in_b) in a.coverage[row.clone()].iter().zip(&b.coverage[row]) {
+            both += usize::from(in_a && in_b);
+            either += usize::from(in_a || in_b);
+        }
+    }
+    both as f64 / either.max(1) as f64
+}
+
 pub fn check(check: &Check, evidence: &Evidence) -> CheckResult {
     let outcomes: Vec<_> = evidence
         .scenes_of(check)
         .into_iter()
         .map(|scene| {
             let (student, reference) = (scene.student, scene.reference);
-            let both = student.coverage.iter().zip(&reference.coverage).filter(|(a, b)| **a && **b).count();
-            let either = student.coverage.iter().zip(&reference.coverage).filter(|(a, b)| **a || **b).count();
-            let overlap = both as f64 / either.max(1) as f64;
+            let overlap = overlap(student, reference);
             let outcome = if student.n_covered() == 0 {
                 Err(format!("in {}, nothing is drawn: the model is outside the window or has no area", scene_words(scene.scene)))
             } else if touches_border(student) && !touches_border(reference) {

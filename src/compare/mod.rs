@@ -4,6 +4,8 @@
 //!
 //! Tests: `tests/fidelity.rs` and `tests/render.rs` use it; `tests/compare.rs` checks it.
 
+use crate::render::Bounds;
+
 /// Statistics of the difference between two 8-bit RGBA images of one size.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Difference {
@@ -32,21 +34,47 @@ pub fn flip_map(reference: &[u8], test: &[u8], width: u32, height: u32) -> Vec<f
 
 /// Pixels within `radius` pixels of a change in coverage (a silhouette), in either image.
 pub fn edge_mask(coverage: &[&[bool]], width: u32, height: u32, radius: u32) -> Vec<bool> {
-    let (width, height, radius) = (width as i64, height as i64, radius as i64);
-    let mut edge = vec![false; (width * height) as usize];
+    edge_mask_within(
+        coverage,
+        width,
+        height,
+        radius,
+        Bounds { x0: 0, y0: 0, x1: width, y1: height },
+    )
+}
+
+/// [`edge_mask`] for the pixels of `region` only: `region.width() * region.height()` values,
+/// row by row. Only the coverage changes near the region are looked at, so a comparison inside
+/// the model's bounds costs what the bounds cost, not the whole image.
+pub fn edge_mask_within(
+    coverage: &[&[bool]],
+    width: u32,
+    height: u32,
+    radius: u32,
+    region: Bounds,
+) -> Vec<bool> {
+    let (w, h, r) = (width as usize, height as usize, radius as usize);
+    let (rw, rh) = (region.width() as usize, region.height() as usize);
+    let (rx0, ry0) = (region.x0 as usize, region.y0 as usize);
+    let mut edge = vec![false; rw * rh];
+    // A change between (x, y) and its right or lower neighbour marks x - r ..= x + 1 + r by
+    // y - r ..= y + 1 + r; the changes that reach the region lie within r + 1 of it.
+    let anchors = region.grown(radius + 1, width, height);
     for mask in coverage {
-        for y in 0..height {
-            for x in 0..width {
-                let here = mask[(y * width + x) as usize];
-                let neighbour_differs = [(1, 0), (0, 1)].iter().any(|(dx, dy)| {
-                    let (nx, ny) = (x + dx, y + dy);
-                    nx < width && ny < height && mask[(ny * width + nx) as usize] != here
-                });
-                if neighbour_differs {
-                    for ey in (y - radius).max(0)..=(y + 1 + radius).min(height - 1) {
-                        for ex in (x - radius).max(0)..=(x + 1 + radius).min(width - 1) {
-                            edge[(ey * width + ex) as usize] = true;
-                        }
+        for y in anchors.y0 as usize..anchors.y1 as usize {
+            for x in anchors.x0 as usize..anchors.x1 as usize {
+                let here = mask[y * w + x];
+                let differs = (x + 1 < w && mask[y * w + x + 1] != here)
+                    || (y + 1 < h && mask[(y + 1) * w + x] != here);
+                if !differs {
+                    continue;
+                }
+                let (ex0, ex1) = (x.saturating_sub(r).max(rx0), (x + 1 + r).min(rx0 + rw - 1));
+                let (ey0, ey1) = (y.saturating_sub(r).max(ry0), (y + 1 + r).min(ry0 + rh - 1));
+                for ey in ey0..=ey1 {
+                    if ex0 <= ex1 {
+                        let row = (ey - ry0) * rw;
+                        edge[row + ex0 - rx0..=row + ex1 - rx0].fill(true);
                     }
                 }
             }
@@ -96,12 +124,46 @@ pub fn difference(
 pub fn flip_heat_map(reference: &[u8], test: &[u8], width: u32, height: u32) -> (Vec<u8>, f64) {
     let map = flip_map(reference, test, width, height);
     let mean = map.iter().map(|&value| f64::from(value)).sum::<f64>() / map.len().max(1) as f64;
-    let colours = nv_flip::FlipImageFloat::with_data(width, height, &map)
+    (heat_map(&map, width, height), mean)
+}
+
+/// How far FLIP's filters reach, in pixels, at its default 67 pixels per degree: the
+/// feature filters' 3 sigma is 9 pixels, the colour filter's 4 (nv-flip). Beyond this from
+/// every difference both images filter to the same values, so FLIP is exactly 0 there.
+pub const FLIP_REACH: u32 = 16;
+
+/// [`flip_heat_map`] computed only where it can be non-zero: inside `region` (where the two
+/// images may differ, such as the union of both models' bounds) grown by [`FLIP_REACH`];
+/// elsewhere the map is 0 (black). The same map and mean as over the whole image (a test
+/// checks it), at the cost of the model's bounds. `None`: the images do not differ, all 0.
+pub fn flip_heat_map_within(
+    reference: &[u8],
+    test: &[u8],
+    width: u32,
+    height: u32,
+    region: Option<Bounds>,
+) -> (Vec<u8>, f64) {
+    let mut map = vec![0.0f32; width as usize * height as usize];
+    if let Some(region) = region {
+        let crop = region.grown(FLIP_REACH, width, height);
+        let cut = |image: &[u8]| -> Vec<u8> {
+            crop.rows(width).flat_map(|row| image[row.start * 4..row.end * 4].to_vec()).collect()
+        };
+        let inside = flip_map(&cut(reference), &cut(test), crop.width(), crop.height());
+        for (row, values) in crop.rows(width).zip(inside.chunks_exact(crop.width() as usize)) {
+            map[row].copy_from_slice(values);
+        }
+    }
+    let mean = map.iter().map(|&value| f64::from(value)).sum::<f64>() / map.len().max(1) as f64;
+    (heat_map(&map, width, height), mean)
+}
+
+/// A FLIP error map coloured with FLIP's magma map (black: no difference, yellow: 1), RGBA.
+pub fn heat_map(flip: &[f32], width: u32, height: u32) -> Vec<u8> {
+    let colours = nv_flip::FlipImageFloat::with_data(width, height, flip)
         .apply_color_lut(&nv_flip::magma_lut())
         .to_vec();
-    let rgba =
-        colours.chunks_exact(3).flat_map(|pixel| [pixel[0], pixel[1], pixel[2], 255]).collect();
-    (rgba, mean)
+    colours.chunks_exact(3).flat_map(|pixel| [pixel[0], pixel[1], pixel[2], 255]).collect()
 }
 
 /// A cheap difference image: the largest RGB channel difference per pixel as grey (white is

@@ -8,5 +8,8 @@ pub mod one;
 pub mod result;
 
 pub use batch::{BatchError, BatchOptions, GradeConfig, Progress, WorkerConfig};
-pub use one::{GradeError, GradeOptions, Grader, PreparedScene, Quality, StageTimes};
-pub use result::{BatchResult, CheckResult, MistakeResult, SceneImages, Status, SubmissionResult};
+pub use one::{FlipImages, GradeError, GradeOptions, Grader, PreparedScene, Quality, StageTimes};
+pub use result::{
+    BatchResult, CheckResult, DifferenceMetric, MistakeResult, SceneImages, Status,
+    SubmissionResult,
+};

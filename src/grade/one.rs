@@ -11,7 +11,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use super::result::{
-    CheckResult, DiagnosticResult, MistakeResult, SceneImages, Status, SubmissionResult,
+    CheckResult, DiagnosticResult, DifferenceMetric, MistakeResult, SceneImages, Status,
+    SubmissionResult,
 };
 use crate::checks::{self, Diagnosis, Evidence, SceneEvidence};
 use crate::diag::{self, Diagnostic, Severity};
@@ -62,13 +63,28 @@ impl GradeOptions {
 #[serde(rename_all = "snake_case")]
 pub enum Quality {
     /// Half the scene's resolution (250 x 250 for HW#22), one sample per pixel, plain
-    /// per-pixel differences for the difference images instead of FLIP.
+    /// per-pixel difference images.
     Fast,
-    /// The scene's resolution, one sample per pixel, FLIP difference images.
+    /// The scene's resolution, one sample per pixel; FLIP difference images for the scenes that
+    /// do not match the reference, plain ones for those that do.
     #[default]
     Standard,
-    /// The scene's resolution with 4x multisampling for the 8-bit images, FLIP difference images.
+    /// The scene's resolution with 4x multisampling for the 8-bit images, FLIP difference
+    /// images for every scene.
     Exact,
+}
+
+/// Which difference images a preset writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FlipImages {
+    /// Plain per-pixel differences everywhere.
+    None,
+    /// FLIP for the scenes that do not match the reference (where a student needs to see what
+    /// looks different), plain for the rest.
+    Mismatched,
+    /// FLIP for every scene.
+    All,
 }
 
 impl Quality {
@@ -85,10 +101,14 @@ impl Quality {
         }
     }
 
-    /// Difference images by FLIP (perceptual, about 0.1 s for 500 x 500) or by plain per-pixel
-    /// difference.
-    pub fn flip_images(self) -> bool {
-        self != Quality::Fast
+    /// Difference images by FLIP (perceptual; about 0.1 s for a 500 x 500 image, 0.05 s over
+    /// the teapot's bounds) or by plain per-pixel difference (under a millisecond).
+    pub fn flip_images(self) -> FlipImages {
+        match self {
+            Quality::Fast => FlipImages::None,
+            Quality::Standard => FlipImages::Mismatched,
+            Quality::Exact => FlipImages::All,
+        }
     }
 }
 
@@ -141,6 +161,9 @@ pub struct Grader {
     times: StageTimes,
     /// The student's images of the last graded submission, one per scene.
     last_frames: Vec<Frame>,
+    /// The reference's image of each scene as PNG, encoded the first time images are written
+    /// (every student's folder gets the same bytes).
+    reference_pngs: Vec<Vec<u8>>,
 }
 
 fn to_f32(values: BTreeMap<String, Vec<f64>>) -> BTreeMap<String, Vec<f32>> {
@@ -172,6 +195,7 @@ impl Grader {
             variants: None,
             times: StageTimes::default(),
             last_frames: Vec::new(),
+            reference_pngs: Vec::new(),
         };
         grader.reference = grader.render_reference_program(&reference::submission())?;
         grader.reference_per_fragment =
@@ -229,7 +253,12 @@ impl Grader {
     }
 
     fn pipeline_options(&self) -> PipelineOptions {
-        PipelineOptions { samples: self.options.quality.samples(), ..PipelineOptions::default() }
+        PipelineOptions {
+            samples: self.options.quality.samples(),
+            // The checks need only the non-finite flags, not the float image.
+            float_image: false,
+            ..PipelineOptions::default()
+        }
     }
 
     fn render(
@@ -452,16 +481,19 @@ impl Grader {
                 .scenes
                 .iter()
                 .enumerate()
-                .map(|(index, prepared)| SceneEvidence {
-                    scene: &prepared.scene,
-                    student: &frames[index],
-                    reference: &self.reference[index],
-                    reference_per_fragment: &self.reference_per_fragment[index],
+                .map(|(index, prepared)| {
+                    SceneEvidence::new(
+                        &prepared.scene,
+                        &frames[index],
+                        &self.reference[index],
+                        &self.reference_per_fragment[index],
+                    )
                 })
                 .collect(),
             own_values: own_values.as_ref(),
         };
         let mut checks = checks::run(&self.options.rubric.checks, &evidence);
+        let scenes_match: Vec<bool> = evidence.scenes.iter().map(checks::scene_matches).collect();
         drop(evidence);
 
         // Diagnosis, when a check of the formula fails.
@@ -526,8 +558,13 @@ impl Grader {
             });
         }
         if let Some(out) = self.options.out_dir.clone() {
-            result.images =
-                self.write_images(&out, &frames, own_values.as_ref(), &mut result.diagnostics);
+            result.images = self.write_images(
+                &out,
+                &frames,
+                &scenes_match,
+                own_values.as_ref(),
+                &mut result.diagnostics,
+            );
         }
         self.times.images = lap();
         self.last_frames = frames;
@@ -573,9 +610,10 @@ impl Grader {
 
     /// Writes each scene's student, reference and difference images into `out`.
     fn write_images(
-        &self,
+        &mut self,
         out: &Path,
         frames: &[Frame],
+        scenes_match: &[bool],
         own_values: Option<&Frame>,
         diagnostics: &mut Vec<DiagnosticResult>,
     ) -> Vec<SceneImages> {
@@ -587,43 +625,48 @@ impl Grader {
             )));
             return images;
         }
-        let save = |name: &str, frame_rgba: &[u8], width: u32, height: u32| -> Result<(), String> {
+        if self.reference_pngs.is_empty() {
+            self.reference_pngs = self
+                .reference
+                .iter()
+                .map(|frame| png(&frame.rgba8, frame.width, frame.height))
+                .collect();
+        }
+        let save = |name: &str, bytes: &[u8]| -> Result<(), String> {
             let path = out.join(name);
             let temporary = out.join(format!(".{name}.tmp"));
-            image::save_buffer_with_format(
-                &temporary,
-                frame_rgba,
-                width,
-                height,
-                image::ExtendedColorType::Rgba8,
-                image::ImageFormat::Png,
-            )
-            .and_then(|()| std::fs::rename(&temporary, &path).map_err(image::ImageError::IoError))
-            .map_err(|error| format!("cannot write {}: {error}", path.display()))
+            std::fs::write(&temporary, bytes)
+                .and_then(|()| std::fs::rename(&temporary, &path))
+                .map_err(|error| format!("cannot write {}: {error}", path.display()))
         };
-        for ((prepared, student), reference) in self.scenes.iter().zip(frames).zip(&self.reference)
-        {
+        let flip_images = self.options.quality.flip_images();
+        for (index, (prepared, student)) in self.scenes.iter().zip(frames).enumerate() {
+            let reference = &self.reference[index];
             let name = &prepared.scene.name;
-            let (heat_map, flip_mean) = if self.options.quality.flip_images() {
-                crate::compare::flip_heat_map(
+            let flip = match flip_images {
+                FlipImages::None => false,
+                FlipImages::Mismatched => !scenes_match.get(index).copied().unwrap_or(false),
+                FlipImages::All => true,
+            };
+            let (heat_map, difference_mean) = if flip {
+                crate::compare::flip_heat_map_within(
                     &reference.rgba8,
                     &student.rgba8,
                     student.width,
                     student.height,
+                    crate::render::Bounds::union(reference.bounds, student.bounds),
                 )
             } else {
                 crate::compare::difference_heat_map(&reference.rgba8, &student.rgba8)
             };
-            let (student_image, reference_image) =
-                (crate::compare::opaque(&student.rgba8), crate::compare::opaque(&reference.rgba8));
             let files = [
-                (format!("{name}-student.png"), &student_image),
-                (format!("{name}-reference.png"), &reference_image),
-                (format!("{name}-difference.png"), &heat_map),
+                (format!("{name}-student.png"), png(&student.rgba8, student.width, student.height)),
+                (format!("{name}-reference.png"), self.reference_pngs[index].clone()),
+                (format!("{name}-difference.png"), png(&heat_map, student.width, student.height)),
             ];
             let mut written = true;
-            for (file, rgba) in &files {
-                if let Err(message) = save(file, rgba, student.width, student.height) {
+            for (file, bytes) in &files {
+                if let Err(message) = save(file, bytes) {
                     diagnostics.push(note(message));
                     written = false;
                 }
@@ -634,18 +677,41 @@ impl Grader {
                     student: files[0].0.clone(),
                     reference: files[1].0.clone(),
                     difference: files[2].0.clone(),
-                    flip_mean,
+                    difference_metric: if flip {
+                        DifferenceMetric::Flip
+                    } else {
+                        DifferenceMetric::Absolute
+                    },
+                    difference_mean,
                 });
             }
         }
         if let Some(frame) = own_values
             && let Err(message) =
-                save("own_values-student.png", &frame.rgba8, frame.width, frame.height)
+                save("own_values-student.png", &png(&frame.rgba8, frame.width, frame.height))
         {
             diagnostics.push(note(message));
         }
         images
     }
+}
+
+/// An image as the PNG a person opens: RGB, since a GL window without blending never shows
+/// alpha, with the fastest compression (a tenth of the default's time, files about a third
+/// larger).
+fn png(rgba: &[u8], width: u32, height: u32) -> Vec<u8> {
+    use image::ImageEncoder;
+    let rgb: Vec<u8> =
+        rgba.chunks_exact(4).flat_map(|pixel| [pixel[0], pixel[1], pixel[2]]).collect();
+    let mut bytes = Vec::new();
+    image::codecs::png::PngEncoder::new_with_quality(
+        &mut bytes,
+        image::codecs::png::CompressionType::Fast,
+        image::codecs::png::FilterType::Adaptive,
+    )
+    .write_image(&rgb, width, height, image::ExtendedColorType::Rgb8)
+    .expect("an image of its own size encodes into memory");
+    bytes
 }
 
 fn note(message: String) -> DiagnosticResult {

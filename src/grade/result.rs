@@ -69,9 +69,20 @@ pub struct SceneImages {
     pub student: String,
     pub reference: String,
     pub difference: String,
-    /// Mean of the difference map: FLIP for the `standard` and `exact` presets; for `fast`, the
-    /// plain per-pixel difference from 0 to 1 (its difference image is plain too).
-    pub flip_mean: f64,
+    /// What the difference image and its mean measure.
+    pub difference_metric: DifferenceMetric,
+    /// Mean of the difference map over the whole image, from 0 (identical) to 1.
+    pub difference_mean: f64,
+}
+
+/// How a scene's difference image was made (the preset decides, see `Quality`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DifferenceMetric {
+    /// NVIDIA's FLIP, a perceptual difference (magma colours: black none, yellow most).
+    Flip,
+    /// The largest RGB channel difference per pixel, as grey (white is 255 steps).
+    Absolute,
 }
 
 /// Everything about one graded submission.

@@ -33,9 +33,12 @@ const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 /// extension in a core context and renders only half floats).
 const FLOAT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 const HALF_FLOAT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
-/// Where the model is (fragment output location 2, added by [`with_coverage_output`]).
-const COVERAGE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R8Unorm;
+/// Where the model is, and where its unclamped colour is not finite (fragment output location
+/// 2, added by [`with_coverage_output`]: red 1 where drawn, green 1 where NaN or infinite).
+const COVERAGE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg8Unorm;
 const COVERAGE_LOCATION: u32 = 2;
+/// The unclamped colour's location in the adapted fragment shader (`glsl::adapt`).
+const FLOAT_COLOR_LOCATION: u32 = 1;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// How long one draw may take before it counts as a hang (llvmpipe draws a teapot in
 /// milliseconds; only a shader that loops for very long gets near this).
@@ -317,8 +320,9 @@ impl Renderer {
         let target = |format| {
             Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })
         };
-        let single =
-            create(1, &[target(COLOR_FORMAT), target(self.float_format), target(COVERAGE_FORMAT)]);
+        // Without the float image, location 1 has no target and its value is dropped.
+        let float_target = if options.float_image { target(self.float_format) } else { None };
+        let single = create(1, &[target(COLOR_FORMAT), float_target, target(COVERAGE_FORMAT)]);
         // With MSAA only the 8-bit image is multisampled: Rgba32Float is neither multisampled
         // nor resolvable on every adapter. The outputs at locations 1 and 2 have no target in
         // this pipeline, which wgpu allows (their values are dropped).
@@ -332,6 +336,7 @@ impl Renderer {
             single,
             multisampled,
             samples: options.samples,
+            float_image: options.float_image,
             bind_group,
             uniform_buffers,
             attributes,
@@ -368,7 +373,7 @@ impl Renderer {
         let uniforms = pack_uniforms(&pipeline.program, input.uniforms)?;
 
         let mut cache = self.targets.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-        let key = (width, height, pipeline.samples);
+        let key = (width, height, pipeline.samples, pipeline.float_image);
         if cache.as_ref().is_none_or(|targets| targets.key != key) {
             *cache = Some(Targets::new(&self.device, key, self.float_format));
         }
@@ -447,7 +452,7 @@ impl Renderer {
                 label: Some("single sample"),
                 color_attachments: &[
                     attachment(&targets.color_view, None, clear),
-                    attachment(&targets.float_view, None, clear),
+                    targets.float_view.as_ref().and_then(|view| attachment(view, None, clear)),
                     attachment(&targets.coverage_view, None, wgpu::Color::TRANSPARENT),
                 ],
                 depth_stencil_attachment: depth_attachment(&targets.depth_view),
@@ -472,7 +477,7 @@ impl Renderer {
             });
             record(&mut pass, multisampled);
         }
-        for readback in &targets.readbacks {
+        for readback in targets.readbacks() {
             encoder.copy_texture_to_buffer(
                 wgpu::TexelCopyTextureInfo {
                     texture: &readback.texture,
@@ -493,7 +498,7 @@ impl Renderer {
         }
         self.queue.submit([encoder.finish()]);
         let (sender, receiver) = mpsc::channel();
-        for readback in &targets.readbacks {
+        for readback in targets.readbacks() {
             let sender = sender.clone();
             readback.buffer.slice(..).map_async(wgpu::MapMode::Read, move |result| {
                 let _ = sender.send(result);
@@ -517,7 +522,7 @@ impl Renderer {
                 return Err(RenderError::Gpu { message: error.to_string() });
             }
         }
-        for _ in &targets.readbacks {
+        for _ in 0..targets.readbacks().count() {
             match receiver.try_recv() {
                 Ok(Ok(())) => {}
                 Ok(Err(error)) => {
@@ -541,9 +546,11 @@ impl Renderer {
             return Err(RenderError::Gpu { message: uncaptured.join("; ") });
         }
 
-        let [color_bytes, float_bytes, coverage_bytes] = &targets.readbacks;
-        let rgba8 = color_bytes.read_rows(width, height)?;
-        let float_rows = float_bytes.read_rows(width, height)?;
+        let rgba8 = targets.color.read_rows(width, height)?;
+        let float_rows = match &targets.float {
+            Some(float) => float.read_rows(width, height)?,
+            None => Vec::new(),
+        };
         let color = if self.float_format == FLOAT_FORMAT {
             let (channels, _) = float_rows.as_chunks::<4>();
             let (pixels, _) = channels.as_chunks::<4>();
@@ -556,17 +563,19 @@ impl Renderer {
                 .map(|pixel| pixel.map(|half| half_to_f32(u16::from_le_bytes(half))))
                 .collect()
         };
-        let coverage = coverage_bytes
-            .read_rows(width, height)?
-            .into_iter()
-            .map(|value| value >= 128)
-            .collect();
+        let coverage_rows = targets.coverage.read_rows(width, height)?;
+        let (coverage_pixels, _) = coverage_rows.as_chunks::<2>();
+        let coverage: Vec<bool> = coverage_pixels.iter().map(|pixel| pixel[0] >= 128).collect();
+        let non_finite = coverage_pixels.iter().map(|pixel| pixel[1] >= 128).collect();
+        let bounds = super::Bounds::of(&coverage, width);
         Ok(Frame {
             width,
             height,
             rgba8,
             color,
             coverage,
+            non_finite,
+            bounds,
             unset_uniforms: uniforms.unset,
             initialized_uniforms: uniforms.initialized,
             unused_values: uniforms.unused,
@@ -580,6 +589,7 @@ pub struct Pipeline {
     single: wgpu::RenderPipeline,
     multisampled: Option<wgpu::RenderPipeline>,
     samples: u32,
+    float_image: bool,
     bind_group: wgpu::BindGroup,
     uniform_buffers: Vec<(u32, wgpu::Buffer)>,
     attributes: Vec<AttributeBinding>,
@@ -749,9 +759,11 @@ fn vertex_bytes(
     bytes
 }
 
-/// The fragment module with one more output, `1.0` at location [`COVERAGE_LOCATION`], so the
-/// coverage image says where a fragment was written whatever colour the student computed
-/// (black, NaN, the background's own colour) and honours `discard`.
+/// The fragment module with one more output at location [`COVERAGE_LOCATION`]: `vec2(1.0,
+/// flag)`, so the coverage image says where a fragment was written whatever colour the
+/// student computed (black, NaN, the background's own colour) and honours `discard`, and
+/// `flag` is 1.0 where the unclamped colour's RGB has a NaN or an infinity (GLSL's `isnan`
+/// and `isinf`), so grading needs no float image to find them.
 ///
 /// naga's GLSL front end builds the entry point as a wrapper that calls the shader's `main`,
 /// loads the outputs, composes them into a struct and returns it. This adds a member to that
@@ -776,13 +788,21 @@ fn with_coverage_output(module: &naga::Module) -> Result<naga::Module, RenderErr
     let TypeInner::Struct { mut members, span } = module.types[result_ty].inner.clone() else {
         return Err(unexpected("outputs are not a struct"));
     };
-    let float = module.types.insert(
-        naga::Type { name: None, inner: TypeInner::Scalar(naga::Scalar::F32) },
+    // The unclamped colour, whose RGB the non-finite flag tests.
+    let float_color = members.iter().position(|member| {
+        matches!(member.binding, Some(naga::Binding::Location { location, .. }) if location == FLOAT_COLOR_LOCATION)
+    });
+    let vec2 = module.types.insert(
+        naga::Type {
+            name: None,
+            inner: TypeInner::Vector { size: naga::VectorSize::Bi, scalar: naga::Scalar::F32 },
+        },
         naga::Span::UNDEFINED,
     );
+    let offset = span.next_multiple_of(8);
     members.push(naga::StructMember {
         name: Some("sg_Coverage".to_owned()),
-        ty: float,
+        ty: vec2,
         binding: Some(naga::Binding::Location {
             location: COVERAGE_LOCATION,
             interpolation: None,
@@ -790,12 +810,12 @@ fn with_coverage_output(module: &naga::Module) -> Result<naga::Module, RenderErr
             blend_src: None,
             per_primitive: false,
         }),
-        offset: span,
+        offset,
     });
     let outputs = module.types.insert(
         naga::Type {
             name: None,
-            inner: TypeInner::Struct { members, span: (span + 4).next_multiple_of(16) },
+            inner: TypeInner::Struct { members, span: (offset + 8).next_multiple_of(16) },
         },
         naga::Span::UNDEFINED,
     );
@@ -809,18 +829,49 @@ fn with_coverage_output(module: &naga::Module) -> Result<naga::Module, RenderErr
     let Expression::Compose { components, .. } = function.expressions[returned].clone() else {
         return Err(unexpected("its outputs are not composed"));
     };
-    // A literal is never emitted; the new composition must be, after the literal it uses
+    // Literals are never emitted; the new expressions must be, after the literals they use
     // (naga's validator rejects an expression that uses a later one).
-    let one =
-        function.expressions.append(Expression::Literal(Literal::F32(1.0)), naga::Span::UNDEFINED);
-    let first_new = function.expressions.len();
-    let composed = function.expressions.append(
-        Expression::Compose {
-            ty: outputs,
-            components: components.into_iter().chain([one]).collect(),
-        },
-        naga::Span::UNDEFINED,
-    );
+    let expressions = &mut function.expressions;
+    let one = expressions.append(Expression::Literal(Literal::F32(1.0)), naga::Span::UNDEFINED);
+    let zero = expressions.append(Expression::Literal(Literal::F32(0.0)), naga::Span::UNDEFINED);
+    let first_new = expressions.len();
+    let mut append = |expression| expressions.append(expression, naga::Span::UNDEFINED);
+    // coverage = vec2(1.0, any(isnan(c.rgb)) || any(isinf(c.rgb)) ? 1.0 : 0.0)
+    let flag = match float_color.and_then(|index| components.get(index)) {
+        Some(&color) => {
+            let rgb = append(Expression::Swizzle {
+                size: naga::VectorSize::Tri,
+                vector: color,
+                pattern: [
+                    naga::SwizzleComponent::X,
+                    naga::SwizzleComponent::Y,
+                    naga::SwizzleComponent::Z,
+                    naga::SwizzleComponent::X,
+                ],
+            });
+            let mut any = |fun| {
+                let test = append(Expression::Relational { fun, argument: rgb });
+                append(Expression::Relational {
+                    fun: naga::RelationalFunction::Any,
+                    argument: test,
+                })
+            };
+            let nan = any(naga::RelationalFunction::IsNan);
+            let inf = any(naga::RelationalFunction::IsInf);
+            let condition = append(Expression::Binary {
+                op: naga::BinaryOperator::LogicalOr,
+                left: nan,
+                right: inf,
+            });
+            append(Expression::Select { condition, accept: one, reject: zero })
+        }
+        None => zero,
+    };
+    let coverage = append(Expression::Compose { ty: vec2, components: vec![one, flag] });
+    let composed = append(Expression::Compose {
+        ty: outputs,
+        components: components.into_iter().chain([coverage]).collect(),
+    });
     statements
         .push((Statement::Emit(function.expressions.range_from(first_new)), naga::Span::UNDEFINED));
     statements.push((Statement::Return { value: Some(composed) }, return_span));
@@ -896,29 +947,30 @@ impl Readback {
 /// Render targets and readback buffers for one resolution and sample count, kept between
 /// renders (a batch renders every scene at the same size).
 struct Targets {
-    key: (u32, u32, u32),
+    /// Width, height, samples, and whether there is a float image.
+    key: (u32, u32, u32, bool),
     color_view: wgpu::TextureView,
-    float_view: wgpu::TextureView,
+    float_view: Option<wgpu::TextureView>,
     coverage_view: wgpu::TextureView,
     depth_view: wgpu::TextureView,
     /// The MSAA colour and depth views, when the pipeline asks for MSAA.
     multisampled: Option<(wgpu::TextureView, wgpu::TextureView)>,
-    /// 8-bit colour, float colour, coverage, in that order.
-    readbacks: [Readback; 3],
+    color: Readback,
+    float: Option<Readback>,
+    coverage: Readback,
 }
 
 impl Targets {
     fn new(
         device: &wgpu::Device,
-        key: (u32, u32, u32),
+        key: (u32, u32, u32, bool),
         float_format: wgpu::TextureFormat,
     ) -> Targets {
-        let (width, height, samples) = key;
-        let readbacks = [
-            Readback::new(device, width, height, COLOR_FORMAT, "color"),
-            Readback::new(device, width, height, float_format, "float color"),
-            Readback::new(device, width, height, COVERAGE_FORMAT, "coverage"),
-        ];
+        let (width, height, samples, float_image) = key;
+        let color = Readback::new(device, width, height, COLOR_FORMAT, "color");
+        let float =
+            float_image.then(|| Readback::new(device, width, height, float_format, "float color"));
+        let coverage = Readback::new(device, width, height, COVERAGE_FORMAT, "coverage");
         let attachment = |format, sample_count, label| {
             device
                 .create_texture(&wgpu::TextureDescriptor {
@@ -938,9 +990,9 @@ impl Targets {
         };
         Targets {
             key,
-            color_view: view(&readbacks[0]),
-            float_view: view(&readbacks[1]),
-            coverage_view: view(&readbacks[2]),
+            color_view: view(&color),
+            float_view: float.as_ref().map(view),
+            coverage_view: view(&coverage),
             depth_view: attachment(DEPTH_FORMAT, 1, "depth"),
             multisampled: (samples > 1).then(|| {
                 (
@@ -948,8 +1000,15 @@ impl Targets {
                     attachment(DEPTH_FORMAT, samples, "msaa depth"),
                 )
             }),
-            readbacks,
+            color,
+            float,
+            coverage,
         }
+    }
+
+    /// The images to read back: 8-bit colour, float colour if any, coverage.
+    fn readbacks(&self) -> impl Iterator<Item = &Readback> {
+        [Some(&self.color), self.float.as_ref(), Some(&self.coverage)].into_iter().flatten()
     }
 }
 

@@ -126,11 +126,15 @@ pub struct PipelineOptions {
     pub samples: u32,
     /// Attribute name -> source, overriding [`attribute_source`] (a rubric's mapping).
     pub attributes: BTreeMap<String, AttributeSource>,
+    /// Render and read back the unclamped float image ([`Frame::color`]). Grading leaves it
+    /// out: it needs only [`Frame::non_finite`], which comes with the coverage at a sixteenth
+    /// of the bytes (a 500 x 500 float image is 4 MB to clear, store, copy and convert).
+    pub float_image: bool,
 }
 
 impl Default for PipelineOptions {
     fn default() -> Self {
-        PipelineOptions { samples: 1, attributes: BTreeMap::new() }
+        PipelineOptions { samples: 1, attributes: BTreeMap::new(), float_image: true }
     }
 }
 
@@ -171,9 +175,14 @@ pub struct RenderInput<'a> {
 /// - `color` is the same colour before clamping and quantizing (NaN and Inf survive), one
 ///   sample per pixel at the pixel center, whatever the MSAA setting: a float target cannot be
 ///   resolved on every adapter, so with MSAA the program is drawn a second time without it.
+///   Empty when the pipeline was made without [`PipelineOptions::float_image`].
 /// - `coverage` says where the model is, independent of its colour: the fragment stage gets
 ///   one more output that writes 1 wherever a fragment survives the depth test and the
 ///   student's `discard` (one sample per pixel, from the same draw as `color`).
+/// - `non_finite` marks the covered pixels whose unclamped RGB has a NaN or an infinity,
+///   tested in the shader by that same output, so it is there with or without `color`.
+/// - `bounds` is the smallest rectangle holding every covered pixel (`None`: nothing drawn).
+///   Comparisons look only inside it: outside, both images are the background.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Frame {
     pub width: u32,
@@ -181,6 +190,8 @@ pub struct Frame {
     pub rgba8: Vec<u8>,
     pub color: Vec<[f32; 4]>,
     pub coverage: Vec<bool>,
+    pub non_finite: Vec<bool>,
+    pub bounds: Option<Bounds>,
     /// Uniforms the shaders declare that the scene did not set (zero, or their initializer).
     pub unset_uniforms: Vec<String>,
     /// Those of `unset_uniforms` that took their GLSL initializer instead of zero.
@@ -219,6 +230,86 @@ impl Frame {
     /// How many pixels the model covers.
     pub fn n_covered(&self) -> usize {
         self.coverage.iter().filter(|&&covered| covered).count()
+    }
+}
+
+/// A rectangle of pixels: columns `x0..x1` and rows `y0..y1`, ends excluded, never empty.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Bounds {
+    pub x0: u32,
+    pub y0: u32,
+    pub x1: u32,
+    pub y1: u32,
+}
+
+impl Bounds {
+    /// The smallest rectangle holding every `true` of a `width`-wide mask.
+    pub fn of(mask: &[bool], width: u32) -> Option<Bounds> {
+        let width = width as usize;
+        let mut bounds: Option<Bounds> = None;
+        for (y, row) in mask.chunks_exact(width.max(1)).enumerate() {
+            let (Some(first), Some(last)) =
+                (row.iter().position(|&set| set), row.iter().rposition(|&set| set))
+            else {
+                continue;
+            };
+            let (first, last, y) = (first as u32, last as u32 + 1, y as u32);
+            bounds = Some(match bounds {
+                None => Bounds { x0: first, y0: y, x1: last, y1: y + 1 },
+                Some(b) => Bounds { x0: b.x0.min(first), y0: b.y0, x1: b.x1.max(last), y1: y + 1 },
+            });
+        }
+        bounds
+    }
+
+    /// The smallest rectangle holding both (either may be missing).
+    pub fn union(a: Option<Bounds>, b: Option<Bounds>) -> Option<Bounds> {
+        match (a, b) {
+            (Some(a), Some(b)) => Some(Bounds {
+                x0: a.x0.min(b.x0),
+                y0: a.y0.min(b.y0),
+                x1: a.x1.max(b.x1),
+                y1: a.y1.max(b.y1),
+            }),
+            (one, None) | (None, one) => one,
+        }
+    }
+
+    /// The pixels in both (none when either is missing or they do not overlap).
+    pub fn intersection(a: Option<Bounds>, b: Option<Bounds>) -> Option<Bounds> {
+        let (a, b) = (a?, b?);
+        let bounds = Bounds {
+            x0: a.x0.max(b.x0),
+            y0: a.y0.max(b.y0),
+            x1: a.x1.min(b.x1),
+            y1: a.y1.min(b.y1),
+        };
+        (bounds.x0 < bounds.x1 && bounds.y0 < bounds.y1).then_some(bounds)
+    }
+
+    /// Grown by `margin` pixels on every side, kept inside a `width` x `height` image.
+    pub fn grown(self, margin: u32, width: u32, height: u32) -> Bounds {
+        Bounds {
+            x0: self.x0.saturating_sub(margin),
+            y0: self.y0.saturating_sub(margin),
+            x1: (self.x1 + margin).min(width),
+            y1: (self.y1 + margin).min(height),
+        }
+    }
+
+    pub fn width(&self) -> u32 {
+        self.x1 - self.x0
+    }
+
+    pub fn height(&self) -> u32 {
+        self.y1 - self.y0
+    }
+
+    /// For each row, the range of pixel indices it covers in a `width`-wide image.
+    pub fn rows(self, width: u32) -> impl Iterator<Item = std::ops::Range<usize>> {
+        let width = width as usize;
+        (self.y0 as usize..self.y1 as usize)
+            .map(move |y| y * width + self.x0 as usize..y * width + self.x1 as usize)
     }
 }
 

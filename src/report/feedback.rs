@@ -79,16 +79,22 @@ pub fn feedback_text(submission: &SubmissionResult) -> String {
     if !submission.images.is_empty() {
         out.push_str("\nImages (in the folder of this file)\n");
         out.push_str(&labels::wrap(
-            "For each scene: the reference, your rendering, and their difference (a heat map; \
-             FLIP mean 0 = identical, 1 = very different).",
+            "For each scene: the reference, your rendering, and their difference (0 = identical, \
+             1 = very different): a FLIP heat map, the perceptual difference, for the scenes \
+             that do not match, and the plain largest channel difference for the others.",
             WIDTH,
             "  ",
         ));
         for scene in &submission.images {
             out.push_str(&format!(
-                "  {}  (FLIP mean {:.3})\n    reference:  {}\n    yours:      {}\n    \
+                "  {}  ({} mean {:.3})\n    reference:  {}\n    yours:      {}\n    \
                  difference: {}\n",
-                scene.scene, scene.flip_mean, scene.reference, scene.student, scene.difference,
+                scene.scene,
+                labels::metric_name(scene.difference_metric),
+                scene.difference_mean,
+                scene.reference,
+                scene.student,
+                scene.difference,
             ));
         }
     }

@@ -14,7 +14,9 @@
 use std::fmt::Write as _;
 
 use crate::diag::Severity;
-use crate::grade::{BatchResult, CheckResult, SceneImages, Status, SubmissionResult};
+use crate::grade::{
+    BatchResult, CheckResult, DifferenceMetric, SceneImages, Status, SubmissionResult,
+};
 
 use super::{csv, labels};
 
@@ -297,13 +299,17 @@ fn scenes_cell(page: &mut String, submission: &SubmissionResult) {
         page.push_str("<span class=\"muted\">no images</span>");
         return;
     }
-    // Most different first; a NaN mean (a broken image) counts as the most different.
+    // Most different first: the scenes with a FLIP image (under `standard`, those that do not
+    // match), then by mean; a NaN mean (a broken image) counts as the most different.
     let mut order: Vec<&SceneImages> = submission.images.iter().collect();
     order.sort_by(|a, b| {
         let key = |scene: &SceneImages| {
-            if scene.flip_mean.is_nan() { f64::INFINITY } else { scene.flip_mean }
+            let mean =
+                if scene.difference_mean.is_nan() { f64::INFINITY } else { scene.difference_mean };
+            (scene.difference_metric == DifferenceMetric::Flip, mean)
         };
-        key(b).total_cmp(&key(a))
+        let (a, b) = (key(a), key(b));
+        b.0.cmp(&a.0).then(b.1.total_cmp(&a.1))
     });
     page.push_str("<div class=\"strip top\">");
     for scene in order.iter().take(SCENES_SHOWN) {
@@ -324,9 +330,10 @@ fn scenes_cell(page: &mut String, submission: &SubmissionResult) {
 }
 
 fn scene_figure(page: &mut String, id: &str, scene: &SceneImages) {
-    let flip_class = if scene.flip_mean.is_nan() || scene.flip_mean > 0.1 {
+    let mean = scene.difference_mean;
+    let flip_class = if mean.is_nan() || mean > 0.1 {
         "flip high"
-    } else if scene.flip_mean > 0.02 {
+    } else if mean > 0.02 {
         "flip mid"
     } else {
         "flip low"
@@ -348,9 +355,10 @@ fn scene_figure(page: &mut String, id: &str, scene: &SceneImages) {
     }
     let _ = write!(
         page,
-        "</div><figcaption>{} <span class=\"{flip_class}\">FLIP {:.3}</span></figcaption></figure>",
+        "</div><figcaption>{} <span class=\"{flip_class}\" title=\"{}\">{} {mean:.3}</span></figcaption></figure>",
         escape_html(&scene.scene),
-        scene.flip_mean,
+        labels::metric_title(scene.difference_metric),
+        labels::metric_name(scene.difference_metric),
     );
 }
 

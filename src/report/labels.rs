@@ -6,7 +6,27 @@
 
 use crate::diag::Severity;
 use crate::grade::result::DiagnosticResult;
-use crate::grade::{CheckResult, MistakeResult, Status, SubmissionResult};
+use crate::grade::{CheckResult, DifferenceMetric, MistakeResult, Status, SubmissionResult};
+
+/// A difference metric as a caption names it.
+pub fn metric_name(metric: DifferenceMetric) -> &'static str {
+    match metric {
+        DifferenceMetric::Flip => "FLIP",
+        DifferenceMetric::Absolute => "difference",
+    }
+}
+
+/// What a difference metric's mean is, for a tooltip.
+pub fn metric_title(metric: DifferenceMetric) -> &'static str {
+    match metric {
+        DifferenceMetric::Flip => {
+            "mean FLIP error, the perceptual difference (0 identical, 1 most)"
+        }
+        DifferenceMetric::Absolute => {
+            "mean of the largest channel difference per pixel (0 identical, 1 = 255 steps)"
+        }
+    }
+}
 
 /// A short title for a check id of DESIGN.md's table; an unknown id is its own title.
 pub fn check_title(id: &str) -> &str {

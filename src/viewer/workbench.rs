@@ -153,7 +153,7 @@ impl Workbench {
             Ok(frame) => {
                 let flip =
                     compare::flip_map(&reference.rgba8, &frame.rgba8, frame.width, frame.height);
-                let heat_map = heat_map(&flip, frame.width, frame.height);
+                let heat_map = compare::heat_map(&flip, frame.width, frame.height);
                 let mean = flip.iter().map(|&value| f64::from(value)).sum::<f64>()
                     / flip.len().max(1) as f64;
                 (flip, heat_map, mean)
@@ -214,26 +214,22 @@ fn blank(prepared: &PreparedScene) -> Frame {
         rgba8: rgba8.repeat(n_pixels),
         color: vec![background; n_pixels],
         coverage: vec![false; n_pixels],
+        non_finite: vec![false; n_pixels],
+        bounds: None,
         unset_uniforms: Vec::new(),
         initialized_uniforms: Vec::new(),
         unused_values: Vec::new(),
     }
 }
 
-/// The FLIP error map coloured with FLIP's magma map (black: no difference, yellow: 1), RGBA,
-/// as `compare::flip_heat_map` colours it.
-pub fn heat_map(flip: &[f32], width: u32, height: u32) -> Vec<u8> {
-    let colours = nv_flip::FlipImageFloat::with_data(width, height, flip)
-        .apply_color_lut(&nv_flip::magma_lut())
-        .to_vec();
-    colours.chunks_exact(3).flat_map(|pixel| [pixel[0], pixel[1], pixel[2], 255]).collect()
-}
-
 /// The colours of the heat map's legend, for errors `0..=1` in `n` steps.
 pub fn legend_colours(n: u32) -> Vec<[u8; 3]> {
     let n = n.max(2);
     let ramp: Vec<f32> = (0..n).map(|index| index as f32 / (n - 1) as f32).collect();
-    heat_map(&ramp, n, 1).chunks_exact(4).map(|pixel| [pixel[0], pixel[1], pixel[2]]).collect()
+    compare::heat_map(&ramp, n, 1)
+        .chunks_exact(4)
+        .map(|pixel| [pixel[0], pixel[1], pixel[2]])
+        .collect()
 }
 
 /// The CPU reference of a scene with these uniforms (per vertex, as the lecture's program).

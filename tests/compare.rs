@@ -1,0 +1,100 @@
+//! The image comparisons the checks and the difference images rest on: the edge mask within a
+//! region is the whole image's mask cut to it, and FLIP over the models' bounds is FLIP over
+//! the whole image.
+
+use shadegrade::compare;
+use shadegrade::phong::mistakes::CATALOGUE;
+use shadegrade::render::Bounds;
+
+/// A reproducible pseudo-random mask with blobs (a few rectangles), so that it has edges of
+/// every direction, touching the image border too.
+fn blob_mask(seed: u64, width: u32, height: u32) -> Vec<bool> {
+    let mut state = seed;
+    let mut next = |below: u32| {
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((state >> 33) % u64::from(below)) as u32
+    };
+    let mut mask = vec![false; (width * height) as usize];
+    for _ in 0..6 {
+        let (x0, y0) = (next(width), next(height));
+        let (x1, y1) =
+            ((x0 + 1 + next(width / 2)).min(width), (y0 + 1 + next(height / 2)).min(height));
+        for y in y0..y1 {
+            for x in x0..x1 {
+                mask[(y * width + x) as usize] ^= true;
+            }
+        }
+    }
+    mask
+}
+
+#[test]
+fn the_edge_mask_within_a_region_is_the_whole_mask_cut_to_it() {
+    let (width, height) = (37, 29);
+    for seed in 0..40 {
+        let a = blob_mask(seed, width, height);
+        let b = blob_mask(seed + 1000, width, height);
+        for radius in [0, 1, 2] {
+            let whole = compare::edge_mask(&[&a, &b], width, height, radius);
+            let regions = [
+                Bounds { x0: 0, y0: 0, x1: width, y1: height },
+                Bounds { x0: 5, y0: 3, x1: 20, y1: 17 },
+                Bounds { x0: 30, y0: 20, x1: 37, y1: 29 },
+                Bounds { x0: 0, y0: 10, x1: 1, y1: 11 },
+            ];
+            for region in regions {
+                let within = compare::edge_mask_within(&[&a, &b], width, height, radius, region);
+                let cut: Vec<bool> =
+                    region.rows(width).flat_map(|row| whole[row].to_vec()).collect();
+                assert_eq!(within, cut, "seed {seed}, radius {radius}, {region:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn flip_over_the_bounds_is_flip_over_the_whole_image() {
+    // A rubric scene as the reference and as a mistake draw it: they differ all over the
+    // teapot, the case the difference images are made for.
+    let mistake =
+        CATALOGUE.iter().find(|m| m.id == "light_vector_reversed").expect("in the catalogue");
+    let (vertex, fragment) = mistake.shaders();
+    let result = crate::grade::grade_shaders("flip_bounds", &vertex, &fragment);
+    assert_eq!(result.status, shadegrade::grade::Status::Graded);
+    let grader = crate::grade::grader().lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    let scene = grader
+        .scenes()
+        .iter()
+        .position(|s| s.scene.name == "diffuse_ambient_1")
+        .expect("a rubric scene");
+    let (student, reference) = (&grader.last_frames()[scene], &grader.reference_frames()[scene]);
+    let (width, height) = (student.width, student.height);
+    let region = Bounds::union(student.bounds, reference.bounds).expect("the teapot is drawn");
+    assert!(
+        u64::from(region.width() + 2 * compare::FLIP_REACH)
+            * u64::from(region.height() + 2 * compare::FLIP_REACH)
+            < u64::from(width) * u64::from(height),
+        "the test must crop something: {region:?} in {width} x {height}"
+    );
+
+    let (whole, whole_mean) =
+        compare::flip_heat_map(&reference.rgba8, &student.rgba8, width, height);
+    let (within, within_mean) = compare::flip_heat_map_within(
+        &reference.rgba8,
+        &student.rgba8,
+        width,
+        height,
+        Some(region),
+    );
+    assert!(whole_mean > 0.05, "the images differ: FLIP mean {whole_mean}");
+    assert!((whole_mean - within_mean).abs() <= 1e-6 * whole_mean, "{whole_mean} vs {within_mean}");
+    let differing = whole.iter().zip(&within).filter(|(a, b)| a != b).count();
+    assert_eq!(differing, 0, "heat map bytes that differ");
+
+    // Identical images: no FLIP at all, a black map.
+    let (same, mean) =
+        compare::flip_heat_map_within(&reference.rgba8, &reference.rgba8, width, height, None);
+    assert_eq!(mean, 0.0);
+    let black = compare::heat_map(&[0.0], 1, 1);
+    assert!(same.chunks_exact(4).all(|pixel| pixel == black.as_slice()));
+}
