@@ -64,7 +64,21 @@ fn the_small_bench_reports_every_preset_growth_and_the_peer() {
         let scores = preset.disagreements.iter().filter(|d| d.what == "score").count();
         assert!((preset.scores_differ * 3.0 - scores as f64).abs() < 1e-9, "{name}");
         assert!(preset.unstable.is_empty(), "{name}: {:?}", preset.unstable);
+        // The borderline set: 3 submissions in the small setting, 6 checks each.
+        let ids: Vec<&str> = preset.borderline_scores.iter().map(|(id, _)| id.as_str()).collect();
+        assert_eq!(ids, ["brightness_0.960", "brightness_0.970", "distance_0.950"], "{name}");
+        let checks =
+            preset.borderline_disagreements.iter().filter(|d| d.what.starts_with("check:")).count();
+        assert!((preset.borderline_verdicts_differ * 18.0 - checks as f64).abs() < 1e-9, "{name}");
     }
+    // It is borderline: under exact, the 4% darker teapot fails more scenes than the 3%
+    // darker one, which fails some (the mean limit of 4 steps lies among their scenes).
+    let exact_scores: Vec<f64> =
+        report.presets[2].borderline_scores.iter().map(|(_, score)| *score).collect();
+    assert!(
+        0.0 < exact_scores[0] && exact_scores[0] < exact_scores[1] && exact_scores[1] < 20.0,
+        "{exact_scores:?}"
+    );
     let exact = &report.presets[2];
     assert_eq!(
         (exact.verdicts_differ, exact.scores_differ, exact.mistakes_differ),
@@ -98,6 +112,12 @@ fn the_small_bench_reports_every_preset_growth_and_the_peer() {
     assert_eq!(peer.images, 12);
     assert!(peer.peer_seconds > 0.0 && peer.shadegrade_seconds > 0.0);
     assert!(peer.ratio.is_finite() && peer.ratio > 0.0);
+    assert!(peer.shadegrade_verdict_seconds > 0.0);
+    assert!(peer.shadegrade_verdict_seconds <= peer.shadegrade_seconds, "images cost something");
+    assert!(peer.class_median_verdict_seconds > 0.0);
+    assert!(peer.class_median_verdict_seconds <= peer.class_median_seconds);
+    let ratio = peer.class_median_verdict_seconds / peer.peer_seconds;
+    assert!((peer.ratio_class_median_verdict - ratio).abs() < 1e-12);
     assert!(peer.max_mean_channel_difference < 0.5, "{}", peer.max_mean_channel_difference);
 
     // The text and the picture name what they show.

@@ -429,6 +429,39 @@ fn bounds_union_intersection_and_growth() {
 }
 
 #[test]
+fn render_all_gives_the_frames_render_gives_one_by_one() {
+    let program = program("glsl/seed_diffuse.vert", "glsl/seed_diffuse.frag");
+    let mesh = quad();
+    let lit = lecture_values();
+    let mut dim = lecture_values();
+    dim.insert("light_diffuse".to_owned(), vec![0.2, 0.1, 0.05, 1.0]);
+    let renderer = renderer();
+    for samples in [1, 4] {
+        let options = PipelineOptions { samples, ..PipelineOptions::default() };
+        let pipeline = renderer.pipeline(&program, &options).expect("pipeline");
+        // Different uniforms per scene (each scene has its own), and a size change in the
+        // middle (one submission per size).
+        let inputs = [
+            input(&mesh, &lit, 64),
+            input(&mesh, &dim, 64),
+            input(&mesh, &lit, 32),
+            input(&mesh, &dim, 64),
+        ];
+        let batch = renderer.render_all(&pipeline, &inputs).expect("render_all");
+        assert_eq!(batch.len(), inputs.len());
+        for (index, (frame, input)) in batch.iter().zip(&inputs).enumerate() {
+            let alone = renderer.render(&pipeline, input).expect("render");
+            assert!(
+                frame == &alone,
+                "scene {index} with {samples} sample(s) differs from its own render"
+            );
+        }
+        assert_ne!(batch[0].rgba8, batch[1].rgba8, "the second scene's uniforms reached it");
+        assert!(renderer.render_all(&pipeline, &[]).expect("nothing to draw").is_empty());
+    }
+}
+
+#[test]
 fn the_adapter_is_named_with_its_backend() {
     let description = renderer().description();
     assert!(!description.trim().is_empty());

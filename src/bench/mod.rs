@@ -13,6 +13,7 @@
 //! Tests: `tests/bench.rs` (the small setting, for completeness and consistency);
 //! micro-benchmarks of the hot functions: `benches/hot.rs`.
 
+mod borderline;
 mod growth;
 mod peer;
 mod plot;
@@ -152,6 +153,14 @@ pub struct PresetReport {
     pub mistakes_differ: f64,
     /// Each difference from `exact`, for people.
     pub disagreements: Vec<Disagreement>,
+    /// The same three fractions and list over the borderline set (`bench::borderline`: the
+    /// reference with small graded errors, some near the thresholds), graded once.
+    pub borderline_verdicts_differ: f64,
+    pub borderline_scores_differ: f64,
+    pub borderline_mistakes_differ: f64,
+    pub borderline_disagreements: Vec<Disagreement>,
+    /// Each borderline submission's id and score under this preset.
+    pub borderline_scores: Vec<(String, f64)>,
     /// Submissions whose verdicts changed between passes of this preset (should be none).
     pub unstable: Vec<String>,
 }
@@ -240,10 +249,22 @@ pub struct PeerReport {
     /// shadegrade `standard` grading that submission in a warm grader: render, compare with
     /// the reference, diagnose, write images.
     pub shadegrade_seconds: f64,
+    /// The same without writing images (`check` without `--out`): the verdict alone.
+    pub shadegrade_verdict_seconds: f64,
+    /// The median submission of the class under `standard`, with images and without. The
+    /// peer's submission is the lecture's own program, which matches everywhere and so gets
+    /// no FLIP image; a submission with mistakes costs more.
+    pub class_median_seconds: f64,
+    pub class_median_verdict_seconds: f64,
     /// The grader's start-up, paid once per worker (once per `check`).
     pub shadegrade_startup_seconds: f64,
     /// `shadegrade_seconds / peer_seconds` (goal: under 0.1).
     pub ratio: f64,
+    /// `shadegrade_verdict_seconds / peer_seconds`.
+    pub ratio_verdict: f64,
+    /// `class_median_seconds / peer_seconds` and `class_median_verdict_seconds / peer_seconds`.
+    pub ratio_class_median: f64,
+    pub ratio_class_median_verdict: f64,
     /// `(shadegrade_startup_seconds + shadegrade_seconds) / peer_seconds`: a single `check`.
     pub ratio_with_startup: f64,
     /// The largest mean RGB difference, in 8-bit steps, between the peer's image of a scene
@@ -275,16 +296,20 @@ pub fn run(options: &BenchOptions) -> Result<BenchReport, BenchError> {
         presets.push(Quality::Exact);
     }
     let scratch = Scratch::new()?;
+    let borderline_folder = scratch.path.join("borderline");
+    let borderline = borderline::write(&borderline_folder, options.small)
+        .map_err(|source| BenchError::Scratch { path: borderline_folder.clone(), source })?;
 
     let mut runs = Vec::new();
     for &preset in &presets {
-        runs.push(grade_class(preset, &entries, repetitions, &scratch.path)?);
+        runs.push(grade_class(preset, &entries, &borderline, repetitions, &scratch.path)?);
     }
-    let exact = runs
+    let exact_run = runs
         .iter()
         .find(|run| run.report.preset == Quality::Exact)
-        .map(|run| run.first_results.clone())
         .expect("exact is always measured");
+    let (exact, exact_borderline) =
+        (exact_run.first_results.clone(), exact_run.borderline_results.clone());
     let startup_standard = runs
         .iter()
         .find(|run| run.report.preset == Quality::Standard)
@@ -292,11 +317,16 @@ pub fn run(options: &BenchOptions) -> Result<BenchReport, BenchError> {
     let mut preset_reports = Vec::new();
     for run in runs {
         let mut report = run.report;
-        let agreement = agreement(&run.first_results, &exact);
-        report.verdicts_differ = agreement.verdicts;
-        report.scores_differ = agreement.scores;
-        report.mistakes_differ = agreement.mistakes;
-        report.disagreements = agreement.list;
+        let class = agreement(&run.first_results, &exact);
+        report.verdicts_differ = class.verdicts;
+        report.scores_differ = class.scores;
+        report.mistakes_differ = class.mistakes;
+        report.disagreements = class.list;
+        let near = agreement(&run.borderline_results, &exact_borderline);
+        report.borderline_verdicts_differ = near.verdicts;
+        report.borderline_scores_differ = near.scores;
+        report.borderline_mistakes_differ = near.mistakes;
+        report.borderline_disagreements = near.list;
         preset_reports.push(report);
     }
 
@@ -390,16 +420,20 @@ impl Drop for Scratch {
     }
 }
 
-/// One preset's measurements, with the results of its first pass for agreement.
+/// One preset's measurements, with the results of its first pass and of the borderline set
+/// for agreement.
 struct PresetRun {
     report: PresetReport,
     first_results: Vec<SubmissionResult>,
+    borderline_results: Vec<SubmissionResult>,
 }
 
-/// Grades the class `repetitions` times with one grader of this preset.
+/// Grades the class `repetitions` times with one grader of this preset, then the borderline
+/// set once (untimed, verdicts only).
 fn grade_class(
     preset: Quality,
     entries: &[(String, PathBuf)],
+    borderline: &[(String, PathBuf)],
     repetitions: usize,
     scratch: &Path,
 ) -> Result<PresetRun, BenchError> {
@@ -426,6 +460,9 @@ fn grade_class(
         passes.push(pass);
     }
     let _ = std::fs::remove_dir_all(&out);
+    grader.options.out_dir = None;
+    let borderline_results: Vec<SubmissionResult> =
+        borderline.iter().map(|(id, path)| grader.grade(id, path)).collect();
 
     let mut submissions = Vec::new();
     let mut stages = StageTimes::default();
@@ -473,9 +510,18 @@ fn grade_class(
             scores_differ: 0.0,
             mistakes_differ: 0.0,
             disagreements: Vec::new(),
+            borderline_verdicts_differ: 0.0,
+            borderline_scores_differ: 0.0,
+            borderline_mistakes_differ: 0.0,
+            borderline_disagreements: Vec::new(),
+            borderline_scores: borderline_results
+                .iter()
+                .map(|result: &SubmissionResult| (result.id.clone(), result.score))
+                .collect(),
             unstable,
         },
         first_results,
+        borderline_results,
     })
 }
 

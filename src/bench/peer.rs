@@ -149,7 +149,8 @@ fn try_measure(input: &PeerInput<'_>) -> Result<PeerReport, String> {
             max_mean_channel_difference.max(mean_channel_difference(&peer_image, &frame.rgba8));
     }
 
-    let (shadegrade_seconds, startup) = shadegrade_time(input, id, path)?;
+    let (shadegrade, startup) = shadegrade_time(input, id, path)?;
+    let class = class_median(input).unwrap_or(shadegrade);
     let images = jobs.len();
     Ok(PeerReport {
         available: true,
@@ -158,10 +159,16 @@ fn try_measure(input: &PeerInput<'_>) -> Result<PeerReport, String> {
         images,
         peer_seconds,
         peer_per_image_seconds: peer_seconds / images.max(1) as f64,
-        shadegrade_seconds,
+        shadegrade_seconds: shadegrade.with_images,
+        shadegrade_verdict_seconds: shadegrade.verdict,
+        class_median_seconds: class.with_images,
+        class_median_verdict_seconds: class.verdict,
         shadegrade_startup_seconds: startup,
-        ratio: shadegrade_seconds / peer_seconds,
-        ratio_with_startup: (startup + shadegrade_seconds) / peer_seconds,
+        ratio: shadegrade.with_images / peer_seconds,
+        ratio_verdict: shadegrade.verdict / peer_seconds,
+        ratio_class_median: class.with_images / peer_seconds,
+        ratio_class_median_verdict: class.verdict / peer_seconds,
+        ratio_with_startup: (startup + shadegrade.with_images) / peer_seconds,
         max_mean_channel_difference,
     })
 }
@@ -256,13 +263,36 @@ fn mean_channel_difference(a: &[u8], b: &[u8]) -> f64 {
     sum as f64 / (3 * (a.len() / 4).max(1)) as f64
 }
 
+/// One submission's `standard` time, with images written and without.
+#[derive(Debug, Clone, Copy)]
+struct Seconds {
+    with_images: f64,
+    verdict: f64,
+}
+
+impl Seconds {
+    fn of(seconds: f64, stages: &crate::grade::StageTimes) -> Seconds {
+        Seconds { with_images: seconds, verdict: seconds - stages.images }
+    }
+}
+
+/// The median over the class of `standard`'s per-submission times, when it was measured.
+fn class_median(input: &PeerInput<'_>) -> Option<Seconds> {
+    let standard = input.standard?;
+    let mut with_images: Vec<f64> = standard.submissions.iter().map(|t| t.seconds).collect();
+    let mut verdict: Vec<f64> =
+        standard.submissions.iter().map(|t| Seconds::of(t.seconds, &t.stages).verdict).collect();
+    (!with_images.is_empty())
+        .then(|| Seconds { with_images: median(&mut with_images), verdict: median(&mut verdict) })
+}
+
 /// shadegrade `standard` on the submission: from the preset's measurements when there are
 /// some, else from a grader built here (graded twice, the second timed, as a warm worker).
-fn shadegrade_time(input: &PeerInput<'_>, id: &str, path: &Path) -> Result<(f64, f64), String> {
+fn shadegrade_time(input: &PeerInput<'_>, id: &str, path: &Path) -> Result<(Seconds, f64), String> {
     if let (Some(standard), Some(startup)) = (input.standard, input.startup_standard)
         && let Some(timing) = standard.submissions.iter().find(|timing| timing.id == id)
     {
-        return Ok((timing.seconds, startup));
+        return Ok((Seconds::of(timing.seconds, &timing.stages), startup));
     }
     let mut options = GradeOptions::new(input.rubric.clone());
     options.quality = Quality::Standard;
@@ -272,5 +302,5 @@ fn shadegrade_time(input: &PeerInput<'_>, id: &str, path: &Path) -> Result<(f64,
     let startup = started.elapsed().as_secs_f64();
     grader.grade(id, path);
     let seconds = grader.grade(id, path).seconds;
-    Ok((seconds, startup))
+    Ok((Seconds::of(seconds, &grader.last_stage_times()), startup))
 }

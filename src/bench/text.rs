@@ -108,6 +108,7 @@ pub fn to_text(report: &BenchReport) -> String {
         "verdicts differ",
         "scores differ",
         "mistakes differ",
+        "borderline: verdicts / scores differ",
     ]);
     for preset in &report.presets {
         table.row(vec![
@@ -128,6 +129,11 @@ pub fn to_text(report: &BenchReport) -> String {
             percent(preset.verdicts_differ),
             percent(preset.scores_differ),
             percent(preset.mistakes_differ),
+            format!(
+                "{} / {}",
+                percent(preset.borderline_verdicts_differ),
+                percent(preset.borderline_scores_differ)
+            ),
         ]);
     }
     table.render(&mut out);
@@ -135,9 +141,11 @@ pub fn to_text(report: &BenchReport) -> String {
         .presets
         .iter()
         .flat_map(|preset| {
-            preset.disagreements.iter().map(move |d| {
+            let class = preset.disagreements.iter().map(|d| ("", d));
+            let near = preset.borderline_disagreements.iter().map(|d| ("borderline ", d));
+            class.chain(near).map(move |(set, d)| {
                 format!(
-                    "  {}: {} {}: {} (exact: {})",
+                    "  {}: {set}{} {}: {} (exact: {})",
                     preset_name(preset.preset),
                     d.submission,
                     d.what,
@@ -153,6 +161,29 @@ pub fn to_text(report: &BenchReport) -> String {
             out.push_str(&line);
             out.push('\n');
         }
+    }
+    if let Some(first) = report.presets.first()
+        && !first.borderline_scores.is_empty()
+    {
+        out.push_str(
+            "\nborderline set: the reference with small graded errors (bench::borderline), score per preset\n",
+        );
+        let mut header = vec!["submission"];
+        header.extend(report.presets.iter().map(|preset| preset_name(preset.preset)));
+        let mut table = Table::new(&header);
+        for (index, (id, _)) in first.borderline_scores.iter().enumerate() {
+            let mut row = vec![id.clone()];
+            for preset in &report.presets {
+                row.push(
+                    preset
+                        .borderline_scores
+                        .get(index)
+                        .map_or_else(String::new, |(_, score)| format!("{score}")),
+                );
+            }
+            table.row(row);
+        }
+        table.render(&mut out);
     }
     for preset in &report.presets {
         if !preset.unstable.is_empty() {
@@ -287,9 +318,24 @@ pub fn to_text(report: &BenchReport) -> String {
             format!("{} ms per image, draw only", ms(peer.peer_per_image_seconds)),
         ]);
         table.row(vec![
-            "shadegrade standard".to_owned(),
+            format!("shadegrade standard, {}", peer.submission),
             secs(peer.shadegrade_seconds),
             "warm worker: render, compare, diagnose, write images".to_owned(),
+        ]);
+        table.row(vec![
+            format!("  the same, verdict only"),
+            secs(peer.shadegrade_verdict_seconds),
+            "no images written (check without --out)".to_owned(),
+        ]);
+        table.row(vec![
+            "shadegrade standard, class median".to_owned(),
+            secs(peer.class_median_seconds),
+            "a submission with mistakes gets FLIP images".to_owned(),
+        ]);
+        table.row(vec![
+            "  the same, verdict only".to_owned(),
+            secs(peer.class_median_verdict_seconds),
+            "no images written".to_owned(),
         ]);
         table.row(vec![
             "shadegrade start-up".to_owned(),
@@ -297,12 +343,20 @@ pub fn to_text(report: &BenchReport) -> String {
             "once per worker (device, reference images)".to_owned(),
         ]);
         table.render(&mut out);
+        let verdict = |ratio: f64| if ratio < 0.1 { "met" } else { "not met" };
         let _ = writeln!(
             out,
-            "ratio shadegrade / peer on {}: {:.3} (goal < 0.1){}; with start-up (one `check`): {:.3}",
+            "ratio shadegrade / peer (goal < 0.1): {} {:.3} ({}), verdict only {:.3} ({}); \
+             class median {:.3} ({}), verdict only {:.3} ({}); one `check` with start-up {:.3}",
             peer.submission,
             peer.ratio,
-            if peer.ratio < 0.1 { ", met" } else { ", not met" },
+            verdict(peer.ratio),
+            peer.ratio_verdict,
+            verdict(peer.ratio_verdict),
+            peer.ratio_class_median,
+            verdict(peer.ratio_class_median),
+            peer.ratio_class_median_verdict,
+            verdict(peer.ratio_class_median_verdict),
             peer.ratio_with_startup
         );
         let _ = writeln!(

@@ -35,12 +35,15 @@ fn distance(a: &Frame, b: &Frame) -> f64 {
                 .zip(b.rgba8[pixels].chunks_exact(4))
                 .zip(covered)
             {
-                if in_a || in_b {
-                    n += 1;
-                    sum += u64::from(pa[0].abs_diff(pb[0]))
-                        + u64::from(pa[1].abs_diff(pb[1]))
-                        + u64::from(pa[2].abs_diff(pb[2]));
-                }
+                // Without a branch, so that the loop vectorizes.
+                let either = u32::from(in_a | in_b);
+                n += either as usize;
+                sum += u64::from(
+                    either
+                        * (u32::from(pa[0].abs_diff(pb[0]))
+                            + u32::from(pa[1].abs_diff(pb[1]))
+                            + u32::from(pa[2].abs_diff(pb[2]))),
+                );
             }
         }
     }

@@ -103,19 +103,26 @@ impl Agreement {
 
 /// Compares colours over the pixels both frames cover, one pixel away from either silhouette.
 pub fn agreement(student: &Frame, reference: &Frame) -> Agreement {
+    let Some(region) = Bounds::intersection(student.bounds, reference.bounds) else {
+        return agreement_in(student, reference, None, &[]);
+    };
+    let masks = [student.coverage.as_slice(), reference.coverage.as_slice()];
+    let edges = crate::compare::edge_mask_within(&masks, student.width, student.height, 1, region);
+    agreement_in(student, reference, Some(region), &edges)
+}
+
+/// [`agreement`] over `region`, skipping the pixels `edges` marks (one per pixel of `region`).
+fn agreement_in(
+    student: &Frame,
+    reference: &Frame,
+    region: Option<Bounds>,
+    edges: &[bool],
+) -> Agreement {
     let mut sum = 0u64;
     let mut bias = [0i64; 3];
     let mut bad = 0usize;
     let mut n_pixels = 0usize;
-    // Both cover a pixel only inside both frames' bounds.
-    if let Some(region) = Bounds::intersection(student.bounds, reference.bounds) {
-        let edges = crate::compare::edge_mask_within(
-            &[&student.coverage, &reference.coverage],
-            student.width,
-            student.height,
-            1,
-            region,
-        );
+    if let Some(region) = region {
         let near_edge = edges.chunks_exact(region.width() as usize);
         for (row, near_edge) in region.rows(student.width).zip(near_edge) {
             let pixels = row.start * 4..row.end * 4;
@@ -124,20 +131,17 @@ pub fn agreement(student: &Frame, reference: &Frame) -> Agreement {
             for (((a, b), (&in_a, &in_b)), &near_edge) in
                 a.chunks_exact(4).zip(b.chunks_exact(4)).zip(covered).zip(near_edge)
             {
-                if !(in_a && in_b) || near_edge {
-                    continue;
-                }
-                n_pixels += 1;
+                // Without a branch, so that the loop vectorizes: `keep` is 0 or 1.
+                let keep = i32::from(in_a & in_b & !near_edge);
+                n_pixels += keep as usize;
                 let mut worst = 0u8;
                 for channel in 0..3 {
-                    let difference = i64::from(a[channel]) - i64::from(b[channel]);
-                    sum += difference.unsigned_abs();
-                    bias[channel] += difference;
+                    let difference = keep * (i32::from(a[channel]) - i32::from(b[channel]));
+                    sum += u64::from(difference.unsigned_abs());
+                    bias[channel] += i64::from(difference);
                     worst = worst.max(a[channel].abs_diff(b[channel]));
                 }
-                if worst > BAD_STEP {
-                    bad += 1;
-                }
+                bad += usize::from(keep == 1 && worst > BAD_STEP);
             }
         }
     }
@@ -154,8 +158,19 @@ pub fn agreement(student: &Frame, reference: &Frame) -> Agreement {
 /// scene, however many checks look at it).
 pub fn best_agreement(evidence: &SceneEvidence) -> Agreement {
     *evidence.best.get_or_init(|| {
-        let per_vertex = agreement(evidence.student, evidence.reference);
-        let per_fragment = agreement(evidence.student, evidence.reference_per_fragment);
+        let (student, per_vertex, per_fragment) =
+            (evidence.student, evidence.reference, evidence.reference_per_fragment);
+        // One edge mask for both forms: they draw the same silhouette (the same transform), so
+        // it is the mask each comparison would make on its own.
+        let references = Bounds::union(per_vertex.bounds, per_fragment.bounds);
+        let region = Bounds::intersection(student.bounds, references);
+        let edges = region.map_or_else(Vec::new, |region| {
+            let masks = [&student.coverage, &per_vertex.coverage, &per_fragment.coverage]
+                .map(|mask| mask.as_slice());
+            crate::compare::edge_mask_within(&masks, student.width, student.height, 1, region)
+        });
+        let per_vertex = agreement_in(student, per_vertex, region, &edges);
+        let per_fragment = agreement_in(student, per_fragment, region, &edges);
         if per_fragment.mean_step < per_vertex.mean_step { per_fragment } else { per_vertex }
     })
 }
@@ -165,6 +180,21 @@ pub fn best_agreement(evidence: &SceneEvidence) -> Agreement {
 pub fn scene_matches(evidence: &SceneEvidence) -> bool {
     visibility::overlap(evidence.student, evidence.reference) >= visibility::MIN_OVERLAP
         && best_agreement(evidence).matches()
+}
+
+/// Computes every scene's [`best_agreement`] up front, spread over the machine's cores (the
+/// scenes are independent; the checks then only look the results up).
+pub fn prepare(evidence: &Evidence) {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let per_thread = evidence.scenes.len().div_ceil(threads.max(1)).max(1);
+    std::thread::scope(|scope| {
+        let mut chunks = evidence.scenes.chunks(per_thread);
+        let own = chunks.next();
+        for chunk in chunks {
+            scope.spawn(move || chunk.iter().for_each(|scene| _ = best_agreement(scene)));
+        }
+        own.into_iter().flatten().for_each(|scene| _ = best_agreement(scene));
+    });
 }
 
 /// Runs every check of the rubric except `compile` (which the grader decides before rendering).

@@ -158,8 +158,10 @@ fn own_values(frame: Option<&Frame>) -> Result<(), String> {
     let bright =
         covered.iter().filter(|&&i| pixel(i).iter().all(|&c| c > BRIGHT_LIMIT)).count() as f64 / n;
     let mut levels: Vec<f64> = covered.iter().map(|&i| luminance(frame, i)).collect();
-    levels.sort_by(f64::total_cmp);
-    let percentile = |p: f64| levels[((levels.len() - 1) as f64 * p) as usize];
+    let mut percentile = |p: f64| {
+        let rank = ((levels.len() - 1) as f64 * p) as usize;
+        *levels.select_nth_unstable_by(rank, f64::total_cmp).1
+    };
     let contrast = percentile(0.95) - percentile(0.05);
     if dark > MAX_LOST_FRACTION {
         Err(format!(

@@ -246,10 +246,9 @@ impl Grader {
             .expect("the reference has one vertex and one fragment shader");
         let program = glsl::compile_program(submission, pair.vertex, pair.fragment);
         let pipeline = self.renderer.pipeline(&program, &self.pipeline_options())?;
-        self.scenes
-            .iter()
-            .map(|prepared| self.render(&pipeline, prepared, &prepared.uniforms))
-            .collect()
+        let inputs: Vec<RenderInput> =
+            self.scenes.iter().map(|prepared| self.input(prepared, &prepared.uniforms)).collect();
+        self.renderer.render_all(&pipeline, &inputs)
     }
 
     fn pipeline_options(&self) -> PipelineOptions {
@@ -261,48 +260,51 @@ impl Grader {
         }
     }
 
-    fn render(
+    fn input<'a>(
         &self,
-        pipeline: &crate::render::Pipeline,
-        prepared: &PreparedScene,
-        uniforms: &BTreeMap<String, Vec<f32>>,
-    ) -> Result<Frame, RenderError> {
-        let input = RenderInput {
+        prepared: &'a PreparedScene,
+        uniforms: &'a BTreeMap<String, Vec<f32>>,
+    ) -> RenderInput<'a> {
+        RenderInput {
             mesh: (&prepared.mesh).into(),
             uniforms,
             resolution: self.options.quality.resolution(prepared.scene.resolution),
             background: prepared.scene.background.map(|value| value as f32),
-        };
-        self.renderer.render(pipeline, &input)
+        }
     }
 
-    /// Renders a student's scene, giving a uniform the student declared smaller than the scene's
-    /// value (`uniform vec3 light_position;`) the first components, as a note says.
-    fn render_student(
+    /// Renders every rubric scene with a student's pipeline in one submission, with the
+    /// scene's values fitted to the student's declarations ([`fit_uniforms`]). An error names
+    /// the first scene that cannot be drawn.
+    fn render_student_scenes(
         &self,
         pipeline: &crate::render::Pipeline,
-        prepared: &PreparedScene,
-        uniforms: &BTreeMap<String, Vec<f32>>,
         notes: &mut Vec<String>,
-    ) -> Result<Frame, RenderError> {
-        let mut uniforms = uniforms.clone();
-        loop {
-            match self.render(pipeline, prepared, &uniforms) {
-                Err(RenderError::UniformLength { name, glsl_type, expected, given })
-                    if expected < given =>
-                {
-                    let note = format!(
-                        "uniform `{name}` is `{glsl_type}` in your shader, so it gets the first {expected} of the scene's {given} numbers"
-                    );
-                    if !notes.contains(&note) {
-                        notes.push(note);
-                    }
-                    if let Some(values) = uniforms.get_mut(&name) {
-                        values.truncate(expected);
-                    }
-                }
-                result => return result,
-            }
+    ) -> Result<Vec<Frame>, (String, RenderError)> {
+        let fitted: Vec<BTreeMap<String, Vec<f32>>> = self
+            .scenes
+            .iter()
+            .map(|prepared| fit_uniforms(pipeline.program(), &prepared.uniforms, notes))
+            .collect();
+        let inputs: Vec<RenderInput> = self
+            .scenes
+            .iter()
+            .zip(&fitted)
+            .map(|(prepared, uniforms)| self.input(prepared, uniforms))
+            .collect();
+        match self.renderer.render_all(pipeline, &inputs) {
+            Ok(frames) => Ok(frames),
+            // Scene by scene, to name the one that fails.
+            Err(_) => self
+                .scenes
+                .iter()
+                .zip(&inputs)
+                .map(|(prepared, input)| {
+                    self.renderer
+                        .render(pipeline, input)
+                        .map_err(|error| (prepared.scene.name.clone(), error))
+                })
+                .collect(),
         }
     }
 
@@ -436,23 +438,17 @@ impl Grader {
                 "attribute `{name}` is neither a position nor a normal, so it reads (0, 0, 0, 1)"
             ));
         }
-        let mut frames = Vec::new();
-        for prepared in &self.scenes {
-            match self.render_student(&pipeline, prepared, &prepared.uniforms, &mut notes) {
-                Ok(frame) => frames.push(frame),
-                Err(error) => {
-                    result.status = Status::CompileError;
-                    self.zero_checks(
-                        result,
-                        &format!(
-                            "scene {} cannot be drawn with these shaders: {error}",
-                            prepared.scene.name
-                        ),
-                    );
-                    return;
-                }
+        let frames = match self.render_student_scenes(&pipeline, &mut notes) {
+            Ok(frames) => frames,
+            Err((scene, error)) => {
+                result.status = Status::CompileError;
+                self.zero_checks(
+                    result,
+                    &format!("scene {scene} cannot be drawn with these shaders: {error}"),
+                );
+                return;
             }
-        }
+        };
         // A uniform no scene sets stays zero everywhere: say so (one a scene leaves out on
         // purpose, such as light_position in the ambient scenes, is set by another).
         if let Some(first) = frames.first() {
@@ -492,6 +488,7 @@ impl Grader {
                 .collect(),
             own_values: own_values.as_ref(),
         };
+        checks::prepare(&evidence);
         let mut checks = checks::run(&self.options.rubric.checks, &evidence);
         let scenes_match: Vec<bool> = evidence.scenes.iter().map(checks::scene_matches).collect();
         drop(evidence);
@@ -605,7 +602,8 @@ impl Grader {
         let mesh = crate::model::builtin_teapot();
         let uniforms = to_f32(scene.uniforms_for(&mesh));
         let prepared = PreparedScene { scene, mesh, uniforms };
-        self.render_student(pipeline, &prepared, &prepared.uniforms, notes).ok()
+        let uniforms = fit_uniforms(pipeline.program(), &prepared.uniforms, notes);
+        self.renderer.render(pipeline, &self.input(&prepared, &uniforms)).ok()
     }
 
     /// Writes each scene's student, reference and difference images into `out`.
@@ -712,6 +710,36 @@ fn png(rgba: &[u8], width: u32, height: u32) -> Vec<u8> {
     .write_image(&rgb, width, height, image::ExtendedColorType::Rgb8)
     .expect("an image of its own size encodes into memory");
     bytes
+}
+
+/// A scene's uniform values as a student's shaders take them: a uniform declared smaller than
+/// the scene's value (`uniform vec3 light_position;`) gets the first components, as GL's
+/// `glUniform3fv` would, and a note says so.
+fn fit_uniforms(
+    program: &glsl::Program,
+    uniforms: &BTreeMap<String, Vec<f32>>,
+    notes: &mut Vec<String>,
+) -> BTreeMap<String, Vec<f32>> {
+    let mut uniforms = uniforms.clone();
+    loop {
+        match crate::render::pack_uniforms(program, &uniforms) {
+            Err(RenderError::UniformLength { name, glsl_type, expected, given })
+                if expected < given =>
+            {
+                let note = format!(
+                    "uniform `{name}` is `{glsl_type}` in your shader, so it gets the first {expected} of the scene's {given} numbers"
+                );
+                if !notes.contains(&note) {
+                    notes.push(note);
+                }
+                match uniforms.get_mut(&name) {
+                    Some(values) => values.truncate(expected),
+                    None => return uniforms,
+                }
+            }
+            _ => return uniforms,
+        }
+    }
 }
 
 fn note(message: String) -> DiagnosticResult {

@@ -222,30 +222,10 @@ impl Renderer {
                 label: Some("uniforms"),
                 entries: &layout_entries,
             });
-        let uniform_buffers: Vec<(u32, wgpu::Buffer)> = sizes
-            .iter()
-            .map(|&(binding, size, _, _)| {
-                let buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some("uniform block"),
-                    size: u64::from(size),
-                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-                    mapped_at_creation: false,
-                });
-                (binding, buffer)
-            })
-            .collect();
-        let bind_entries: Vec<wgpu::BindGroupEntry> = uniform_buffers
-            .iter()
-            .map(|(binding, buffer)| wgpu::BindGroupEntry {
-                binding: *binding,
-                resource: buffer.as_entire_binding(),
-            })
-            .collect();
-        let bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("uniforms"),
-            layout: &bind_group_layout,
-            entries: &bind_entries,
-        });
+        // Each drawn scene gets its own uniform buffers and bind group (`record`), so that the
+        // scenes of one submission can share a GPU submission.
+        let uniform_sizes: Vec<(u32, u32)> =
+            sizes.iter().map(|&(binding, size, _, _)| (binding, size)).collect();
         let layout = self.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("student program"),
             bind_group_layouts: &[Some(&bind_group_layout)],
@@ -337,8 +317,8 @@ impl Renderer {
             multisampled,
             samples: options.samples,
             float_image: options.float_image,
-            bind_group,
-            uniform_buffers,
+            bind_group_layout,
+            uniform_sizes,
             attributes,
         })
     }
@@ -349,44 +329,190 @@ impl Renderer {
         pipeline: &Pipeline,
         input: &RenderInput<'_>,
     ) -> Result<Frame, RenderError> {
-        let [width, height] = input.resolution;
+        let mut frames = self.render_all(pipeline, std::slice::from_ref(input))?;
+        Ok(frames.pop().expect("one frame per input"))
+    }
+
+    /// Draws several scenes with one pipeline in one GPU submission and reads every image
+    /// back: one wait instead of one per scene (about 0.4 ms each on lavapipe). The images are
+    /// those [`Renderer::render`] gives one by one. The first scene that cannot be drawn fails
+    /// the whole call.
+    pub fn render_all(
+        &self,
+        pipeline: &Pipeline,
+        inputs: &[RenderInput<'_>],
+    ) -> Result<Vec<Frame>, RenderError> {
+        let Some(first) = inputs.first() else { return Ok(Vec::new()) };
+        if inputs.iter().any(|input| input.resolution != first.resolution) {
+            // The shared targets have one size: one submission per size.
+            let mut frames = Vec::with_capacity(inputs.len());
+            for input in inputs {
+                frames.extend(self.render_all(pipeline, std::slice::from_ref(input))?);
+            }
+            return Ok(frames);
+        }
+        let [width, height] = first.resolution;
         let max = self.device.limits().max_texture_dimension_2d;
         if width == 0 || height == 0 || width > max || height > max {
             return Err(RenderError::Resolution { width, height, max });
         }
-        let mesh = input.mesh;
-        if mesh.normals.len() != mesh.positions.len() {
-            return Err(RenderError::Mesh(format!(
-                "{} positions but {} normals (one normal per position is needed)",
-                mesh.positions.len(),
-                mesh.normals.len()
-            )));
+        let mut packed = Vec::with_capacity(inputs.len());
+        for input in inputs {
+            check_mesh(input.mesh)?;
+            packed.push(pack_uniforms(&pipeline.program, input.uniforms)?);
         }
-        if let Some(index) =
-            mesh.triangles.iter().flatten().find(|&&index| index as usize >= mesh.positions.len())
-        {
-            return Err(RenderError::Mesh(format!(
-                "a triangle uses vertex {index}, but there are only {} vertices",
-                mesh.positions.len()
-            )));
-        }
-        let uniforms = pack_uniforms(&pipeline.program, input.uniforms)?;
 
         let mut cache = self.targets.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
         let key = (width, height, pipeline.samples, pipeline.float_image);
         if cache.as_ref().is_none_or(|targets| targets.key != key) {
             *cache = Some(Targets::new(&self.device, key, self.float_format));
         }
-        let targets = cache.as_ref().expect("created above");
+        let targets = cache.as_mut().expect("created above");
+        targets.reserve(&self.device, inputs.len());
+        let targets = &*targets;
 
         let scopes = ErrorScopes::push(&self.device);
-        for (binding, bytes) in &uniforms.buffers {
-            if let Some((_, buffer)) =
-                pipeline.uniform_buffers.iter().find(|(other, _)| other == binding)
-            {
-                self.queue.write_buffer(buffer, 0, bytes);
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frames") });
+        for (slot, (input, uniforms)) in inputs.iter().zip(&packed).enumerate() {
+            self.record(&mut encoder, pipeline, targets, slot, input, uniforms);
+        }
+        self.queue.submit([encoder.finish()]);
+        let (sender, receiver) = mpsc::channel();
+        let mut n_maps = 0;
+        for slot in 0..inputs.len() {
+            for buffer in targets.buffers(slot) {
+                let sender = sender.clone();
+                buffer.slice(..).map_async(wgpu::MapMode::Read, move |result| {
+                    let _ = sender.send(result);
+                });
+                n_maps += 1;
             }
         }
+        // The first failure empties the cache: its buffers may still be mapped.
+        let fail = |cache: &mut Option<Targets>, error: RenderError| {
+            *cache = None;
+            Err(error)
+        };
+        if let Some(error) = scopes.pop() {
+            return fail(&mut cache, RenderError::Gpu { message: error.to_string() });
+        }
+        // The limit is per draw, as if each scene were drawn on its own.
+        let timeout = RENDER_TIMEOUT * inputs.len() as u32;
+        match self
+            .device
+            .poll(wgpu::PollType::Wait { submission_index: None, timeout: Some(timeout) })
+        {
+            Ok(_) => {}
+            Err(wgpu::PollError::Timeout) => {
+                return fail(&mut cache, RenderError::Timeout { seconds: timeout.as_secs() });
+            }
+            Err(error) => return fail(&mut cache, RenderError::Gpu { message: error.to_string() }),
+        }
+        for _ in 0..n_maps {
+            let message = match receiver.try_recv() {
+                Ok(Ok(())) => continue,
+                Ok(Err(error)) => format!("reading the image back failed: {error}"),
+                Err(_) => "the image was not read back".to_owned(),
+            };
+            return fail(&mut cache, RenderError::Gpu { message });
+        }
+        let uncaptured: Vec<String> =
+            std::mem::take(&mut *self.uncaptured.lock().unwrap_or_else(|e| e.into_inner()));
+        if !uncaptured.is_empty() {
+            return fail(&mut cache, RenderError::Gpu { message: uncaptured.join("; ") });
+        }
+
+        let targets = cache.as_ref().expect("still cached");
+        let mut frames = Vec::with_capacity(inputs.len());
+        for (slot, uniforms) in packed.into_iter().enumerate() {
+            let rgba8 = targets.color.read_rows(slot, width, height)?;
+            let color = match &targets.float {
+                Some(float) => {
+                    let rows = float.read_rows(slot, width, height)?;
+                    self.float_pixels(&rows)
+                }
+                None => Vec::new(),
+            };
+            let (coverage, non_finite, bounds) =
+                targets.coverage.read_coverage(slot, width, height)?;
+            frames.push(Frame {
+                width,
+                height,
+                rgba8,
+                color,
+                coverage,
+                non_finite,
+                bounds,
+                unset_uniforms: uniforms.unset,
+                initialized_uniforms: uniforms.initialized,
+                unused_values: uniforms.unused,
+            });
+        }
+        Ok(frames)
+    }
+
+    /// The float image's bytes as RGBA values.
+    fn float_pixels(&self, rows: &[u8]) -> Vec<[f32; 4]> {
+        if self.float_format == FLOAT_FORMAT {
+            let (channels, _) = rows.as_chunks::<4>();
+            let (pixels, _) = channels.as_chunks::<4>();
+            pixels.iter().map(|pixel| pixel.map(f32::from_le_bytes)).collect()
+        } else {
+            let (channels, _) = rows.as_chunks::<2>();
+            let (pixels, _) = channels.as_chunks::<4>();
+            pixels
+                .iter()
+                .map(|pixel| pixel.map(|half| half_to_f32(u16::from_le_bytes(half))))
+                .collect()
+        }
+    }
+
+    /// Records one scene: its uniforms and mesh buffers, the draw (twice with MSAA), and the
+    /// copies of the images into `slot`'s readback buffers. The targets are shared by every
+    /// scene of a submission: each scene's copies come before the next scene's clear.
+    fn record(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        pipeline: &Pipeline,
+        targets: &Targets,
+        slot: usize,
+        input: &RenderInput<'_>,
+        uniforms: &super::UniformBuffers,
+    ) {
+        let [width, height] = input.resolution;
+        let uniform_buffers: Vec<(u32, wgpu::Buffer)> = pipeline
+            .uniform_sizes
+            .iter()
+            .map(|&(binding, size)| {
+                let mut bytes = uniforms
+                    .buffers
+                    .iter()
+                    .find(|(other, _)| *other == binding)
+                    .map_or_else(Vec::new, |(_, bytes)| bytes.clone());
+                bytes.resize((size as usize).max(bytes.len()), 0);
+                let buffer = self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("uniform block"),
+                    contents: &bytes,
+                    usage: wgpu::BufferUsages::UNIFORM,
+                });
+                (binding, buffer)
+            })
+            .collect();
+        let bind_entries: Vec<wgpu::BindGroupEntry> = uniform_buffers
+            .iter()
+            .map(|(binding, buffer)| wgpu::BindGroupEntry {
+                binding: *binding,
+                resource: buffer.as_entire_binding(),
+            })
+            .collect();
+        let bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("uniforms"),
+            layout: &pipeline.bind_group_layout,
+            entries: &bind_entries,
+        });
+        let mesh = input.mesh;
         let draw = if mesh.triangles.is_empty() || mesh.positions.is_empty() {
             None
         } else {
@@ -432,10 +558,11 @@ impl Renderer {
                 stencil_ops: None,
             })
         };
-        let record = |pass: &mut wgpu::RenderPass<'_>, render_pipeline: &wgpu::RenderPipeline| {
+        let draw_with = |pass: &mut wgpu::RenderPass<'_>,
+                         render_pipeline: &wgpu::RenderPipeline| {
             if let Some((vertices, indices, n_indices)) = &draw {
                 pass.set_pipeline(render_pipeline);
-                pass.set_bind_group(0, &pipeline.bind_group, &[]);
+                pass.set_bind_group(0, &bind_group, &[]);
                 if let Some(vertices) = vertices {
                     pass.set_vertex_buffer(0, vertices.slice(..));
                 }
@@ -443,24 +570,20 @@ impl Renderer {
                 pass.draw_indexed(0..*n_indices, 0, 0..1);
             }
         };
-
-        let mut encoder = self
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("single sample"),
                 color_attachments: &[
-                    attachment(&targets.color_view, None, clear),
-                    targets.float_view.as_ref().and_then(|view| attachment(view, None, clear)),
-                    attachment(&targets.coverage_view, None, wgpu::Color::TRANSPARENT),
+                    attachment(&targets.color.view, None, clear),
+                    targets.float.as_ref().and_then(|float| attachment(&float.view, None, clear)),
+                    attachment(&targets.coverage.view, None, wgpu::Color::TRANSPARENT),
                 ],
                 depth_stencil_attachment: depth_attachment(&targets.depth_view),
                 timestamp_writes: None,
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            record(&mut pass, &pipeline.single);
+            draw_with(&mut pass, &pipeline.single);
         }
         if let (Some(multisampled), Some((color_view, depth_view))) =
             (&pipeline.multisampled, &targets.multisampled)
@@ -469,13 +592,13 @@ impl Renderer {
             // colour the first pass left there; float colour and coverage stay single-sample.
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("multisampled"),
-                color_attachments: &[attachment(color_view, Some(&targets.color_view), clear)],
+                color_attachments: &[attachment(color_view, Some(&targets.color.view), clear)],
                 depth_stencil_attachment: depth_attachment(depth_view),
                 timestamp_writes: None,
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            record(&mut pass, multisampled);
+            draw_with(&mut pass, multisampled);
         }
         for readback in targets.readbacks() {
             encoder.copy_texture_to_buffer(
@@ -486,7 +609,7 @@ impl Renderer {
                     aspect: wgpu::TextureAspect::All,
                 },
                 wgpu::TexelCopyBufferInfo {
-                    buffer: &readback.buffer,
+                    buffer: &readback.buffers[slot],
                     layout: wgpu::TexelCopyBufferLayout {
                         offset: 0,
                         bytes_per_row: Some(readback.padded_row),
@@ -496,91 +619,27 @@ impl Renderer {
                 wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
             );
         }
-        self.queue.submit([encoder.finish()]);
-        let (sender, receiver) = mpsc::channel();
-        for readback in targets.readbacks() {
-            let sender = sender.clone();
-            readback.buffer.slice(..).map_async(wgpu::MapMode::Read, move |result| {
-                let _ = sender.send(result);
-            });
-        }
-        if let Some(error) = scopes.pop() {
-            *cache = None;
-            return Err(RenderError::Gpu { message: error.to_string() });
-        }
-        match self
-            .device
-            .poll(wgpu::PollType::Wait { submission_index: None, timeout: Some(RENDER_TIMEOUT) })
-        {
-            Ok(_) => {}
-            Err(wgpu::PollError::Timeout) => {
-                *cache = None;
-                return Err(RenderError::Timeout { seconds: RENDER_TIMEOUT.as_secs() });
-            }
-            Err(error) => {
-                *cache = None;
-                return Err(RenderError::Gpu { message: error.to_string() });
-            }
-        }
-        for _ in 0..targets.readbacks().count() {
-            match receiver.try_recv() {
-                Ok(Ok(())) => {}
-                Ok(Err(error)) => {
-                    *cache = None;
-                    return Err(RenderError::Gpu {
-                        message: format!("reading the image back failed: {error}"),
-                    });
-                }
-                Err(_) => {
-                    *cache = None;
-                    return Err(RenderError::Gpu {
-                        message: "the image was not read back".to_owned(),
-                    });
-                }
-            }
-        }
-        let uncaptured: Vec<String> =
-            std::mem::take(&mut *self.uncaptured.lock().unwrap_or_else(|e| e.into_inner()));
-        if !uncaptured.is_empty() {
-            *cache = None;
-            return Err(RenderError::Gpu { message: uncaptured.join("; ") });
-        }
-
-        let rgba8 = targets.color.read_rows(width, height)?;
-        let float_rows = match &targets.float {
-            Some(float) => float.read_rows(width, height)?,
-            None => Vec::new(),
-        };
-        let color = if self.float_format == FLOAT_FORMAT {
-            let (channels, _) = float_rows.as_chunks::<4>();
-            let (pixels, _) = channels.as_chunks::<4>();
-            pixels.iter().map(|pixel| pixel.map(f32::from_le_bytes)).collect()
-        } else {
-            let (channels, _) = float_rows.as_chunks::<2>();
-            let (pixels, _) = channels.as_chunks::<4>();
-            pixels
-                .iter()
-                .map(|pixel| pixel.map(|half| half_to_f32(u16::from_le_bytes(half))))
-                .collect()
-        };
-        let coverage_rows = targets.coverage.read_rows(width, height)?;
-        let (coverage_pixels, _) = coverage_rows.as_chunks::<2>();
-        let coverage: Vec<bool> = coverage_pixels.iter().map(|pixel| pixel[0] >= 128).collect();
-        let non_finite = coverage_pixels.iter().map(|pixel| pixel[1] >= 128).collect();
-        let bounds = super::Bounds::of(&coverage, width);
-        Ok(Frame {
-            width,
-            height,
-            rgba8,
-            color,
-            coverage,
-            non_finite,
-            bounds,
-            unset_uniforms: uniforms.unset,
-            initialized_uniforms: uniforms.initialized,
-            unused_values: uniforms.unused,
-        })
     }
+}
+
+/// A mesh the renderer can draw: one normal per position, indices in range.
+fn check_mesh(mesh: super::MeshRef<'_>) -> Result<(), RenderError> {
+    if mesh.normals.len() != mesh.positions.len() {
+        return Err(RenderError::Mesh(format!(
+            "{} positions but {} normals (one normal per position is needed)",
+            mesh.positions.len(),
+            mesh.normals.len()
+        )));
+    }
+    if let Some(index) =
+        mesh.triangles.iter().flatten().find(|&&index| index as usize >= mesh.positions.len())
+    {
+        return Err(RenderError::Mesh(format!(
+            "a triangle uses vertex {index}, but there are only {} vertices",
+            mesh.positions.len()
+        )));
+    }
+    Ok(())
 }
 
 /// A student program ready to draw, for any number of scenes.
@@ -590,8 +649,9 @@ pub struct Pipeline {
     multisampled: Option<wgpu::RenderPipeline>,
     samples: u32,
     float_image: bool,
-    bind_group: wgpu::BindGroup,
-    uniform_buffers: Vec<(u32, wgpu::Buffer)>,
+    bind_group_layout: wgpu::BindGroupLayout,
+    /// Binding and size in bytes of each uniform buffer.
+    uniform_sizes: Vec<(u32, u32)>,
     attributes: Vec<AttributeBinding>,
 }
 
@@ -606,6 +666,11 @@ impl std::fmt::Debug for Pipeline {
 }
 
 impl Pipeline {
+    /// The program it draws.
+    pub fn program(&self) -> &Program {
+        &self.program
+    }
+
     /// Every attribute of the vertex shader and what feeds it.
     pub fn attributes(&self) -> &[AttributeBinding] {
         &self.attributes
@@ -886,12 +951,19 @@ fn with_coverage_output(module: &naga::Module) -> Result<naga::Module, RenderErr
     Ok(module)
 }
 
-/// The three images read back, each with its texture and a buffer to copy it into.
+/// The coverage mask, the non-finite mask and the bounds of the coverage.
+type CoverageImages = (Vec<bool>, Vec<bool>, Option<super::Bounds>);
+
+/// One image read back: the texture drawn into and, per scene of a submission, a buffer it is
+/// copied into.
 struct Readback {
     texture: wgpu::Texture,
-    buffer: wgpu::Buffer,
+    view: wgpu::TextureView,
+    label: &'static str,
     bytes_per_pixel: u32,
     padded_row: u32,
+    height: u32,
+    buffers: Vec<wgpu::Buffer>,
 }
 
 impl Readback {
@@ -900,7 +972,7 @@ impl Readback {
         width: u32,
         height: u32,
         format: wgpu::TextureFormat,
-        label: &str,
+        label: &'static str,
     ) -> Readback {
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some(label),
@@ -912,52 +984,99 @@ impl Readback {
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
             view_formats: &[],
         });
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
         let bytes_per_pixel = format.block_copy_size(None).expect("a colour format");
         // A texture-to-buffer copy writes each row at a multiple of 256 bytes
         // (COPY_BYTES_PER_ROW_ALIGNMENT): a 500-pixel RGBA8 row is 2000 bytes but takes 2048
         // in the buffer, so rows are unpadded in `read_rows`.
         let padded_row =
             (width * bytes_per_pixel).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
-        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some(label),
-            size: u64::from(padded_row) * u64::from(height),
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
-        Readback { texture, buffer, bytes_per_pixel, padded_row }
+        Readback { texture, view, label, bytes_per_pixel, padded_row, height, buffers: Vec::new() }
     }
 
-    /// The mapped image, rows tightly packed, row 0 at the top; unmaps the buffer.
-    fn read_rows(&self, width: u32, height: u32) -> Result<Vec<u8>, RenderError> {
+    /// At least `slots` buffers.
+    fn reserve(&mut self, device: &wgpu::Device, slots: usize) {
+        while self.buffers.len() < slots {
+            self.buffers.push(device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(self.label),
+                size: u64::from(self.padded_row) * u64::from(self.height),
+                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                mapped_at_creation: false,
+            }));
+        }
+    }
+
+    /// Slot `slot`'s mapped image, rows tightly packed, row 0 at the top; unmaps the buffer.
+    fn read_rows(&self, slot: usize, width: u32, height: u32) -> Result<Vec<u8>, RenderError> {
+        let buffer = &self.buffers[slot];
         let row = (width * self.bytes_per_pixel) as usize;
         let mut bytes = Vec::with_capacity(row * height as usize);
         {
-            let view = self.buffer.slice(..).get_mapped_range().map_err(|error| {
-                RenderError::Gpu { message: format!("reading the image back failed: {error}") }
+            let view = buffer.slice(..).get_mapped_range().map_err(|error| RenderError::Gpu {
+                message: format!("reading the image back failed: {error}"),
             })?;
             for padded in view.chunks_exact(self.padded_row as usize) {
                 bytes.extend_from_slice(&padded[..row]);
             }
         }
-        self.buffer.unmap();
+        buffer.unmap();
         Ok(bytes)
+    }
+
+    /// Slot `slot`'s mapped coverage image (red: drawn, green: non-finite) as the two masks and
+    /// the drawn pixels' bounds, in one pass; unmaps the buffer.
+    fn read_coverage(
+        &self,
+        slot: usize,
+        width: u32,
+        height: u32,
+    ) -> Result<CoverageImages, RenderError> {
+        let buffer = &self.buffers[slot];
+        let n_pixels = width as usize * height as usize;
+        let (mut coverage, mut non_finite) = (vec![false; n_pixels], vec![false; n_pixels]);
+        let mut bounds: Option<super::Bounds> = None;
+        {
+            let view = buffer.slice(..).get_mapped_range().map_err(|error| RenderError::Gpu {
+                message: format!("reading the image back failed: {error}"),
+            })?;
+            let rows = view.chunks_exact(self.padded_row as usize).take(height as usize);
+            let masks = coverage
+                .chunks_exact_mut(width as usize)
+                .zip(non_finite.chunks_exact_mut(width as usize));
+            for (y, (padded, (drawn, flagged))) in rows.zip(masks).enumerate() {
+                let (pixels, _) = padded[..2 * width as usize].as_chunks::<2>();
+                for ((pixel, drawn), flagged) in
+                    pixels.iter().zip(drawn.iter_mut()).zip(flagged.iter_mut())
+                {
+                    *drawn = pixel[0] >= 128;
+                    *flagged = pixel[1] >= 128;
+                }
+                if let (Some(first), Some(last)) =
+                    (drawn.iter().position(|&d| d), drawn.iter().rposition(|&d| d))
+                {
+                    let (y, x0, x1) = (y as u32, first as u32, last as u32 + 1);
+                    let row = super::Bounds { x0, y0: y, x1, y1: y + 1 };
+                    bounds = super::Bounds::union(bounds, Some(row));
+                }
+            }
+        }
+        buffer.unmap();
+        Ok((coverage, non_finite, bounds))
     }
 }
 
-/// Render targets and readback buffers for one resolution and sample count, kept between
-/// renders (a batch renders every scene at the same size).
+/// Render targets for one resolution and sample count, kept between renders (a batch renders
+/// every scene at the same size), and readback buffers for as many scenes as one submission
+/// has drawn so far.
 struct Targets {
     /// Width, height, samples, and whether there is a float image.
     key: (u32, u32, u32, bool),
-    color_view: wgpu::TextureView,
-    float_view: Option<wgpu::TextureView>,
-    coverage_view: wgpu::TextureView,
-    depth_view: wgpu::TextureView,
-    /// The MSAA colour and depth views, when the pipeline asks for MSAA.
-    multisampled: Option<(wgpu::TextureView, wgpu::TextureView)>,
     color: Readback,
     float: Option<Readback>,
     coverage: Readback,
+    depth_view: wgpu::TextureView,
+    /// The MSAA colour and depth views, when the pipeline asks for MSAA.
+    multisampled: Option<(wgpu::TextureView, wgpu::TextureView)>,
 }
 
 impl Targets {
@@ -967,10 +1086,6 @@ impl Targets {
         float_format: wgpu::TextureFormat,
     ) -> Targets {
         let (width, height, samples, float_image) = key;
-        let color = Readback::new(device, width, height, COLOR_FORMAT, "color");
-        let float =
-            float_image.then(|| Readback::new(device, width, height, float_format, "float color"));
-        let coverage = Readback::new(device, width, height, COVERAGE_FORMAT, "coverage");
         let attachment = |format, sample_count, label| {
             device
                 .create_texture(&wgpu::TextureDescriptor {
@@ -985,14 +1100,12 @@ impl Targets {
                 })
                 .create_view(&wgpu::TextureViewDescriptor::default())
         };
-        let view = |readback: &Readback| {
-            readback.texture.create_view(&wgpu::TextureViewDescriptor::default())
-        };
         Targets {
             key,
-            color_view: view(&color),
-            float_view: float.as_ref().map(view),
-            coverage_view: view(&coverage),
+            color: Readback::new(device, width, height, COLOR_FORMAT, "color"),
+            float: float_image
+                .then(|| Readback::new(device, width, height, float_format, "float color")),
+            coverage: Readback::new(device, width, height, COVERAGE_FORMAT, "coverage"),
             depth_view: attachment(DEPTH_FORMAT, 1, "depth"),
             multisampled: (samples > 1).then(|| {
                 (
@@ -1000,15 +1113,26 @@ impl Targets {
                     attachment(DEPTH_FORMAT, samples, "msaa depth"),
                 )
             }),
-            color,
-            float,
-            coverage,
         }
+    }
+
+    /// Readback buffers for at least `slots` scenes.
+    fn reserve(&mut self, device: &wgpu::Device, slots: usize) {
+        self.color.reserve(device, slots);
+        if let Some(float) = &mut self.float {
+            float.reserve(device, slots);
+        }
+        self.coverage.reserve(device, slots);
     }
 
     /// The images to read back: 8-bit colour, float colour if any, coverage.
     fn readbacks(&self) -> impl Iterator<Item = &Readback> {
         [Some(&self.color), self.float.as_ref(), Some(&self.coverage)].into_iter().flatten()
+    }
+
+    /// Slot `slot`'s buffers, in the order of [`Targets::readbacks`].
+    fn buffers(&self, slot: usize) -> impl Iterator<Item = &wgpu::Buffer> {
+        self.readbacks().map(move |readback| &readback.buffers[slot])
     }
 }
 
