@@ -10,13 +10,15 @@ use crate::render::{Frame, Pipeline, PipelineOptions, RenderError, RenderInput, 
 use crate::scene::rubric::Rubric;
 use crate::{compare, glsl, intake, model, reference};
 
-/// The reference program's pipeline with this many samples.
+/// The reference program's pipeline with this many samples, as the grader makes it (no float
+/// image).
 fn reference_pipeline(renderer: &Renderer, samples: u32) -> Result<Pipeline, RenderError> {
     let submission = reference::submission();
     let pair = intake::pick_pair(&submission, None, None)
         .expect("the reference has one vertex and one fragment shader");
     let program = glsl::compile_program(&submission, pair.vertex, pair.fragment);
-    renderer.pipeline(&program, &PipelineOptions { samples, ..PipelineOptions::default() })
+    let options = PipelineOptions { samples, float_image: false, ..PipelineOptions::default() };
+    renderer.pipeline(&program, &options)
 }
 
 /// The median time of `repetitions` calls, after one untimed call (llvmpipe compiles shaders

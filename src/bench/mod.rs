@@ -138,6 +138,9 @@ pub struct PresetReport {
     pub median_seconds: f64,
     /// Per submission: the mean of their medians over passes.
     pub mean_seconds: f64,
+    /// Per submission without writing images (the median pass's time less its images stage):
+    /// the verdict alone, as `check` without `--out` pays it.
+    pub median_verdict_seconds: f64,
     /// Stage times summed over the class (each submission's median pass).
     pub stages: StageTimes,
     /// The rest of the submissions' time, summed: what [`Grader::grade`] spent outside the
@@ -489,6 +492,9 @@ fn grade_class(
     let outside_stages_seconds = (seconds.iter().sum::<f64>() - stage_total(&stages)).max(0.0);
     let mean_seconds = seconds.iter().sum::<f64>() / seconds.len().max(1) as f64;
     let median_seconds = median(&mut seconds);
+    let mut verdict: Vec<f64> =
+        submissions.iter().map(|timing| timing.seconds - timing.stages.images).collect();
+    let median_verdict_seconds = median(&mut verdict);
     let first_pass_seconds = pass_seconds[0];
     let class_seconds = median(&mut pass_seconds);
     let first_results = passes.swap_remove(0).into_iter().map(|(result, _)| result).collect();
@@ -503,6 +509,7 @@ fn grade_class(
             class_seconds,
             median_seconds,
             mean_seconds,
+            median_verdict_seconds,
             stages,
             outside_stages_seconds,
             submissions,

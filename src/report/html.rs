@@ -178,7 +178,9 @@ fn header(page: &mut String, batch: &BatchResult) {
          <span class=\"chip fail\">&#10007; failed</span>\
          <span class=\"chip none\">&#8212; not run</span>\
          <span class=\"hint\">Hover a check for its message.</span>\
-         <span class=\"heat\"><span class=\"heat-label\">difference (FLIP)</span>\
+         <span class=\"heat\" title=\"a scene that matches the reference gets a plain grey \
+         difference image instead (black: identical)\"><span class=\"heat-label\">difference \
+         (FLIP)</span>\
          <span class=\"heat-end\">0</span><span class=\"heat-bar\"></span>\
          <span class=\"heat-end\">1</span></span>\
          </div>\n</header>\n",
