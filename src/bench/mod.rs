@@ -493,7 +493,7 @@ fn grade_class(
     let mean_seconds = seconds.iter().sum::<f64>() / seconds.len().max(1) as f64;
     let median_seconds = median(&mut seconds);
     let mut verdict: Vec<f64> =
-        submissions.iter().map(|timing| timing.seconds - timing.stages.images).collect();
+        submissions.iter().map(|timing| verdict_seconds(timing.seconds, &timing.stages)).collect();
     let median_verdict_seconds = median(&mut verdict);
     let first_pass_seconds = pass_seconds[0];
     let class_seconds = median(&mut pass_seconds);
@@ -551,6 +551,11 @@ fn add_stages(total: &mut StageTimes, stages: &StageTimes) {
 /// The sum of a submission's stages.
 pub fn stage_total(stages: &StageTimes) -> f64 {
     stages.intake + stages.compile + stages.pipeline + stages.render + stages.checks + stages.images
+}
+
+/// A submission's time without writing images: the verdict alone.
+fn verdict_seconds(seconds: f64, stages: &StageTimes) -> f64 {
+    seconds - stages.images
 }
 
 /// The median (the upper one of an even count); 0 for none.

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
-use super::{PeerReport, PresetReport, median, to_f32};
+use super::{PeerReport, PresetReport, median, to_f32, verdict_seconds};
 use crate::grade::{GradeOptions, Grader, Quality};
 use crate::render::{
     AttributeSource, Pipeline, PipelineOptions, RenderError, RenderInput, Renderer,
@@ -150,7 +150,11 @@ fn try_measure(input: &PeerInput<'_>) -> Result<PeerReport, String> {
     }
 
     let (shadegrade, startup) = shadegrade_time(input, id, path)?;
-    let class = class_median(input).unwrap_or(shadegrade);
+    // The class median as the standard preset measured it (this submission alone if not).
+    let class = input.standard.map_or(shadegrade, |standard| Seconds {
+        with_images: standard.median_seconds,
+        verdict: standard.median_verdict_seconds,
+    });
     let images = jobs.len();
     Ok(PeerReport {
         available: true,
@@ -272,18 +276,8 @@ struct Seconds {
 
 impl Seconds {
     fn of(seconds: f64, stages: &crate::grade::StageTimes) -> Seconds {
-        Seconds { with_images: seconds, verdict: seconds - stages.images }
+        Seconds { with_images: seconds, verdict: verdict_seconds(seconds, stages) }
     }
-}
-
-/// The median over the class of `standard`'s per-submission times, when it was measured.
-fn class_median(input: &PeerInput<'_>) -> Option<Seconds> {
-    let standard = input.standard?;
-    let mut with_images: Vec<f64> = standard.submissions.iter().map(|t| t.seconds).collect();
-    let mut verdict: Vec<f64> =
-        standard.submissions.iter().map(|t| Seconds::of(t.seconds, &t.stages).verdict).collect();
-    (!with_images.is_empty())
-        .then(|| Seconds { with_images: median(&mut with_images), verdict: median(&mut verdict) })
 }
 
 /// shadegrade `standard` on the submission: from the preset's measurements when there are

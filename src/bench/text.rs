@@ -325,7 +325,7 @@ pub fn to_text(report: &BenchReport) -> String {
             "warm worker: render, compare, diagnose, write images".to_owned(),
         ]);
         table.row(vec![
-            format!("  the same, verdict only"),
+            "  the same, verdict only".to_owned(),
             secs(peer.shadegrade_verdict_seconds),
             "no images written (check without --out)".to_owned(),
         ]);

@@ -23,9 +23,7 @@ fn law_ratio(evidence: &Evidence) -> Option<f64> {
     let frames = [first.student, second.student, first.reference, second.reference];
     let region = frames.iter().map(|frame| frame.bounds).reduce(Bounds::intersection)??;
     for index in region.rows(first.student.width).flatten() {
-        let covered = [first.student, second.student, first.reference, second.reference]
-            .iter()
-            .all(|frame| frame.coverage[index]);
+        let covered = frames.iter().all(|frame| frame.coverage[index]);
         if !covered {
             continue;
         }

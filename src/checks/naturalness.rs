@@ -144,8 +144,8 @@ fn own_values(frame: Option<&Frame>) -> Result<(), String> {
     let Some(frame) = frame else { return Ok(()) };
     let covered: Vec<usize> = frame
         .bounds
-        .map_or_else(Vec::new, |bounds| bounds.rows(frame.width).flatten().collect())
         .into_iter()
+        .flat_map(|bounds| bounds.rows(frame.width).flatten())
         .filter(|&i| frame.coverage[i])
         .collect();
     if covered.is_empty() {

@@ -657,10 +657,14 @@ impl Grader {
             } else {
                 crate::compare::difference_heat_map(&reference.rgba8, &student.rgba8)
             };
+            let (student_png, difference_png) = (
+                png(&student.rgba8, student.width, student.height),
+                png(&heat_map, student.width, student.height),
+            );
             let files = [
-                (format!("{name}-student.png"), png(&student.rgba8, student.width, student.height)),
-                (format!("{name}-reference.png"), self.reference_pngs[index].clone()),
-                (format!("{name}-difference.png"), png(&heat_map, student.width, student.height)),
+                (format!("{name}-student.png"), student_png.as_slice()),
+                (format!("{name}-reference.png"), self.reference_pngs[index].as_slice()),
+                (format!("{name}-difference.png"), difference_png.as_slice()),
             ];
             let mut written = true;
             for (file, bytes) in &files {

@@ -1024,7 +1024,7 @@ impl Readback {
     }
 
     /// Slot `slot`'s mapped coverage image (red: drawn, green: non-finite) as the two masks and
-    /// the drawn pixels' bounds, in one pass; unmaps the buffer.
+    /// the drawn pixels' bounds; unmaps the buffer.
     fn read_coverage(
         &self,
         slot: usize,
@@ -1034,7 +1034,6 @@ impl Readback {
         let buffer = &self.buffers[slot];
         let n_pixels = width as usize * height as usize;
         let (mut coverage, mut non_finite) = (vec![false; n_pixels], vec![false; n_pixels]);
-        let mut bounds: Option<super::Bounds> = None;
         {
             let view = buffer.slice(..).get_mapped_range().map_err(|error| RenderError::Gpu {
                 message: format!("reading the image back failed: {error}"),
@@ -1043,7 +1042,7 @@ impl Readback {
             let masks = coverage
                 .chunks_exact_mut(width as usize)
                 .zip(non_finite.chunks_exact_mut(width as usize));
-            for (y, (padded, (drawn, flagged))) in rows.zip(masks).enumerate() {
+            for (padded, (drawn, flagged)) in rows.zip(masks) {
                 let (pixels, _) = padded[..2 * width as usize].as_chunks::<2>();
                 for ((pixel, drawn), flagged) in
                     pixels.iter().zip(drawn.iter_mut()).zip(flagged.iter_mut())
@@ -1051,16 +1050,10 @@ impl Readback {
                     *drawn = pixel[0] >= 128;
                     *flagged = pixel[1] >= 128;
                 }
-                if let (Some(first), Some(last)) =
-                    (drawn.iter().position(|&d| d), drawn.iter().rposition(|&d| d))
-                {
-                    let (y, x0, x1) = (y as u32, first as u32, last as u32 + 1);
-                    let row = super::Bounds { x0, y0: y, x1, y1: y + 1 };
-                    bounds = super::Bounds::union(bounds, Some(row));
-                }
             }
         }
         buffer.unmap();
+        let bounds = super::Bounds::of(&coverage, width);
         Ok((coverage, non_finite, bounds))
     }
 }

@@ -80,8 +80,9 @@ pub fn feedback_text(submission: &SubmissionResult) -> String {
         out.push_str("\nImages (in the folder of this file)\n");
         out.push_str(&labels::wrap(
             "For each scene: the reference, your rendering, and their difference (0 = identical, \
-             1 = very different): a FLIP heat map, the perceptual difference, for the scenes \
-             that do not match, and the plain largest channel difference for the others.",
+             1 = very different): a FLIP heat map, the perceptual difference, or the plain \
+             largest channel difference, as each scene's line says (by default, FLIP for the \
+             scenes that do not match).",
             WIDTH,
             "  ",
         ));
