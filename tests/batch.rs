@@ -10,7 +10,7 @@ use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use serde_json::Value;
 use shadegrade::grade::batch::{self, BatchOptions, Fnv1a64};
@@ -167,22 +167,77 @@ fn a_shader_that_loops_for_ever_times_out_and_the_next_submission_is_graded() {
     assert_eq!(submission(&json, "b_lee.c")["status"], "compile_error");
 }
 
+/// `grade --json ARGS` with the worker test hook `SHADEGRADE_TEST_FAULT` set to `fault`.
+fn grade_json_with_fault(fault: &str, args: &[&str]) -> (i32, Value) {
+    let output = Command::new(BINARY)
+        .arg("grade")
+        .arg("--json")
+        .args(args)
+        .env("NO_COLOR", "1")
+        .env(batch::FAULT_VARIABLE, fault)
+        .output()
+        .expect("the binary runs");
+    let stdout = text(&output.stdout);
+    let json = serde_json::from_str(&stdout).unwrap_or_else(|error| {
+        panic!("not one JSON document ({error}):\n{stdout}\nstderr:\n{}", text(&output.stderr))
+    });
+    (output.status.code().unwrap_or(-1), json)
+}
+
 #[test]
 fn a_worker_that_hangs_outside_any_shader_times_out_too() {
-    // Reading a FIFO nobody writes to blocks for ever: a hang in the worker itself.
-    let class = scratch("fifo_hang").join("class");
+    // The test hook makes the worker sleep for ever on a_hang.c: a hang in the grader itself,
+    // which no honest input should cause. A FIFO is no longer a way to hang a worker: intake
+    // never opens one (containment), it says so and goes on.
+    let class = scratch("fault_hang").join("class");
     fs::create_dir_all(&class).unwrap();
+    copy_example(&class, "kim_reference.c", "a_hang.c");
     mkfifo(&class.join("a_fifo"));
     copy_example(&class, "lee_missing_semicolon.c", "b_lee.c");
     garbage(&class.join("c_garbage.c"));
-    let (code, json) = grade_json(&[path_arg(&class), "--jobs", "2", "--timeout", "1.5"]);
+    let (code, json) = grade_json_with_fault(
+        "hang:a_hang.c",
+        &[path_arg(&class), "--jobs", "2", "--timeout", "1.5"],
+    );
     assert_eq!(code, 1);
+    let hung = submission(&json, "a_hang.c");
+    assert_eq!(hung["status"], "timeout", "{hung:#}");
+    assert_eq!(hung["seconds"], 1.5);
+    assert!(hung["checks"][0]["message"].as_str().unwrap().contains("after 1.5 s"));
     let fifo = submission(&json, "a_fifo");
-    assert_eq!(fifo["status"], "timeout", "{fifo:#}");
-    assert_eq!(fifo["seconds"], 1.5);
-    assert!(fifo["checks"][0]["message"].as_str().unwrap().contains("after 1.5 s"));
+    assert_eq!(fifo["status"], "no_shaders", "{fifo:#}");
+    let notes: Vec<&str> = fifo["diagnostics"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|diagnostic| diagnostic["message"].as_str().unwrap())
+        .collect();
+    assert!(notes.iter().any(|note| note.contains("not a regular file")), "{notes:?}");
     assert_eq!(submission(&json, "b_lee.c")["status"], "compile_error");
     assert_eq!(submission(&json, "c_garbage.c")["status"], "no_shaders");
+}
+
+#[test]
+fn a_grader_that_panics_is_a_crash_of_that_submission_only() {
+    let class = scratch("fault_panic").join("class");
+    fs::create_dir_all(&class).unwrap();
+    copy_example(&class, "kim_reference.c", "a_kim.c");
+    copy_example(&class, "kim_reference.c", "b_panics.c");
+    copy_example(&class, "lee_missing_semicolon.c", "c_lee.c");
+    let (code, json) =
+        grade_json_with_fault("panic:b_panics.c", &[path_arg(&class), "--jobs", "1"]);
+    assert_eq!(code, 1);
+    let crashed = submission(&json, "b_panics.c");
+    assert_eq!(crashed["status"], "crashed", "{crashed:#}");
+    assert_eq!(crashed["score"], 0.0);
+    let message = crashed["checks"][0]["message"].as_str().unwrap();
+    assert!(
+        message.contains("internal error") && message.contains("asked for a panic"),
+        "{message}"
+    );
+    // The same worker rebuilt its grader and went on: the next one has a real verdict.
+    assert_eq!(submission(&json, "a_kim.c")["score"], 20.0);
+    assert_eq!(submission(&json, "c_lee.c")["status"], "compile_error");
 }
 
 /// The pids of the processes whose parent is `parent` (from `/proc/PID/stat`).
@@ -206,44 +261,39 @@ fn children(parent: u32) -> Vec<u32> {
 
 #[test]
 fn a_worker_killed_from_outside_is_a_crash_of_that_submission_only() {
-    use std::os::unix::fs::OpenOptionsExt;
+    use std::io::BufRead;
 
     let out_root = scratch("killed");
     let class = out_root.join("class");
     fs::create_dir_all(&class).unwrap();
-    let fifo = class.join("a_fifo");
-    mkfifo(&fifo);
+    copy_example(&class, "kim_reference.c", "a_hang.c");
     copy_example(&class, "lee_missing_semicolon.c", "b_lee.c");
-    let grade = Command::new(BINARY)
+    let mut grade = Command::new(BINARY)
         .args(["grade", "--json", "--jobs", "1", "--timeout", "120", path_arg(&class)])
+        .env(batch::FAULT_VARIABLE, "hang:a_hang.c")
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
 
-    // Opening the FIFO without blocking succeeds once the worker has it open for reading:
-    // then the worker is waiting for bytes in `read`, grading a_fifo.
-    const O_NONBLOCK: i32 = 0o4000;
-    // A generous wait, not a measurement: the worker first builds its Grader (reference and
-    // catalogue images), which on a loaded two-core machine takes a while.
-    let deadline = Instant::now() + Duration::from_secs(300);
-    let writer = loop {
-        match fs::OpenOptions::new().write(true).custom_flags(O_NONBLOCK).open(&fifo) {
-            Ok(writer) => break writer,
-            Err(_) if Instant::now() < deadline => std::thread::sleep(Duration::from_millis(20)),
-            Err(error) => panic!("the worker never opened the FIFO: {error}"),
-        }
-    };
+    // The worker's stderr is the grade process's: the hook says when the worker is grading
+    // a_hang.c (after building its Grader, which takes a while on a loaded machine).
+    let stderr = grade.stderr.take().unwrap();
+    let mut lines = std::io::BufReader::new(stderr).lines();
+    let said =
+        lines.by_ref().map_while(Result::ok).find(|line| line.contains("hanging on a_hang.c"));
+    assert!(said.is_some(), "the worker never started grading a_hang.c");
     let workers = children(grade.id());
     assert_eq!(workers.len(), 1, "one worker with --jobs 1: {workers:?}");
     let killed = Command::new("kill").args(["-KILL", &workers[0].to_string()]).status().unwrap();
     assert!(killed.success());
+    let rest = std::thread::spawn(move || lines.map_while(Result::ok).collect::<Vec<_>>());
     let output = grade.wait_with_output().unwrap();
-    drop(writer);
+    let stderr_rest = rest.join().unwrap().join("\n");
 
-    assert_eq!(output.status.code(), Some(1), "{}", text(&output.stderr));
+    assert_eq!(output.status.code(), Some(1), "{stderr_rest}");
     let json: Value = serde_json::from_slice(&output.stdout).unwrap();
-    let crashed = submission(&json, "a_fifo");
+    let crashed = submission(&json, "a_hang.c");
     assert_eq!(crashed["status"], "crashed", "{crashed:#}");
     assert_eq!(crashed["score"], 0.0);
     let message = crashed["checks"][0]["message"].as_str().unwrap();

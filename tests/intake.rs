@@ -182,8 +182,8 @@ fn stringify_macro_in_a_vsh_file_is_c() {
 }
 
 #[test]
-fn a_single_file_pulls_in_its_included_header() {
-    let sub = load("header_main.c");
+fn a_folder_pulls_in_the_header_its_program_includes() {
+    let sub = load("header");
     assert_eq!(sub.files.len(), 2);
     assert!(sub.files[1].path.ends_with("header_shaders.h"));
     assert_eq!(names(&sub), ["vertex_shader", "fragment_shader"]);
@@ -217,8 +217,8 @@ fn a_single_file_pulls_in_its_included_header() {
 
 #[test]
 fn macro_named_include_of_a_raw_string_file() {
-    let sub = load("include_macro/main.cpp");
-    assert_eq!(names(&sub), ["shader.vert", "shader.frag"]);
+    let sub = load("include_macro");
+    assert_eq!(names(&sub), ["shader.frag", "shader.vert"]);
     let vs = shader(&sub, "shader.vert");
     assert_eq!(
         vs.text,
@@ -290,15 +290,25 @@ fn shader_files_in_a_folder_and_the_names_the_program_opens() {
 }
 
 #[test]
-fn a_single_file_finds_the_files_it_opens_next_to_it() {
+fn a_single_file_is_that_file_alone_and_says_where_the_rest_is() {
+    // A single-file submission may lie in a class folder beside other students' files: the
+    // files it opens are not read, but a warning names each one found beside it.
     let sub = load("shader_files/main.c");
     let files: Vec<String> = sub
         .files
         .iter()
         .map(|file| file.path.file_name().unwrap().to_string_lossy().into_owned())
         .collect();
-    assert_eq!(files, ["main.c", "phong.vert", "Phong.frag"]);
-    assert_eq!(names(&sub), ["phong.vert", "Phong.frag"]);
+    assert_eq!(files, ["main.c"]);
+    assert!(sub.shaders.is_empty());
+    let beside: Vec<&str> = messages(&sub)
+        .into_iter()
+        .filter(|m| m.contains("lies next") && !m.starts_with("no GLSL"))
+        .collect();
+    assert_eq!(beside.len(), 2, "{:?}", messages(&sub));
+    assert!(beside[0].starts_with("main.c reads shaders with fopen(\"PHONG.VERT\") but that file is not in the submission; phong.vert lies next to it"), "{beside:?}");
+    let error = sub.diagnostics.last().unwrap();
+    assert!(error.message.starts_with("no GLSL found: main.c reads shaders"), "{}", error.message);
 }
 
 #[test]

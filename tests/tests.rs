@@ -9,6 +9,10 @@ mod model;
 /// Finding GLSL in submissions: literals, shader files, stages, source maps, student values.
 mod intake;
 
+/// Containment: nothing outside a submission (links out, `..` names, special files, the
+/// grader's own files, another student's file) reaches any output.
+mod containment;
+
 /// Scene files: defaults, fit, and errors at the TOML line.
 mod scene;
 

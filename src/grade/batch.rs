@@ -352,6 +352,7 @@ pub fn serve(
     mut output: impl Write,
 ) -> Result<(), BatchError> {
     let options = config.grade_options()?;
+    let fault = Fault::from_environment();
     let mut grader = Grader::new(options.clone())?;
     // The catalogue variants are rendered before the worker says it is ready, so that the
     // first student's time limit does not pay for them.
@@ -366,8 +367,10 @@ pub fn serve(
         let started = Instant::now();
         // The grader writes a submission's images into the folder its options name.
         grader.options.out_dir = config.out_dir.as_ref().map(|out| out.join(&request.id));
-        let graded =
-            panic::catch_unwind(AssertUnwindSafe(|| grader.grade(&request.id, &request.path)));
+        let graded = panic::catch_unwind(AssertUnwindSafe(|| {
+            fault.strike(&request.id);
+            grader.grade(&request.id, &request.path)
+        }));
         match graded {
             Ok(result) => write_reply(&mut output, &Reply::Result(Box::new(result)))?,
             Err(payload) => {
@@ -397,6 +400,45 @@ pub fn serve(
         }
     }
     Ok(())
+}
+
+/// The environment variable of the test hook [`Fault`].
+pub const FAULT_VARIABLE: &str = "SHADEGRADE_TEST_FAULT";
+
+/// A test hook, read only by the hidden `worker` subcommand: `SHADEGRADE_TEST_FAULT=KIND:ID`
+/// makes the worker misbehave when asked to grade submission `ID`, so that the tests reach the
+/// paths no honest submission should (a bug of the grader itself). `KIND` is `panic` (the
+/// grader panics: the submission is `crashed` and the worker goes on) or `hang` (the worker
+/// says so on stderr, then sleeps for ever: the parent's time limit kills it). Unset, or any
+/// other value, does nothing.
+#[derive(Debug, Clone, Default)]
+struct Fault {
+    kind: String,
+    id: String,
+}
+
+impl Fault {
+    fn from_environment() -> Fault {
+        let value = std::env::var(FAULT_VARIABLE).unwrap_or_default();
+        let (kind, id) = value.split_once(':').unwrap_or_default();
+        Fault { kind: kind.to_owned(), id: id.to_owned() }
+    }
+
+    fn strike(&self, id: &str) {
+        if self.id != id {
+            return;
+        }
+        match self.kind.as_str() {
+            "panic" => panic!("{FAULT_VARIABLE} asked for a panic on {id}"),
+            "hang" => {
+                eprintln!("{FAULT_VARIABLE}: hanging on {id}");
+                loop {
+                    thread::sleep(Duration::from_secs(3600));
+                }
+            }
+            _ => {}
+        }
+    }
 }
 
 /// One line, written at once and flushed, so that the parent never waits on a buffer.
@@ -828,86 +870,44 @@ fn config_key(grade: &GradeConfig) -> Vec<u8> {
 fn submission_fingerprint(config_key: &[u8], path: &Path) -> String {
     let mut hasher = Fnv1a64::new();
     hasher.write_framed(config_key);
-    hash_entry(&mut hasher, path, &mut Vec::new(), 0);
+    hash_submission(&mut hasher, path);
     format!("fnv1a64:{:016x}", hasher.finish())
 }
 
 /// A fingerprint of a submission (a file or a folder): FNV-1a over the relative paths, sizes
-/// and contents of its files, in name order. It does not depend on where the submission is,
-/// on its own name, or on modification times. Special files (a FIFO) are never opened.
+/// and contents of its files, in name order, read under intake's containment rules
+/// (`intake::files`: nothing outside the submission is read, special files are never opened).
+/// It does not depend on where the submission is, on its own name, or on modification times.
 pub fn fingerprint(path: &Path) -> u64 {
     let mut hasher = Fnv1a64::new();
-    hash_entry(&mut hasher, path, &mut Vec::new(), 0);
+    hash_submission(&mut hasher, path);
     hasher.finish()
 }
 
-/// Folders nested deeper than this are not looked into (a submission is a few files).
-const MAX_DEPTH: usize = 32;
-
-fn hash_entry(hasher: &mut Fnv1a64, path: &Path, relative: &mut Vec<u8>, depth: usize) {
-    hasher.write_framed(relative);
-    let Ok(metadata) = fs::symlink_metadata(path) else {
+fn hash_submission(hasher: &mut Fnv1a64, path: &Path) {
+    let Ok(mut root) = crate::intake::files::Root::new(path) else {
         hasher.write(b"unreadable");
         return;
     };
-    // A link to a file counts as the file; a link to a folder is not followed (it may loop).
-    let metadata = if metadata.is_symlink() {
-        match fs::metadata(path) {
-            Ok(target) if target.is_file() => target,
-            _ => {
-                hasher.write(b"link");
-                let target = fs::read_link(path).unwrap_or_default();
-                hasher.write_framed(target.as_os_str().as_encoded_bytes());
-                return;
-            }
-        }
-    } else {
-        metadata
-    };
-    if metadata.is_file() {
-        hasher.write(b"file");
-        hasher.write(&metadata.len().to_le_bytes());
-        match fs::File::open(path) {
-            Ok(mut file) => {
-                let mut buffer = vec![0; 64 * 1024];
-                loop {
-                    match file.read(&mut buffer) {
-                        Ok(0) => break,
-                        Ok(n) => hasher.write(&buffer[..n]),
-                        Err(error) if error.kind() == io::ErrorKind::Interrupted => {}
-                        Err(_) => {
-                            hasher.write(b"unreadable");
-                            break;
-                        }
-                    }
+    let single_file = !root.is_folder();
+    for entry in root.walk(&mut Vec::new()) {
+        match entry {
+            crate::intake::files::Entry::File { path, relative, size } => {
+                // A single-file submission's own name is not part of what it is.
+                hasher.write_framed(if single_file { b"" } else { relative.as_bytes() });
+                hasher.write(b"file");
+                hasher.write(&size.to_le_bytes());
+                match root.read_for_fingerprint(&path) {
+                    Some(bytes) => hasher.write_framed(&bytes),
+                    None => hasher.write(b"unread"),
                 }
             }
-            Err(_) => hasher.write(b"unreadable"),
-        }
-    } else if metadata.is_dir() {
-        hasher.write(b"folder");
-        if depth >= MAX_DEPTH {
-            return;
-        }
-        let mut names: Vec<_> = match fs::read_dir(path) {
-            Ok(entries) => entries.filter_map(|entry| entry.ok()).map(|e| e.file_name()).collect(),
-            Err(_) => {
-                hasher.write(b"unreadable");
-                return;
+            crate::intake::files::Entry::Skipped { relative, why } => {
+                hasher.write_framed(relative.as_bytes());
+                hasher.write(b"skipped");
+                hasher.write_framed(why.as_bytes());
             }
-        };
-        names.sort();
-        for name in names {
-            let length = relative.len();
-            if !relative.is_empty() {
-                relative.push(b'/');
-            }
-            relative.extend_from_slice(name.as_encoded_bytes());
-            hash_entry(hasher, &path.join(&name), relative, depth + 1);
-            relative.truncate(length);
         }
-    } else {
-        hasher.write(b"special");
     }
 }
 

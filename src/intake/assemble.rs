@@ -4,11 +4,11 @@
 //! Tests: `tests/intake.rs`.
 
 use std::collections::{HashMap, HashSet};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use super::conditionals::{self, Define};
 use super::embedded::{self, Mention, Scan};
-use super::files::{self, extension_of, file_name};
+use super::files::{self, Entry, Root, extension_of, file_name};
 use super::lexer::{Lexed, TokenKind, lex};
 use super::shader_file;
 use super::stage::{self, AnyStage};
@@ -17,25 +17,22 @@ use super::{Bracket, IntakeError, ShaderReference, ShaderSource, Stage, Submissi
 use crate::diag::{Diagnostic, Severity};
 use crate::source::SourceFile;
 
-/// How many files a single-file submission may pull in through `#include` and `fopen`.
-const MAX_FOLLOWED_FILES: usize = 256;
-
-/// Reads a submission: a single file (and the files it includes or opens, found next to it),
-/// or a folder searched recursively.
+/// Reads a submission: a folder searched recursively, or a single file alone (see
+/// [`files`] for what a submission may read).
 pub(super) fn load(path: &Path) -> Result<Submission, IntakeError> {
     let unreadable = |source| IntakeError::Unreadable { path: path.to_owned(), source };
-    let metadata = std::fs::metadata(path).map_err(unreadable)?;
+    let mut root = Root::new(path).map_err(unreadable)?;
     let mut submission = Submission { path: path.to_owned(), ..Submission::default() };
-    if metadata.is_dir() {
-        read_folder(path, &mut submission);
+    if root.is_folder() {
+        read_folder(&mut root, &mut submission);
+        assemble(&mut submission, None);
     } else {
-        let bytes = std::fs::read(path).map_err(unreadable)?;
-        if let Some(file) = files::text_of(path, &bytes, &mut submission.diagnostics) {
+        if let Some(file) = root.read_text(path, &mut submission.diagnostics) {
             submission.files.push(file);
-            follow_mentions(&mut submission);
         }
+        let folder = path.parent().filter(|folder| !folder.as_os_str().is_empty());
+        assemble(&mut submission, Some(folder.unwrap_or(Path::new("."))));
     }
-    assemble(&mut submission);
     Ok(submission)
 }
 
@@ -43,19 +40,26 @@ pub(super) fn load(path: &Path) -> Result<Submission, IntakeError> {
 /// as a folder of those files would be.
 pub(super) fn from_files(path: &Path, files: Vec<SourceFile>) -> Submission {
     let mut submission = Submission { path: path.to_owned(), files, ..Submission::default() };
-    assemble(&mut submission);
+    assemble(&mut submission, None);
     submission
 }
 
 /// Reads every C and shader file of a folder, then the other files the programs name
-/// (`fopen("shader.txt")`).
-fn read_folder(root: &Path, submission: &mut Submission) {
-    let listing = files::list_folder(root, &mut submission.diagnostics);
+/// (`fopen("shader.txt")`), all from the folder's own entries.
+fn read_folder(root: &mut Root, submission: &mut Submission) {
+    let listing = root.walk(&mut submission.diagnostics);
     let mut unread = Vec::new();
-    for path in listing {
+    for entry in listing {
+        let path = match entry {
+            Entry::File { path, .. } => path,
+            Entry::Skipped { relative, why } => {
+                submission.diagnostics.push(files::skipped_note(&relative, why));
+                continue;
+            }
+        };
         let extension = extension_of(&path);
         if files::is_c_extension(&extension) || files::is_shader_extension(&extension) {
-            if let Some(file) = files::read_text(&path, &mut submission.diagnostics) {
+            if let Some(file) = root.read_text(&path, &mut submission.diagnostics) {
                 submission.files.push(file);
             }
         } else {
@@ -71,45 +75,11 @@ fn read_folder(root: &Path, submission: &mut Submission) {
         .collect();
     for path in unread {
         if mentioned.contains(&file_name(&path).to_lowercase())
-            && let Some(file) = files::read_text(&path, &mut submission.diagnostics)
+            && let Some(file) = root.read_text(&path, &mut submission.diagnostics)
         {
             submission.files.push(file);
         }
     }
-}
-
-/// For a single file: reads the files it includes or opens that lie next to it, and theirs.
-fn follow_mentions(submission: &mut Submission) {
-    let mut seen: HashSet<PathBuf> =
-        submission.files.iter().map(|file| identity(&file.path)).collect();
-    let mut index = 0;
-    while index < submission.files.len() && submission.files.len() < MAX_FOLLOWED_FILES {
-        let folder =
-            submission.files[index].path.parent().map(Path::to_path_buf).unwrap_or_default();
-        let folder = if folder.as_os_str().is_empty() { PathBuf::from(".") } else { folder };
-        for mention in preliminary_mentions(&submission.files[index]) {
-            let extension = extension_of(&mention.base_name);
-            let followable = mention.include
-                || files::is_c_extension(&extension)
-                || files::is_shader_extension(&extension)
-                || extension == "txt";
-            if !followable {
-                continue;
-            }
-            let Some(path) = files::find_next_to(&folder, &mention.path) else { continue };
-            if seen.insert(identity(&path))
-                && let Some(file) = files::read_text(&path, &mut submission.diagnostics)
-            {
-                submission.files.push(file);
-            }
-        }
-        index += 1;
-    }
-}
-
-/// A path to compare files by: canonical where the file system can say.
-fn identity(path: &Path) -> PathBuf {
-    std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf())
 }
 
 /// The file names a file mentions, for deciding which files to read.
@@ -141,7 +111,9 @@ struct Found {
     embedded: bool,
 }
 
-fn assemble(submission: &mut Submission) {
+/// Finds the shaders, their references and the student's values in the files read.
+/// `beside` is the folder around a single-file submission (see [`note_missing_files`]).
+fn assemble(submission: &mut Submission, beside: Option<&Path>) {
     let mut lexed_files: Vec<(Lexed, HashMap<String, Define>)> = submission
         .files
         .iter()
@@ -196,10 +168,10 @@ fn assemble(submission: &mut Submission) {
     }
 
     find_references(submission, &c_files, &declarations);
-    note_missing_files(submission, &c_files);
+    let missing = note_missing_files(submission, &c_files, beside);
     read_student_values(submission, &c_files);
     if submission.shaders.is_empty() {
-        explain_no_shaders(submission, &c_files);
+        explain_no_shaders(submission, &c_files, &missing);
     }
 }
 
@@ -471,19 +443,29 @@ fn find_references(
     submission.references = references;
 }
 
-/// A warning for each shader file the program opens that is not in the submission.
-fn note_missing_files(submission: &mut Submission, c_files: &[Option<CFile>]) {
+/// A warning for each shader file the program opens, and each header it includes, that is not
+/// in the submission; the messages are returned too, for [`explain_no_shaders`]. `beside` is the
+/// folder around a single-file submission: a file found there is named, since the student
+/// probably meant to hand in the folder.
+fn note_missing_files(
+    submission: &mut Submission,
+    c_files: &[Option<CFile>],
+    beside: Option<&Path>,
+) -> Vec<String> {
     let mut notes = Vec::new();
     for (file_index, c_file) in c_files.iter().enumerate() {
         let Some(c_file) = c_file else { continue };
-        for mention in
-            c_file.scan.mentions.iter().filter(|mention| mention.active && !mention.include)
-        {
+        for mention in c_file.scan.mentions.iter().filter(|mention| mention.active) {
             let extension = extension_of(&mention.base_name);
             let names_a_shader =
                 matches!(stage::stage_from_extension(&extension), Some(AnyStage::Runs(_)))
                     || matches!(extension.as_str(), "glsl" | "shader");
-            if !names_a_shader || files_named(submission, mention).is_some() {
+            let next_to =
+                beside.and_then(|folder| files::exists_beside(folder, &mention.base_name));
+            // A missing system header (`#include <GL/glut.h>`) is not worth a note; a header
+            // that lies beside a single-file submission is.
+            let worth_a_note = if mention.include { next_to.is_some() } else { names_a_shader };
+            if !worth_a_note || files_named(submission, mention).is_some() {
                 continue;
             }
             let file = &submission.files[file_index];
@@ -493,12 +475,20 @@ fn note_missing_files(submission: &mut Submission, c_files: &[Option<CFile>]) {
                 }
                 _ => format!("names \"{}\"", mention.path),
             };
-            let message =
+            let mut message =
                 format!("{} {how} but that file is not in the submission", file_name(&file.path));
+            if let Some(found) = next_to {
+                message.push_str(&format!(
+                    "; {found} lies next to it, but a submission that is one file is that file \
+                     alone: check the folder that holds both instead"
+                ));
+            }
             notes.push(Diagnostic::at(Severity::Warning, file, mention.range.clone(), message));
         }
     }
+    let messages = notes.iter().map(|note| note.message.clone()).collect();
     submission.diagnostics.extend(notes);
+    messages
 }
 
 /// The student's own values from every C file, in file order. An array a file uses but does
@@ -539,13 +529,7 @@ fn read_student_values(submission: &mut Submission, c_files: &[Option<CFile>]) {
 }
 
 /// The error that says why a submission has no shader.
-fn explain_no_shaders(submission: &mut Submission, c_files: &[Option<CFile>]) {
-    let missing: Vec<String> = submission
-        .diagnostics
-        .iter()
-        .filter(|diagnostic| diagnostic.message.ends_with("but that file is not in the submission"))
-        .map(|diagnostic| diagnostic.message.clone())
-        .collect();
+fn explain_no_shaders(submission: &mut Submission, c_files: &[Option<CFile>], missing: &[String]) {
     let c_names: Vec<String> = c_files
         .iter()
         .enumerate()

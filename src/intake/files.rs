@@ -1,11 +1,27 @@
-//! Which files of a submission intake reads, and how it finds a file the program names.
+//! Which files of a submission intake reads: containment, limits, and how a file the program
+//! names is found.
 //!
-//! A folder is walked recursively in sorted order (hidden entries skipped), so every run sees
-//! the files in the same order. A file the program names (`fopen("Shaders\\Phong.VERT")`,
-//! `#include "shaders.h"`) is matched by its last path component, ignoring case: students
-//! write absolute Windows paths and rely on case-insensitive file systems.
-//! Tests: `tests/intake.rs`.
+//! A submission is its root: the folder or the single file the user names. Nothing outside it
+//! is ever read (DESIGN.md, Inputs: containment), so a student cannot make the grader show
+//! another file's bytes in the feedback, on Gradescope or in the report:
+//! - a folder is walked recursively in sorted order (hidden entries skipped), so every run sees
+//!   the files in the same order;
+//! - a symbolic link is followed only when its target resolves inside the root; a link that
+//!   leaves it (`phong.vert -> /etc/passwd`) or dangles is not read, and a note names the link,
+//!   never its target's content; a link to a folder is not walked (the folder itself is, when
+//!   it lies inside the root);
+//! - only regular files are opened (a FIFO would block, `/dev/zero` never ends), each at most
+//!   [`MAX_FILE_BYTES`], at most [`MAX_ENTRIES`] entries walked and [`MAX_TOTAL_BYTES`] read
+//!   per submission; what is skipped gets a note;
+//! - a single-file submission is that file alone: the files it `#include`s or opens are looked
+//!   for among the submission's own files, so a class folder of single files never lets one
+//!   student's program read another's.
+//!
+//! A file the program names (`fopen("Shaders\\Phong.VERT")`, `#include "shaders.h"`) is matched
+//! by its last path component, ignoring case: students write absolute Windows paths and rely on
+//! case-insensitive file systems. Tests: `tests/intake.rs` (containment: `containment_*`).
 
+use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use crate::diag::{Diagnostic, Severity};
@@ -22,9 +38,17 @@ const SHADER_EXTENSIONS: [&str; 17] = [
 ];
 
 /// Files larger than this are not source code a student wrote (models, dumps).
-const MAX_FILE_BYTES: u64 = 16 << 20;
+pub const MAX_FILE_BYTES: u64 = 16 << 20;
 
-/// How deep a folder is walked (a link cycle cannot loop forever).
+/// At most this many bytes are read from one submission's files in all (a few hundred C files
+/// of [`MAX_FILE_BYTES`] each would otherwise fill a worker's memory).
+pub const MAX_TOTAL_BYTES: u64 = 64 << 20;
+
+/// At most this many folder entries are looked at per submission (a homework is a few files;
+/// an unpacked `node_modules` or a deep tree is not walked to the end).
+pub const MAX_ENTRIES: usize = 10_000;
+
+/// How deep a folder is walked.
 const MAX_DEPTH: usize = 16;
 
 /// The lowercase extension of a path or name, empty when it has none.
@@ -54,103 +78,241 @@ pub(crate) fn file_name(path: &Path) -> String {
         .map_or_else(|| path.display().to_string(), |name| name.to_string_lossy().into_owned())
 }
 
-/// Every file under `root`, sorted by name at each level, hidden entries skipped.
-pub(crate) fn list_folder(root: &Path, diagnostics: &mut Vec<Diagnostic>) -> Vec<PathBuf> {
-    let mut files = Vec::new();
-    walk(root, 0, &mut files, diagnostics);
-    files
+/// What a submission may read: everything that resolves inside its root, within the limits.
+#[derive(Debug)]
+pub struct Root {
+    /// The root as the user named it: file paths in messages and results start with it.
+    given: PathBuf,
+    /// The root with every link resolved: what containment is decided against.
+    canonical: PathBuf,
+    /// Bytes read so far, against [`MAX_TOTAL_BYTES`].
+    bytes_read: u64,
+    /// Whether the note about [`MAX_TOTAL_BYTES`] was given.
+    total_noted: bool,
 }
 
-fn walk(folder: &Path, depth: usize, files: &mut Vec<PathBuf>, diagnostics: &mut Vec<Diagnostic>) {
-    let entries = match std::fs::read_dir(folder) {
-        Ok(entries) => entries,
-        Err(error) => {
-            diagnostics.push(Diagnostic::general(
-                Severity::Warning,
-                format!("cannot read folder {}: {error}", folder.display()),
-            ));
-            return;
-        }
-    };
-    let mut paths: Vec<PathBuf> =
-        entries.filter_map(|entry| entry.ok().map(|entry| entry.path())).collect();
-    paths.sort();
-    for path in paths {
-        let name = file_name(&path);
-        if name.starts_with('.') || name == "__MACOSX" {
-            continue;
-        }
-        // Follows links; a link to nowhere is skipped.
-        let Ok(metadata) = std::fs::metadata(&path) else { continue };
-        if metadata.is_dir() {
-            if depth < MAX_DEPTH {
-                walk(&path, depth + 1, files, diagnostics);
+/// One entry of a submission, as [`Root::walk`] finds it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Entry {
+    /// A regular file inside the root (perhaps reached through a link that stays inside).
+    File {
+        /// The path as the submission shows it (the root as given, then the names inside it).
+        path: PathBuf,
+        /// Its path relative to the root, `/`-separated.
+        relative: String,
+        size: u64,
+    },
+    /// An entry that is not read: a link out of the root or to nothing, a FIFO, a device.
+    Skipped { relative: String, why: &'static str },
+}
+
+impl Root {
+    /// The root of a submission at `path` (a folder or a file). `Err` when it cannot be
+    /// resolved (it does not exist).
+    pub fn new(path: &Path) -> std::io::Result<Root> {
+        let canonical = std::fs::canonicalize(path)?;
+        Ok(Root { given: path.to_owned(), canonical, bytes_read: 0, total_noted: false })
+    }
+
+    /// Whether the root is a folder (else a single file).
+    pub fn is_folder(&self) -> bool {
+        self.canonical.is_dir()
+    }
+
+    /// Every entry under the root in sorted order, hidden ones skipped, at most
+    /// [`MAX_ENTRIES`] looked at (a note says when the walk stopped early). A single-file root
+    /// is one entry.
+    pub fn walk(&self, diagnostics: &mut Vec<Diagnostic>) -> Vec<Entry> {
+        let mut entries = Vec::new();
+        if self.is_folder() {
+            let mut budget = MAX_ENTRIES;
+            self.walk_folder(&self.canonical, "", 0, &mut budget, &mut entries);
+            if budget == 0 {
+                diagnostics.push(Diagnostic::general(
+                    Severity::Warning,
+                    format!(
+                        "the submission has more than {MAX_ENTRIES} files and folders; only the \
+                         first {MAX_ENTRIES} in name order were looked at"
+                    ),
+                ));
             }
-        } else if metadata.is_file() {
-            files.push(path);
+        } else {
+            let relative = file_name(&self.given);
+            entries.push(self.classify(&self.given, relative));
+        }
+        entries
+    }
+
+    fn walk_folder(
+        &self,
+        folder: &Path,
+        relative: &str,
+        depth: usize,
+        budget: &mut usize,
+        entries: &mut Vec<Entry>,
+    ) {
+        let Ok(listing) = std::fs::read_dir(folder) else { return };
+        let mut names: Vec<std::ffi::OsString> =
+            listing.filter_map(|entry| entry.ok().map(|entry| entry.file_name())).collect();
+        names.sort();
+        for name in names {
+            if *budget == 0 {
+                return;
+            }
+            *budget -= 1;
+            let name_text = name.to_string_lossy();
+            if name_text.starts_with('.') || name_text == "__MACOSX" {
+                continue;
+            }
+            let child_relative = if relative.is_empty() {
+                name_text.into_owned()
+            } else {
+                format!("{relative}/{name_text}")
+            };
+            let path = folder.join(&name);
+            let Ok(metadata) = std::fs::symlink_metadata(&path) else { continue };
+            if metadata.is_dir() {
+                if depth < MAX_DEPTH {
+                    self.walk_folder(&path, &child_relative, depth + 1, budget, entries);
+                }
+                continue;
+            }
+            let shown = self.given.join(&child_relative);
+            entries.push(self.classify(&shown, child_relative));
         }
     }
-}
 
-/// Reads and decodes one file. A file that cannot be read, is too large, or is binary (has a
-/// NUL byte) is skipped with a note, and `None` comes back.
-pub(crate) fn read_text(path: &Path, diagnostics: &mut Vec<Diagnostic>) -> Option<SourceFile> {
-    let size = std::fs::metadata(path).map(|metadata| metadata.len()).unwrap_or(0);
-    if size > MAX_FILE_BYTES {
-        diagnostics.push(Diagnostic::general(
-            Severity::Note,
-            format!(
-                "{} is {} MiB, too large to be source code; skipped",
-                path.display(),
-                size >> 20
-            ),
-        ));
-        return None;
+    /// What an entry that is not a real folder is: a readable file, or skipped and why.
+    fn classify(&self, shown: &Path, relative: String) -> Entry {
+        match self.resolve(shown) {
+            Ok((_, size)) => Entry::File { path: shown.to_owned(), relative, size },
+            Err(why) => Entry::Skipped { relative, why },
+        }
     }
-    match std::fs::read(path) {
-        Ok(bytes) => text_of(path, &bytes, diagnostics),
-        Err(error) => {
+
+    /// The canonical path and size of a file that may be read, or why it may not.
+    fn resolve(&self, path: &Path) -> Result<(PathBuf, u64), &'static str> {
+        let canonical = std::fs::canonicalize(path).map_err(|_| "a link to nothing")?;
+        let inside = canonical == self.canonical || canonical.starts_with(&self.canonical);
+        if !inside {
+            return Err("a link to a file outside the submission");
+        }
+        let metadata = std::fs::metadata(&canonical).map_err(|_| "unreadable")?;
+        if metadata.is_dir() {
+            return Err("a link to a folder");
+        }
+        if !metadata.is_file() {
+            return Err("not a regular file (a FIFO, socket or device)");
+        }
+        Ok((canonical, metadata.len()))
+    }
+
+    /// Reads and decodes one file of the submission. A file outside the root, not regular,
+    /// too large, binary (it has a NUL byte), past the submission's byte limit, or unreadable
+    /// is skipped with a note naming it, and `None` comes back.
+    pub fn read_text(
+        &mut self,
+        path: &Path,
+        diagnostics: &mut Vec<Diagnostic>,
+    ) -> Option<SourceFile> {
+        let bytes = self.read_bytes(path, diagnostics)?;
+        if bytes.contains(&0) {
             diagnostics.push(Diagnostic::general(
-                Severity::Warning,
-                format!("cannot read {}: {error}", path.display()),
+                Severity::Note,
+                format!("{} is a binary file (it has NUL bytes); skipped", path.display()),
             ));
-            None
+            return None;
         }
+        Some(SourceFile::from_bytes(path, &bytes))
+    }
+
+    fn read_bytes(&mut self, path: &Path, diagnostics: &mut Vec<Diagnostic>) -> Option<Vec<u8>> {
+        let (canonical, size) = match self.resolve(path) {
+            Ok(found) => found,
+            Err(why) => {
+                diagnostics.push(Diagnostic::general(
+                    Severity::Warning,
+                    format!("{} is {why}; not read", path.display()),
+                ));
+                return None;
+            }
+        };
+        if size > MAX_FILE_BYTES {
+            diagnostics.push(Diagnostic::general(
+                Severity::Note,
+                format!(
+                    "{} is {} MiB, too large to be source code; skipped",
+                    path.display(),
+                    size >> 20
+                ),
+            ));
+            return None;
+        }
+        if self.bytes_read + size > MAX_TOTAL_BYTES {
+            if !self.total_noted {
+                self.total_noted = true;
+                diagnostics.push(Diagnostic::general(
+                    Severity::Warning,
+                    format!(
+                        "the submission's source files pass {} MiB in all; {} and the files \
+                         after it were not read",
+                        MAX_TOTAL_BYTES >> 20,
+                        path.display()
+                    ),
+                ));
+            }
+            return None;
+        }
+        // Read at most one byte more than the limit, whatever the file grew to since.
+        let mut bytes = Vec::with_capacity(size as usize);
+        let read = std::fs::File::open(&canonical)
+            .and_then(|file| file.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes));
+        match read {
+            Ok(_) if bytes.len() as u64 > MAX_FILE_BYTES => {
+                diagnostics.push(Diagnostic::general(
+                    Severity::Note,
+                    format!("{} is too large to be source code; skipped", path.display()),
+                ));
+                None
+            }
+            Ok(_) => {
+                self.bytes_read += bytes.len() as u64;
+                Some(bytes)
+            }
+            Err(error) => {
+                diagnostics.push(Diagnostic::general(
+                    Severity::Warning,
+                    format!("cannot read {}: {error}", path.display()),
+                ));
+                None
+            }
+        }
+    }
+
+    /// The bytes of a file for fingerprinting (`grade --resume`): the same rules as
+    /// [`Root::read_text`], without notes.
+    pub fn read_for_fingerprint(&mut self, path: &Path) -> Option<Vec<u8>> {
+        self.read_bytes(path, &mut Vec::new())
     }
 }
 
-/// Decodes bytes read from `path`, or notes that they are binary.
-pub(crate) fn text_of(
-    path: &Path,
-    bytes: &[u8],
-    diagnostics: &mut Vec<Diagnostic>,
-) -> Option<SourceFile> {
-    if bytes.contains(&0) {
-        diagnostics.push(Diagnostic::general(
-            Severity::Note,
-            format!("{} is a binary file (it has NUL bytes); skipped", path.display()),
-        ));
-        return None;
-    }
-    Some(SourceFile::from_bytes(path, bytes))
+/// The note for an entry [`Root::walk`] skipped, naming the entry (never its target).
+pub(crate) fn skipped_note(relative: &str, why: &str) -> Diagnostic {
+    Diagnostic::general(Severity::Warning, format!("{relative} is {why}; not read"))
 }
 
-/// The file a program in `folder` names as `written`: that relative path if it exists, else a
-/// file in `folder` with the same last component, ignoring case.
-pub(crate) fn find_next_to(folder: &Path, written: &str) -> Option<PathBuf> {
-    let relative = written.replace('\\', "/");
-    let relative_path = Path::new(&relative);
-    if relative_path.is_relative() {
-        let candidate = folder.join(relative_path);
-        if candidate.is_file() {
-            return Some(candidate);
-        }
-    }
-    let wanted = base_name(written).to_lowercase();
-    let mut entries: Vec<PathBuf> = std::fs::read_dir(folder)
+/// The name of a regular file in `folder` whose name is `base_name` ignoring case, if there is
+/// one: for telling a student that the file their single-file submission opens lies beside it.
+/// Only names are compared; nothing is read.
+pub(crate) fn exists_beside(folder: &Path, base_name: &str) -> Option<String> {
+    let wanted = base_name.to_lowercase();
+    let mut names: Vec<String> = std::fs::read_dir(folder)
         .ok()?
-        .filter_map(|entry| entry.ok().map(|entry| entry.path()))
+        .take(MAX_ENTRIES)
+        .filter_map(|entry| entry.ok())
+        .filter(|entry| entry.file_type().is_ok_and(|kind| kind.is_file()))
+        .map(|entry| entry.file_name().to_string_lossy().into_owned())
         .collect();
-    entries.sort();
-    entries.into_iter().find(|path| path.is_file() && file_name(path).to_lowercase() == wanted)
+    names.sort();
+    names.into_iter().find(|name| name.to_lowercase() == wanted)
 }

@@ -30,7 +30,7 @@ mod assemble;
 mod code;
 mod conditionals;
 mod embedded;
-mod files;
+pub mod files;
 mod lexer;
 mod pair;
 mod shader_file;
