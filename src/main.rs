@@ -178,6 +178,11 @@ struct GradeArgs {
     /// Print one JSON document (every result) instead of the summary table.
     #[arg(long)]
     json: bool,
+    /// Each worker's memory limit in MiB (its data size): a submission that needs more is
+    /// `crashed`. A worker needs about 450 MiB for HW#22.
+    #[arg(long, value_name = "MIB", default_value_t = shadegrade::grade::limits::DEFAULT_DATA_MIB,
+          value_parser = clap::value_parser!(u64).range(64..))]
+    worker_memory: u64,
     /// The rubric (default: the built-in HW#22 rubric).
     #[arg(long, value_name = "FILE")]
     rubric: Option<PathBuf>,
@@ -510,6 +515,7 @@ fn grade(args: GradeArgs) -> anyhow::Result<ExitCode> {
         grade,
         program: None,
         worker_log: args.out.as_ref().map(|out| out.join("worker.log")),
+        worker_memory_mib: args.worker_memory,
     };
     let mut bar = ProgressBar::new();
     let result = batch::run(&entries, &options, |progress| bar.show(&progress));

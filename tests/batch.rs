@@ -547,3 +547,38 @@ fn a_fingerprint_follows_contents_and_names_not_place_or_time() {
     mkfifo(&one.join("pipe"));
     assert_ne!(batch::fingerprint(&one), before);
 }
+
+#[test]
+fn a_submission_that_allocates_without_bound_is_a_crash_with_a_reason() {
+    // A local array of 200 million floats: lavapipe's shader compiler allocates past 7 GiB for
+    // it. Under the worker's data limit the worker dies, and only that submission is lost.
+    let class = scratch("memory").join("class");
+    fs::create_dir_all(&class).unwrap();
+    let lecture = fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("submissions/kim_reference.c"),
+    )
+    .unwrap();
+    let huge = lecture.replacen(
+        "void main(void) { \\n",
+        "void main(void) { \\n float big[200000000]; big[int(aPosition.x)] = 1.0; \\n",
+        1,
+    );
+    assert_ne!(huge, lecture, "the array went into the vertex shader");
+    fs::write(class.join("a_huge_array.c"), huge).unwrap();
+    copy_example(&class, "kim_reference.c", "b_kim.c");
+    let (code, json) = grade_json(&[
+        path_arg(&class),
+        "--jobs",
+        "1",
+        "--worker-memory",
+        "512",
+        "--timeout",
+        "120",
+    ]);
+    assert_eq!(code, 1);
+    let huge = submission(&json, "a_huge_array.c");
+    assert_eq!(huge["status"], "crashed", "{huge:#}");
+    let message = huge["checks"][0]["message"].as_str().unwrap();
+    assert!(message.contains("512 MiB of memory"), "{message}");
+    assert_eq!(submission(&json, "b_kim.c")["score"], 20.0, "the next worker grades on");
+}

@@ -39,6 +39,7 @@ use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
 
+use super::limits::{self, WorkerLimits};
 use super::one::{GradeError, GradeOptions, Grader, Quality};
 use super::result::{BatchResult, CheckResult, Status, SubmissionResult};
 use crate::scene::SceneError;
@@ -80,6 +81,8 @@ pub struct BatchOptions {
     pub program: Option<PathBuf>,
     /// A file the workers' stderr (and stray stdout) is appended to; `None` inherits stderr.
     pub worker_log: Option<PathBuf>,
+    /// Each worker's data limit in MiB (`grade/limits.rs` says why and how it was measured).
+    pub worker_memory_mib: u64,
 }
 
 impl Default for BatchOptions {
@@ -92,6 +95,7 @@ impl Default for BatchOptions {
             grade: GradeConfig::default(),
             program: None,
             worker_log: None,
+            worker_memory_mib: super::limits::DEFAULT_DATA_MIB,
         }
     }
 }
@@ -137,6 +141,9 @@ pub struct WorkerConfig {
     /// The batch's output folder: each submission's images go to `OUT/<id>/`.
     #[serde(default)]
     pub out_dir: Option<PathBuf>,
+    /// The resource limits the worker puts on itself.
+    #[serde(default)]
+    pub limits: WorkerLimits,
 }
 
 impl WorkerConfig {
@@ -266,14 +273,16 @@ pub fn run(
             Some(program) => program.clone(),
             None => std::env::current_exe().map_err(BatchError::Program)?,
         };
-        let worker_config = WorkerConfig { grade, out_dir: options.out.clone() };
+        let limits = WorkerLimits::for_batch(options.timeout, options.worker_memory_mib);
+        let worker_config = WorkerConfig { grade, out_dir: options.out.clone(), limits };
         let launch = Launch {
             program,
             config: serde_json::to_string(&worker_config).expect("the worker config serializes"),
             log: options.worker_log.clone(),
             startup_timeout: options.timeout.max(STARTUP_TIMEOUT),
         };
-        let unfinished = Unfinished { checks: rubric.checks.clone(), timeout: options.timeout };
+        let unfinished =
+            Unfinished { checks: rubric.checks.clone(), timeout: options.timeout, limits };
         let shared = Shared {
             entries,
             pending: &pending,
@@ -351,6 +360,7 @@ pub fn serve(
     input: impl BufRead,
     mut output: impl Write,
 ) -> Result<(), BatchError> {
+    limits::apply_for_life(&config.limits);
     let options = config.grade_options()?;
     let fault = Fault::from_environment();
     let mut grader = Grader::new(options.clone())?;
@@ -367,6 +377,7 @@ pub fn serve(
         let started = Instant::now();
         // The grader writes a submission's images into the folder its options name.
         grader.options.out_dir = config.out_dir.as_ref().map(|out| out.join(&request.id));
+        limits::apply_for_submission(&config.limits);
         let graded = panic::catch_unwind(AssertUnwindSafe(|| {
             fault.strike(&request.id);
             grader.grade(&request.id, &request.path)
@@ -510,6 +521,7 @@ fn unfinished_result(
 struct Unfinished {
     checks: Vec<rubric::Check>,
     timeout: Duration,
+    limits: WorkerLimits,
 }
 
 impl Unfinished {
@@ -523,10 +535,17 @@ impl Unfinished {
     }
 
     fn crashed(&self, request: &Request, elapsed: Duration, what: &str) -> SubmissionResult {
-        let message = format!(
-            "The grader crashed while running your shaders: {what}. This is usually a graphics \
-             driver crash, not a mistake the rubric knows; tell your instructor."
-        );
+        let message = match self.limits.explain(what) {
+            Some(limit) => format!(
+                "The grader crashed while running your shaders: {what}; {limit}. Look for \
+                 something in your shaders that needs far more memory or time than the \
+                 lecture's program."
+            ),
+            None => format!(
+                "The grader crashed while running your shaders: {what}. This is usually a \
+                 graphics driver crash, not a mistake the rubric knows; tell your instructor."
+            ),
+        };
         unfinished_result(request, Status::Crashed, &self.checks, elapsed, &message)
     }
 

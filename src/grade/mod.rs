@@ -4,6 +4,7 @@
 //! Tests: `tests/grade.rs`, and `tests/batch.rs` for the batch.
 
 pub mod batch;
+pub mod limits;
 pub mod one;
 pub mod result;
 
