@@ -434,6 +434,8 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
     options.vertex_name = args.pair.vertex.clone();
     options.fragment_name = args.pair.fragment.clone();
     options.quality = args.quality;
+    // Held until the end: a second run into the same folder is refused, not interleaved.
+    let _lock = args.out.as_deref().map(report::files::OutputLock::acquire).transpose()?;
     let mut grader = Grader::new(options)?;
     let id = args
         .path
@@ -503,10 +505,9 @@ fn grade(args: GradeArgs) -> anyhow::Result<ExitCode> {
             args.dirs.iter().map(|dir| dir.display().to_string()).collect::<Vec<_>>().join(", ")
         );
     }
-    if let Some(out) = &args.out {
-        std::fs::create_dir_all(out)
-            .with_context(|| format!("cannot create the output folder {}", out.display()))?;
-    }
+    // Held until the reports are written: a second run into the same folder is refused.
+    let _lock =
+        args.out.as_deref().map(shadegrade::report::files::OutputLock::acquire).transpose()?;
     let options = BatchOptions {
         jobs: args.jobs.map_or_else(batch::default_jobs, |jobs| jobs as usize),
         timeout: args.timeout,
@@ -539,7 +540,18 @@ fn class_entries(
 ) -> anyhow::Result<Vec<(String, PathBuf)>> {
     use anyhow::Context;
 
-    let out = out.and_then(|out| std::fs::canonicalize(out).ok());
+    // The output folder may exist already (a rerun), or be made later: its canonical path is
+    // its parent's, canonical, with its name.
+    let out = out.and_then(|out| {
+        std::fs::canonicalize(out).ok().or_else(|| {
+            let parent = out.parent().filter(|parent| !parent.as_os_str().is_empty());
+            Some(
+                std::fs::canonicalize(parent.unwrap_or(std::path::Path::new(".")))
+                    .ok()?
+                    .join(out.file_name()?),
+            )
+        })
+    });
     let mut entries: Vec<(String, PathBuf)> = Vec::new();
     let mut taken = std::collections::HashSet::new();
     for dir in dirs {
@@ -561,6 +573,16 @@ fn class_entries(
                     .is_some_and(|out| std::fs::canonicalize(&path).ok().as_ref() == Some(out))
             {
                 continue;
+            }
+            if let (Some(out), Ok(entry)) = (&out, std::fs::canonicalize(&path))
+                && out.starts_with(&entry)
+            {
+                anyhow::bail!(
+                    "the output folder {} is inside the submission {}: it would be graded as part \
+                     of it; choose an output folder outside the class",
+                    out.display(),
+                    path.display()
+                );
             }
             let mut unique = id.clone();
             let mut suffix = 2;

@@ -484,6 +484,57 @@ fn folders_are_listed_by_name_without_hidden_entries_or_the_output_folder() {
 }
 
 #[test]
+fn an_output_folder_not_yet_made_inside_the_class_is_not_graded_either() {
+    let root = scratch("listing_new_out");
+    let class = root.join("class");
+    fs::create_dir_all(&class).unwrap();
+    garbage(&class.join("a.c"));
+    let out = class.join("graded");
+    for run in 0..2 {
+        let (_, json) = grade_json(&[path_arg(&class), "--out", path_arg(&out)]);
+        assert_eq!(ids(&json), ["a.c"], "run {run}");
+    }
+}
+
+#[test]
+fn an_output_folder_inside_a_submission_is_refused() {
+    let root = scratch("out_in_submission");
+    let class = root.join("class");
+    fs::create_dir_all(class.join("alice")).unwrap();
+    garbage(&class.join("alice/main.c"));
+    let out = class.join("alice/graded");
+    let output = shadegrade(&["grade", path_arg(&class), "--out", path_arg(&out)]);
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = text(&output.stderr);
+    assert!(stderr.contains("is inside the submission") && stderr.contains("alice"), "{stderr}");
+    assert!(!out.exists(), "nothing was written");
+}
+
+#[test]
+fn two_runs_into_one_output_folder_are_refused_not_interleaved() {
+    let root = scratch("locked");
+    let class = root.join("class");
+    fs::create_dir_all(&class).unwrap();
+    garbage(&class.join("a.c"));
+    let out = root.join("out");
+    // This test process plays the first run, holding the folder.
+    let first = shadegrade::report::files::OutputLock::acquire(&out).unwrap();
+    for command in ["grade", "check"] {
+        let target = if command == "grade" { class.clone() } else { class.join("a.c") };
+        let output = shadegrade(&[command, path_arg(&target), "--out", path_arg(&out)]);
+        assert_eq!(output.status.code(), Some(2), "{command}");
+        let stderr = text(&output.stderr);
+        assert!(stderr.contains("another shadegrade run is writing into"), "{command}: {stderr}");
+    }
+    assert!(!out.join("results.json").exists());
+    // Once the first run ends, however it ends, the folder is free: the lock file stays.
+    drop(first);
+    let (code, json) = grade_json(&[path_arg(&class), "--out", path_arg(&out)]);
+    assert_eq!((code, ids(&json)), (1, vec!["a.c".to_owned()]));
+    assert!(out.join(shadegrade::report::files::LOCK_FILE).is_file());
+}
+
+#[test]
 fn what_stops_the_tool_is_exit_code_2() {
     let root = scratch("errors");
     let class = root.join("class");

@@ -32,6 +32,49 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
     written
 }
 
+/// The file in an output folder that a run holds locked while it writes there.
+pub const LOCK_FILE: &str = ".shadegrade.lock";
+
+/// An output folder held by one run: a second `grade` or `check` into the same folder is
+/// refused while the first runs, instead of interleaving their files. The lock is the
+/// operating system's (`flock`), so it ends with the process however it ends, and a stale
+/// lock file from a killed run never blocks the next one.
+#[derive(Debug)]
+pub struct OutputLock {
+    _file: fs::File,
+}
+
+/// Why an output folder cannot be held.
+#[derive(Debug, thiserror::Error)]
+pub enum LockError {
+    #[error(
+        "another shadegrade run is writing into {0}; wait for it to finish, or choose another \
+         output folder"
+    )]
+    Busy(PathBuf),
+    #[error("cannot lock the output folder {path}: {source}")]
+    Io { path: PathBuf, source: io::Error },
+}
+
+impl OutputLock {
+    /// Creates `out` when missing and locks it for this process.
+    pub fn acquire(out: &Path) -> Result<OutputLock, LockError> {
+        let failed = |source| LockError::Io { path: out.to_owned(), source };
+        fs::create_dir_all(out).map_err(failed)?;
+        let file = fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(out.join(LOCK_FILE))
+            .map_err(failed)?;
+        match file.try_lock() {
+            Ok(()) => Ok(OutputLock { _file: file }),
+            Err(fs::TryLockError::WouldBlock) => Err(LockError::Busy(out.to_owned())),
+            Err(fs::TryLockError::Error(source)) => Err(failed(source)),
+        }
+    }
+}
+
 /// Whether `id` names one folder inside the output folder (not `..`, no separators).
 fn is_single_component(id: &str) -> bool {
     let mut components = Path::new(id).components();
