@@ -12,8 +12,9 @@ use shadegrade::grade::{Status, SubmissionResult};
 #[serde(deny_unknown_fields)]
 struct Expected {
     status: String,
-    full_marks: bool,
-    failed_checks: Vec<String>,
+    score: f64,
+    /// Every check that does not pass, with the points it earns.
+    lost: BTreeMap<String, f64>,
     mistake: Option<String>,
 }
 
@@ -26,29 +27,22 @@ fn verdict_problems(result: &SubmissionResult, expected: &Expected) -> Vec<Strin
     if status_name(result.status) != expected.status {
         problems.push(format!("status {:?}, expected {}", result.status, expected.status));
     }
-    let full = result.score >= result.max_score - 1e-9;
-    if full != expected.full_marks {
-        problems.push(format!(
-            "score {}/{}, expected full marks: {}",
-            result.score, result.max_score, expected.full_marks
-        ));
+    if result.score != expected.score {
+        problems.push(format!("score {}, expected {}", result.score, expected.score));
     }
-    for id in &expected.failed_checks {
-        match result.checks.iter().find(|check| &check.id == id) {
-            Some(check) if check.passed || check.score >= check.max_score => {
-                problems.push(format!("check {id} passed"))
-            }
-            None => problems.push(format!("check {id} missing")),
-            _ => {}
-        }
+    let lost: BTreeMap<String, f64> = result
+        .checks
+        .iter()
+        .filter(|check| !check.passed || check.score < check.max_score)
+        .map(|check| (check.id.clone(), check.score))
+        .collect();
+    if lost != expected.lost {
+        problems.push(format!("checks lost {lost:?}, expected {:?}", expected.lost));
     }
     let named: Vec<&str> = result.mistakes.iter().map(|mistake| mistake.id.as_str()).collect();
-    match &expected.mistake {
-        Some(mistake) if !named.contains(&mistake.as_str()) => {
-            problems.push(format!("named {named:?}, expected {mistake}"))
-        }
-        None if !named.is_empty() => problems.push(format!("named {named:?}, expected none")),
-        _ => {}
+    let expected_named: Vec<&str> = expected.mistake.iter().map(String::as_str).collect();
+    if named != expected_named {
+        problems.push(format!("named {named:?}, expected {expected_named:?}"));
     }
     problems
 }
@@ -97,27 +91,31 @@ fn every_example_submission_gets_its_expected_verdict() {
     assert!(wrong.is_empty(), "verdicts differ:\n{}\n{table}", wrong.join("\n"));
 }
 
+/// The corpus graded as one class: the status table (status, score, named mistakes) is a
+/// snapshot, so any change of a corpus verdict shows in review.
 #[test]
 fn the_corpus_graded_as_one_class_gives_every_folder_a_status() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/corpus/submissions");
-    let Ok(entries) = std::fs::read_dir(&root) else {
-        eprintln!("skipped: ../shared/corpus/submissions is not in this checkout");
-        return;
-    };
-    let mut folders: Vec<_> = entries.map(|entry| entry.unwrap().path()).collect();
-    folders.sort();
+    let Some(folders) = crate::support::corpus_submissions("corpus_graded") else { return };
     let mut table = String::new();
     for folder in &folders {
         let id = folder.file_name().unwrap().to_string_lossy().into_owned();
         let result = crate::grade::grade(&id, folder);
         let named: Vec<&str> = result.mistakes.iter().map(|m| m.id.as_str()).collect();
+        let lost: Vec<String> = result
+            .checks
+            .iter()
+            .filter(|check| !check.passed)
+            .map(|check| format!("{}={}", check.id, check.score))
+            .collect();
         table.push_str(&format!(
-            "{id} | {:?} | {}/{} | {named:?}\n",
-            result.status, result.score, result.max_score
+            "{id} | {} | {}/{} | {} | {named:?}\n",
+            status_name(result.status),
+            result.score,
+            result.max_score,
+            lost.join(" ")
         ));
-        assert!(result.score >= 0.0 && result.score <= result.max_score, "{id}: {}", result.score);
         assert_eq!(result.checks.len(), 6, "{id}: every check has a verdict");
     }
-    eprintln!("{table}");
-    assert_eq!(table.lines().count(), folders.len());
+    assert_eq!(table.lines().count(), 32);
+    insta::assert_snapshot!("corpus_status_table", table);
 }

@@ -244,17 +244,15 @@ fn cases() -> Vec<Case> {
     }
     // Real submissions from the corpus, when this checkout has it: the KNU HW#22 submission,
     // GLSL 1.20 attribute/varying with gl_FragColor, 1.30 in/out, and 3.30 core.
-    let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/corpus/submissions");
+    let Some(corpus) = crate::support::corpus("fidelity") else { return cases };
+    let corpus = corpus.join("submissions");
     for folder in [
         "ChangJin-Lee__GLSL_Shader_teapot__hw22_teapot_render",
         "bricktsre__rubiks_cube__rubik_lighting",
         "FallDownT__CS452-LAB4__lab4_two_lights",
         "dastasio__GLguide__include_rawstring",
     ] {
-        let Ok(submission) = intake::load(&corpus.join(folder)) else {
-            eprintln!("skipped corpus case {folder}: ../shared/corpus is not in this checkout");
-            continue;
-        };
+        let submission = intake::load(&corpus.join(folder)).expect("a corpus folder loads");
         let pair = intake::pick_pair(&submission, None, None).expect("a pair");
         let uniforms = uniforms_for_any_shader(&submission);
         cases.push(Case {

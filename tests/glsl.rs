@@ -286,15 +286,6 @@ fn compatibility_builtins_become_inputs_a_scene_sets() {
     assert!(program.vertex.adapted.text.contains("clamp(sg_FrontColor, 0.0, 1.0)"));
 }
 
-/// The corpus of real submissions, when this checkout has it beside the project.
-pub fn corpus_submissions() -> Option<Vec<std::path::PathBuf>> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/corpus/submissions");
-    let mut folders: Vec<_> =
-        std::fs::read_dir(&root).ok()?.map(|entry| entry.unwrap().path()).collect();
-    folders.sort();
-    Some(folders)
-}
-
 /// What glslangValidator says of one extracted shader: `Ok` or its first error line.
 fn glslang_verdict(text: &str, stage: Stage) -> Result<(), String> {
     let directory = std::env::temp_dir().join(format!("shadegrade-glslang-{}", std::process::id()));
@@ -382,10 +373,7 @@ fn explains(
 
 #[test]
 fn glslang_agrees_with_shadegrade_over_the_corpus_except_where_explained() {
-    let Some(folders) = corpus_submissions() else {
-        eprintln!("skipped: ../shared/corpus/submissions is not in this checkout");
-        return;
-    };
+    let Some(folders) = crate::support::corpus_submissions("glslang_agrees") else { return };
     let mut table = String::new();
     let mut differences = Vec::new();
     let (mut agree, mut total) = (0, 0);

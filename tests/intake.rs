@@ -559,23 +559,14 @@ fn truncated_inputs_never_panic() {
     std::fs::remove_dir_all(&scratch).unwrap();
 }
 
-fn corpus() -> Option<PathBuf> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/corpus/submissions");
-    root.is_dir().then_some(root)
-}
-
 /// Every corpus folder loads without panic with valid maps; the summary (shaders with stage
 /// and name, the chosen pair, the student's values, the notes) is a snapshot. The KNU HW#22
 /// submission, the reference homework, must give exactly its two shaders and its own values.
 #[test]
 fn corpus_loads_and_maps() {
-    let Some(root) = corpus() else {
-        eprintln!("corpus_loads_and_maps skipped: ../shared/corpus/submissions is absent");
+    let Some(folders) = crate::support::corpus_submissions("corpus_loads_and_maps") else {
         return;
     };
-    let mut folders: Vec<PathBuf> =
-        std::fs::read_dir(&root).unwrap().map(|entry| entry.unwrap().path()).collect();
-    folders.sort();
     let mut summary = String::new();
     for folder in &folders {
         let sub = intake::load(folder).expect("corpus folder loads");
@@ -608,7 +599,8 @@ fn corpus_loads_and_maps() {
         insta::assert_snapshot!("intake_corpus_summary", summary);
     });
 
-    let hw22 = root.join("ChangJin-Lee__GLSL_Shader_teapot__hw22_teapot_render");
+    let hw22 =
+        folders[0].parent().unwrap().join("ChangJin-Lee__GLSL_Shader_teapot__hw22_teapot_render");
     let sub = intake::load(&hw22).unwrap();
     let stages: Vec<(Stage, &str)> =
         sub.shaders.iter().map(|shader| (shader.stage, shader.name.as_str())).collect();

@@ -235,15 +235,9 @@ fn vertex_normals_are_never_zero_or_nan() {
 
 // The built-in teapot.
 
-/// The corpus of real student files, where this checkout has it.
+/// The corpus of real student files, where this checkout has it (see `support`).
 fn corpus() -> Option<PathBuf> {
-    let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/corpus");
-    if corpus.is_dir() {
-        Some(corpus)
-    } else {
-        println!("skipped: no corpus at {}", corpus.display());
-        None
-    }
+    crate::support::corpus("model")
 }
 
 fn course_teapot(corpus: &Path) -> Mesh {

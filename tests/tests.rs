@@ -1,5 +1,8 @@
 //! The one integration-test binary; one module per area.
 
+/// Shared by the areas: the corpus of real student files, required in CI.
+mod support;
+
 /// The GLSL rewrite, naga compile, reflection and link checks.
 mod glsl;
 
