@@ -31,6 +31,7 @@
 //! print!("{}", shadegrade::diag::render(&program.diagnostics, &submission.files, false));
 //! ```
 
+pub mod batch;
 pub mod bench;
 pub mod checks;
 pub mod compare;
@@ -43,6 +44,7 @@ pub mod phong;
 pub mod reference;
 pub mod render;
 pub mod report;
+pub mod result;
 pub mod scene;
 pub mod source;
 pub mod viewer;

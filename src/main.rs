@@ -180,7 +180,7 @@ struct GradeArgs {
     json: bool,
     /// Each worker's memory limit in MiB (its data size): a submission that needs more is
     /// `crashed`. A worker needs about 450 MiB for HW#22.
-    #[arg(long, value_name = "MIB", default_value_t = shadegrade::grade::limits::DEFAULT_DATA_MIB,
+    #[arg(long, value_name = "MIB", default_value_t = shadegrade::batch::limits::DEFAULT_DATA_MIB,
           value_parser = clap::value_parser!(u64).range(64..))]
     worker_memory: u64,
     /// The rubric (default: the built-in HW#22 rubric).
@@ -337,18 +337,10 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
             )
         })?
     };
-    let mesh = match &args.model {
-        Some(path) => shadegrade::model::load(path)?,
-        None => scene.load_model()?,
-    };
-    scene
-        .check_defined(&mesh)
+    let mesh = args.model.as_deref().map(shadegrade::model::load).transpose()?;
+    let prepared = shadegrade::grade::scenes::prepare(&scene, mesh)
         .with_context(|| format!("scene {} cannot be rendered", scene.name))?;
-    let uniforms: std::collections::BTreeMap<String, Vec<f32>> = scene
-        .uniforms_for(&mesh)
-        .into_iter()
-        .map(|(name, values)| (name, values.into_iter().map(|value| value as f32).collect()))
-        .collect();
+    let (uniforms, truncations) = shadegrade::render::fit_uniforms(&program, &prepared.uniforms);
 
     let renderer = shadegrade::render::Renderer::new()?;
     let options = shadegrade::render::PipelineOptions {
@@ -359,7 +351,7 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     let frame = renderer.render(
         &pipeline,
         &shadegrade::render::RenderInput {
-            mesh: (&mesh).into(),
+            mesh: (&prepared.mesh).into(),
             uniforms: &uniforms,
             resolution: scene.resolution,
             background: scene.background.map(|value| value as f32),
@@ -375,7 +367,8 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     )
     .with_context(|| format!("cannot write {}", args.output.display()))?;
     if let Some(path) = &args.float_out {
-        write_pfm(path, &frame).with_context(|| format!("cannot write {}", path.display()))?;
+        shadegrade::report::files::write_atomic(path, &shadegrade::report::images::pfm(&frame))
+            .with_context(|| format!("cannot write {}", path.display()))?;
     }
     eprintln!(
         "rendered scene {} ({}x{}) with {} on {} to {}",
@@ -390,6 +383,15 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
         renderer.description(),
         args.output.display()
     );
+    for cut in &truncations {
+        let note = shadegrade::grade::Note::UniformTruncated {
+            name: cut.name.clone(),
+            glsl_type: cut.glsl_type.clone(),
+            declared: cut.declared,
+            given: cut.given,
+        };
+        eprintln!("note: {}", shadegrade::report::words::note_message(&note));
+    }
     for name in &frame.unset_uniforms {
         eprintln!(
             "note: the scene does not set uniform `{name}`, so it is zero (or its initializer)"
@@ -406,20 +408,6 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Writes the float image as a Portable Float Map (RGB, little-endian, rows bottom to top as
-/// the format says), which keeps NaN and Inf and opens in most HDR tools.
-fn write_pfm(path: &std::path::Path, frame: &shadegrade::render::Frame) -> std::io::Result<()> {
-    let mut bytes = format!("PF\n{} {}\n-1.0\n", frame.width, frame.height).into_bytes();
-    for row in (0..frame.height).rev() {
-        for column in 0..frame.width {
-            for channel in &frame.color_at(column, row)[..3] {
-                bytes.extend_from_slice(&channel.to_le_bytes());
-            }
-        }
-    }
-    std::fs::write(path, bytes)
-}
-
 fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
     use anyhow::Context;
     use shadegrade::grade::{BatchResult, GradeOptions, Grader};
@@ -430,7 +418,6 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
         None => shadegrade::scene::rubric::Rubric::builtin(),
     };
     let mut options = GradeOptions::new(rubric.clone());
-    options.out_dir = args.out.clone();
     options.vertex_name = args.pair.vertex.clone();
     options.fragment_name = args.pair.fragment.clone();
     options.quality = args.quality;
@@ -441,21 +428,25 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
         .path
         .file_name()
         .map_or_else(|| "submission".to_owned(), |name| name.to_string_lossy().into_owned());
-    let result = grader.grade(&id, &args.path);
-    let batch = BatchResult {
-        tool: "shadegrade".to_owned(),
-        version: env!("CARGO_PKG_VERSION").to_owned(),
-        rubric: rubric.name.clone(),
-        max_score: rubric.max_score(),
-        renderer: grader.renderer_description(),
-        submissions: vec![result.clone()],
-    };
+    let mut images = report::images::ImageWriter::new();
+    let (result, _) = shadegrade::batch::grade_one(
+        &mut grader,
+        &mut images,
+        &id,
+        &args.path,
+        args.out.as_deref(),
+    );
+    let batch = BatchResult::new(
+        &rubric.name,
+        rubric.max_score(),
+        grader.renderer_description(),
+        vec![result.clone()],
+    );
     if let Some(path) = &args.gradescope {
         report::files::write_atomic(path, report::gradescope::to_json(&result).as_bytes())
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
     if let Some(out) = &args.out {
-        std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
         report::files::write_atomic(
             &out.join("results.json"),
             report::json::to_json(&batch).as_bytes(),
@@ -488,7 +479,7 @@ fn colorize(text: &str) -> String {
 
 fn grade(args: GradeArgs) -> anyhow::Result<ExitCode> {
     use anyhow::Context;
-    use shadegrade::grade::batch::{self, BatchOptions, GradeConfig};
+    use shadegrade::batch::{self, BatchOptions, GradeConfig};
 
     let grade = GradeConfig {
         rubric: args.rubric.clone(),
@@ -498,7 +489,7 @@ fn grade(args: GradeArgs) -> anyhow::Result<ExitCode> {
     };
     // The rubric is checked here, before any worker starts, so that a broken one is one error.
     grade.load_rubric()?;
-    let entries = class_entries(&args.dirs, args.out.as_deref())?;
+    let entries = shadegrade::intake::class_entries(&args.dirs, args.out.as_deref())?;
     if entries.is_empty() {
         anyhow::bail!(
             "no submissions in {}",
@@ -526,129 +517,13 @@ fn grade(args: GradeArgs) -> anyhow::Result<ExitCode> {
         shadegrade::report::files::write_all(out, &batch)
             .with_context(|| format!("cannot write the reports in {}", out.display()))?;
     }
-    let text =
-        if args.json { shadegrade::report::json::to_json(&batch) } else { summary_table(&batch) };
+    let text = if args.json {
+        shadegrade::report::json::to_json(&batch)
+    } else {
+        shadegrade::report::summary::summary_table(&batch)
+    };
     write_stdout(&text)?;
     Ok(ExitCode::from(batch.exit_code()))
-}
-
-/// The submissions of the class folders, in order: each folder's entries sorted by name,
-/// hidden ones and the output folder left out; an id met again gets `-2`, `-3`, ...
-fn class_entries(
-    dirs: &[PathBuf],
-    out: Option<&std::path::Path>,
-) -> anyhow::Result<Vec<(String, PathBuf)>> {
-    use anyhow::Context;
-
-    // The output folder may exist already (a rerun), or be made later: its canonical path is
-    // its parent's, canonical, with its name.
-    let out = out.and_then(|out| {
-        std::fs::canonicalize(out).ok().or_else(|| {
-            let parent = out.parent().filter(|parent| !parent.as_os_str().is_empty());
-            Some(
-                std::fs::canonicalize(parent.unwrap_or(std::path::Path::new(".")))
-                    .ok()?
-                    .join(out.file_name()?),
-            )
-        })
-    });
-    let mut entries: Vec<(String, PathBuf)> = Vec::new();
-    let mut taken = std::collections::HashSet::new();
-    for dir in dirs {
-        let listing = std::fs::read_dir(dir)
-            .with_context(|| format!("cannot read the class folder {}", dir.display()))?;
-        let mut names = Vec::new();
-        for entry in listing {
-            let entry =
-                entry.with_context(|| format!("cannot read the class folder {}", dir.display()))?;
-            names.push(entry.file_name());
-        }
-        names.sort();
-        for name in names {
-            let path = dir.join(&name);
-            let id = name.to_string_lossy().into_owned();
-            if id.starts_with('.')
-                || out
-                    .as_ref()
-                    .is_some_and(|out| std::fs::canonicalize(&path).ok().as_ref() == Some(out))
-            {
-                continue;
-            }
-            if let (Some(out), Ok(entry)) = (&out, std::fs::canonicalize(&path))
-                && out.starts_with(&entry)
-            {
-                anyhow::bail!(
-                    "the output folder {} is inside the submission {}: it would be graded as part \
-                     of it; choose an output folder outside the class",
-                    out.display(),
-                    path.display()
-                );
-            }
-            let mut unique = id.clone();
-            let mut suffix = 2;
-            while !taken.insert(unique.clone()) {
-                unique = format!("{id}-{suffix}");
-                suffix += 1;
-            }
-            entries.push((unique, path));
-        }
-    }
-    Ok(entries)
-}
-
-/// One table row per submission: id, status, score, the mistakes named.
-fn summary_table(batch: &shadegrade::grade::BatchResult) -> String {
-    use shadegrade::report::labels;
-
-    let rows: Vec<[String; 4]> = batch
-        .submissions
-        .iter()
-        .map(|submission| {
-            let mistakes: Vec<&str> =
-                submission.mistakes.iter().map(|mistake| mistake.id.as_str()).collect();
-            [
-                submission.id.clone(),
-                labels::status_label(submission.status).to_owned(),
-                format!(
-                    "{}/{}",
-                    labels::points(submission.score),
-                    labels::points(submission.max_score)
-                ),
-                mistakes.join(", "),
-            ]
-        })
-        .collect();
-    let header = ["id", "status", "score", "mistakes"].map(str::to_owned);
-    let mut widths = [0; 3];
-    for row in std::iter::once(&header).chain(&rows) {
-        for (width, cell) in widths.iter_mut().zip(row) {
-            *width = (*width).max(cell.chars().count());
-        }
-    }
-    let mut text = String::new();
-    for row in std::iter::once(&header).chain(&rows) {
-        let line = format!(
-            "{:<w0$}  {:<w1$}  {:>w2$}  {}",
-            row[0],
-            row[1],
-            row[2],
-            row[3],
-            w0 = widths[0],
-            w1 = widths[1],
-            w2 = widths[2]
-        );
-        text.push_str(line.trim_end());
-        text.push('\n');
-    }
-    let full = batch.submissions.iter().filter(|submission| labels::full_marks(submission)).count();
-    text.push_str(&format!(
-        "{} submission(s): {full} with full marks, {} lost points; rubric {}, rendered with {}\n",
-        batch.submissions.len(),
-        batch.submissions.len() - full,
-        batch.rubric,
-        batch.renderer
-    ));
-    text
 }
 
 /// The progress of `grade` on stderr: one line redrawn with `\r` on a terminal
@@ -664,7 +539,7 @@ impl ProgressBar {
         ProgressBar { terminal: std::io::stderr().is_terminal(), drawn: 0 }
     }
 
-    fn show(&mut self, progress: &shadegrade::grade::Progress<'_>) {
+    fn show(&mut self, progress: &shadegrade::batch::Progress<'_>) {
         use shadegrade::report::labels;
 
         let submission = progress.submission;
@@ -707,8 +582,8 @@ fn worker(args: WorkerArgs) -> anyhow::Result<ExitCode> {
         std::fs::read_to_string(&args.config)
             .with_context(|| format!("cannot read the worker config {}", args.config))?
     };
-    let config: shadegrade::grade::WorkerConfig =
+    let config: shadegrade::batch::WorkerConfig =
         serde_json::from_str(&text).context("the worker config is not valid")?;
-    shadegrade::grade::batch::serve(&config, std::io::stdin().lock(), std::io::stdout())?;
+    shadegrade::batch::serve(&config, std::io::stdin().lock(), std::io::stdout())?;
     Ok(ExitCode::SUCCESS)
 }

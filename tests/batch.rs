@@ -13,8 +13,9 @@ use std::process::{Command, Output, Stdio};
 use std::time::Duration;
 
 use serde_json::Value;
-use shadegrade::grade::batch::{self, BatchOptions, Fnv1a64};
+use shadegrade::batch::{self, BatchOptions, Fnv1a64};
 use shadegrade::grade::{Status, SubmissionResult};
+use shadegrade::intake::ClassEntry;
 
 const BINARY: &str = env!("CARGO_BIN_EXE_shadegrade");
 
@@ -369,10 +370,10 @@ fn the_library_reports_progress_once_per_submission_and_returns_input_order() {
     let missing = class.join("no_such_file.c");
     copy_example(&class, "lee_missing_semicolon.c", "lee.c");
     garbage(&class.join("garbage.c"));
-    let entries: Vec<(String, PathBuf)> = vec![
-        ("z_missing".into(), missing),
-        ("lee".into(), class.join("lee.c")),
-        ("garbage".into(), class.join("garbage.c")),
+    let entries = vec![
+        ClassEntry::new("z_missing", missing),
+        ClassEntry::new("lee", class.join("lee.c")),
+        ClassEntry::new("garbage", class.join("garbage.c")),
     ];
     let options = BatchOptions { jobs: 2, program: Some(BINARY.into()), ..BatchOptions::default() };
     let mut seen = Vec::new();
@@ -401,7 +402,7 @@ fn the_library_reports_progress_once_per_submission_and_returns_input_order() {
 fn a_worker_that_cannot_start_stops_the_batch() {
     // `false` exits at once, as a worker does when it finds no adapter.
     let options = BatchOptions { program: Some("false".into()), ..BatchOptions::default() };
-    let entries = vec![("lee".to_owned(), PathBuf::from("submissions/lee_missing_semicolon.c"))];
+    let entries = vec![ClassEntry::new("lee", "submissions/lee_missing_semicolon.c")];
     let error = batch::run(&entries, &options, |_| panic!("nothing was graded")).unwrap_err();
     let message = error.to_string();
     assert!(message.contains("could not start") && message.contains("exit status: 1"), "{message}");

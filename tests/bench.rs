@@ -39,7 +39,7 @@ fn the_small_bench_reports_every_preset_growth_and_the_peer() {
     let report = bench::run(&options).unwrap_or_else(|error| panic!("bench failed: {error}"));
     let _ = fs::remove_dir_all(&folder);
 
-    let ids = ["kim_reference", "lee_missing_semicolon", "oh_attenuation_missing"];
+    let ids = ["kim_reference.c", "lee_missing_semicolon.c", "oh_attenuation_missing.c"];
     assert_eq!(report.submissions, ids);
     assert_eq!(report.repetitions, 1);
     assert!(!report.machine.cpu.is_empty() && report.machine.cores >= 1);
@@ -108,7 +108,7 @@ fn the_small_bench_reports_every_preset_growth_and_the_peer() {
          libgl1-mesa-dri)",
         peer.reason.as_deref().unwrap_or("no reason given")
     );
-    assert_eq!(peer.submission, "kim_reference");
+    assert_eq!(peer.submission, "kim_reference.c");
     assert_eq!(peer.images, 12);
     assert!(peer.peer_seconds > 0.0 && peer.shadegrade_seconds > 0.0);
     assert!(peer.ratio.is_finite() && peer.ratio > 0.0);

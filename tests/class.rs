@@ -34,7 +34,7 @@ fn verdict_problems(result: &SubmissionResult, expected: &Expected) -> Vec<Strin
         .checks
         .iter()
         .filter(|check| !check.passed || check.score < check.max_score)
-        .map(|check| (check.id.clone(), check.score))
+        .map(|check| (check.id.as_str().to_owned(), check.score))
         .collect();
     if lost != expected.lost {
         problems.push(format!("checks lost {lost:?}, expected {:?}", expected.lost));

@@ -56,10 +56,13 @@ fn the_edge_mask_within_a_region_is_the_whole_mask_cut_to_it() {
 fn flip_over_the_bounds_is_flip_over_the_whole_image() {
     // A rubric scene as the reference and as a mistake draw it: they differ all over the
     // teapot, the case the difference images are made for.
-    let mistake =
-        CATALOGUE.iter().find(|m| m.id == "light_vector_reversed").expect("in the catalogue");
+    let mistake = CATALOGUE
+        .iter()
+        .find(|m| m.id == shadegrade::grade::MistakeId::LightVectorReversed)
+        .expect("in the catalogue");
     let (vertex, fragment) = mistake.shaders();
-    let result = crate::grade::grade_shaders("flip_bounds", &vertex, &fragment);
+    let (result, graded) =
+        crate::grade::grade_shaders_with_frames("flip_bounds", &vertex, &fragment);
     assert_eq!(result.status, shadegrade::grade::Status::Graded);
     let grader = crate::grade::grader().lock().unwrap_or_else(|poisoned| poisoned.into_inner());
     let scene = grader
@@ -67,7 +70,7 @@ fn flip_over_the_bounds_is_flip_over_the_whole_image() {
         .iter()
         .position(|s| s.scene.name == "diffuse_ambient_1")
         .expect("a rubric scene");
-    let (student, reference) = (&grader.last_frames()[scene], &grader.reference_frames()[scene]);
+    let (student, reference) = (&graded.frames[scene], &grader.reference_frames()[scene]);
     let (width, height) = (student.width, student.height);
     let region = Bounds::union(student.bounds, reference.bounds).expect("the teapot is drawn");
     assert!(

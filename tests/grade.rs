@@ -20,17 +20,34 @@ pub fn grader() -> &'static Mutex<Grader> {
     })
 }
 
+/// Grades one submission as `check` does, with the shared grader.
 pub fn grade(id: &str, path: &Path) -> SubmissionResult {
-    grader().lock().unwrap_or_else(|poisoned| poisoned.into_inner()).grade(id, path)
+    grade_with_frames(id, path).0
+}
+
+/// [`grade`], with what grading made (the frames, the program).
+pub fn grade_with_frames(id: &str, path: &Path) -> (SubmissionResult, shadegrade::grade::Graded) {
+    let mut grader = grader().lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    let mut images = shadegrade::report::images::ImageWriter::new();
+    shadegrade::batch::grade_one(&mut grader, &mut images, id, path, None)
 }
 
 /// Writes shaders as files of a submission folder and grades it.
 pub fn grade_shaders(name: &str, vertex: &str, fragment: &str) -> SubmissionResult {
+    grade_shaders_with_frames(name, vertex, fragment).0
+}
+
+/// [`grade_shaders`], with what grading made.
+pub fn grade_shaders_with_frames(
+    name: &str,
+    vertex: &str,
+    fragment: &str,
+) -> (SubmissionResult, shadegrade::grade::Graded) {
     let folder = Path::new(env!("CARGO_TARGET_TMPDIR")).join("grade").join(name);
     std::fs::create_dir_all(&folder).unwrap();
     std::fs::write(folder.join("shader.vert"), vertex).unwrap();
     std::fs::write(folder.join("shader.frag"), fragment).unwrap();
-    grade(name, &folder)
+    grade_with_frames(name, &folder)
 }
 
 fn summary(result: &SubmissionResult) -> String {
@@ -75,11 +92,14 @@ fn every_catalogue_mistake_fails_its_check_and_is_named() {
     let mut wrong = Vec::new();
     for mistake in CATALOGUE {
         let (vertex, fragment) = mistake.shaders();
-        let result = grade_shaders(mistake.id, &vertex, &fragment);
+        let result = grade_shaders(mistake.id.as_str(), &vertex, &fragment);
         report.push_str(&summary(&result));
         report.push('\n');
-        let target =
-            result.checks.iter().find(|check| check.id == mistake.check).expect("the check runs");
+        let target = result
+            .checks
+            .iter()
+            .find(|check| check.id == mistake.id.check())
+            .expect("the check runs");
         let named = result.mistakes.iter().any(|named| named.id == mistake.id);
         if target.passed || !named || result.score >= result.max_score {
             wrong.push(mistake.id);

@@ -9,12 +9,11 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use shadegrade::diag::Severity;
-use shadegrade::grade::result::DiagnosticResult;
-use shadegrade::grade::{
-    BatchResult, CheckResult, DifferenceMetric, MistakeResult, SceneImages, Status,
-    SubmissionResult,
-};
 use shadegrade::report::{csv, feedback, files, gradescope, html, json};
+use shadegrade::result::{
+    BatchResult, CheckId, CheckResult, DiagnosticResult, DifferenceMetric, MistakeId,
+    MistakeResult, SceneImages, Status, SubmissionResult,
+};
 
 const HOSTILE: &str = "\"><script>alert(1)</script>";
 const HOSTILE_ESCAPED: &str = "&quot;&gt;&lt;script&gt;alert(1)&lt;/script&gt;";
@@ -41,14 +40,14 @@ fn checks(lost: &[(&str, f64, &str)]) -> Vec<CheckResult> {
         .iter()
         .map(|&(id, max_score)| match lost.iter().find(|(lost_id, ..)| *lost_id == id) {
             Some(&(_, score, message)) => CheckResult {
-                id: id.into(),
+                id: CheckId::from_name(id).unwrap(),
                 score,
                 max_score,
                 passed: false,
                 message: message.into(),
             },
             None => CheckResult {
-                id: id.into(),
+                id: CheckId::from_name(id).unwrap(),
                 score: max_score,
                 max_score,
                 passed: true,
@@ -116,7 +115,7 @@ fn class() -> BatchResult {
     erin.checks =
         checks(&[("naturalness", 2.0, "The shading is faceted: one color per triangle.")]);
     erin.mistakes = vec![MistakeResult {
-        id: "flat_shading".into(),
+        id: MistakeId::FlatShading,
         message: "Normals are per face; use the vertex normals (aNormal).".into(),
     }];
     erin.images = scenes([0.01, 0.02, 0.03]);
@@ -130,7 +129,7 @@ fn class() -> BatchResult {
         "With a quadratic attenuation term the ambient part darkens too.",
     )]);
     bob.mistakes = vec![MistakeResult {
-        id: "attenuation_on_ambient".into(),
+        id: MistakeId::AttenuationOnAmbient,
         message: "The attenuation multiplies the ambient term; apply it to the diffuse term only."
             .into(),
     }];
@@ -146,7 +145,7 @@ fn class() -> BatchResult {
 
     let mut carol = submission("carol", Status::CompileError, 0.0);
     carol.checks = vec![CheckResult {
-        id: "compile".into(),
+        id: CheckId::Compile,
         score: 0.0,
         max_score: 2.0,
         passed: false,
@@ -168,7 +167,7 @@ fn class() -> BatchResult {
         checks(&[("diffuse", 0.0, "</td><script>alert(3)</script>"), ("attenuation", 4.0, "ok")]);
     hostile.checks[4].passed = false;
     hostile.mistakes = vec![MistakeResult {
-        id: "<b>no_diffuse_clamp</b>".into(),
+        id: MistakeId::NoDiffuseClamp,
         message: "<img src=x onerror=alert(2)>".into(),
     }];
     hostile.diagnostics = vec![DiagnosticResult {
@@ -317,7 +316,7 @@ fn csv_has_one_row_per_student_and_a_column_per_check() {
     // The hostile id comes back as it is; a comma and a quote are quoted, quotes doubled.
     assert_eq!(rows[6][0], HOSTILE);
     assert!(text.contains("\r\n\"\"\"><script>alert(1)</script>\",graded,12,"), "{text}");
-    assert_eq!(rows[6][10], "<b>no_diffuse_clamp</b>");
+    assert_eq!(rows[6][10], "no_diffuse_clamp");
     // A field that a spreadsheet would run as a formula is text.
     assert_eq!(rows[7][0], format!("'{FORMULA}"));
     assert!(text.contains("\r\n\"'=1+1,\"\"x\"\"\",invalid_input,"), "{text}");
@@ -338,8 +337,8 @@ fn csv_fields_are_quoted_and_defended() {
     assert_eq!(csv::field("a=1"), "a=1");
     let mut mistakes = class();
     mistakes.submissions[0].mistakes = vec![
-        MistakeResult { id: "missing_ambient".into(), message: String::new() },
-        MistakeResult { id: "missing_diffuse".into(), message: String::new() },
+        MistakeResult { id: MistakeId::MissingAmbient, message: String::new() },
+        MistakeResult { id: MistakeId::MissingDiffuse, message: String::new() },
     ];
     let rows = read_csv(&csv::grades_csv(&mistakes));
     assert_eq!(rows[1][10], "missing_ambient;missing_diffuse");
@@ -482,7 +481,6 @@ fn html_escapes_every_student_string() {
     let page = html::report_html(&batch);
     assert!(!page.to_lowercase().contains("<script"), "unescaped script");
     assert!(!page.contains("<img src=x"), "unescaped markup from a mistake");
-    assert!(!page.contains("<b>no_diffuse_clamp"), "unescaped markup from a mistake id");
     assert!(page.contains(HOSTILE_ESCAPED), "the hostile id as text");
     assert!(page.contains("&lt;img src=x onerror=alert(2)&gt;"));
     assert!(

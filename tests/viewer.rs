@@ -14,10 +14,10 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use glam::DVec4;
 use shadegrade::diag::Severity;
-use shadegrade::grade::result::DiagnosticResult;
 use shadegrade::grade::{CheckResult, MistakeResult, Status, SubmissionResult};
 use shadegrade::phong::{ProbeSample, ReferenceImage};
 use shadegrade::render::Frame;
+use shadegrade::result::DiagnosticResult;
 use shadegrade::scene::rubric::Rubric;
 use shadegrade::viewer::entries::{self, Entry};
 use shadegrade::viewer::state::{
@@ -555,7 +555,7 @@ fn snapshot_harness<'a, State>(
 
 fn fixed_result() -> SubmissionResult {
     let check = |id: &str, score: f64, max: f64, message: &str| CheckResult {
-        id: id.to_owned(),
+        id: shadegrade::result::CheckId::from_name(id).unwrap(),
         score,
         max_score: max,
         passed: score >= max,
@@ -571,7 +571,7 @@ fn fixed_result() -> SubmissionResult {
             check("naturalness", 2.0, 2.0, "smooth, lit from the light's side"),
         ],
         mistakes: vec![MistakeResult {
-            id: "attenuation_on_ambient".to_owned(),
+            id: shadegrade::result::MistakeId::AttenuationOnAmbient,
             message: "the attenuation 1/(a + b d + c d^2) multiplies the ambient term too; the lecture applies it to the diffuse term only".to_owned(),
         }],
         diagnostics: vec![DiagnosticResult {

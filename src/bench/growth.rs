@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use super::{BenchError, ClassGrowth, ClassPoint, MeshPoint, ResolutionPoint, median, to_f32};
-use crate::grade::batch::{self, BatchOptions};
+use crate::batch::{self, BatchOptions};
 use crate::render::{Frame, Pipeline, PipelineOptions, RenderError, RenderInput, Renderer};
 use crate::scene::rubric::Rubric;
 use crate::{compare, glsl, intake, model, reference};
@@ -158,7 +158,9 @@ pub(super) fn class(
             ..BatchOptions::default()
         };
         let started = Instant::now();
-        let result = batch::run(entries, &options, |_| {});
+        let class: Vec<crate::intake::ClassEntry> =
+            entries.iter().map(|(id, path)| crate::intake::ClassEntry::new(id, path)).collect();
+        let result = batch::run(&class, &options, |_| {});
         let seconds = started.elapsed().as_secs_f64();
         let _ = std::fs::remove_dir_all(&out);
         if let Err(error) = result {

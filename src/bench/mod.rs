@@ -378,28 +378,24 @@ pub fn run(options: &BenchOptions) -> Result<BenchReport, BenchError> {
     })
 }
 
-/// Each entry of the folder (not hidden), by name; the id is the name without its extension,
-/// as `grade` names them.
+/// The class's entries as `grade` lists them (`intake::class_entries`): the id is the file
+/// name. An entry the lister refuses (a link out of the folder) is left out of the bench.
 fn list_submissions(folder: &Path) -> Result<Vec<(String, PathBuf)>, BenchError> {
-    let error = |source| BenchError::Submissions { path: folder.to_owned(), source };
-    let mut entries = Vec::new();
-    for entry in std::fs::read_dir(folder).map_err(error)? {
-        let path = entry.map_err(error)?.path();
-        let Some(name) = path.file_name().and_then(|name| name.to_str()) else { continue };
-        if name.starts_with('.') {
-            continue;
-        }
-        let id = if path.is_dir() {
-            name.to_owned()
-        } else {
-            path.file_stem().and_then(|stem| stem.to_str()).unwrap_or(name).to_owned()
+    let entries = crate::intake::class_entries(&[folder.to_owned()], None).map_err(|error| {
+        let source = match error {
+            crate::intake::ClassError::Unreadable { source, .. } => source,
+            other => std::io::Error::other(other.to_string()),
         };
-        entries.push((id, path));
-    }
+        BenchError::Submissions { path: folder.to_owned(), source }
+    })?;
+    let entries: Vec<(String, PathBuf)> = entries
+        .into_iter()
+        .filter(|entry| entry.refused.is_none())
+        .map(|entry| (entry.id, entry.path))
+        .collect();
     if entries.is_empty() {
         return Err(BenchError::NoSubmissions(folder.to_owned()));
     }
-    entries.sort();
     Ok(entries)
 }
 
@@ -447,6 +443,7 @@ fn grade_class(
     let started = Instant::now();
     let mut grader = Grader::new(options)?;
     let startup_seconds = started.elapsed().as_secs_f64();
+    let mut images = crate::report::images::ImageWriter::new();
     let out = scratch.join(preset_name(preset));
 
     let mut passes: Vec<Vec<(SubmissionResult, StageTimes)>> = Vec::new();
@@ -455,17 +452,19 @@ fn grade_class(
         let started = Instant::now();
         let mut pass = Vec::new();
         for (id, path) in entries {
-            grader.options.out_dir = Some(out.join(id));
-            let result = grader.grade(id, path);
-            pass.push((result, grader.last_stage_times()));
+            let folder = out.join(id);
+            let (result, graded) =
+                crate::batch::grade_one(&mut grader, &mut images, id, path, Some(&folder));
+            pass.push((result, graded.times));
         }
         pass_seconds.push(started.elapsed().as_secs_f64());
         passes.push(pass);
     }
     let _ = std::fs::remove_dir_all(&out);
-    grader.options.out_dir = None;
-    let borderline_results: Vec<SubmissionResult> =
-        borderline.iter().map(|(id, path)| grader.grade(id, path)).collect();
+    let borderline_results: Vec<SubmissionResult> = borderline
+        .iter()
+        .map(|(id, path)| crate::batch::grade_one(&mut grader, &mut images, id, path, None).0)
+        .collect();
 
     let mut submissions = Vec::new();
     let mut stages = StageTimes::default();

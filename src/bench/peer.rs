@@ -19,7 +19,7 @@ use crate::{glsl, intake, model};
 const GLRENDER_C: &str = include_str!("../../tests/gl/glrender.c");
 
 /// The submission the peer draws when the class has it: the lecture's own program.
-const PREFERRED: &str = "kim_reference";
+const PREFERRED: &str = "kim_reference.c";
 
 pub(super) struct PeerInput<'a> {
     pub renderer: &'a Renderer,
@@ -290,11 +290,12 @@ fn shadegrade_time(input: &PeerInput<'_>, id: &str, path: &Path) -> Result<(Seco
     }
     let mut options = GradeOptions::new(input.rubric.clone());
     options.quality = Quality::Standard;
-    options.out_dir = Some(input.scratch.join("peer").join("shadegrade"));
+    let out = input.scratch.join("peer").join("shadegrade");
     let started = Instant::now();
     let mut grader = Grader::new(options).map_err(|error| error.to_string())?;
     let startup = started.elapsed().as_secs_f64();
-    grader.grade(id, path);
-    let seconds = grader.grade(id, path).seconds;
-    Ok((Seconds::of(seconds, &grader.last_stage_times()), startup))
+    let mut images = crate::report::images::ImageWriter::new();
+    crate::batch::grade_one(&mut grader, &mut images, id, path, Some(&out));
+    let (result, graded) = crate::batch::grade_one(&mut grader, &mut images, id, path, Some(&out));
+    Ok((Seconds::of(result.seconds, &graded.times), startup))
 }

@@ -3,8 +3,7 @@
 //! lecture's Diffuse + Ambient (1) and (2)), the student's change in brightness must be the
 //! reference's change. Missing attenuation changes nothing; attenuated ambient changes more.
 
-use super::{Evidence, colour_outcome, from_scenes};
-use crate::grade::CheckResult;
+use super::{CheckOutcome, Evidence, Finding, Quantity, colour_outcome};
 use crate::render::Bounds;
 use crate::scene::rubric::Check;
 
@@ -13,7 +12,7 @@ const LAW_SCENES: (&str, &str) = ("diffuse_ambient_1", "diffuse_ambient_2");
 /// How far the student's change may be from the reference's, as a fraction. Measured: the
 /// reference in both forms within 0.02; attenuation_missing 1.0 off, attenuation_on_ambient
 /// 0.3 off or more.
-const MAX_LAW_ERROR: f64 = 0.1;
+pub const MAX_LAW_ERROR: f64 = 0.1;
 
 /// The ratio of the student's brightness change between the two law scenes to the
 /// reference's, over pixels covered in all four images and unsaturated in the reference.
@@ -39,31 +38,20 @@ fn law_ratio(evidence: &Evidence) -> Option<f64> {
     (reference > 0.0).then(|| student / reference)
 }
 
-pub fn check(check: &Check, evidence: &Evidence) -> CheckResult {
-    let mut outcomes: Vec<_> = evidence
+pub fn check(check: &Check, evidence: &Evidence) -> CheckOutcome {
+    let mut parts: Vec<Option<Finding>> = evidence
         .scenes_of(check)
         .into_iter()
-        .map(|scene| (scene.scene.name.clone(), colour_outcome(scene, "the attenuated shading")))
+        .map(|scene| colour_outcome(scene, Quantity::AttenuatedShading))
         .collect();
     if let Some(ratio) = law_ratio(evidence) {
-        let outcome = if (ratio - 1.0).abs() <= MAX_LAW_ERROR {
-            Ok(())
+        parts.push(if (ratio - 1.0).abs() <= MAX_LAW_ERROR {
+            None
         } else if ratio.abs() < MAX_LAW_ERROR {
-            Err("adding b = 1 to the attenuation (lecture examples (1) and (2)) does not change your \
-                 image at all: the diffuse term is not divided by a + b d + c d^2"
-                .to_owned())
+            Some(Finding::LawIgnored)
         } else {
-            Err(format!(
-                "adding b = 1 to the attenuation (lecture examples (1) and (2)) darkens your image {:.1} times \
-                 as much as the reference's: attenuation must divide the diffuse term only, by a + b d + c d^2",
-                ratio
-            ))
-        };
-        outcomes.push(("attenuation law".to_owned(), outcome));
+            Some(Finding::LawOff { ratio })
+        });
     }
-    from_scenes(
-        check,
-        &outcomes,
-        "the attenuation 1/(a + b d + c d^2) is right and applies to the diffuse term only",
-    )
+    CheckOutcome::from_parts(check, parts)
 }

@@ -1,15 +1,14 @@
 //! `diffuse`: the diffuse term k_d L_d max(l.n, 0), with normals transformed by the inverse
 //! transpose and normalized, in scenes with a point light and no attenuation.
 
-use super::{Evidence, colour_outcome, from_scenes};
-use crate::grade::CheckResult;
+use super::{CheckOutcome, Evidence, Quantity, colour_outcome};
 use crate::scene::rubric::Check;
 
-pub fn check(check: &Check, evidence: &Evidence) -> CheckResult {
-    let outcomes: Vec<_> = evidence
+pub fn check(check: &Check, evidence: &Evidence) -> CheckOutcome {
+    let parts = evidence
         .scenes_of(check)
         .into_iter()
-        .map(|scene| (scene.scene.name.clone(), colour_outcome(scene, "the shading")))
+        .map(|scene| colour_outcome(scene, Quantity::Shading))
         .collect();
-    from_scenes(check, &outcomes, "the diffuse term k_d L_d max(l.n, 0) is right, normals included")
+    CheckOutcome::from_parts(check, parts)
 }

@@ -1,7 +1,8 @@
 //! The checks of a rubric, one file per check id, and the diagnosis of the mistake. Checks look
 //! only at images (the student's, the reference's in both its per-vertex and per-fragment
-//! forms, and the catalogue's variants): they never touch wgpu, and they say why they fail in a
-//! sentence a student understands.
+//! forms, and the catalogue's variants): they never touch wgpu. Each returns a typed
+//! [`CheckOutcome`] whose [`Finding`]s hold the numbers that decided it; `report::words` says
+//! them in sentences a student understands.
 //!
 //! # Calibration
 //!
@@ -21,15 +22,17 @@ mod ambient;
 mod attenuation;
 mod diagnose;
 mod diffuse;
-mod naturalness;
-mod visibility;
+pub mod naturalness;
+mod outcome;
+pub mod visibility;
 
 pub use diagnose::{Diagnosis, diagnose};
+pub use outcome::{CheckOutcome, Finding, NotGraded, NotGradedStage, Quantity, Remark};
 
 use std::sync::OnceLock;
 
-use crate::grade::CheckResult;
 use crate::render::{Bounds, Frame};
+use crate::result::CheckId;
 use crate::scene::Scene;
 use crate::scene::rubric::Check;
 
@@ -198,99 +201,37 @@ pub fn prepare(evidence: &Evidence) {
 }
 
 /// Runs every check of the rubric except `compile` (which the grader decides before rendering).
-pub fn run(checks: &[Check], evidence: &Evidence) -> Vec<CheckResult> {
+pub fn run(checks: &[Check], evidence: &Evidence) -> Vec<CheckOutcome> {
     checks
         .iter()
-        .filter(|check| check.id != "compile")
-        .map(|check| match check.id.as_str() {
-            "visibility" => visibility::check(check, evidence),
-            "ambient" => ambient::check(check, evidence),
-            "diffuse" => diffuse::check(check, evidence),
-            "attenuation" => attenuation::check(check, evidence),
-            "naturalness" => naturalness::check(check, evidence),
-            other => unreachable!("the rubric validates check ids, and `{other}` is not one"),
+        .filter(|check| check.id != CheckId::Compile)
+        .map(|check| match check.id {
+            CheckId::Visibility => visibility::check(check, evidence),
+            CheckId::Ambient => ambient::check(check, evidence),
+            CheckId::Diffuse => diffuse::check(check, evidence),
+            CheckId::Attenuation => attenuation::check(check, evidence),
+            CheckId::Naturalness => naturalness::check(check, evidence),
+            CheckId::Compile | CheckId::Grading => {
+                unreachable!("the rubric validates check ids, and `{}` is not run here", check.id)
+            }
         })
         .collect()
 }
 
-/// A check's result from the scenes that passed: points in proportion, a message for the
-/// first failing scene.
-fn from_scenes(
-    check: &Check,
-    outcomes: &[(String, Result<(), String>)],
-    success: &str,
-) -> CheckResult {
-    let total = outcomes.len().max(1) as f64;
-    let passed = outcomes.iter().filter(|(_, outcome)| outcome.is_ok()).count() as f64;
-    let failures: Vec<String> =
-        outcomes.iter().filter_map(|(_, outcome)| outcome.as_ref().err().cloned()).collect();
-    let message = match failures.as_slice() {
-        [] => success.to_owned(),
-        [only] => only.clone(),
-        [first, rest @ ..] => format!("{first} (and {} more scene(s) like it)", rest.len()),
-    };
-    CheckResult {
-        id: check.id.clone(),
-        score: round_points(check.points * passed / total),
-        max_score: check.points,
-        passed: failures.is_empty() && !outcomes.is_empty(),
-        message,
-    }
-}
-
 /// Points are reported to two decimals, so that JSON and CSV show the same numbers.
-pub(crate) fn round_points(points: f64) -> f64 {
+pub fn round_points(points: f64) -> f64 {
     (points * 100.0).round() / 100.0
 }
 
-/// A scene as a student knows it: its name and what it is.
-fn scene_words(scene: &Scene) -> String {
-    if scene.description.is_empty() {
-        format!("scene `{}`", scene.name)
-    } else {
-        format!("scene `{}` ({})", scene.name, scene.description)
-    }
-}
-
-/// Why colours differ, in words: which channel, too bright or too dark.
-fn colour_words(agreement: &Agreement) -> String {
-    let names = ["red", "green", "blue"];
-    let (channel, bias) = agreement
-        .channel_bias
-        .iter()
-        .enumerate()
-        .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
-        .map_or((0, 0.0), |(channel, bias)| (channel, *bias));
-    let direction = if bias > 0.0 { "too bright" } else { "too dark" };
-    let spread = agreement.channel_bias.iter().map(|b| b.abs()).fold(0.0, f64::max)
-        - agreement.channel_bias.iter().map(|b| b.abs()).fold(f64::MAX, f64::min);
-    if spread > 4.0 {
-        format!("mostly {direction} in {} (by {:.0}/255 on average)", names[channel], bias.abs())
-    } else {
-        format!(
-            "{:.1}/255 off on average, {:.0}% of the pixels by more than {BAD_STEP}/255",
-            agreement.mean_step,
-            100.0 * agreement.bad_fraction
-        )
-    }
-}
-
 /// The outcome of a colour comparison in one scene.
-fn colour_outcome(evidence: &SceneEvidence, what: &str) -> Result<(), String> {
+fn colour_outcome(evidence: &SceneEvidence, quantity: Quantity) -> Option<Finding> {
     let agreement = best_agreement(evidence);
+    let scene = evidence.scene.name.clone();
     if agreement.n_pixels == 0 {
-        return Err(format!(
-            "in {}, the model does not cover the pixels the reference covers",
-            scene_words(evidence.scene)
-        ));
-    }
-    if agreement.matches() {
-        Ok(())
+        Some(Finding::NotCovered { scene })
+    } else if agreement.matches() {
+        None
     } else {
-        Err(format!(
-            "in {}, {what} differs from the reference: {}",
-            scene_words(evidence.scene),
-            colour_words(&agreement)
-        ))
+        Some(Finding::Colours { scene, quantity, agreement })
     }
 }

@@ -3,46 +3,39 @@
 //! target hides it); smooth, not faceted; the lit side faces the light; and the student's own
 //! light and material values show the shading clearly (not nearly black, not blown out).
 
-use super::{Evidence, from_scenes, scene_words};
-use crate::grade::CheckResult;
+use super::{CheckOutcome, Evidence, Finding};
 use crate::render::{Bounds, Frame};
 use crate::scene::rubric::Check;
 
 /// A student's step between neighbouring pixels counts as an edge above this many 8-bit steps.
-const EDGE_STEP: u8 = 2;
+pub const EDGE_STEP: u8 = 2;
 /// Faceted: more than this fraction of neighbouring pairs are edges the reference lacks.
 /// Measured on the built-in teapot at 500x500 in `diffuse_ambient_1`: the reference forms and
 /// the per-fragment reference against each other 0.000; flat shading 0.016.
-const MAX_EXTRA_EDGES: f64 = 0.005;
+pub const MAX_EXTRA_EDGES: f64 = 0.005;
 /// The least correlation between the student's brightness and the reference's, in the scene lit
 /// by a point light only. Measured: reference forms 0.99+; light_vector_reversed below 0.
-const MIN_LIGHT_CORRELATION: f64 = 0.5;
+pub const MIN_LIGHT_CORRELATION: f64 = 0.5;
 /// Own values: nearly black is every channel under 0.05; blown out is every channel over 0.98.
-const DARK_LIMIT: u8 = 13;
-const BRIGHT_LIMIT: u8 = 250;
+pub const DARK_LIMIT: u8 = 13;
+pub const BRIGHT_LIMIT: u8 = 250;
 /// The shading is "not clear" when more than this fraction of the model is nearly black or
 /// blown out, or when its brightness spans less than [`MIN_CONTRAST`] (5th to 95th percentile).
 /// The lecture's own example values give 0% dark, under 20% blown out and a span of 0.5 or more.
-const MAX_LOST_FRACTION: f64 = 0.6;
-const MIN_CONTRAST: f64 = 0.1;
+pub const MAX_LOST_FRACTION: f64 = 0.6;
+pub const MIN_CONTRAST: f64 = 0.1;
 
-fn finite(evidence: &Evidence) -> Result<(), String> {
-    for scene in &evidence.scenes {
+fn finite(evidence: &Evidence) -> Option<Finding> {
+    evidence.scenes.iter().find_map(|scene| {
         let frame = scene.student;
-        let bad = frame
+        let pixels = frame
             .coverage
             .iter()
             .zip(&frame.non_finite)
             .filter(|&(&covered, &non_finite)| covered && non_finite)
             .count();
-        if bad > 0 {
-            return Err(format!(
-                "in {}, {bad} pixel(s) are NaN or infinite: some computation divides by zero or normalizes a zero vector",
-                scene_words(scene.scene)
-            ));
-        }
-    }
-    Ok(())
+        (pixels > 0).then(|| Finding::NonFinite { scene: scene.scene.name.clone(), pixels })
+    })
 }
 
 /// The fraction of neighbouring pixel pairs (covered in both images) where the student's image
@@ -81,20 +74,12 @@ pub fn extra_edges(student: &Frame, reference: &Frame) -> f64 {
     extra as f64 / pairs.max(1) as f64
 }
 
-fn smooth(evidence: &Evidence, scene_name: Option<&String>) -> Result<(), String> {
-    let Some(scene) = scene_name.and_then(|name| evidence.scene(name)) else { return Ok(()) };
+fn smooth(evidence: &Evidence, scene_name: Option<&String>) -> Option<Finding> {
+    let scene = scene_name.and_then(|name| evidence.scene(name))?;
     let extra = extra_edges(scene.student, scene.reference)
         .min(extra_edges(scene.student, scene.reference_per_fragment));
-    if extra > MAX_EXTRA_EDGES {
-        Err(format!(
-            "in {}, the shading steps between neighbouring pixels where the reference is smooth ({:.1}% of \
-             them): the teapot looks faceted; let the vertex colours be interpolated smoothly",
-            scene_words(scene.scene),
-            100.0 * extra
-        ))
-    } else {
-        Ok(())
-    }
+    (extra > MAX_EXTRA_EDGES)
+        .then(|| Finding::Faceted { scene: scene.scene.name.clone(), fraction: extra })
 }
 
 fn luminance(frame: &Frame, index: usize) -> f64 {
@@ -128,20 +113,18 @@ fn correlation(a: &Frame, b: &Frame) -> Option<f64> {
     Some(covariance / (variance_a * variance_b).sqrt())
 }
 
-fn lit_side(evidence: &Evidence, scene_name: Option<&String>) -> Result<(), String> {
-    let Some(scene) = scene_name.and_then(|name| evidence.scene(name)) else { return Ok(()) };
+fn lit_side(evidence: &Evidence, scene_name: Option<&String>) -> Option<Finding> {
+    let scene = scene_name.and_then(|name| evidence.scene(name))?;
     match correlation(scene.student, scene.reference) {
-        Some(value) if value < MIN_LIGHT_CORRELATION => Err(format!(
-            "in {}, the bright side of the teapot is not the side that faces the light (brightness \
-             correlates {value:.2} with the reference's): l must point from the surface to the light",
-            scene_words(scene.scene)
-        )),
-        _ => Ok(()),
+        Some(correlation) if correlation < MIN_LIGHT_CORRELATION => {
+            Some(Finding::LitSideAway { scene: scene.scene.name.clone(), correlation })
+        }
+        _ => None,
     }
 }
 
-fn own_values(frame: Option<&Frame>) -> Result<(), String> {
-    let Some(frame) = frame else { return Ok(()) };
+fn own_values(frame: Option<&Frame>) -> Option<Finding> {
+    let frame = frame?;
     let covered: Vec<usize> = frame
         .bounds
         .into_iter()
@@ -149,7 +132,7 @@ fn own_values(frame: Option<&Frame>) -> Result<(), String> {
         .filter(|&i| frame.coverage[i])
         .collect();
     if covered.is_empty() {
-        return Err("with your own light and material values, nothing is drawn".to_owned());
+        return Some(Finding::OwnNothingDrawn);
     }
     let n = covered.len() as f64;
     let pixel = |i: usize| &frame.rgba8[i * 4..i * 4 + 3];
@@ -164,39 +147,24 @@ fn own_values(frame: Option<&Frame>) -> Result<(), String> {
     };
     let contrast = percentile(0.95) - percentile(0.05);
     if dark > MAX_LOST_FRACTION {
-        Err(format!(
-            "with your own light and material values, {:.0}% of the teapot is nearly black: choose brighter \
-             light or material values so the shading shows clearly",
-            100.0 * dark
-        ))
+        Some(Finding::OwnDark { fraction: dark })
     } else if bright > MAX_LOST_FRACTION {
-        Err(format!(
-            "with your own light and material values, {:.0}% of the teapot is blown out to white: lower the \
-             light or material values so the shading shows clearly",
-            100.0 * bright
-        ))
+        Some(Finding::OwnBlownOut { fraction: bright })
     } else if contrast < MIN_CONTRAST {
-        Err(format!(
-            "with your own light and material values, the shading barely varies across the teapot (a \
-             brightness span of {contrast:.2}): move the light or raise the diffuse term so it shows"
-        ))
+        Some(Finding::OwnFlat { contrast })
     } else {
-        Ok(())
+        None
     }
 }
 
-pub fn check(check: &Check, evidence: &Evidence) -> CheckResult {
-    let outcomes = vec![
-        ("finite".to_owned(), finite(evidence)),
-        ("smooth".to_owned(), smooth(evidence, check.scenes.first())),
-        ("lit side".to_owned(), lit_side(evidence, check.scenes.get(1))),
-        ("own values".to_owned(), own_values(evidence.own_values)),
+pub fn check(check: &Check, evidence: &Evidence) -> CheckOutcome {
+    let parts = vec![
+        finite(evidence),
+        smooth(evidence, check.scenes.first()),
+        lit_side(evidence, check.scenes.get(1)),
+        own_values(evidence.own_values),
     ];
-    let success = if evidence.own_values.is_some() {
-        "the shading looks natural: finite, smooth, lit from the light's side, and your own values show it clearly"
-    } else {
-        "the shading looks natural: finite, smooth and lit from the light's side (your program's own \
-         light and material values were not found, so they were not checked)"
-    };
-    from_scenes(check, &outcomes, success)
+    let mut outcome = CheckOutcome::from_parts(check, parts);
+    outcome.own_values_checked = evidence.own_values.is_some();
+    outcome
 }

@@ -2,8 +2,7 @@
 //! coverage only, never colour: the silhouette against the reference's, and the window border
 //! for clipping.
 
-use super::{Evidence, from_scenes, scene_words};
-use crate::grade::CheckResult;
+use super::{CheckOutcome, Evidence, Finding};
 use crate::render::{Bounds, Frame};
 use crate::scene::rubric::Check;
 
@@ -31,37 +30,24 @@ pub fn overlap(a: &Frame, b: &Frame) -> f64 {
     both as f64 / either.max(1) as f64
 }
 
-pub fn check(check: &Check, evidence: &Evidence) -> CheckResult {
-    let outcomes: Vec<_> = evidence
+pub fn check(check: &Check, evidence: &Evidence) -> CheckOutcome {
+    let parts = evidence
         .scenes_of(check)
         .into_iter()
         .map(|scene| {
             let (student, reference) = (scene.student, scene.reference);
             let overlap = overlap(student, reference);
-            let outcome = if student.n_covered() == 0 {
-                Err(format!("in {}, nothing is drawn: the model is outside the window or has no area", scene_words(scene.scene)))
+            let name = scene.scene.name.clone();
+            if student.n_covered() == 0 {
+                Some(Finding::NothingDrawn { scene: name })
             } else if touches_border(student) && !touches_border(reference) {
-                Err(format!(
-                    "in {}, the model reaches the window border, so part of it is cut off; \
-                     the entire model must be shown (check the order uscale * utranslate * aPosition)",
-                    scene_words(scene.scene)
-                ))
+                Some(Finding::Clipped { scene: name })
             } else if overlap < MIN_OVERLAP {
-                Err(format!(
-                    "in {}, the model is not where the reference draws it (the silhouettes overlap {:.0}%): \
-                     check the transform uscale * utranslate * aPosition",
-                    scene_words(scene.scene),
-                    100.0 * overlap
-                ))
+                Some(Finding::Misplaced { scene: name, overlap })
             } else {
-                Ok(())
-            };
-            (scene.scene.name.clone(), outcome)
+                None
+            }
         })
         .collect();
-    from_scenes(
-        check,
-        &outcomes,
-        "the whole model is shown, in the same place and size as the reference's",
-    )
+    CheckOutcome::from_parts(check, parts)
 }

@@ -1,16 +1,23 @@
-//! Grading: one submission in isolation (intake, compile, render every rubric scene, run the
-//! checks, name the mistake), a batch of them in worker processes, and the result model.
+//! Grading one submission: intake, compile, render every rubric scene, run the checks, name
+//! the mistake, into a typed [`Verdict`]. A [`Grader`] is made once per process; its steps
+//! ([`Grader::compile`], [`Grader::render_scenes`], [`Grader::render_scene`],
+//! [`Grader::judge`]) are what the viewer and the bench use, and [`Grader::grade`] does them
+//! in order. Sentences and files are `report`'s; many submissions in worker processes are
+//! `batch`'s.
 //!
-//! Tests: `tests/grade.rs`, and `tests/batch.rs` for the batch.
+//! Tests: `tests/grade.rs`.
 
-pub mod batch;
-pub mod limits;
-pub mod one;
-pub mod result;
+mod grader;
+mod options;
+pub mod scenes;
+mod verdict;
 
-pub use batch::{BatchError, BatchOptions, GradeConfig, Progress, WorkerConfig};
-pub use one::{FlipImages, GradeError, GradeOptions, Grader, PreparedScene, Quality, StageTimes};
-pub use result::{
-    BatchResult, CheckResult, DifferenceMetric, MistakeResult, SceneImages, Status,
-    SubmissionResult,
+pub use grader::{Compiled, GradeError, Graded, Grader, Judged, Rejected, StageTimes};
+pub use options::{FlipImages, GradeOptions, Quality};
+pub use scenes::{PrepareError, PreparedScene};
+pub use verdict::{Note, Verdict};
+
+pub use crate::result::{
+    BatchResult, CheckId, CheckResult, DifferenceMetric, MistakeId, MistakeResult, SceneImages,
+    Status, SubmissionResult,
 };

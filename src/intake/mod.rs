@@ -27,6 +27,7 @@
 //! `lexer`, `conditionals`, `stage` and `shader_file`.
 
 mod assemble;
+mod class;
 mod code;
 mod conditionals;
 mod embedded;
@@ -37,6 +38,7 @@ mod shader_file;
 mod stage;
 mod values;
 
+pub use class::{ClassEntry, ClassError, Refusal, class_entries};
 pub use pair::{PairChoice, PickError, pick_pair};
 
 use std::path::{Path, PathBuf};

@@ -441,6 +441,46 @@ fn uniform_slots(stage: &CompiledStage, uniform: &Uniform) -> Vec<Slot> {
     out
 }
 
+/// A scene value cut to the size the shaders declare (see [`fit_uniforms`]).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Truncation {
+    pub name: String,
+    /// The type as the student declared it (`vec3`).
+    pub glsl_type: String,
+    /// Numbers the declaration takes, and numbers the scene gives.
+    pub declared: usize,
+    pub given: usize,
+}
+
+/// A scene's uniform values as a student's shaders take them: a uniform declared smaller than
+/// the scene's value (`uniform vec3 light_position;` for a vec4) gets the first components, as
+/// GL's `glUniform3fv` would; each cut is listed, in the order the stages declare them. A value
+/// shorter than its declaration is left as it is (the renderer refuses it, naming both).
+pub fn fit_uniforms(
+    program: &Program,
+    uniforms: &BTreeMap<String, Vec<f32>>,
+) -> (BTreeMap<String, Vec<f32>>, Vec<Truncation>) {
+    let mut fitted = uniforms.clone();
+    let mut truncations = Vec::new();
+    for stage in [&program.vertex, &program.fragment] {
+        for uniform in &stage.uniforms {
+            let declared = uniform_slots(stage, uniform).len();
+            if let Some(values) = fitted.get_mut(&uniform.name)
+                && declared < values.len()
+            {
+                truncations.push(Truncation {
+                    name: uniform.name.clone(),
+                    glsl_type: uniform.glsl_type.clone(),
+                    declared,
+                    given: values.len(),
+                });
+                values.truncate(declared);
+            }
+        }
+    }
+    (fitted, truncations)
+}
+
 /// The numbers of a simple GLSL initializer (`1.0`, `vec4(1.0, 0.5, 0.2, 1.0)`, `vec3(0.5)`,
 /// `mat3(1.0)`) as a scene would give them for a value of `expected` numbers; `None` for an
 /// initializer that is not made of literals (it is then zero, and listed as unset).

@@ -8,17 +8,17 @@
 //!
 //! Tests: `tests/report.rs`.
 
-use crate::grade::BatchResult;
+use crate::result::{BatchResult, CheckId};
 
 use super::labels;
 
 /// The check ids in rubric order: the order the grader reports them in, over all submissions
 /// (a compile error may report fewer checks than a graded submission).
-pub fn check_columns(batch: &BatchResult) -> Vec<String> {
-    let mut ids: Vec<String> = Vec::new();
+pub fn check_columns(batch: &BatchResult) -> Vec<CheckId> {
+    let mut ids: Vec<CheckId> = Vec::new();
     for check in batch.submissions.iter().flat_map(|submission| &submission.checks) {
         if !ids.contains(&check.id) {
-            ids.push(check.id.clone());
+            ids.push(check.id);
         }
     }
     ids
@@ -43,7 +43,7 @@ pub fn field(text: &str) -> String {
 pub fn grades_csv(batch: &BatchResult) -> String {
     let columns = check_columns(batch);
     let mut header = vec!["id".to_string(), "status".into(), "score".into(), "max_score".into()];
-    header.extend(columns.iter().cloned());
+    header.extend(columns.iter().map(|id| id.as_str().to_owned()));
     header.push("mistakes".into());
     let mut out = row(&header);
     for submission in &batch.submissions {
@@ -54,7 +54,7 @@ pub fn grades_csv(batch: &BatchResult) -> String {
             labels::points(submission.max_score),
         ];
         for id in &columns {
-            let check = submission.checks.iter().find(|check| &check.id == id);
+            let check = submission.checks.iter().find(|check| check.id == *id);
             cells.push(check.map(|check| labels::points(check.score)).unwrap_or_default());
         }
         let mistakes: Vec<&str> =

@@ -4,7 +4,7 @@
 //!
 //! Tests: `tests/report.rs`.
 
-use crate::grade::{Status, SubmissionResult};
+use crate::result::{Status, SubmissionResult};
 
 use super::labels;
 
@@ -46,7 +46,7 @@ pub fn feedback_text(submission: &SubmissionResult) -> String {
 
     if !submission.checks.is_empty() {
         out.push_str("\nChecks\n");
-        let id_width = submission.checks.iter().map(|check| check.id.chars().count()).max();
+        let id_width = submission.checks.iter().map(|check| check.id.as_str().len()).max();
         let id_width = id_width.unwrap_or(0);
         for check in &submission.checks {
             let verdict = if check.passed { "PASS" } else { "FAIL" };
@@ -55,7 +55,7 @@ pub fn feedback_text(submission: &SubmissionResult) -> String {
             out.push_str(&format!(
                 "  {verdict}  {:id_width$}  {earned:>7}  {}\n",
                 check.id,
-                labels::check_title(&check.id),
+                labels::check_title(check.id),
             ));
             out.push_str(&labels::wrap(&check.message, WIDTH, "        "));
             for mistake in labels::mistakes_for_check(submission, check) {

@@ -10,7 +10,7 @@ use std::fs;
 use std::io::{self, Write};
 use std::path::{Component, Path, PathBuf};
 
-use crate::grade::BatchResult;
+use crate::result::BatchResult;
 
 use super::{csv, feedback, gradescope, html, json};
 

@@ -13,7 +13,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::grade::{Status, SubmissionResult};
+use crate::result::{Status, SubmissionResult};
 
 use super::labels;
 
@@ -55,7 +55,7 @@ pub fn results(submission: &SubmissionResult) -> GradescopeResults {
                     .push_str(&format!("\n\nLikely mistake ({}): {}", mistake.id, mistake.message));
             }
             GradescopeTest {
-                name: format!("{}: {}", check.id, labels::check_title(&check.id)),
+                name: format!("{}: {}", check.id, labels::check_title(check.id)),
                 score: check.score,
                 max_score: check.max_score,
                 status: if check.passed { "passed" } else { "failed" }.to_string(),

@@ -14,8 +14,8 @@
 use std::fmt::Write as _;
 
 use crate::diag::Severity;
-use crate::grade::{
-    BatchResult, CheckResult, DifferenceMetric, SceneImages, Status, SubmissionResult,
+use crate::result::{
+    BatchResult, CheckId, CheckResult, DifferenceMetric, SceneImages, Status, SubmissionResult,
 };
 
 use super::{csv, labels};
@@ -100,14 +100,14 @@ pub fn report_html(batch: &BatchResult) -> String {
             .submissions
             .iter()
             .flat_map(|submission| &submission.checks)
-            .find(|check| &check.id == id)
+            .find(|check| check.id == *id)
             .map(|check| check.max_score)
             .unwrap_or(0.0);
         let _ = write!(
             page,
             "<th class=\"check-head\" title=\"{}\">{}<small>{} pt</small></th>",
-            escape_html(labels::check_title(id)),
-            escape_html(id),
+            escape_html(labels::check_title(*id)),
+            escape_html(id.as_str()),
             labels::points(max),
         );
     }
@@ -189,7 +189,7 @@ fn header(page: &mut String, batch: &BatchResult) {
     );
 }
 
-fn row(page: &mut String, submission: &SubmissionResult, columns: &[String]) {
+fn row(page: &mut String, submission: &SubmissionResult, columns: &[CheckId]) {
     let status = labels::status_id(submission.status);
     let _ = write!(page, "<tr class=\"student status-{status}\">");
 
@@ -250,7 +250,7 @@ fn row(page: &mut String, submission: &SubmissionResult, columns: &[String]) {
     );
 
     for id in columns {
-        match submission.checks.iter().find(|check| &check.id == id) {
+        match submission.checks.iter().find(|check| check.id == *id) {
             Some(check) => check_cell(page, submission, check),
             None => page.push_str("<td class=\"check none\" title=\"not run\">&#8212;</td>"),
         }
@@ -264,7 +264,7 @@ fn row(page: &mut String, submission: &SubmissionResult, columns: &[String]) {
         let _ = write!(
             page,
             "<details><summary><code>{}</code></summary><p>{}</p></details>",
-            escape_html(&mistake.id),
+            escape_html(mistake.id.as_str()),
             escape_html(&mistake.message),
         );
     }
@@ -364,7 +364,7 @@ fn scene_figure(page: &mut String, id: &str, scene: &SceneImages) {
     );
 }
 
-fn footer_row(page: &mut String, batch: &BatchResult, columns: &[String]) {
+fn footer_row(page: &mut String, batch: &BatchResult, columns: &[CheckId]) {
     if batch.submissions.is_empty() {
         return;
     }
@@ -373,7 +373,7 @@ fn footer_row(page: &mut String, batch: &BatchResult, columns: &[String]) {
         let run = batch
             .submissions
             .iter()
-            .filter_map(|submission| submission.checks.iter().find(|check| &check.id == id));
+            .filter_map(|submission| submission.checks.iter().find(|check| check.id == *id));
         let (passed, total) = run
             .fold((0, 0), |(passed, total), check| (passed + usize::from(check.passed), total + 1));
         let _ = write!(page, "<td class=\"tally\">{passed} / {total}</td>");

@@ -5,8 +5,10 @@
 //! Tests: `tests/report.rs` (through the reports that use these).
 
 use crate::diag::Severity;
-use crate::grade::result::DiagnosticResult;
-use crate::grade::{CheckResult, DifferenceMetric, MistakeResult, Status, SubmissionResult};
+use crate::result::{
+    CheckId, CheckResult, DiagnosticResult, DifferenceMetric, MistakeResult, Status,
+    SubmissionResult,
+};
 
 /// A difference metric as a caption names it.
 pub fn metric_name(metric: DifferenceMetric) -> &'static str {
@@ -28,16 +30,16 @@ pub fn metric_title(metric: DifferenceMetric) -> &'static str {
     }
 }
 
-/// A short title for a check id of DESIGN.md's table; an unknown id is its own title.
-pub fn check_title(id: &str) -> &str {
+/// A short title for a check of DESIGN.md's table.
+pub fn check_title(id: CheckId) -> &'static str {
     match id {
-        "compile" => "shaders found, compile and link",
-        "visibility" => "whole model in view, placed as the reference",
-        "ambient" => "ambient term k_a L_a, per channel",
-        "diffuse" => "diffuse term k_d L_d max(l.n, 0)",
-        "attenuation" => "attenuation 1/(a + b d + c d^2), diffuse only",
-        "naturalness" => "natural: finite, smooth, well lit",
-        other => other,
+        CheckId::Compile => "shaders found, compile and link",
+        CheckId::Visibility => "whole model in view, placed as the reference",
+        CheckId::Ambient => "ambient term k_a L_a, per channel",
+        CheckId::Diffuse => "diffuse term k_d L_d max(l.n, 0)",
+        CheckId::Attenuation => "attenuation 1/(a + b d + c d^2), diffuse only",
+        CheckId::Naturalness => "natural: finite, smooth, well lit",
+        CheckId::Grading => "grading",
     }
 }
 
@@ -99,24 +101,6 @@ pub fn points(value: f64) -> String {
     if text == "-0" { "0".to_string() } else { text.to_string() }
 }
 
-/// The check a catalogue mistake explains, when it is one check's mistake.
-pub fn related_check(mistake_id: &str) -> Option<&'static str> {
-    match mistake_id {
-        "no_diffuse_clamp"
-        | "normal_not_normalized"
-        | "wrong_normal_matrix"
-        | "light_vector_reversed"
-        | "missing_diffuse" => Some("diffuse"),
-        "attenuation_on_ambient" | "attenuation_missing" | "attenuation_wrong_formula" => {
-            Some("attenuation")
-        }
-        "missing_ambient" => Some("ambient"),
-        "transform_order" => Some("visibility"),
-        "nan_output" | "flat_shading" => Some("naturalness"),
-        _ => None,
-    }
-}
-
 /// The mistakes to show under `check`: none when it passed; else the mistakes that belong to
 /// it, and the mistakes that belong to no failed check (so every mistake is shown somewhere).
 pub fn mistakes_for_check<'a>(
@@ -126,13 +110,14 @@ pub fn mistakes_for_check<'a>(
     if check.passed {
         return Vec::new();
     }
-    let failed = |id: &str| submission.checks.iter().any(|other| !other.passed && other.id == id);
+    let failed =
+        |id: CheckId| submission.checks.iter().any(|other| !other.passed && other.id == id);
     submission
         .mistakes
         .iter()
-        .filter(|mistake| match related_check(&mistake.id) {
-            Some(id) if failed(id) => id == check.id,
-            _ => true,
+        .filter(|mistake| {
+            let own = mistake.id.check();
+            !failed(own) || own == check.id
         })
         .collect()
 }

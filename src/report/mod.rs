@@ -8,5 +8,8 @@ pub mod feedback;
 pub mod files;
 pub mod gradescope;
 pub mod html;
+pub mod images;
 pub mod json;
 pub mod labels;
+pub mod summary;
+pub mod words;

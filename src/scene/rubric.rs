@@ -9,6 +9,7 @@ use std::path::Path;
 use serde::Deserialize;
 
 use super::{Scene, SceneError, SceneToml, toml_error, validate};
+use crate::result::CheckId;
 use crate::source::SourceFile;
 
 /// The default rubric's text, as shipped in `rubric/hw22.toml`.
@@ -26,22 +27,27 @@ pub struct Rubric {
 
 /// A check of the rubric: which scenes it looks at and what it is worth. What a check does is
 /// code (`src/checks/`, one file per id); what it is worth and where it looks is data.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Check {
-    /// One of [`CHECK_IDS`].
-    pub id: String,
-    #[serde(default)]
+    /// One of [`CheckId::RUBRIC`].
+    pub id: CheckId,
     pub title: String,
     pub points: f64,
     /// Names of the rubric's scenes this check looks at.
-    #[serde(default)]
     pub scenes: Vec<String>,
 }
 
-/// The checks shadegrade knows how to run.
-pub const CHECK_IDS: &[&str] =
-    &["compile", "visibility", "ambient", "diffuse", "attenuation", "naturalness"];
+/// A `[[check]]` table as written, before its id is known to be one shadegrade runs.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CheckToml {
+    id: String,
+    #[serde(default)]
+    title: String,
+    points: f64,
+    #[serde(default)]
+    scenes: Vec<String>,
+}
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -52,7 +58,7 @@ struct RubricToml {
     #[serde(rename = "scene", default)]
     scenes: Vec<SceneToml>,
     #[serde(rename = "check", default)]
-    checks: Vec<toml::Spanned<Check>>,
+    checks: Vec<toml::Spanned<CheckToml>>,
 }
 
 impl Rubric {
@@ -115,14 +121,17 @@ fn parse_file(file: &SourceFile) -> Result<Rubric, SceneError> {
                 message,
             }
         };
-        let check = spanned.get_ref().clone();
-        if !CHECK_IDS.contains(&check.id.as_str()) {
+        let written = spanned.get_ref().clone();
+        let Some(id) = CheckId::from_name(&written.id) else {
+            let names: Vec<&str> = CheckId::RUBRIC.iter().map(|id| id.as_str()).collect();
             return Err(invalid(format!(
                 "unknown check `{}`; the checks are: {}",
-                check.id,
-                CHECK_IDS.join(", ")
+                written.id,
+                names.join(", ")
             )));
-        }
+        };
+        let check =
+            Check { id, title: written.title, points: written.points, scenes: written.scenes };
         if !(check.points.is_finite() && check.points >= 0.0) {
             return Err(invalid(format!(
                 "check `{}`: points must be a number of 0 or more",

@@ -43,14 +43,14 @@ pub fn show(ui: &mut Ui, result: Option<&SubmissionResult>) {
         for check in &result.checks {
             let (mark, colour) = if check.passed { ("pass", PASSED) } else { ("fail", FAILED) };
             ui.label(RichText::new(mark).color(colour).strong());
-            ui.label(RichText::new(&check.id).monospace());
+            ui.label(RichText::new(check.id.as_str()).monospace());
             ui.label(format!("{} / {}", points(check.score), points(check.max_score)));
             ui.end_row();
         }
     });
     for check in result.checks.iter().filter(|check| !check.passed) {
         ui.horizontal_wrapped(|ui| {
-            ui.label(RichText::new(&check.id).monospace().color(FAILED));
+            ui.label(RichText::new(check.id.as_str()).monospace().color(FAILED));
             ui.label(&check.message);
         });
     }
@@ -58,7 +58,7 @@ pub fn show(ui: &mut Ui, result: Option<&SubmissionResult>) {
         ui.separator();
         ui.label(RichText::new("Likely mistake").strong());
         for mistake in &result.mistakes {
-            ui.label(RichText::new(&mistake.id).monospace().color(WARNING).strong());
+            ui.label(RichText::new(mistake.id.as_str()).monospace().color(WARNING).strong());
             ui.label(&mistake.message);
         }
     }

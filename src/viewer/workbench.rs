@@ -1,15 +1,16 @@
-//! The viewer's GPU side, without a window: a [`Workbench`] owns its own
-//! [`Grader`] and grades a submission with it, then keeps the student's
-//! compiled program so that a scene can be re-rendered live with the sliders' values, beside
-//! the reference and the FLIP difference, and the CPU reference for the probe.
+//! The viewer's GPU side, without a window: a [`Workbench`] owns its own [`Grader`] and
+//! grades a submission with it ([`batch::grade_one`], as `check` and every worker do), then
+//! keeps the student's compiled program so that a scene can be re-rendered live with the
+//! sliders' values ([`Grader::render_scene`], at the grader's quality preset), beside the
+//! reference (compiled once, by the grader) and the FLIP difference, and the CPU reference for
+//! the probe. Each submission is read and compiled once per grade.
 //!
 //! [`Worker`] runs a workbench on a thread of its own so that the window never waits for the
 //! GPU: the app sends [`Command`]s and gets [`Reply`]s; commands that pile up while the GPU is
 //! busy are coalesced (only the newest grade and the newest render are done).
 //!
-//! Nothing here grades: grading is [`Grader::grade`], images are
-//! [`Renderer::render`](crate::render::Renderer::render), FLIP is [`compare::flip_map`], the CPU
-//! reference is [`phong::render_reference`].
+//! Nothing here grades: grading is [`Grader::grade`], images are [`Grader::render_scene`],
+//! FLIP is [`compare::flip_map`], the CPU reference is [`phong::render_reference`].
 //!
 //! Tests: `tests/viewer.rs` (on a wgpu adapter; lavapipe does).
 
@@ -19,17 +20,20 @@ use std::sync::mpsc::{self, Receiver, Sender, TryRecvError};
 use std::thread::JoinHandle;
 
 use super::state::{SceneFrames, SliderValues};
-use crate::grade::{GradeError, GradeOptions, Grader, PreparedScene, SubmissionResult};
+use crate::grade::{Compiled, GradeError, GradeOptions, Grader, PreparedScene, Quality};
 use crate::phong::{self, Interpolation, Lighting, Transform};
-use crate::render::{Frame, Pipeline, PipelineOptions, RenderError, RenderInput};
+use crate::render::Frame;
+use crate::report::images::ImageWriter;
+use crate::result::SubmissionResult;
 use crate::scene::rubric::Rubric;
-use crate::{compare, glsl, intake, reference};
+use crate::{batch, compare};
 
 /// What the viewer shows of one rubric scene before anything is rendered.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SceneInfo {
     pub name: String,
     pub description: String,
+    /// The resolution it is rendered at (the scene's, under the grader's quality preset).
     pub resolution: [u32; 2],
     /// The scene's uniforms with `fit` applied, as the renderer takes them.
     pub uniforms: BTreeMap<String, Vec<f32>>,
@@ -45,30 +49,28 @@ pub struct Graded {
     pub files: Vec<PathBuf>,
 }
 
-/// The student's program as the workbench renders it.
-struct StudentProgram {
-    /// The pipeline, or why there is none (no shaders, a compile error).
-    pipeline: Result<Pipeline, String>,
-}
-
-/// A grader and the pipelines to re-render scenes with.
+/// A grader and the student's program to re-render scenes with.
 pub struct Workbench {
     grader: Grader,
-    reference: Pipeline,
-    student: Option<StudentProgram>,
+    images: ImageWriter,
+    /// The last graded student's program, or why there is none (no shaders, a compile error).
+    student: Option<Result<Compiled, String>>,
 }
 
 impl Workbench {
-    /// Makes the device and the reference's images (as [`Grader::new`]) and the reference's
-    /// pipeline.
+    /// Makes the device, compiles the reference and renders its images (as [`Grader::new`]),
+    /// with the float image the probe shows.
     pub fn new(rubric: Rubric) -> Result<Workbench, GradeError> {
-        let grader = Grader::new(GradeOptions::new(rubric))?;
-        let submission = reference::submission();
-        let pair = intake::pick_pair(&submission, None, None)
-            .expect("the reference has one vertex and one fragment shader");
-        let program = glsl::compile_program(&submission, pair.vertex, pair.fragment);
-        let reference = grader.renderer().pipeline(&program, &PipelineOptions::default())?;
-        Ok(Workbench { grader, reference, student: None })
+        Workbench::with_quality(rubric, Quality::Standard)
+    }
+
+    /// [`Workbench::new`] at another quality preset.
+    pub fn with_quality(rubric: Rubric, quality: Quality) -> Result<Workbench, GradeError> {
+        let mut options = GradeOptions::new(rubric);
+        options.quality = quality;
+        options.float_image = true;
+        let grader = Grader::new(options)?;
+        Ok(Workbench { grader, images: ImageWriter::new(), student: None })
     }
 
     /// The adapter that renders.
@@ -84,39 +86,28 @@ impl Workbench {
             .map(|prepared| SceneInfo {
                 name: prepared.scene.name.clone(),
                 description: prepared.scene.description.clone(),
-                resolution: prepared.scene.resolution,
+                resolution: self.grader.resolution(prepared),
                 uniforms: prepared.uniforms.clone(),
             })
             .collect()
     }
 
-    /// Grades a submission and compiles its program for [`Workbench::render`].
+    /// Grades a submission and keeps its program for [`Workbench::render`].
     pub fn grade(&mut self, id: &str, path: &Path) -> Graded {
-        let result = self.grader.grade(id, path);
+        let (result, graded) = batch::grade_one(&mut self.grader, &mut self.images, id, path, None);
         let mut files = vec![path.to_owned()];
-        let pipeline = match intake::load(path) {
-            Err(error) => Err(error.to_string()),
-            Ok(submission) => {
-                files.extend(submission.files.iter().map(|file| file.path.clone()));
-                let options = &self.grader.options;
-                match intake::pick_pair(
-                    &submission,
-                    options.vertex_name.as_deref(),
-                    options.fragment_name.as_deref(),
-                ) {
-                    Err(error) => Err(error.to_string()),
-                    Ok(pair) => {
-                        let program =
-                            glsl::compile_program(&submission, pair.vertex, pair.fragment);
-                        self.grader
-                            .renderer()
-                            .pipeline(&program, &PipelineOptions::default())
-                            .map_err(|error| error.to_string())
-                    }
-                }
-            }
+        let submission = graded.compiled.as_ref().map(|compiled| &compiled.submission);
+        if let Some(submission) = submission.or(graded.submission.as_ref()) {
+            files.extend(submission.files.iter().map(|file| file.path.clone()));
+        }
+        // Why nothing can be drawn is what the first failing check says.
+        let why = || {
+            result.checks.iter().find(|check| !check.passed).map_or_else(
+                || "the program cannot be drawn".to_owned(),
+                |check| check.message.clone(),
+            )
         };
-        self.student = Some(StudentProgram { pipeline });
+        self.student = Some(graded.compiled.ok_or_else(why));
         Graded { id: id.to_owned(), path: path.to_owned(), result, files }
     }
 
@@ -124,16 +115,18 @@ impl Workbench {
     /// student's program (if it renders), their FLIP difference, and the CPU reference.
     pub fn render(&self, scene: usize, sliders: &SliderValues) -> Option<SceneFrames> {
         let prepared = self.grader.scenes().get(scene)?;
-        let uniforms = sliders.apply(&prepared.uniforms);
-        let reference = match self.draw(&self.reference, prepared, &uniforms) {
-            Ok(frame) => frame,
+        let prepared =
+            PreparedScene { uniforms: sliders.apply(&prepared.uniforms), ..prepared.clone() };
+        let resolution = self.grader.resolution(&prepared);
+        let reference = match self.grader.render_scene(self.grader.reference(), &prepared) {
+            Ok((frame, _)) => frame,
             // The reference renders every rubric scene (Grader::new checked); only a slider
             // value can break it, and then nothing of this scene can be shown.
             Err(error) => {
                 return Some(SceneFrames {
                     scene,
                     sliders: *sliders,
-                    reference: blank(prepared),
+                    reference: blank(&prepared, resolution),
                     student: Err(format!("the reference does not render: {error}")),
                     flip: Vec::new(),
                     heat_map: Vec::new(),
@@ -144,10 +137,12 @@ impl Workbench {
         };
         let student = match &self.student {
             None => Err("no submission is graded yet".to_owned()),
-            Some(StudentProgram { pipeline: Err(error) }) => Err(error.clone()),
-            Some(StudentProgram { pipeline: Ok(pipeline) }) => {
-                self.draw(pipeline, prepared, &uniforms).map_err(|error| error.to_string())
-            }
+            Some(Err(error)) => Err(error.clone()),
+            Some(Ok(compiled)) => self
+                .grader
+                .render_scene(compiled, &prepared)
+                .map(|(frame, _)| frame)
+                .map_err(|error| error.to_string()),
         };
         let (flip, heat_map, flip_mean) = match &student {
             Ok(frame) => {
@@ -163,7 +158,7 @@ impl Workbench {
         Some(SceneFrames {
             scene,
             sliders: *sliders,
-            cpu_reference: cpu_reference(prepared, &uniforms),
+            cpu_reference: cpu_reference(&prepared, resolution),
             reference,
             student,
             flip,
@@ -171,40 +166,11 @@ impl Workbench {
             flip_mean,
         })
     }
-
-    /// Draws one scene, giving a uniform the program declares smaller than the scene's value
-    /// (`uniform vec3 light_position;`) the first components, as the grader does.
-    fn draw(
-        &self,
-        pipeline: &Pipeline,
-        prepared: &PreparedScene,
-        uniforms: &BTreeMap<String, Vec<f32>>,
-    ) -> Result<Frame, RenderError> {
-        let mut uniforms = uniforms.clone();
-        loop {
-            let input = RenderInput {
-                mesh: (&prepared.mesh).into(),
-                uniforms: &uniforms,
-                resolution: prepared.scene.resolution,
-                background: prepared.scene.background.map(|value| value as f32),
-            };
-            match self.grader.renderer().render(pipeline, &input) {
-                Err(RenderError::UniformLength { name, expected, given, .. })
-                    if expected < given && uniforms.contains_key(&name) =>
-                {
-                    if let Some(values) = uniforms.get_mut(&name) {
-                        values.truncate(expected);
-                    }
-                }
-                result => return result,
-            }
-        }
-    }
 }
 
 /// A frame of the scene's clear colour, for a scene that cannot be drawn.
-fn blank(prepared: &PreparedScene) -> Frame {
-    let [width, height] = prepared.scene.resolution;
+fn blank(prepared: &PreparedScene, resolution: [u32; 2]) -> Frame {
+    let [width, height] = resolution;
     let n_pixels = width as usize * height as usize;
     let background = prepared.scene.background.map(|value| value as f32);
     let rgba8 = background.map(|value| (value.clamp(0.0, 1.0) * 255.0).round() as u8);
@@ -232,12 +198,13 @@ pub fn legend_colours(n: u32) -> Vec<[u8; 3]> {
         .collect()
 }
 
-/// The CPU reference of a scene with these uniforms (per vertex, as the lecture's program).
+/// The CPU reference of a scene (per vertex, as the lecture's program).
 fn cpu_reference(
     prepared: &PreparedScene,
-    uniforms: &BTreeMap<String, Vec<f32>>,
+    resolution: [u32; 2],
 ) -> Result<phong::ReferenceImage, String> {
-    let uniforms: BTreeMap<String, Vec<f64>> = uniforms
+    let uniforms: BTreeMap<String, Vec<f64>> = prepared
+        .uniforms
         .iter()
         .map(|(name, values)| {
             (name.clone(), values.iter().map(|&value| f64::from(value)).collect())
@@ -249,7 +216,7 @@ fn cpu_reference(
         &prepared.mesh.triangles,
         &Lighting::from_uniforms(&uniforms),
         &Transform::from_uniforms(&uniforms),
-        prepared.scene.resolution,
+        resolution,
         prepared.scene.background,
         Interpolation::PerVertex,
     )

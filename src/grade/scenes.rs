@@ -1,0 +1,87 @@
+//! Scenes ready to render: the one place that turns a [`Scene`] into what the renderer takes
+//! (its mesh loaded, `fit` applied, its values checked to be defined for HW#22's model, and
+//! its numbers in f32), for grading, `shadegrade render` and the viewer alike; and the scene
+//! of the student's own light and material values.
+//!
+//! Tests: `tests/grade.rs` and `tests/scene.rs`.
+
+use std::collections::BTreeMap;
+
+use crate::intake::Submission;
+use crate::model::Mesh;
+use crate::phong::UndefinedScene;
+use crate::scene::{self, Scene};
+
+/// One scene, ready to render: its mesh and its uniform values.
+#[derive(Debug, Clone)]
+pub struct PreparedScene {
+    pub scene: Scene,
+    pub mesh: Mesh,
+    /// The scene's uniforms with `fit` applied, as the renderer takes them.
+    pub uniforms: BTreeMap<String, Vec<f32>>,
+}
+
+/// Why a scene cannot be rendered.
+#[derive(Debug, thiserror::Error)]
+pub enum PrepareError {
+    /// The scene's model cannot be read.
+    #[error(transparent)]
+    Model(#[from] crate::model::ModelError),
+    /// The scene is undefined for the reference (a zero attenuation denominator, ...).
+    #[error("scene {scene}: {error}")]
+    Undefined { scene: String, error: UndefinedScene },
+}
+
+/// Prepares `scene`, drawing `mesh` instead of the scene's own model when given.
+pub fn prepare(scene: &Scene, mesh: Option<Mesh>) -> Result<PreparedScene, PrepareError> {
+    let mesh = match mesh {
+        Some(mesh) => mesh,
+        None => scene.load_model()?,
+    };
+    scene
+        .check_defined(&mesh)
+        .map_err(|error| PrepareError::Undefined { scene: scene.name.clone(), error })?;
+    let uniforms = to_f32(scene.uniforms_for(&mesh));
+    Ok(PreparedScene { scene: scene.clone(), mesh, uniforms })
+}
+
+/// The uniforms that hold the lecture's lighting: a program that sets none of them has no own
+/// scene.
+pub const LIGHTING_UNIFORMS: [&str; 6] = [
+    "light_position",
+    "light_ambient",
+    "light_diffuse",
+    "light_att",
+    "material_ambient",
+    "material_diffuse",
+];
+
+/// The scene of the student's own values (the program's `glUniform*` calls), on the built-in
+/// teapot, with `template`'s resolution and background, fitted unless the program sets
+/// `uscale` or `utranslate` itself. `None` when the program sets no lighting value. It is not
+/// checked for defined-ness: the student's own values may be anything, and what they show is
+/// what naturalness judges.
+pub fn own_values(submission: &Submission, template: &Scene) -> Option<PreparedScene> {
+    if !submission.values.iter().any(|value| LIGHTING_UNIFORMS.contains(&value.name.as_str())) {
+        return None;
+    }
+    let mut scene = template.clone();
+    scene.name = "own_values".to_owned();
+    scene.description = "your program's own light and material values".to_owned();
+    scene.uniforms =
+        submission.values.iter().map(|value| (value.name.clone(), value.values.clone())).collect();
+    let has_transform = scene.uniforms.contains_key(scene::SCALE_UNIFORM)
+        || scene.uniforms.contains_key(scene::TRANSLATE_UNIFORM);
+    scene.fit = if has_transform { None } else { Some(scene::DEFAULT_FIT) };
+    let mesh = crate::model::builtin_teapot();
+    let uniforms = to_f32(scene.uniforms_for(&mesh));
+    Some(PreparedScene { scene, mesh, uniforms })
+}
+
+/// Values as the renderer takes them.
+pub fn to_f32(values: BTreeMap<String, Vec<f64>>) -> BTreeMap<String, Vec<f32>> {
+    values
+        .into_iter()
+        .map(|(name, values)| (name, values.into_iter().map(|value| value as f32).collect()))
+        .collect()
+}

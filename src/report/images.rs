@@ -1,0 +1,146 @@
+//! The images of a graded submission, as files: each scene's student, reference and
+//! difference PNG (FLIP or plain difference, as the quality preset says), the student's own
+//! values' image, and the float image as a Portable Float Map for `render --float-out`.
+//!
+//! Tests: `tests/report.rs` and `tests/grade.rs`.
+
+use std::path::Path;
+
+use crate::grade::{FlipImages, Graded, Grader};
+use crate::render::{Bounds, Frame};
+use crate::result::{DifferenceMetric, SceneImages};
+
+use super::files::write_atomic;
+
+/// Writes images for the submissions one process grades, encoding the reference's images once
+/// (every student's folder gets the same bytes).
+#[derive(Debug, Default)]
+pub struct ImageWriter {
+    reference_pngs: Vec<Vec<u8>>,
+}
+
+impl ImageWriter {
+    pub fn new() -> ImageWriter {
+        ImageWriter::default()
+    }
+
+    /// Writes each scene's student, reference and difference images, and the own values'
+    /// image, into `out` (created when missing). Returns the images written and a note for
+    /// each that could not be.
+    pub fn write(
+        &mut self,
+        out: &Path,
+        grader: &Grader,
+        graded: &Graded,
+    ) -> (Vec<SceneImages>, Vec<String>) {
+        let mut images = Vec::new();
+        let mut notes = Vec::new();
+        if let Err(error) = std::fs::create_dir_all(out) {
+            notes
+                .push(format!("images were not written: cannot create {}: {error}", out.display()));
+            return (images, notes);
+        }
+        let reference_frames = grader.reference_frames();
+        if self.reference_pngs.len() != reference_frames.len() {
+            self.reference_pngs = reference_frames
+                .iter()
+                .map(|frame| png(&frame.rgba8, frame.width, frame.height))
+                .collect();
+        }
+        let save = |name: &str, bytes: &[u8]| -> Result<(), String> {
+            let path = out.join(name);
+            write_atomic(&path, bytes)
+                .map_err(|error| format!("cannot write {}: {error}", path.display()))
+        };
+        let flip_images = grader.options().quality.flip_images();
+        for (index, (prepared, student)) in grader.scenes().iter().zip(&graded.frames).enumerate() {
+            let reference = &reference_frames[index];
+            let name = &prepared.scene.name;
+            let flip = match flip_images {
+                FlipImages::None => false,
+                FlipImages::Mismatched => !graded.scenes_match.get(index).copied().unwrap_or(false),
+                FlipImages::All => true,
+            };
+            let (heat_map, difference_mean) = if flip {
+                crate::compare::flip_heat_map_within(
+                    &reference.rgba8,
+                    &student.rgba8,
+                    student.width,
+                    student.height,
+                    Bounds::union(reference.bounds, student.bounds),
+                )
+            } else {
+                crate::compare::difference_heat_map(&reference.rgba8, &student.rgba8)
+            };
+            let (student_png, difference_png) = (
+                png(&student.rgba8, student.width, student.height),
+                png(&heat_map, student.width, student.height),
+            );
+            let files = [
+                (format!("{name}-student.png"), student_png.as_slice()),
+                (format!("{name}-reference.png"), self.reference_pngs[index].as_slice()),
+                (format!("{name}-difference.png"), difference_png.as_slice()),
+            ];
+            let mut written = true;
+            for (file, bytes) in &files {
+                if let Err(message) = save(file, bytes) {
+                    notes.push(message);
+                    written = false;
+                }
+            }
+            if written {
+                images.push(SceneImages {
+                    scene: name.clone(),
+                    student: files[0].0.clone(),
+                    reference: files[1].0.clone(),
+                    difference: files[2].0.clone(),
+                    difference_metric: if flip {
+                        DifferenceMetric::Flip
+                    } else {
+                        DifferenceMetric::Absolute
+                    },
+                    difference_mean,
+                });
+            }
+        }
+        if let Some(frame) = &graded.own_values
+            && let Err(message) =
+                save("own_values-student.png", &png(&frame.rgba8, frame.width, frame.height))
+        {
+            notes.push(message);
+        }
+        (images, notes)
+    }
+}
+
+/// An image as the PNG a person opens: RGB, since a GL window without blending never shows
+/// alpha, with the fastest compression (a tenth of the default's time, files about a third
+/// larger).
+pub fn png(rgba: &[u8], width: u32, height: u32) -> Vec<u8> {
+    use image::ImageEncoder;
+    let rgb: Vec<u8> =
+        rgba.chunks_exact(4).flat_map(|pixel| [pixel[0], pixel[1], pixel[2]]).collect();
+    let mut bytes = Vec::new();
+    image::codecs::png::PngEncoder::new_with_quality(
+        &mut bytes,
+        image::codecs::png::CompressionType::Fast,
+        image::codecs::png::FilterType::Adaptive,
+    )
+    .write_image(&rgb, width, height, image::ExtendedColorType::Rgb8)
+    .expect("an image of its own size encodes into memory");
+    bytes
+}
+
+/// The float image as a Portable Float Map (RGB, little-endian, rows bottom to top as the
+/// format says), which keeps NaN and Inf and opens in most HDR tools.
+pub fn pfm(frame: &Frame) -> Vec<u8> {
+    let mut bytes = format!("PF\n{} {}\n-1.0\n", frame.width, frame.height).into_bytes();
+    for row in (0..frame.height).rev() {
+        for column in 0..frame.width {
+            for channel in &frame.color_at(column, row)[..3] {
+                bytes.extend_from_slice(&channel.to_le_bytes());
+            }
+        }
+    }
+    bytes
+}

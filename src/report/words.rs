@@ -1,0 +1,423 @@
+//! Every sentence a verdict is told in: a check's message from its [`CheckOutcome`], a
+//! mistake's explanation, a note about how the program was run, and the whole
+//! [`SubmissionResult`] of DESIGN.md's JSON made from a [`Verdict`]. Grading decides from types;
+//! this is the one place that turns them into words, so rewording a message here changes no
+//! verdict (a test holds it so).
+//!
+//! Tests: `tests/report.rs` and `tests/grade.rs`.
+
+use std::path::Path;
+
+use crate::checks::{BAD_STEP, CheckOutcome, Finding, NotGraded, NotGradedStage, Quantity, Remark};
+use crate::diag::Severity;
+use crate::grade::{Note, Verdict};
+use crate::result::{
+    CheckId, CheckResult, DiagnosticResult, MistakeId, MistakeResult, SceneImages, Status,
+    SubmissionResult,
+};
+use crate::scene::rubric::Rubric;
+
+/// The result model of one submission: `verdict` in words, with its id, path, images and the
+/// time it took.
+pub fn submission_result(
+    id: &str,
+    path: &Path,
+    verdict: &Verdict,
+    rubric: &Rubric,
+    images: Vec<SceneImages>,
+    image_notes: Vec<String>,
+    seconds: f64,
+) -> SubmissionResult {
+    let mut diagnostics = verdict.diagnostics.clone();
+    diagnostics.extend(verdict.notes.iter().map(|note| note_result(note_message(note))));
+    diagnostics.extend(image_notes.into_iter().map(note_result));
+    SubmissionResult {
+        id: id.to_owned(),
+        path: path.to_owned(),
+        status: verdict.status,
+        score: verdict.score(),
+        max_score: rubric.max_score(),
+        checks: verdict.checks.iter().map(|check| check_result(check, rubric)).collect(),
+        mistakes: verdict
+            .mistakes
+            .iter()
+            .map(|&id| MistakeResult { id, message: mistake_message(id).to_owned() })
+            .collect(),
+        diagnostics,
+        images,
+        pair: verdict.pair.clone(),
+        seconds,
+    }
+}
+
+/// The result of a submission a batch could not grade to the end (a timeout, a crash): every
+/// rubric check at 0, the first saying why.
+pub fn unfinished_result(
+    id: &str,
+    path: &Path,
+    status: Status,
+    why: NotGraded,
+    rubric: &Rubric,
+    seconds: f64,
+) -> SubmissionResult {
+    let checks = CheckOutcome::not_graded(&rubric.checks, why, NotGradedStage::Unfinished);
+    let verdict = Verdict {
+        status,
+        checks,
+        mistakes: Vec::new(),
+        diagnostics: Vec::new(),
+        notes: Vec::new(),
+        pair: String::new(),
+    };
+    submission_result(id, path, &verdict, rubric, Vec::new(), Vec::new(), seconds)
+}
+
+/// One check's verdict with its message.
+pub fn check_result(outcome: &CheckOutcome, rubric: &Rubric) -> CheckResult {
+    CheckResult {
+        id: outcome.id,
+        score: outcome.score,
+        max_score: outcome.max_score,
+        passed: outcome.passed,
+        message: check_message(outcome, rubric),
+    }
+}
+
+/// A check's message: what it confirmed when it passes, else what its first finding shows and
+/// how many more parts failed like it, then grading's remark.
+pub fn check_message(outcome: &CheckOutcome, rubric: &Rubric) -> String {
+    let mut message = match outcome.findings.as_slice() {
+        [] => success(outcome).to_owned(),
+        [only] => finding_message(only, rubric),
+        [first, rest @ ..] => {
+            format!("{} (and {} more scene(s) like it)", finding_message(first, rubric), rest.len())
+        }
+    };
+    match &outcome.remark {
+        Some(Remark::Undeclared(names)) => {
+            let names: Vec<String> = names.iter().map(|name| format!("`{name}`")).collect();
+            message.push_str(&format!(
+                "; your shaders do not declare {}, which the course program sets, so those values never reach them",
+                names.join(", ")
+            ));
+        }
+        Some(Remark::Unexplained) => message.push_str(
+            "; no single common mistake explains your images: compare them with the reference's",
+        ),
+        None => {}
+    }
+    message
+}
+
+/// What a check that passes confirmed.
+fn success(outcome: &CheckOutcome) -> &'static str {
+    match outcome.id {
+        CheckId::Compile => "both shaders were found, compile and link",
+        CheckId::Visibility => {
+            "the whole model is shown, in the same place and size as the reference's"
+        }
+        CheckId::Ambient => "the ambient term k_a L_a is right in every channel",
+        CheckId::Diffuse => "the diffuse term k_d L_d max(l.n, 0) is right, normals included",
+        CheckId::Attenuation => {
+            "the attenuation 1/(a + b d + c d^2) is right and applies to the diffuse term only"
+        }
+        CheckId::Naturalness if outcome.own_values_checked => {
+            "the shading looks natural: finite, smooth, lit from the light's side, and your own values show it clearly"
+        }
+        CheckId::Naturalness => {
+            "the shading looks natural: finite, smooth and lit from the light's side (your program's own \
+             light and material values were not found, so they were not checked)"
+        }
+        CheckId::Grading => "graded",
+    }
+}
+
+/// A scene as a student knows it: its name and what it is.
+fn scene_words(name: &str, rubric: &Rubric) -> String {
+    match rubric.scene(name) {
+        Some(scene) if !scene.description.is_empty() => {
+            format!("scene `{name}` ({})", scene.description)
+        }
+        _ => format!("scene `{name}`"),
+    }
+}
+
+/// Why colours differ, in words: which channel, too bright or too dark.
+fn colour_words(agreement: &crate::checks::Agreement) -> String {
+    let names = ["red", "green", "blue"];
+    let (channel, bias) = agreement
+        .channel_bias
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+        .map_or((0, 0.0), |(channel, bias)| (channel, *bias));
+    let direction = if bias > 0.0 { "too bright" } else { "too dark" };
+    let spread = agreement.channel_bias.iter().map(|b| b.abs()).fold(0.0, f64::max)
+        - agreement.channel_bias.iter().map(|b| b.abs()).fold(f64::MAX, f64::min);
+    if spread > 4.0 {
+        format!("mostly {direction} in {} (by {:.0}/255 on average)", names[channel], bias.abs())
+    } else {
+        format!(
+            "{:.1}/255 off on average, {:.0}% of the pixels by more than {BAD_STEP}/255",
+            agreement.mean_step,
+            100.0 * agreement.bad_fraction
+        )
+    }
+}
+
+/// One finding in a sentence.
+pub fn finding_message(finding: &Finding, rubric: &Rubric) -> String {
+    let own = "with your own light and material values";
+    match finding {
+        Finding::NothingDrawn { scene } => format!(
+            "in {}, nothing is drawn: the model is outside the window or has no area",
+            scene_words(scene, rubric)
+        ),
+        Finding::Clipped { scene } => format!(
+            "in {}, the model reaches the window border, so part of it is cut off; the entire \
+             model must be shown (check the order uscale * utranslate * aPosition)",
+            scene_words(scene, rubric)
+        ),
+        Finding::Misplaced { scene, overlap } => format!(
+            "in {}, the model is not where the reference draws it (the silhouettes overlap \
+             {:.0}%): check the transform uscale * utranslate * aPosition",
+            scene_words(scene, rubric),
+            100.0 * overlap
+        ),
+        Finding::NotCovered { scene } => format!(
+            "in {}, the model does not cover the pixels the reference covers",
+            scene_words(scene, rubric)
+        ),
+        Finding::Colours { scene, quantity, agreement } => {
+            let what = match quantity {
+                Quantity::Ambient => "the ambient colour k_a L_a",
+                Quantity::Shading => "the shading",
+                Quantity::AttenuatedShading => "the attenuated shading",
+            };
+            format!(
+                "in {}, {what} differs from the reference: {}",
+                scene_words(scene, rubric),
+                colour_words(agreement)
+            )
+        }
+        Finding::LawIgnored => "adding b = 1 to the attenuation (lecture examples (1) and (2)) \
+                                does not change your image at all: the diffuse term is not \
+                                divided by a + b d + c d^2"
+            .to_owned(),
+        Finding::LawOff { ratio } => format!(
+            "adding b = 1 to the attenuation (lecture examples (1) and (2)) darkens your image \
+             {ratio:.1} times as much as the reference's: attenuation must divide the diffuse \
+             term only, by a + b d + c d^2"
+        ),
+        Finding::NonFinite { scene, pixels } => format!(
+            "in {}, {pixels} pixel(s) are NaN or infinite: some computation divides by zero or \
+             normalizes a zero vector",
+            scene_words(scene, rubric)
+        ),
+        Finding::Faceted { scene, fraction } => format!(
+            "in {}, the shading steps between neighbouring pixels where the reference is smooth \
+             ({:.1}% of them): the teapot looks faceted; let the vertex colours be interpolated \
+             smoothly",
+            scene_words(scene, rubric),
+            100.0 * fraction
+        ),
+        Finding::LitSideAway { scene, correlation } => format!(
+            "in {}, the bright side of the teapot is not the side that faces the light \
+             (brightness correlates {correlation:.2} with the reference's): l must point from \
+             the surface to the light",
+            scene_words(scene, rubric)
+        ),
+        Finding::OwnNothingDrawn => format!("{own}, nothing is drawn"),
+        Finding::OwnDark { fraction } => format!(
+            "{own}, {:.0}% of the teapot is nearly black: choose brighter light or material \
+             values so the shading shows clearly",
+            100.0 * fraction
+        ),
+        Finding::OwnBlownOut { fraction } => format!(
+            "{own}, {:.0}% of the teapot is blown out to white: lower the light or material \
+             values so the shading shows clearly",
+            100.0 * fraction
+        ),
+        Finding::OwnFlat { contrast } => format!(
+            "{own}, the shading barely varies across the teapot (a brightness span of \
+             {contrast:.2}): move the light or raise the diffuse term so it shows"
+        ),
+        Finding::NotGraded(why) => not_graded_message(why),
+        Finding::NotChecked(NotGradedStage::NothingRendered) => {
+            "not checked: nothing could be rendered".to_owned()
+        }
+        Finding::NotChecked(NotGradedStage::Unfinished) => {
+            "not checked: grading did not finish".to_owned()
+        }
+    }
+}
+
+/// Why a submission was not graded to the end, for the student.
+fn not_graded_message(why: &NotGraded) -> String {
+    match why {
+        NotGraded::Unreadable { error } => error.clone(),
+        NotGraded::NoPair { error } => {
+            format!("no vertex and fragment shader pair was found: {error}")
+        }
+        NotGraded::DoesNotCompile { errors } => format!(
+            "the shaders do not compile and link: {errors} error(s), each shown below at its line"
+        ),
+        NotGraded::CannotDraw { error } => {
+            format!("the shaders compile but cannot be drawn: {error}")
+        }
+        NotGraded::SceneCannotBeDrawn { scene, error } => {
+            format!("scene {scene} cannot be drawn with these shaders: {error}")
+        }
+        NotGraded::Timeout { seconds } => format!(
+            "Grading stopped after {seconds} s, the time limit: a shader probably loops forever \
+             (or for far too long). Check that every loop in your shaders ends."
+        ),
+        NotGraded::Crashed { what, limit: Some(limit) } => format!(
+            "The grader crashed while running your shaders: {what}; {limit}. Look for something \
+             in your shaders that needs far more memory or time than the lecture's program."
+        ),
+        NotGraded::Crashed { what, limit: None } => format!(
+            "The grader crashed while running your shaders: {what}. This is usually a graphics \
+             driver crash, not a mistake the rubric knows; tell your instructor."
+        ),
+        NotGraded::InternalError { what } => format!(
+            "The grader failed on this submission (internal error: {what}). This is not a \
+             mistake in your shaders; tell your instructor."
+        ),
+        NotGraded::InvalidName => "The submission's file name is not valid UTF-8, so it could \
+                                   not be graded; rename it."
+            .to_owned(),
+    }
+}
+
+/// What a mistake is, and where in the lecture the right formula is, for a student.
+pub fn mistake_message(id: MistakeId) -> &'static str {
+    match id {
+        MistakeId::NoDiffuseClamp => {
+            "the diffuse term uses l.n without clamping it at zero, so the side facing away \
+             from the light gets negative light (darker than ambient alone): use \
+             max(dot(L, N), 0.0), as in the lecture's I_d = k_d L_d max(l.n, 0)"
+        }
+        MistakeId::DiffuseTwoSided => {
+            "the diffuse term uses the absolute value of l.n, so the side facing away from the \
+             light is lit as if it faced it: use max(dot(L, N), 0.0)"
+        }
+        MistakeId::HalfLambert => {
+            "the diffuse term remaps l.n to (l.n + 1) / 2 (\"half Lambert\"), so the side \
+             facing away from the light is still lit: the lecture uses max(l.n, 0)"
+        }
+        MistakeId::AttenuationOnAmbient => {
+            "the attenuation 1/(a + b d + c d^2) is applied to the ambient term too; the \
+             lecture divides only the diffuse (and specular) term: I_d = k_d L_d (l.n) / (a + b d + c d^2)"
+        }
+        MistakeId::AttenuationMissing => {
+            "the diffuse term is not divided by the attenuation a + b d + c d^2, so the light \
+             does not fade with distance (lecture: Modeling Diffuse Reflection (3))"
+        }
+        MistakeId::AttenuationWrongFormula => {
+            "the attenuation is not 1/(a + b d + c d^2) with a, b, c = light_att.x, .y, .z and d \
+             the distance from the light to the vertex: check each term, the square on d included"
+        }
+        MistakeId::DistanceInModelSpace => {
+            "d, the distance to the light, is measured from the untransformed vertex; measure it \
+             from the transformed position, where the light is"
+        }
+        MistakeId::LightInModelSpace => {
+            "the light vector l is computed from the untransformed vertex; compute it from the \
+             transformed position: l = (q - p) / |q - p|"
+        }
+        MistakeId::LightTransformed => {
+            "the light position is moved by the model's transform; the light is given where it \
+             is, so use it as it is"
+        }
+        MistakeId::Headlight => {
+            "the light vector points from the surface to the eye instead of to the light: \
+             l = (q - p) / |q - p| with q the light's position"
+        }
+        MistakeId::LightVectorReversed => {
+            "the light vector points from the light to the surface; l must point from the \
+             surface to the light: l = (q - p) / |q - p| (lecture: Phong Reflection Model Vectors)"
+        }
+        MistakeId::LightVectorNotNormalized => {
+            "the light vector is not normalized before l.n, so the diffuse term grows with the \
+             distance to the light: use L = normalize(light_position.xyz - p)"
+        }
+        MistakeId::NormalNotNormalized => {
+            "the transformed normal is not normalized before l.n, so the diffuse term is scaled \
+             by the normal's length: use N = normalize(vNormal.xyz) (the lecture uses unit l and n)"
+        }
+        MistakeId::WrongNormalMatrix => {
+            "normals are transformed by the model matrix itself; under a non-uniform scale they \
+             must be transformed by transpose(inverse(M)) (lecture: Modeling Diffuse Reflection (4))"
+        }
+        MistakeId::TransformOrder => {
+            "the transforms are applied in the wrong order: the lecture computes \
+             uscale * utranslate * aPosition (translate first, then scale)"
+        }
+        MistakeId::TransformMissing => {
+            "a transform is missing: the lecture draws uscale * utranslate * aPosition"
+        }
+        MistakeId::MissingAmbient => {
+            "the ambient term k_a L_a is missing: the side away from the light is black instead \
+             of ambient (lecture: Modeling Ambient Reflection)"
+        }
+        MistakeId::MissingDiffuse => {
+            "the diffuse term k_d L_d max(l.n, 0) is missing: the model has one flat ambient colour"
+        }
+        MistakeId::WrongLightTerm => {
+            "the ambient and diffuse terms use each other's light or material values: ambient is \
+             k_a L_a, diffuse k_d L_d max(l.n, 0)"
+        }
+        MistakeId::MissingMaterialTerm => {
+            "a material term is missing: ambient is k_a L_a and diffuse k_d L_d max(l.n, 0), \
+             each with its material coefficient"
+        }
+        MistakeId::ChannelMixup => {
+            "the colour channels are mixed up: each product k L is taken per channel, red with \
+             red, green with green, blue with blue"
+        }
+        MistakeId::GammaApplied => {
+            "the colour is gamma-corrected; the lecture's program writes the linear colour"
+        }
+        MistakeId::ConstantColor => {
+            "the colour does not depend on the light: the shader outputs a material colour \
+             instead of k_a L_a + k_d L_d max(l.n, 0) / (a + b d + c d^2)"
+        }
+        MistakeId::NothingDrawn => "nothing of the model is drawn in any scene",
+        MistakeId::NanOutput => {
+            "the shader produces NaN or infinite colours (a division by zero or the normalization of a \
+             zero vector): check every division and normalize()"
+        }
+        MistakeId::FlatShading => {
+            "each triangle has one colour (flat shading), so the teapot looks faceted: let the \
+             vertex colours be interpolated (no `flat` qualifier), as the lecture's smooth shading does"
+        }
+    }
+}
+
+/// A note about how the program was run.
+pub fn note_message(note: &Note) -> String {
+    match note {
+        Note::UnfedAttribute { name } => format!(
+            "attribute `{name}` is neither a position nor a normal, so it reads (0, 0, 0, 1)"
+        ),
+        Note::UniformNeverSet { name } => format!(
+            "uniform `{name}` is not set by any of the rubric's scenes, so it is zero (or its initializer)"
+        ),
+        Note::UniformTruncated { name, glsl_type, declared, given } => format!(
+            "uniform `{name}` is `{glsl_type}` in your shader, so it gets the first {declared} of the scene's {given} numbers"
+        ),
+    }
+}
+
+/// A note as the JSON's diagnostics hold it: no file, no line.
+pub fn note_result(message: String) -> DiagnosticResult {
+    DiagnosticResult {
+        severity: Severity::Note,
+        file: String::new(),
+        line: 0,
+        column: 0,
+        message,
+        rendered: String::new(),
+    }
+}

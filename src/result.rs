@@ -1,0 +1,345 @@
+//! The result model of grading: what `check --json`, `grade --json`, `results.json`, the CSV,
+//! the HTML report and the Gradescope file are all made from. Field names are the JSON
+//! contract of DESIGN.md; reports only serialize these types, they never compute.
+//!
+//! The ids are types: [`CheckId`] and [`MistakeId`] are enums whose serde names are the
+//! contract's strings, so code decides by matching on them, never by reading a message. This
+//! module sits below everything that produces or reads a result (the rubric, the checks,
+//! grading, the reports) and depends on none of them.
+//!
+//! Tests: `tests/grade.rs` and `tests/report.rs`.
+
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+
+use crate::diag::Severity;
+
+/// What happened to one submission.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// Shaders were found, compiled and rendered; the checks decided the score.
+    Graded,
+    /// Shaders were found but do not compile or link.
+    CompileError,
+    /// No vertex and fragment shader pair was found.
+    NoShaders,
+    /// Grading took longer than the time limit (an endless loop in a shader).
+    Timeout,
+    /// The grading worker died (a driver crash).
+    Crashed,
+    /// The submission cannot be read (not a file or folder, unreadable).
+    InvalidInput,
+}
+
+/// A check of DESIGN.md's table, as rubrics name it and the JSON spells it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CheckId {
+    Compile,
+    Visibility,
+    Ambient,
+    Diffuse,
+    Attenuation,
+    Naturalness,
+    /// Not a rubric check: the one check of a submission that could not be graded to the end
+    /// under a rubric that has no checks at all.
+    Grading,
+}
+
+impl CheckId {
+    /// The checks a rubric may name, in DESIGN.md's order.
+    pub const RUBRIC: [CheckId; 6] = [
+        CheckId::Compile,
+        CheckId::Visibility,
+        CheckId::Ambient,
+        CheckId::Diffuse,
+        CheckId::Attenuation,
+        CheckId::Naturalness,
+    ];
+
+    /// The id as the contract spells it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            CheckId::Compile => "compile",
+            CheckId::Visibility => "visibility",
+            CheckId::Ambient => "ambient",
+            CheckId::Diffuse => "diffuse",
+            CheckId::Attenuation => "attenuation",
+            CheckId::Naturalness => "naturalness",
+            CheckId::Grading => "grading",
+        }
+    }
+
+    /// The rubric check spelled `text`, if there is one.
+    pub fn from_name(text: &str) -> Option<CheckId> {
+        CheckId::RUBRIC.into_iter().find(|id| id.as_str() == text)
+    }
+}
+
+impl std::fmt::Display for CheckId {
+    fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        formatter.write_str(self.as_str())
+    }
+}
+
+/// A mistake of DESIGN.md's catalogue. The ids are stable; messages are for people and live
+/// with the other sentences, in `report::words`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MistakeId {
+    NoDiffuseClamp,
+    DiffuseTwoSided,
+    HalfLambert,
+    AttenuationOnAmbient,
+    AttenuationMissing,
+    AttenuationWrongFormula,
+    DistanceInModelSpace,
+    LightInModelSpace,
+    LightTransformed,
+    Headlight,
+    LightVectorReversed,
+    LightVectorNotNormalized,
+    NormalNotNormalized,
+    WrongNormalMatrix,
+    TransformOrder,
+    TransformMissing,
+    MissingAmbient,
+    MissingDiffuse,
+    WrongLightTerm,
+    MissingMaterialTerm,
+    ChannelMixup,
+    GammaApplied,
+    ConstantColor,
+    NothingDrawn,
+    NanOutput,
+    FlatShading,
+}
+
+impl MistakeId {
+    /// Every id of DESIGN.md's catalogue, in its order.
+    pub const ALL: [MistakeId; 26] = [
+        MistakeId::NoDiffuseClamp,
+        MistakeId::DiffuseTwoSided,
+        MistakeId::HalfLambert,
+        MistakeId::AttenuationOnAmbient,
+        MistakeId::AttenuationMissing,
+        MistakeId::AttenuationWrongFormula,
+        MistakeId::DistanceInModelSpace,
+        MistakeId::LightInModelSpace,
+        MistakeId::LightTransformed,
+        MistakeId::Headlight,
+        MistakeId::LightVectorReversed,
+        MistakeId::LightVectorNotNormalized,
+        MistakeId::NormalNotNormalized,
+        MistakeId::WrongNormalMatrix,
+        MistakeId::TransformOrder,
+        MistakeId::TransformMissing,
+        MistakeId::MissingAmbient,
+        MistakeId::MissingDiffuse,
+        MistakeId::WrongLightTerm,
+        MistakeId::MissingMaterialTerm,
+        MistakeId::ChannelMixup,
+        MistakeId::GammaApplied,
+        MistakeId::ConstantColor,
+        MistakeId::NothingDrawn,
+        MistakeId::NanOutput,
+        MistakeId::FlatShading,
+    ];
+
+    /// The mistake spelled `text`, if there is one.
+    pub fn from_name(text: &str) -> Option<MistakeId> {
+        MistakeId::ALL.into_iter().find(|id| id.as_str() == text)
+    }
+
+    /// The id as the contract spells it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            MistakeId::NoDiffuseClamp => "no_diffuse_clamp",
+            MistakeId::DiffuseTwoSided => "diffuse_two_sided",
+            MistakeId::HalfLambert => "half_lambert",
+            MistakeId::AttenuationOnAmbient => "attenuation_on_ambient",
+            MistakeId::AttenuationMissing => "attenuation_missing",
+            MistakeId::AttenuationWrongFormula => "attenuation_wrong_formula",
+            MistakeId::DistanceInModelSpace => "distance_in_model_space",
+            MistakeId::LightInModelSpace => "light_in_model_space",
+            MistakeId::LightTransformed => "light_transformed",
+            MistakeId::Headlight => "headlight",
+            MistakeId::LightVectorReversed => "light_vector_reversed",
+            MistakeId::LightVectorNotNormalized => "light_vector_not_normalized",
+            MistakeId::NormalNotNormalized => "normal_not_normalized",
+            MistakeId::WrongNormalMatrix => "wrong_normal_matrix",
+            MistakeId::TransformOrder => "transform_order",
+            MistakeId::TransformMissing => "transform_missing",
+            MistakeId::MissingAmbient => "missing_ambient",
+            MistakeId::MissingDiffuse => "missing_diffuse",
+            MistakeId::WrongLightTerm => "wrong_light_term",
+            MistakeId::MissingMaterialTerm => "missing_material_term",
+            MistakeId::ChannelMixup => "channel_mixup",
+            MistakeId::GammaApplied => "gamma_applied",
+            MistakeId::ConstantColor => "constant_color",
+            MistakeId::NothingDrawn => "nothing_drawn",
+            MistakeId::NanOutput => "nan_output",
+            MistakeId::FlatShading => "flat_shading",
+        }
+    }
+
+    /// The check this mistake makes fail, for showing it under that check: the one place that
+    /// says so (the catalogue and the reports read it here).
+    pub fn check(self) -> CheckId {
+        match self {
+            MistakeId::NoDiffuseClamp
+            | MistakeId::DiffuseTwoSided
+            | MistakeId::HalfLambert
+            | MistakeId::LightVectorReversed
+            | MistakeId::LightVectorNotNormalized
+            | MistakeId::NormalNotNormalized
+            | MistakeId::WrongNormalMatrix
+            | MistakeId::Headlight
+            | MistakeId::LightInModelSpace
+            | MistakeId::LightTransformed
+            | MistakeId::MissingDiffuse
+            | MistakeId::WrongLightTerm
+            | MistakeId::MissingMaterialTerm
+            | MistakeId::ChannelMixup
+            | MistakeId::GammaApplied
+            | MistakeId::ConstantColor => CheckId::Diffuse,
+            MistakeId::AttenuationOnAmbient
+            | MistakeId::AttenuationMissing
+            | MistakeId::AttenuationWrongFormula
+            | MistakeId::DistanceInModelSpace => CheckId::Attenuation,
+            MistakeId::MissingAmbient => CheckId::Ambient,
+            MistakeId::TransformOrder | MistakeId::TransformMissing | MistakeId::NothingDrawn => {
+                CheckId::Visibility
+            }
+            MistakeId::NanOutput | MistakeId::FlatShading => CheckId::Naturalness,
+        }
+    }
+}
+
+impl std::fmt::Display for MistakeId {
+    fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        formatter.write_str(self.as_str())
+    }
+}
+
+/// One check's verdict.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CheckResult {
+    pub id: CheckId,
+    pub score: f64,
+    pub max_score: f64,
+    pub passed: bool,
+    /// One or two sentences a student understands.
+    pub message: String,
+}
+
+/// A mistake from the catalogue that explains the student's images.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MistakeResult {
+    pub id: MistakeId,
+    /// What the mistake is and where in the lecture the right formula is.
+    pub message: String,
+}
+
+/// A diagnostic as JSON shows it (DESIGN.md: severity, file, line, column, message).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DiagnosticResult {
+    pub severity: Severity,
+    pub file: String,
+    pub line: u32,
+    pub column: u32,
+    pub message: String,
+    /// The diagnostic rendered with the student's source line, as a terminal shows it.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub rendered: String,
+}
+
+/// The images of one scene, relative to the submission's output folder.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SceneImages {
+    pub scene: String,
+    pub student: String,
+    pub reference: String,
+    pub difference: String,
+    /// What the difference image and its mean measure.
+    pub difference_metric: DifferenceMetric,
+    /// Mean of the difference map over the whole image, from 0 (identical) to 1.
+    pub difference_mean: f64,
+}
+
+/// How a scene's difference image was made (the preset decides, see `Quality`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DifferenceMetric {
+    /// NVIDIA's FLIP, a perceptual difference (magma colours: black none, yellow most).
+    Flip,
+    /// The largest RGB channel difference per pixel, as grey (white is 255 steps).
+    Absolute,
+}
+
+/// Everything about one graded submission.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SubmissionResult {
+    /// The entry's name in the class folder (a student id), or the file name.
+    pub id: String,
+    pub path: PathBuf,
+    pub status: Status,
+    pub score: f64,
+    pub max_score: f64,
+    pub checks: Vec<CheckResult>,
+    pub mistakes: Vec<MistakeResult>,
+    pub diagnostics: Vec<DiagnosticResult>,
+    /// The rendered scenes, when images were written.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub images: Vec<SceneImages>,
+    /// Which shaders were graded, and why those.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub pair: String,
+    /// Wall time spent on this submission, in seconds (the only field that varies between
+    /// two runs of the same submission).
+    #[serde(default)]
+    pub seconds: f64,
+}
+
+/// The document `check --json` and `grade --json` print, and `results.json` holds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BatchResult {
+    pub tool: String,
+    pub version: String,
+    pub rubric: String,
+    pub max_score: f64,
+    /// The adapter or backend that rendered.
+    pub renderer: String,
+    pub submissions: Vec<SubmissionResult>,
+}
+
+impl BatchResult {
+    /// The document for `submissions` graded under a rubric named `rubric` worth `max_score`,
+    /// rendered by `renderer`: the one place that fills in the tool's name and version.
+    pub fn new(
+        rubric: &str,
+        max_score: f64,
+        renderer: String,
+        submissions: Vec<SubmissionResult>,
+    ) -> BatchResult {
+        BatchResult {
+            tool: "shadegrade".to_owned(),
+            version: env!("CARGO_PKG_VERSION").to_owned(),
+            rubric: rubric.to_owned(),
+            max_score,
+            renderer,
+            submissions,
+        }
+    }
+
+    /// Exit code of DESIGN.md: 0 when every graded submission got full marks, 1 when some lost
+    /// points (or could not be graded).
+    pub fn exit_code(&self) -> u8 {
+        let all_full = self.submissions.iter().all(|submission| {
+            submission.status == Status::Graded && submission.score >= submission.max_score - 1e-9
+        });
+        if all_full { 0 } else { 1 }
+    }
+}
