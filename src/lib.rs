@@ -2,27 +2,31 @@
 //! Phong ambient and diffuse reflection with distance attenuation, on a teapot, in GLSL
 //! embedded in a C program).
 //!
-//! The data flows through the modules in this order:
-//! - [`intake`] finds the GLSL in a submission (C/C++ string literals, shader files) and the
-//!   student's own light and material values: a [`Submission`] of [`ShaderSource`]s, each with
-//!   a source map back to the student's file;
+//! The data flows through the modules in this order (ARCHITECTURE.md; each uses only those
+//! before it):
+//! - [`source`] and [`diag`]: a student's text decoded once, and diagnostics at its file, line
+//!   and column; [`result`]: the result model of DESIGN.md's JSON, with typed check and
+//!   mistake ids;
+//! - [`intake`] finds the GLSL in a submission (C/C++ string literals, shader files), reading
+//!   only what lies inside it, and the student's own light and material values: a
+//!   [`Submission`] of [`ShaderSource`]s, each with a source map back to the student's file;
 //! - [`glsl`] rewrites legacy GLSL for naga without moving a line, compiles and validates it,
 //!   reflects uniforms (std140 offsets), attributes and varyings, and links the two stages
-//!   into a [`Program`];
+//!   into a [`Program`]; [`reference`](mod@reference) is the lecture's own program;
 //! - [`model`] reads the course's `teapot.obj` format and Wavefront OBJ and builds the
-//!   project's own teapot; [`scene`] reads scene files and rubrics (the scenes a submission is
-//!   rendered under, validated before any rendering);
-//! - [`render`] draws a [`Program`] with wgpu offscreen under the GL contract (8-bit image,
-//!   unclamped float image, coverage); [`reference`](mod@reference) is the lecture's own program, rendered the
-//!   same way, and [`phong`] the same model in f64 on the CPU with a rasterizer of its own;
+//!   project's own teapot; [`phong`] is the HW#22 model in f64 with a rasterizer of its own and
+//!   the catalogue of mistakes; [`scene`] reads scene files and rubrics;
+//! - [`render`] draws a [`Program`] under the GL contract (8-bit image, coverage, non-finite
+//!   flags, an optional float image) with the backend it hides;
 //! - [`compare`] measures two images (FLIP, per-channel statistics, edge masks);
 //! - [`checks`] judge a student's images against the reference's, one file per rubric check,
-//!   and name the catalogue mistake that explains them;
-//! - [`grade`] grades one submission in a process-wide `Grader` and a class in worker
-//!   processes, into the result model of DESIGN.md's JSON;
-//! - [`report`] turns results into text, JSON, CSV, HTML and Gradescope files; [`diag`]
-//!   renders every [`Diagnostic`] at the student's own file, line and column;
-//! - [`viewer`] (`shadegrade view`) and [`bench`](mod@bench) (`shadegrade bench`) sit on top of grading.
+//!   into typed outcomes, and name the catalogue mistake that explains them;
+//! - [`grade`] grades one submission in a process-wide `Grader` into a typed `Verdict`;
+//! - [`report`] says verdicts in words and writes text, JSON, CSV, HTML, images and Gradescope
+//!   files;
+//! - [`batch`] grades one submission into its result ([`batch::grade_one`]) and a class in
+//!   worker processes;
+//! - [`viewer`] (`shadegrade view`) and [`bench`](mod@bench) (`shadegrade bench`) sit on top.
 //!
 //! ```no_run
 //! let submission = shadegrade::intake::load("submissions/alice.c".as_ref()).unwrap();

@@ -3,6 +3,9 @@
 /// Shared by the areas: the corpus of real student files, required in CI.
 mod support;
 
+/// The architecture's rules on the source: one-way data flow, no decision on message text.
+mod architecture;
+
 /// The GLSL rewrite, naga compile, reflection and link checks.
 mod glsl;
 

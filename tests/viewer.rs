@@ -528,6 +528,28 @@ fn the_workbench_grades_and_re_renders_with_the_sliders() {
 }
 
 #[test]
+fn the_workbench_compiles_each_submission_once_per_grade_at_the_graders_quality() {
+    // Built and driven on this thread, so the compiles counted are the workbench's own.
+    let compiled = shadegrade::glsl::programs_compiled_on_this_thread;
+    let start = compiled();
+    let mut bench = Workbench::with_quality(Rubric::builtin(), shadegrade::grade::Quality::Fast)
+        .unwrap_or_else(|error| panic!("the workbench needs a wgpu adapter: {error}"));
+    assert_eq!(compiled() - start, 2, "the reference, per vertex and per fragment, once each");
+    let scenes = bench.scenes();
+    assert_eq!(scenes[0].resolution, [250, 250], "the fast preset's half resolution");
+    let before = compiled();
+    bench.grade("kim", &submissions().join("kim_reference.c"));
+    assert_eq!(compiled() - before, 1, "the submission, once");
+    let sliders = SliderValues::from_uniforms(&scenes[0].uniforms);
+    for scene in 0..scenes.len() {
+        let frames = bench.render(scene, &sliders).unwrap();
+        assert_eq!(frames.size(), [250, 250]);
+        assert!(frames.student.is_ok());
+    }
+    assert_eq!(compiled() - before, 1, "renders compile nothing: neither side, nor the reference");
+}
+
+#[test]
 fn the_legend_runs_from_black_to_yellow() {
     let colours = workbench::legend_colours(16);
     assert_eq!(colours.len(), 16);

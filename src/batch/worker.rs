@@ -90,7 +90,8 @@ pub fn serve(
     Ok(())
 }
 
-/// The environment variable of the test hook [`Fault`].
+/// The environment variable of the worker's test hook: `SHADEGRADE_TEST_FAULT=KIND:ID`
+/// (`panic` or `hang`) makes a worker misbehave on submission `ID`, for the tests.
 pub const FAULT_VARIABLE: &str = "SHADEGRADE_TEST_FAULT";
 
 /// A test hook, read only by the hidden `worker` subcommand: `SHADEGRADE_TEST_FAULT=KIND:ID`

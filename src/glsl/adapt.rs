@@ -32,6 +32,10 @@ use crate::intake::Stage;
 pub const STUDENT_MAIN: &str = "sg_main";
 pub const COLOR_OUTPUT: &str = "sg_Color";
 pub const FLOAT_COLOR_OUTPUT: &str = "sg_FloatColor";
+/// The locations of the fragment stage's two colour outputs: the 8-bit target, and the
+/// unclamped copy that shows NaN and Inf.
+pub const COLOR_LOCATION: u32 = 0;
+pub const FLOAT_COLOR_LOCATION: u32 = 1;
 pub const FRAG_COLOR: &str = "sg_FragColor";
 pub const FRONT_COLOR: &str = "sg_FrontColor";
 pub const FRONT_COLOR_VARYING: &str = "sg_FrontColorVarying";
@@ -278,263 +282,361 @@ fn apply(original: &str, mut edits: Vec<Edit>) -> (String, Vec<u32>) {
 
 /// Rewrites one stage. `text` is the GLSL as extracted; `scan` its scan.
 pub fn adapt(text: &str, scan: &Scan, stage: Stage, link: &LinkTable) -> Adapted {
-    let mut edits = Vec::new();
-    let mut prelude = String::new();
-    let mut adapted = Adapted {
-        stage,
-        text: String::new(),
-        map: Vec::new(),
-        version: scan.version.as_ref().map_or(110, |version| version.1),
-        profile: scan.version.as_ref().map_or_else(String::new, |version| version.2.clone()),
-        uniforms: Vec::new(),
-        attributes: Vec::new(),
-        varyings: Vec::new(),
-        blocks: Vec::new(),
-        problems: Vec::new(),
-        has_main: false,
-    };
-    let varying_location = |name: &str| link.varying_locations.get(name).copied().unwrap_or(0);
+    let mut rewriter = Rewriter::new(text, scan, stage, link);
+    rewriter.version();
+    rewriter.declarations();
+    rewriter.built_ins();
+    rewriter.compatibility_inputs();
+    rewriter.front_color();
+    rewriter.uniform_block();
+    rewriter.named_blocks();
+    rewriter.main_wrapper();
+    rewriter.finish()
+}
 
-    // The version line becomes 450 in place; a shader without one is taken as naga's default.
-    if let Some((range, _, _)) = &scan.version {
-        edits.push(Edit { range: range.clone(), text: "#version 450".to_owned() });
-    }
-    for range in &scan.stray_semicolons {
-        edits.push(blank(text, range.clone()));
-    }
+/// The rewrite of one stage, one method per phase ([`adapt`] runs them in order). Each phase
+/// adds edits (which never move a line) and declarations for the prelude, and records what the
+/// stage declares in the [`Adapted`] it builds.
+struct Rewriter<'a> {
+    text: &'a str,
+    scan: &'a Scan,
+    stage: Stage,
+    link: &'a LinkTable,
+    edits: Vec<Edit>,
+    /// Declarations the rewrite adds, on the line of the first code token.
+    prelude: String,
+    adapted: Adapted,
+    /// The student's loose uniform declarations, blanked and declared again in one block.
+    loose_uniforms: Vec<&'a Declaration>,
+    /// Names of `bool` uniforms, stored as `uint` in the block.
+    bool_uniforms: Vec<String>,
+    /// Attribute locations taken: the student's own, then those handed out.
+    attribute_locations_used: Vec<u32>,
+    /// The compatibility inputs the shader uses, with their first use.
+    compatibility_uses: BTreeMap<&'static str, Range<usize>>,
+    fragment_color_written: bool,
+    front_color_used: Option<Range<usize>>,
+    /// The rewrite's own `main`, appended after the student's last line.
+    wrapper: String,
+}
 
-    // Loose uniforms are collected, blanked and declared again in one block.
-    let mut loose_uniforms: Vec<&Declaration> = Vec::new();
-    let mut bool_uniforms = Vec::new();
-    // Attributes the student placed keep their locations; the others get the lowest free ones.
-    let mut attribute_locations_used: Vec<u32> = scan
-        .declarations
-        .iter()
-        .filter(|declaration| {
-            stage == Stage::Vertex
-                && matches!(declaration.storage, Storage::In | Storage::Attribute)
-        })
-        .filter_map(|declaration| {
-            declaration.layout.as_ref().and_then(|layout| layout_location(&text[layout.clone()]))
-        })
-        .collect();
-    let mut next_attribute_location = move || {
-        let free = (0..).find(|location| !attribute_locations_used.contains(location)).unwrap_or(0);
-        attribute_locations_used.push(free);
-        free
-    };
-    for declaration in &scan.declarations {
-        let type_text = &text[declaration.type_range.clone()];
-        let kept: String = declaration
-            .kept_qualifiers
+impl<'a> Rewriter<'a> {
+    fn new(text: &'a str, scan: &'a Scan, stage: Stage, link: &'a LinkTable) -> Rewriter<'a> {
+        let adapted = Adapted {
+            stage,
+            text: String::new(),
+            map: Vec::new(),
+            version: scan.version.as_ref().map_or(110, |version| version.1),
+            profile: scan.version.as_ref().map_or_else(String::new, |version| version.2.clone()),
+            uniforms: Vec::new(),
+            attributes: Vec::new(),
+            varyings: Vec::new(),
+            blocks: Vec::new(),
+            problems: Vec::new(),
+            has_main: false,
+        };
+        // Attributes the student placed keep their locations; the others get the lowest free
+        // ones.
+        let attribute_locations_used = scan
+            .declarations
             .iter()
-            .map(|range| format!("{} ", &text[range.clone()]))
+            .filter(|declaration| {
+                stage == Stage::Vertex
+                    && matches!(declaration.storage, Storage::In | Storage::Attribute)
+            })
+            .filter_map(|declaration| {
+                declaration
+                    .layout
+                    .as_ref()
+                    .and_then(|layout| layout_location(&text[layout.clone()]))
+            })
             .collect();
-        match (stage, declaration.storage) {
-            (_, Storage::Uniform) => {
-                if is_texture_type(type_text) {
-                    // Reported once per shader with the other texture uses, below.
-                    edits.push(blank(text, declaration.range.clone()));
-                    continue;
-                }
-                loose_uniforms.push(declaration);
-                for declarator in &declaration.declarators {
-                    let name = text[declarator.name.clone()].to_owned();
-                    let array = declarator.array.as_ref().map_or("", |range| &text[range.clone()]);
-                    let glsl_type = format!("{type_text}{array}");
-                    let member = if type_text == "bool" {
-                        bool_uniforms.push(name.clone());
-                        format!("sg_bool_{name}")
-                    } else {
-                        name.clone()
-                    };
-                    adapted.uniforms.push(UniformDeclaration {
-                        name,
-                        member,
-                        glsl_type,
-                        initializer: declarator
-                            .initializer
-                            .as_ref()
-                            .map(|range| text[range.clone()].trim().to_owned()),
-                        declared_at: Some(declaration.range.clone()),
-                    });
-                }
-            }
-            (Stage::Vertex, Storage::Attribute | Storage::In) => {
-                let mut replacement = String::new();
-                let explicit = declaration
-                    .layout
-                    .as_ref()
-                    .and_then(|layout| layout_location(&text[layout.clone()]));
-                for (index, declarator) in declaration.declarators.iter().enumerate() {
-                    let location = match explicit {
-                        Some(location) => location + index as u32,
-                        None => next_attribute_location(),
-                    };
-                    let name = &text[declarator.name.clone()];
-                    adapted.attributes.push(Interface {
-                        name: name.to_owned(),
-                        glsl_type: type_text.to_owned(),
-                        location,
-                        declared_at: declaration.range.clone(),
-                    });
-                    replacement.push_str(&format!(
-                        "layout(location = {location}) {kept}in {type_text} {name};"
-                    ));
-                }
-                edits.push(replace_keeping_length(text, declaration.range.clone(), replacement));
-            }
-            (Stage::Vertex, Storage::Varying | Storage::Out)
-            | (Stage::Fragment, Storage::Varying | Storage::In) => {
-                let direction = if stage == Stage::Vertex { "out" } else { "in" };
-                let mut replacement = String::new();
-                for declarator in &declaration.declarators {
-                    let name = &text[declarator.name.clone()];
-                    let array = declarator.array.as_ref().map_or("", |range| &text[range.clone()]);
-                    let location = varying_location(name);
-                    adapted.varyings.push(Interface {
-                        name: name.to_owned(),
-                        glsl_type: format!("{type_text}{array}"),
-                        location,
-                        declared_at: declaration.range.clone(),
-                    });
-                    replacement.push_str(&format!(
-                        "layout(location = {location}) {kept}{direction} {type_text} {name}{array};"
-                    ));
-                }
-                edits.push(replace_keeping_length(text, declaration.range.clone(), replacement));
-            }
-            (Stage::Fragment, Storage::Out) => {
-                // The student's colour output becomes a plain global; the rewrite's own outputs
-                // carry it to the targets.
-                let start = declaration
-                    .layout
-                    .as_ref()
-                    .map_or(declaration.range.start, |layout| layout.start);
-                edits.push(blank(text, start..declaration.type_start));
-            }
-            _ => {}
+        Rewriter {
+            text,
+            scan,
+            stage,
+            link,
+            edits: Vec::new(),
+            prelude: String::new(),
+            adapted,
+            loose_uniforms: Vec::new(),
+            bool_uniforms: Vec::new(),
+            attribute_locations_used,
+            compatibility_uses: BTreeMap::new(),
+            fragment_color_written: false,
+            front_color_used: None,
+            wrapper: String::new(),
         }
     }
 
-    // The block of loose uniforms, with the compatibility matrices the shader uses.
-    let mut compatibility_uses: BTreeMap<&str, Range<usize>> = BTreeMap::new();
-    let mut fragment_color_written = false;
-    let mut front_color_used = None;
-    let tokens = &scan.tokens;
-    let mut index = 0;
-    while index < tokens.len() {
-        let token = &tokens[index];
-        if token.kind != TokenKind::Identifier {
-            index += 1;
-            continue;
-        }
-        let name = word(text, token);
-        if let Some(&(gl_name, ours, _, _)) =
-            COMPATIBILITY_INPUTS.iter().find(|entry| entry.0 == name)
-        {
-            compatibility_uses.entry(gl_name).or_insert(token.range.clone());
-            edits.push(Edit { range: token.range.clone(), text: ours.to_owned() });
-        } else if name == "ftransform"
-            && tokens.get(index + 1).is_some_and(|t| t.kind == TokenKind::Punct(b'('))
-            && tokens.get(index + 2).is_some_and(|t| t.kind == TokenKind::Punct(b')'))
-        {
-            compatibility_uses.entry("gl_ModelViewProjectionMatrix").or_insert(token.range.clone());
-            compatibility_uses.entry("gl_Vertex").or_insert(token.range.clone());
-            let range = token.range.start..tokens[index + 2].range.end;
-            edits.push(Edit {
-                range,
-                text: "(sg_ModelViewProjectionMatrix * sg_Vertex)".to_owned(),
-            });
-            index += 3;
-            continue;
-        } else if stage == Stage::Fragment && name == "gl_FragColor" {
-            fragment_color_written = true;
-            edits.push(Edit { range: token.range.clone(), text: FRAG_COLOR.to_owned() });
-        } else if stage == Stage::Fragment
-            && name == "gl_FragData"
-            && tokens.get(index + 1).is_some_and(|t| t.kind == TokenKind::Punct(b'['))
-            && tokens.get(index + 2).is_some_and(|t| word(text, t) == "0")
-            && tokens.get(index + 3).is_some_and(|t| t.kind == TokenKind::Punct(b']'))
-        {
-            fragment_color_written = true;
-            let range = token.range.start..tokens[index + 3].range.end;
-            edits.push(Edit { range, text: FRAG_COLOR.to_owned() });
-            index += 4;
-            continue;
-        } else if (stage == Stage::Vertex && name == "gl_FrontColor")
-            || (stage == Stage::Fragment && name == "gl_Color")
-        {
-            front_color_used.get_or_insert(token.range.clone());
-            let ours = if stage == Stage::Vertex { FRONT_COLOR } else { FRONT_COLOR_VARYING };
-            edits.push(Edit { range: token.range.clone(), text: ours.to_owned() });
-        } else if is_texture_type(name) {
-            if !adapted.problems.iter().any(|problem| is_texture_type(&problem.name)) {
-                adapted.problems.push(AdaptProblem {
-                    range: token.range.clone(),
-                    message: format!(
-                        "textures are not supported: `{name}` needs an image, and the HW#22 scenes provide none"
-                    ),
-                    name: name.to_owned(),
-                });
-            }
-        } else if UNSUPPORTED_BUILTINS.contains(&name)
-            || (stage == Stage::Vertex && name == "gl_Color")
-        {
-            if !adapted.problems.iter().any(|problem| problem.name == name) {
-                adapted.problems.push(AdaptProblem {
-                    range: token.range.clone(),
-                    message: format!(
-                        "`{name}` is fixed-function OpenGL state that shadegrade does not model: \
-                         pass the value as a uniform (as the lecture's code does) instead"
-                    ),
-                    name: name.to_owned(),
-                });
-            }
-        } else if bool_uniforms.iter().any(|bool_name| bool_name == name)
-            && !loose_uniforms.iter().any(|d| d.range.contains(&token.range.start))
-        {
-            edits
-                .push(Edit { range: token.range.clone(), text: format!("(sg_bool_{name} != 0u)") });
-        }
-        index += 1;
+    fn varying_location(&self, name: &str) -> u32 {
+        self.link.varying_locations.get(name).copied().unwrap_or(0)
     }
 
-    for (gl_name, first_use) in &compatibility_uses {
-        let &(_, ours, glsl_type, is_attribute) =
-            COMPATIBILITY_INPUTS.iter().find(|entry| entry.0 == *gl_name).expect("listed above");
-        if is_attribute {
-            if stage != Stage::Vertex {
+    fn next_attribute_location(&mut self) -> u32 {
+        let used = &self.attribute_locations_used;
+        let free = (0..).find(|location| !used.contains(location)).unwrap_or(0);
+        self.attribute_locations_used.push(free);
+        free
+    }
+
+    /// The version line becomes 450 in place (a shader without one is taken as naga's
+    /// default), and stray semicolons at global scope are blanked.
+    fn version(&mut self) {
+        if let Some((range, _, _)) = &self.scan.version {
+            self.edits.push(Edit { range: range.clone(), text: "#version 450".to_owned() });
+        }
+        for range in &self.scan.stray_semicolons {
+            self.edits.push(blank(self.text, range.clone()));
+        }
+    }
+
+    /// Global declarations: loose uniforms are collected (and declared again in one block
+    /// later), attributes and varyings get locations, the fragment stage's own colour output
+    /// becomes a plain global.
+    fn declarations(&mut self) {
+        let (text, stage) = (self.text, self.stage);
+        for declaration in &self.scan.declarations {
+            let type_text = &text[declaration.type_range.clone()];
+            let kept: String = declaration
+                .kept_qualifiers
+                .iter()
+                .map(|range| format!("{} ", &text[range.clone()]))
+                .collect();
+            match (stage, declaration.storage) {
+                (_, Storage::Uniform) => {
+                    if is_texture_type(type_text) {
+                        // Reported once per shader with the other texture uses, in built_ins.
+                        self.edits.push(blank(text, declaration.range.clone()));
+                        continue;
+                    }
+                    self.loose_uniforms.push(declaration);
+                    for declarator in &declaration.declarators {
+                        let name = text[declarator.name.clone()].to_owned();
+                        let array =
+                            declarator.array.as_ref().map_or("", |range| &text[range.clone()]);
+                        let glsl_type = format!("{type_text}{array}");
+                        let member = if type_text == "bool" {
+                            self.bool_uniforms.push(name.clone());
+                            format!("sg_bool_{name}")
+                        } else {
+                            name.clone()
+                        };
+                        self.adapted.uniforms.push(UniformDeclaration {
+                            name,
+                            member,
+                            glsl_type,
+                            initializer: declarator
+                                .initializer
+                                .as_ref()
+                                .map(|range| text[range.clone()].trim().to_owned()),
+                            declared_at: Some(declaration.range.clone()),
+                        });
+                    }
+                }
+                (Stage::Vertex, Storage::Attribute | Storage::In) => {
+                    let mut replacement = String::new();
+                    let explicit = declaration
+                        .layout
+                        .as_ref()
+                        .and_then(|layout| layout_location(&text[layout.clone()]));
+                    for (index, declarator) in declaration.declarators.iter().enumerate() {
+                        let location = match explicit {
+                            Some(location) => location + index as u32,
+                            None => self.next_attribute_location(),
+                        };
+                        let name = &text[declarator.name.clone()];
+                        self.adapted.attributes.push(Interface {
+                            name: name.to_owned(),
+                            glsl_type: type_text.to_owned(),
+                            location,
+                            declared_at: declaration.range.clone(),
+                        });
+                        replacement.push_str(&format!(
+                            "layout(location = {location}) {kept}in {type_text} {name};"
+                        ));
+                    }
+                    self.edits.push(replace_keeping_length(
+                        text,
+                        declaration.range.clone(),
+                        replacement,
+                    ));
+                }
+                (Stage::Vertex, Storage::Varying | Storage::Out)
+                | (Stage::Fragment, Storage::Varying | Storage::In) => {
+                    let direction = if stage == Stage::Vertex { "out" } else { "in" };
+                    let mut replacement = String::new();
+                    for declarator in &declaration.declarators {
+                        let name = &text[declarator.name.clone()];
+                        let array =
+                            declarator.array.as_ref().map_or("", |range| &text[range.clone()]);
+                        let location = self.varying_location(name);
+                        self.adapted.varyings.push(Interface {
+                            name: name.to_owned(),
+                            glsl_type: format!("{type_text}{array}"),
+                            location,
+                            declared_at: declaration.range.clone(),
+                        });
+                        replacement.push_str(&format!(
+                            "layout(location = {location}) {kept}{direction} {type_text} {name}{array};"
+                        ));
+                    }
+                    self.edits.push(replace_keeping_length(
+                        text,
+                        declaration.range.clone(),
+                        replacement,
+                    ));
+                }
+                (Stage::Fragment, Storage::Out) => {
+                    // The student's colour output becomes a plain global; the rewrite's own
+                    // outputs carry it to the targets.
+                    let start = declaration
+                        .layout
+                        .as_ref()
+                        .map_or(declaration.range.start, |layout| layout.start);
+                    self.edits.push(blank(text, start..declaration.type_start));
+                }
+                _ => {}
+            }
+        }
+    }
+
+    /// Uses of built-ins: compatibility inputs and `ftransform()` renamed to the inputs a scene
+    /// sets, `gl_FragColor` and `gl_FragData[0]` to the rewrite's colour, `gl_FrontColor` to
+    /// a varying, `bool` uniforms read from their `uint`; textures and fixed-function state
+    /// that shadegrade does not model are problems, each named once.
+    fn built_ins(&mut self) {
+        let (text, stage) = (self.text, self.stage);
+        let tokens = &self.scan.tokens;
+        let mut index = 0;
+        while index < tokens.len() {
+            let token = &tokens[index];
+            if token.kind != TokenKind::Identifier {
+                index += 1;
                 continue;
             }
-            let location = next_attribute_location();
-            prelude.push_str(&format!("layout(location = {location}) in {glsl_type} {ours}; "));
-            adapted.attributes.push(Interface {
-                name: (*gl_name).to_owned(),
-                glsl_type: glsl_type.to_owned(),
-                location,
-                declared_at: first_use.clone(),
-            });
-        } else {
-            adapted.uniforms.push(UniformDeclaration {
-                name: (*gl_name).to_owned(),
-                member: ours.to_owned(),
-                glsl_type: glsl_type.to_owned(),
-                initializer: None,
-                declared_at: None,
-            });
+            let name = word(text, token);
+            if let Some(&(gl_name, ours, _, _)) =
+                COMPATIBILITY_INPUTS.iter().find(|entry| entry.0 == name)
+            {
+                self.compatibility_uses.entry(gl_name).or_insert(token.range.clone());
+                self.edits.push(Edit { range: token.range.clone(), text: ours.to_owned() });
+            } else if name == "ftransform"
+                && tokens.get(index + 1).is_some_and(|t| t.kind == TokenKind::Punct(b'('))
+                && tokens.get(index + 2).is_some_and(|t| t.kind == TokenKind::Punct(b')'))
+            {
+                self.compatibility_uses
+                    .entry("gl_ModelViewProjectionMatrix")
+                    .or_insert(token.range.clone());
+                self.compatibility_uses.entry("gl_Vertex").or_insert(token.range.clone());
+                let range = token.range.start..tokens[index + 2].range.end;
+                self.edits.push(Edit {
+                    range,
+                    text: "(sg_ModelViewProjectionMatrix * sg_Vertex)".to_owned(),
+                });
+                index += 3;
+                continue;
+            } else if stage == Stage::Fragment && name == "gl_FragColor" {
+                self.fragment_color_written = true;
+                self.edits.push(Edit { range: token.range.clone(), text: FRAG_COLOR.to_owned() });
+            } else if stage == Stage::Fragment
+                && name == "gl_FragData"
+                && tokens.get(index + 1).is_some_and(|t| t.kind == TokenKind::Punct(b'['))
+                && tokens.get(index + 2).is_some_and(|t| word(text, t) == "0")
+                && tokens.get(index + 3).is_some_and(|t| t.kind == TokenKind::Punct(b']'))
+            {
+                self.fragment_color_written = true;
+                let range = token.range.start..tokens[index + 3].range.end;
+                self.edits.push(Edit { range, text: FRAG_COLOR.to_owned() });
+                index += 4;
+                continue;
+            } else if (stage == Stage::Vertex && name == "gl_FrontColor")
+                || (stage == Stage::Fragment && name == "gl_Color")
+            {
+                self.front_color_used.get_or_insert(token.range.clone());
+                let ours = if stage == Stage::Vertex { FRONT_COLOR } else { FRONT_COLOR_VARYING };
+                self.edits.push(Edit { range: token.range.clone(), text: ours.to_owned() });
+            } else if is_texture_type(name) {
+                if !self.adapted.problems.iter().any(|problem| is_texture_type(&problem.name)) {
+                    self.adapted.problems.push(AdaptProblem {
+                        range: token.range.clone(),
+                        message: format!(
+                            "textures are not supported: `{name}` needs an image, and the HW#22 scenes provide none"
+                        ),
+                        name: name.to_owned(),
+                    });
+                }
+            } else if UNSUPPORTED_BUILTINS.contains(&name)
+                || (stage == Stage::Vertex && name == "gl_Color")
+            {
+                if !self.adapted.problems.iter().any(|problem| problem.name == name) {
+                    self.adapted.problems.push(AdaptProblem {
+                        range: token.range.clone(),
+                        message: format!(
+                            "`{name}` is fixed-function OpenGL state that shadegrade does not model: \
+                             pass the value as a uniform (as the lecture's code does) instead"
+                        ),
+                        name: name.to_owned(),
+                    });
+                }
+            } else if self.bool_uniforms.iter().any(|bool_name| bool_name == name)
+                && !self.loose_uniforms.iter().any(|d| d.range.contains(&token.range.start))
+            {
+                self.edits.push(Edit {
+                    range: token.range.clone(),
+                    text: format!("(sg_bool_{name} != 0u)"),
+                });
+            }
+            index += 1;
         }
     }
-    if let Some(first_use) = front_color_used.clone() {
-        let location = varying_location("gl_FrontColor");
-        let direction = if stage == Stage::Vertex { "out" } else { "in" };
-        prelude.push_str(&format!(
+
+    /// The compatibility inputs used: attributes declared in the prelude (vertex stage),
+    /// matrices added to the uniforms.
+    fn compatibility_inputs(&mut self) {
+        let uses: Vec<(&'static str, Range<usize>)> =
+            self.compatibility_uses.iter().map(|(name, range)| (*name, range.clone())).collect();
+        for (gl_name, first_use) in uses {
+            let &(_, ours, glsl_type, is_attribute) =
+                COMPATIBILITY_INPUTS.iter().find(|entry| entry.0 == gl_name).expect("listed");
+            if is_attribute {
+                if self.stage != Stage::Vertex {
+                    continue;
+                }
+                let location = self.next_attribute_location();
+                self.prelude
+                    .push_str(&format!("layout(location = {location}) in {glsl_type} {ours}; "));
+                self.adapted.attributes.push(Interface {
+                    name: gl_name.to_owned(),
+                    glsl_type: glsl_type.to_owned(),
+                    location,
+                    declared_at: first_use,
+                });
+            } else {
+                self.adapted.uniforms.push(UniformDeclaration {
+                    name: gl_name.to_owned(),
+                    member: ours.to_owned(),
+                    glsl_type: glsl_type.to_owned(),
+                    initializer: None,
+                    declared_at: None,
+                });
+            }
+        }
+    }
+
+    /// `gl_FrontColor` becomes a varying (and, in the vertex stage, a global the wrapper
+    /// clamps into it, as legacy GL clamps it).
+    fn front_color(&mut self) {
+        let Some(first_use) = self.front_color_used.clone() else { return };
+        let location = self.varying_location("gl_FrontColor");
+        let direction = if self.stage == Stage::Vertex { "out" } else { "in" };
+        self.prelude.push_str(&format!(
             "layout(location = {location}) {direction} vec4 {FRONT_COLOR_VARYING}; "
         ));
-        if stage == Stage::Vertex {
-            prelude.push_str(&format!("vec4 {FRONT_COLOR} = vec4(0.0); "));
+        if self.stage == Stage::Vertex {
+            self.prelude.push_str(&format!("vec4 {FRONT_COLOR} = vec4(0.0); "));
         }
-        adapted.varyings.push(Interface {
+        self.adapted.varyings.push(Interface {
             name: "gl_FrontColor".to_owned(),
             glsl_type: "vec4".to_owned(),
             location,
@@ -542,10 +644,16 @@ pub fn adapt(text: &str, scan: &Scan, stage: Stage, link: &LinkTable) -> Adapted
         });
     }
 
-    let binding =
-        if stage == Stage::Vertex { VERTEX_BLOCK_BINDING } else { FRAGMENT_BLOCK_BINDING };
-    if !adapted.uniforms.is_empty() {
-        let members: String = adapted
+    /// The block of loose uniforms, with the compatibility matrices the shader uses, on the line
+    /// of a loose uniform declaration; the others are blanked.
+    fn uniform_block(&mut self) {
+        if self.adapted.uniforms.is_empty() {
+            return;
+        }
+        let binding =
+            if self.stage == Stage::Vertex { VERTEX_BLOCK_BINDING } else { FRAGMENT_BLOCK_BINDING };
+        let members: String = self
+            .adapted
             .uniforms
             .iter()
             .map(|uniform| {
@@ -559,19 +667,24 @@ pub fn adapt(text: &str, scan: &Scan, stage: Stage, link: &LinkTable) -> Adapted
         );
         // The block goes where the first loose uniform was declared, or after the last struct
         // that one of its members uses, so every type is declared before the block.
-        let last_struct_end = scan
+        let last_struct_end = self
+            .scan
             .structs
             .iter()
             .filter(|(name, _)| {
-                adapted.uniforms.iter().any(|uniform| split_array(&uniform.glsl_type).0 == name)
+                self.adapted
+                    .uniforms
+                    .iter()
+                    .any(|uniform| split_array(&uniform.glsl_type).0 == name)
             })
             .map(|(_, range)| range.end)
             .max();
         // Of those, the last one before the first function, so that a `#define` between
         // uniforms (`uniform Light lights[N_LIGHTS];`) is seen first as well.
         let first_function =
-            scan.functions.iter().map(|(name, _)| name.start).min().unwrap_or(usize::MAX);
-        let candidates: Vec<_> = loose_uniforms
+            self.scan.functions.iter().map(|(name, _)| name.start).min().unwrap_or(usize::MAX);
+        let candidates: Vec<_> = self
+            .loose_uniforms
             .iter()
             .filter(|declaration| last_struct_end.is_none_or(|end| declaration.range.start >= end))
             .collect();
@@ -581,79 +694,96 @@ pub fn adapt(text: &str, scan: &Scan, stage: Stage, link: &LinkTable) -> Adapted
             .find(|declaration| declaration.range.start < first_function)
             .or(candidates.first())
             .map(|declaration| declaration.range.clone());
-        for declaration in &loose_uniforms {
+        for declaration in &self.loose_uniforms {
             if Some(&declaration.range) != host.as_ref() {
-                edits.push(blank(text, declaration.range.clone()));
+                self.edits.push(blank(self.text, declaration.range.clone()));
             }
         }
         match host {
-            Some(range) => edits.push(Edit { range, text: block }),
+            Some(range) => self.edits.push(Edit { range, text: block }),
             None => {
-                prelude.push_str(&block);
-                prelude.push(' ');
+                self.prelude.push_str(&block);
+                self.prelude.push(' ');
             }
         }
     }
 
-    // The student's named uniform blocks get a std140 layout and a binding.
-    for (range, layout) in &scan.uniform_blocks {
-        let Some(name) = block_name(text, scan, range) else { continue };
-        let binding = link.block_bindings.get(&name).copied().unwrap_or(FIRST_NAMED_BLOCK_BINDING);
-        let ours = format!("layout(std140, set = 0, binding = {binding}) ");
-        match layout {
-            Some(layout) => {
-                edits.push(Edit { range: layout.clone(), text: ours.trim_end().to_owned() })
+    /// The student's named uniform blocks get a std140 layout and a binding.
+    fn named_blocks(&mut self) {
+        for (range, layout) in &self.scan.uniform_blocks {
+            let Some(name) = block_name(self.text, self.scan, range) else { continue };
+            let binding =
+                self.link.block_bindings.get(&name).copied().unwrap_or(FIRST_NAMED_BLOCK_BINDING);
+            let ours = format!("layout(std140, set = 0, binding = {binding}) ");
+            match layout {
+                Some(layout) => self
+                    .edits
+                    .push(Edit { range: layout.clone(), text: ours.trim_end().to_owned() }),
+                None => self.edits.push(Edit { range: range.start..range.start, text: ours }),
             }
-            None => edits.push(Edit { range: range.start..range.start, text: ours }),
+            self.adapted.blocks.push((name, binding));
         }
-        adapted.blocks.push((name, binding));
     }
 
-    // The student's `main` is renamed, and the rewrite's own `main` calls it.
-    let main = scan.main_name(text);
-    adapted.has_main = main.is_some();
-    if let Some(range) = main {
-        edits.push(Edit { range, text: STUDENT_MAIN.to_owned() });
-    }
-    let mut wrapper = String::new();
-    match stage {
-        Stage::Vertex => {
-            wrapper.push_str(&format!("void main() {{ {STUDENT_MAIN}(); "));
-            if front_color_used.is_some() {
-                wrapper
-                    .push_str(&format!("{FRONT_COLOR_VARYING} = clamp({FRONT_COLOR}, 0.0, 1.0); "));
+    /// The student's `main` is renamed, and the rewrite's own `main`, after the student's last
+    /// line, calls it and does what GL does after the stage and wgpu does not: the clip-space z
+    /// remap and the `gl_FrontColor` clamp (vertex), the colour outputs (fragment).
+    fn main_wrapper(&mut self) {
+        let main = self.scan.main_name(self.text);
+        self.adapted.has_main = main.is_some();
+        if let Some(range) = main {
+            self.edits.push(Edit { range, text: STUDENT_MAIN.to_owned() });
+        }
+        let mut wrapper = String::new();
+        match self.stage {
+            Stage::Vertex => {
+                wrapper.push_str(&format!("void main() {{ {STUDENT_MAIN}(); "));
+                if self.front_color_used.is_some() {
+                    wrapper.push_str(&format!(
+                        "{FRONT_COLOR_VARYING} = clamp({FRONT_COLOR}, 0.0, 1.0); "
+                    ));
+                }
+                // GL's clip-space z is in [-w, w], wgpu's in [0, w].
+                wrapper.push_str("gl_Position.z = 0.5 * (gl_Position.z + gl_Position.w); }\n");
             }
-            // GL's clip-space z is in [-w, w], wgpu's in [0, w].
-            wrapper.push_str("gl_Position.z = 0.5 * (gl_Position.z + gl_Position.w); }\n");
+            Stage::Fragment => {
+                self.prelude.push_str(&format!(
+                    "layout(location = {COLOR_LOCATION}) out vec4 {COLOR_OUTPUT}; layout(location = {FLOAT_COLOR_LOCATION}) out vec4 {FLOAT_COLOR_OUTPUT}; "
+                ));
+                let color = if self.fragment_color_written {
+                    self.prelude.push_str(&format!("vec4 {FRAG_COLOR} = vec4(0.0); "));
+                    FRAG_COLOR.to_owned()
+                } else {
+                    fragment_output_expression(self.text, self.scan)
+                        .unwrap_or_else(|| "vec4(0.0)".to_owned())
+                };
+                wrapper.push_str(&format!(
+                    "void main() {{ {STUDENT_MAIN}(); {COLOR_OUTPUT} = {color}; {FLOAT_COLOR_OUTPUT} = {color}; }}\n"
+                ));
+            }
         }
-        Stage::Fragment => {
-            prelude.push_str(&format!(
-                "layout(location = 0) out vec4 {COLOR_OUTPUT}; layout(location = 1) out vec4 {FLOAT_COLOR_OUTPUT}; "
-            ));
-            let color = if fragment_color_written {
-                prelude.push_str(&format!("vec4 {FRAG_COLOR} = vec4(0.0); "));
-                FRAG_COLOR.to_owned()
-            } else {
-                fragment_output_expression(text, scan).unwrap_or_else(|| "vec4(0.0)".to_owned())
-            };
-            wrapper.push_str(&format!(
-                "void main() {{ {STUDENT_MAIN}(); {COLOR_OUTPUT} = {color}; {FLOAT_COLOR_OUTPUT} = {color}; }}\n"
-            ));
+        if self.adapted.has_main {
+            let separator = if self.text.ends_with('\n') { "" } else { "\n" };
+            self.wrapper = format!("{separator}{wrapper}");
         }
     }
-    if !prelude.is_empty() {
-        let at = scan.first_code.unwrap_or(text.len());
-        edits.push(Edit { range: at..at, text: prelude });
+
+    /// The prelude goes on the line of the first code token and the wrapper after the last
+    /// line; the edits are applied.
+    fn finish(mut self) -> Adapted {
+        if !self.prelude.is_empty() {
+            let at = self.scan.first_code.unwrap_or(self.text.len());
+            self.edits.push(Edit { range: at..at, text: std::mem::take(&mut self.prelude) });
+        }
+        if !self.wrapper.is_empty() {
+            let end = self.text.len();
+            self.edits.push(Edit { range: end..end, text: std::mem::take(&mut self.wrapper) });
+        }
+        let (new_text, map) = apply(self.text, self.edits);
+        self.adapted.text = new_text;
+        self.adapted.map = map;
+        self.adapted
     }
-    if adapted.has_main {
-        let end = text.len();
-        let separator = if text.ends_with('\n') { "" } else { "\n" };
-        edits.push(Edit { range: end..end, text: format!("{separator}{wrapper}") });
-    }
-    let (new_text, map) = apply(text, edits);
-    adapted.text = new_text;
-    adapted.map = map;
-    adapted
 }
 
 /// A replacement of a declaration: padded with spaces when shorter, so that text after it on

@@ -89,8 +89,20 @@ pub fn compile_shader(submission: &Submission, shader: usize) -> (CompiledStage,
     (stage, diagnostics)
 }
 
+thread_local! {
+    /// Programs compiled on this thread, for [`programs_compiled_on_this_thread`].
+    static PROGRAMS_COMPILED: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+/// How many programs [`compile_program`] compiled on this thread so far: what a test counts to
+/// show that the viewer compiles a submission once per grade, not once per render.
+pub fn programs_compiled_on_this_thread() -> usize {
+    PROGRAMS_COMPILED.with(std::cell::Cell::get)
+}
+
 /// Compiles and links a vertex and a fragment shader of a submission.
 pub fn compile_program(submission: &Submission, vertex: usize, fragment: usize) -> Program {
+    PROGRAMS_COMPILED.with(|count| count.set(count.get() + 1));
     let vertex_source = &submission.shaders[vertex];
     let fragment_source = &submission.shaders[fragment];
     let vertex_scan = scan::scan(&vertex_source.text);

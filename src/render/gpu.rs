@@ -1,5 +1,5 @@
-//! The wgpu renderer: one [`Renderer`] (instance, adapter, device, queue) per process, one
-//! [`Pipeline`] per student program reused for all its scenes, and an offscreen draw with
+//! The wgpu renderer: one [`GpuRenderer`] (instance, adapter, device, queue) per process, one
+//! [`GpuPipeline`] per student program reused for all its scenes, and an offscreen draw with
 //! readback into a [`Frame`].
 //!
 //! Backends: Vulkan first (lavapipe where there is no GPU), then GL (llvmpipe through EGL).
@@ -20,9 +20,10 @@ use std::time::Duration;
 
 use wgpu::util::DeviceExt;
 
+use super::attributes::{self, AttributeBinding, AttributeScalar};
+use super::coverage::with_coverage_output;
 use super::{
-    AttributeSource, Frame, PipelineOptions, RenderError, RenderInput, attribute_source,
-    pack_uniforms, uniform_buffer_sizes,
+    Frame, PipelineOptions, RenderError, RenderInput, pack_uniforms, uniform_buffer_sizes,
 };
 use crate::glsl::Program;
 
@@ -33,12 +34,10 @@ const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 /// extension in a core context and renders only half floats).
 const FLOAT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 const HALF_FLOAT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
-/// Where the model is, and where its unclamped colour is not finite (fragment output location
-/// 2, added by [`with_coverage_output`]: red 1 where drawn, green 1 where NaN or infinite).
+/// Where the model is, and where its unclamped colour is not finite (the fragment output at
+/// [`COVERAGE_LOCATION`], added by [`with_coverage_output`]: red 1 where drawn, green 1 where
+/// NaN or infinite).
 const COVERAGE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg8Unorm;
-const COVERAGE_LOCATION: u32 = 2;
-/// The unclamped colour's location in the adapted fragment shader (`glsl::adapt`).
-const FLOAT_COLOR_LOCATION: u32 = 1;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// How long one draw may take before it counts as a hang (llvmpipe draws a teapot in
 /// milliseconds; only a shader that loops for very long gets near this).
@@ -49,7 +48,7 @@ const RENDER_TIMEOUT: Duration = Duration::from_secs(60);
 ///
 /// Renders are serialized: the cached targets and each pipeline's uniform buffers are used by
 /// one render at a time (llvmpipe already uses every core for one draw).
-pub struct Renderer {
+pub struct GpuRenderer {
     // Held for as long as the device, which was made from it.
     _instance: wgpu::Instance,
     device: wgpu::Device,
@@ -62,27 +61,27 @@ pub struct Renderer {
     uncaptured: Arc<Mutex<Vec<String>>>,
 }
 
-impl std::fmt::Debug for Renderer {
+impl std::fmt::Debug for GpuRenderer {
     fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         formatter
-            .debug_struct("Renderer")
+            .debug_struct("GpuRenderer")
             .field("adapter", &self.description())
             .finish_non_exhaustive()
     }
 }
 
-impl Renderer {
+impl GpuRenderer {
     /// The first adapter of Vulkan, else of GL; or of the backends `WGPU_BACKEND` names
     /// (wgpu's convention: `vulkan`, `gl`, comma-separated), to compare them.
-    pub fn new() -> Result<Renderer, RenderError> {
+    pub fn new() -> Result<GpuRenderer, RenderError> {
         match wgpu::Backends::from_env() {
-            Some(backends) => Renderer::with_backends(&[backends]),
-            None => Renderer::with_backends(&[wgpu::Backends::VULKAN, wgpu::Backends::GL]),
+            Some(backends) => GpuRenderer::with_backends(&[backends]),
+            None => GpuRenderer::with_backends(&[wgpu::Backends::VULKAN, wgpu::Backends::GL]),
         }
     }
 
     /// The first adapter found, trying the backends in this order.
-    pub fn with_backends(order: &[wgpu::Backends]) -> Result<Renderer, RenderError> {
+    pub fn with_backends(order: &[wgpu::Backends]) -> Result<GpuRenderer, RenderError> {
         let mut tried = Vec::new();
         for &backends in order {
             let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle();
@@ -130,7 +129,7 @@ impl Renderer {
                     errors.push(error.to_string());
                 }
             }));
-            return Ok(Renderer {
+            return Ok(GpuRenderer {
                 _instance: instance,
                 device,
                 queue,
@@ -167,7 +166,7 @@ impl Renderer {
         &self,
         program: &Program,
         options: &PipelineOptions,
-    ) -> Result<Pipeline, RenderError> {
+    ) -> Result<GpuPipeline, RenderError> {
         if !program.linked() {
             return Err(RenderError::NotLinked);
         }
@@ -179,7 +178,7 @@ impl Renderer {
         else {
             return Err(RenderError::NotLinked);
         };
-        let attributes = vertex_attributes(program, vertex_module, options)?;
+        let attributes = attributes::vertex_attributes(program, vertex_module, options)?;
         let fragment_module = with_coverage_output(fragment_module)?;
 
         let scopes = ErrorScopes::push(&self.device);
@@ -239,12 +238,9 @@ impl Renderer {
             .iter()
             .map(|attribute| {
                 let offset = stride;
-                stride += attribute.format.size();
-                wgpu::VertexAttribute {
-                    format: attribute.format,
-                    offset,
-                    shader_location: attribute.location,
-                }
+                let format = vertex_format(attribute);
+                stride += format.size();
+                wgpu::VertexAttribute { format, offset, shader_location: attribute.location }
             })
             .collect();
         let buffer_layouts = [Some(wgpu::VertexBufferLayout {
@@ -311,7 +307,7 @@ impl Renderer {
         if let Some(error) = scopes.pop() {
             return Err(RenderError::Shader { message: error.to_string() });
         }
-        Ok(Pipeline {
+        Ok(GpuPipeline {
             program: program.clone(),
             single,
             multisampled,
@@ -323,23 +319,13 @@ impl Renderer {
         })
     }
 
-    /// Draws one scene with a program's pipeline and reads the images back.
-    pub fn render(
-        &self,
-        pipeline: &Pipeline,
-        input: &RenderInput<'_>,
-    ) -> Result<Frame, RenderError> {
-        let mut frames = self.render_all(pipeline, std::slice::from_ref(input))?;
-        Ok(frames.pop().expect("one frame per input"))
-    }
-
     /// Draws several scenes with one pipeline in one GPU submission and reads every image
     /// back: one wait instead of one per scene (about 0.4 ms each on lavapipe). The images are
-    /// those [`Renderer::render`] gives one by one. The first scene that cannot be drawn fails
+    /// those drawn one by one give. The first scene that cannot be drawn fails
     /// the whole call.
     pub fn render_all(
         &self,
-        pipeline: &Pipeline,
+        pipeline: &GpuPipeline,
         inputs: &[RenderInput<'_>],
     ) -> Result<Vec<Frame>, RenderError> {
         let Some(first) = inputs.first() else { return Ok(Vec::new()) };
@@ -475,7 +461,7 @@ impl Renderer {
     fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
-        pipeline: &Pipeline,
+        pipeline: &GpuPipeline,
         targets: &Targets,
         slot: usize,
         input: &RenderInput<'_>,
@@ -643,7 +629,7 @@ fn check_mesh(mesh: super::MeshRef<'_>) -> Result<(), RenderError> {
 }
 
 /// A student program ready to draw, for any number of scenes.
-pub struct Pipeline {
+pub struct GpuPipeline {
     program: Program,
     single: wgpu::RenderPipeline,
     multisampled: Option<wgpu::RenderPipeline>,
@@ -655,17 +641,17 @@ pub struct Pipeline {
     attributes: Vec<AttributeBinding>,
 }
 
-impl std::fmt::Debug for Pipeline {
+impl std::fmt::Debug for GpuPipeline {
     fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         formatter
-            .debug_struct("Pipeline")
+            .debug_struct("GpuPipeline")
             .field("samples", &self.samples)
             .field("attributes", &self.attributes)
             .finish_non_exhaustive()
     }
 }
 
-impl Pipeline {
+impl GpuPipeline {
     /// The program it draws.
     pub fn program(&self) -> &Program {
         &self.program
@@ -676,279 +662,54 @@ impl Pipeline {
         &self.attributes
     }
 
-    /// The attributes fed zeros: their names say neither position nor normal.
-    pub fn unbound_attributes(&self) -> Vec<&str> {
-        self.attributes
-            .iter()
-            .filter(|attribute| attribute.source == AttributeSource::Unfed)
-            .map(|attribute| attribute.name.as_str())
-            .collect()
-    }
-
     /// Samples per pixel of the 8-bit image.
     pub fn samples(&self) -> u32 {
         self.samples
     }
 }
 
-/// One vertex shader input and the data that feeds it.
-#[derive(Debug, Clone, PartialEq)]
-pub struct AttributeBinding {
-    pub name: String,
-    pub glsl_type: String,
-    pub location: u32,
-    pub source: AttributeSource,
-    /// The vertex format, matching the declared type (`vec3` reads `Float32x3`).
-    pub format: wgpu::VertexFormat,
-}
-
-/// The vertex shader's inputs, from the naga entry point (the ground truth for locations and
-/// types), named from the rewrite's reflection.
-fn vertex_attributes(
-    program: &Program,
-    module: &naga::Module,
-    options: &PipelineOptions,
-) -> Result<Vec<AttributeBinding>, RenderError> {
-    let Some(entry) =
-        module.entry_points.iter().find(|entry| entry.stage == naga::ShaderStage::Vertex)
-    else {
-        return Err(RenderError::Shader {
-            message: "the vertex shader has no entry point".to_owned(),
-        });
-    };
-    let mut attributes = Vec::new();
-    for argument in &entry.function.arguments {
-        let Some(naga::Binding::Location { location, .. }) = argument.binding else { continue };
-        let declared = program
-            .vertex
-            .adapted
-            .attributes
-            .iter()
-            .find(|attribute| attribute.location == location);
-        let name = declared
-            .map_or_else(|| format!("location {location}"), |attribute| attribute.name.clone());
-        let glsl_type = declared.map_or_else(
-            || crate::glsl::type_name(module, argument.ty),
-            |attribute| attribute.glsl_type.clone(),
-        );
-        let format = vertex_format(&module.types[argument.ty].inner).ok_or_else(|| {
-            RenderError::UnsupportedAttribute { name: name.clone(), glsl_type: glsl_type.clone() }
-        })?;
-        let source =
-            options.attributes.get(&name).copied().unwrap_or_else(|| attribute_source(&name));
-        attributes.push(AttributeBinding { name, glsl_type, location, source, format });
-    }
-    attributes.sort_by_key(|attribute| attribute.location);
-    // A shader that names its normal `N` (or its position `p`): when exactly one attribute is
-    // left unbound and the mesh's normal (or position) is not used yet, that attribute is it.
-    for source in [AttributeSource::Position, AttributeSource::Normal] {
-        let unbound: Vec<usize> = (0..attributes.len())
-            .filter(|&index| {
-                attributes[index].source == AttributeSource::Unfed
-                    && !options.attributes.contains_key(&attributes[index].name)
-                    && matches!(
-                        attributes[index].format,
-                        wgpu::VertexFormat::Float32x3 | wgpu::VertexFormat::Float32x4
-                    )
-            })
-            .collect();
-        if unbound.len() == 1 && !attributes.iter().any(|attribute| attribute.source == source) {
-            attributes[unbound[0]].source = source;
-        }
-    }
-    Ok(attributes)
-}
-
-fn vertex_format(inner: &naga::TypeInner) -> Option<wgpu::VertexFormat> {
-    use naga::{ScalarKind, TypeInner};
+/// The vertex format of an attribute, matching its declared type (`vec3` reads `Float32x3`).
+fn vertex_format(attribute: &AttributeBinding) -> wgpu::VertexFormat {
     use wgpu::VertexFormat as F;
-    let (size, scalar) = match inner {
-        TypeInner::Scalar(scalar) => (1, *scalar),
-        TypeInner::Vector { size, scalar } => (*size as u8, *scalar),
-        _ => return None,
-    };
-    if scalar.width != 4 {
-        return None;
+    match (attribute.scalar, attribute.components) {
+        (AttributeScalar::Float, 1) => F::Float32,
+        (AttributeScalar::Float, 2) => F::Float32x2,
+        (AttributeScalar::Float, 3) => F::Float32x3,
+        (AttributeScalar::Float, _) => F::Float32x4,
+        (AttributeScalar::Sint, 1) => F::Sint32,
+        (AttributeScalar::Sint, 2) => F::Sint32x2,
+        (AttributeScalar::Sint, 3) => F::Sint32x3,
+        (AttributeScalar::Sint, _) => F::Sint32x4,
+        (AttributeScalar::Uint, 1) => F::Uint32,
+        (AttributeScalar::Uint, 2) => F::Uint32x2,
+        (AttributeScalar::Uint, 3) => F::Uint32x3,
+        (AttributeScalar::Uint, _) => F::Uint32x4,
     }
-    Some(match (scalar.kind, size) {
-        (ScalarKind::Float, 1) => F::Float32,
-        (ScalarKind::Float, 2) => F::Float32x2,
-        (ScalarKind::Float, 3) => F::Float32x3,
-        (ScalarKind::Float, 4) => F::Float32x4,
-        (ScalarKind::Sint, 1) => F::Sint32,
-        (ScalarKind::Sint, 2) => F::Sint32x2,
-        (ScalarKind::Sint, 3) => F::Sint32x3,
-        (ScalarKind::Sint, 4) => F::Sint32x4,
-        (ScalarKind::Uint, 1) => F::Uint32,
-        (ScalarKind::Uint, 2) => F::Uint32x2,
-        (ScalarKind::Uint, 3) => F::Uint32x3,
-        (ScalarKind::Uint, 4) => F::Uint32x4,
-        _ => return None,
-    })
 }
 
-/// The interleaved vertex data: per vertex, each attribute's components in location order.
-/// Positions are `(x, y, z, 1)` and normals `(x, y, z, 0)`, as the course program's vec4
-/// attributes get them; a shader declaring fewer components reads the first ones.
+/// The interleaved vertex data: per vertex, each attribute's components in location order,
+/// from [`attributes::attribute_value`].
 fn vertex_bytes(
     attributes: &[AttributeBinding],
     positions: &[[f32; 3]],
     normals: &[[f32; 3]],
 ) -> Vec<u8> {
-    use wgpu::VertexFormat as F;
-    let stride: u64 = attributes.iter().map(|attribute| attribute.format.size()).sum();
+    let stride: u32 = attributes.iter().map(|attribute| 4 * attribute.components).sum();
     let mut bytes = Vec::with_capacity(stride as usize * positions.len());
-    for (position, normal) in positions.iter().zip(normals) {
+    for (&position, &normal) in positions.iter().zip(normals) {
         for attribute in attributes {
-            let value = match attribute.source {
-                AttributeSource::Position => [position[0], position[1], position[2], 1.0],
-                AttributeSource::Normal => [normal[0], normal[1], normal[2], 0.0],
-                // GL's current value of an attribute with no array enabled: (0, 0, 0, 1).
-                AttributeSource::Unfed => [0.0, 0.0, 0.0, 1.0],
-            };
-            let n_components = (attribute.format.size() / 4) as usize;
-            for &component in &value[..n_components] {
-                let word = match attribute.format {
-                    F::Sint32 | F::Sint32x2 | F::Sint32x3 | F::Sint32x4 => {
-                        (component as i32).to_le_bytes()
-                    }
-                    F::Uint32 | F::Uint32x2 | F::Uint32x3 | F::Uint32x4 => {
-                        (component.max(0.0) as u32).to_le_bytes()
-                    }
-                    _ => component.to_le_bytes(),
+            let value = attributes::attribute_value(attribute.source, position, normal);
+            for &component in &value[..attribute.components as usize] {
+                let word = match attribute.scalar {
+                    AttributeScalar::Sint => (component as i32).to_le_bytes(),
+                    AttributeScalar::Uint => (component.max(0.0) as u32).to_le_bytes(),
+                    AttributeScalar::Float => component.to_le_bytes(),
                 };
                 bytes.extend_from_slice(&word);
             }
         }
     }
     bytes
-}
-
-/// The fragment module with one more output at location [`COVERAGE_LOCATION`]: `vec2(1.0,
-/// flag)`, so the coverage image says where a fragment was written whatever colour the
-/// student computed (black, NaN, the background's own colour) and honours `discard`, and
-/// `flag` is 1.0 where the unclamped colour's RGB has a NaN or an infinity (GLSL's `isnan`
-/// and `isinf`), so grading needs no float image to find them.
-///
-/// naga's GLSL front end builds the entry point as a wrapper that calls the shader's `main`,
-/// loads the outputs, composes them into a struct and returns it. This adds a member to that
-/// struct and a component to the composition.
-fn with_coverage_output(module: &naga::Module) -> Result<naga::Module, RenderError> {
-    use naga::{Expression, Literal, Statement, TypeInner};
-    let unexpected = |what: &str| RenderError::Shader {
-        message: format!("unexpected fragment entry point: {what}"),
-    };
-    let mut module = module.clone();
-    let index = module
-        .entry_points
-        .iter()
-        .position(|entry| entry.stage == naga::ShaderStage::Fragment)
-        .ok_or_else(|| unexpected("none"))?;
-    let result_ty = module.entry_points[index]
-        .function
-        .result
-        .as_ref()
-        .ok_or_else(|| unexpected("no outputs"))?
-        .ty;
-    let TypeInner::Struct { mut members, span } = module.types[result_ty].inner.clone() else {
-        return Err(unexpected("outputs are not a struct"));
-    };
-    // The unclamped colour, whose RGB the non-finite flag tests.
-    let float_color = members.iter().position(|member| {
-        matches!(member.binding, Some(naga::Binding::Location { location, .. }) if location == FLOAT_COLOR_LOCATION)
-    });
-    let vec2 = module.types.insert(
-        naga::Type {
-            name: None,
-            inner: TypeInner::Vector { size: naga::VectorSize::Bi, scalar: naga::Scalar::F32 },
-        },
-        naga::Span::UNDEFINED,
-    );
-    let offset = span.next_multiple_of(8);
-    members.push(naga::StructMember {
-        name: Some("sg_Coverage".to_owned()),
-        ty: vec2,
-        binding: Some(naga::Binding::Location {
-            location: COVERAGE_LOCATION,
-            interpolation: None,
-            sampling: None,
-            blend_src: None,
-            per_primitive: false,
-        }),
-        offset,
-    });
-    let outputs = module.types.insert(
-        naga::Type {
-            name: None,
-            inner: TypeInner::Struct { members, span: (offset + 8).next_multiple_of(16) },
-        },
-        naga::Span::UNDEFINED,
-    );
-
-    let function = &mut module.entry_points[index].function;
-    let body = std::mem::take(&mut function.body);
-    let mut statements: Vec<(Statement, naga::Span)> = body.span_into_iter().collect();
-    let Some((Statement::Return { value: Some(returned) }, return_span)) = statements.pop() else {
-        return Err(unexpected("it does not end by returning its outputs"));
-    };
-    let Expression::Compose { components, .. } = function.expressions[returned].clone() else {
-        return Err(unexpected("its outputs are not composed"));
-    };
-    // Literals are never emitted; the new expressions must be, after the literals they use
-    // (naga's validator rejects an expression that uses a later one).
-    let expressions = &mut function.expressions;
-    let one = expressions.append(Expression::Literal(Literal::F32(1.0)), naga::Span::UNDEFINED);
-    let zero = expressions.append(Expression::Literal(Literal::F32(0.0)), naga::Span::UNDEFINED);
-    let first_new = expressions.len();
-    let mut append = |expression| expressions.append(expression, naga::Span::UNDEFINED);
-    // coverage = vec2(1.0, any(isnan(c.rgb)) || any(isinf(c.rgb)) ? 1.0 : 0.0)
-    let flag = match float_color.and_then(|index| components.get(index)) {
-        Some(&color) => {
-            let rgb = append(Expression::Swizzle {
-                size: naga::VectorSize::Tri,
-                vector: color,
-                pattern: [
-                    naga::SwizzleComponent::X,
-                    naga::SwizzleComponent::Y,
-                    naga::SwizzleComponent::Z,
-                    naga::SwizzleComponent::X,
-                ],
-            });
-            let mut any = |fun| {
-                let test = append(Expression::Relational { fun, argument: rgb });
-                append(Expression::Relational {
-                    fun: naga::RelationalFunction::Any,
-                    argument: test,
-                })
-            };
-            let nan = any(naga::RelationalFunction::IsNan);
-            let inf = any(naga::RelationalFunction::IsInf);
-            let condition = append(Expression::Binary {
-                op: naga::BinaryOperator::LogicalOr,
-                left: nan,
-                right: inf,
-            });
-            append(Expression::Select { condition, accept: one, reject: zero })
-        }
-        None => zero,
-    };
-    let coverage = append(Expression::Compose { ty: vec2, components: vec![one, flag] });
-    let composed = append(Expression::Compose {
-        ty: outputs,
-        components: components.into_iter().chain([coverage]).collect(),
-    });
-    statements
-        .push((Statement::Emit(function.expressions.range_from(first_new)), naga::Span::UNDEFINED));
-    statements.push((Statement::Return { value: Some(composed) }, return_span));
-    let mut body = naga::Block::with_capacity(statements.len());
-    for (statement, span) in statements {
-        body.push(statement, span);
-    }
-    function.body = body;
-    if let Some(result) = function.result.as_mut() {
-        result.ty = outputs;
-    }
-    Ok(module)
 }
 
 /// The coverage mask, the non-finite mask and the bounds of the coverage.

@@ -1,12 +1,15 @@
 //! Rendering a student's program as the course's OpenGL program would show it: the one
-//! [`Frame`] type, the scene's input ([`RenderInput`]), and the GPU-independent half of the GL
-//! contract: which mesh data feeds which attribute ([`attribute_source`]), and how uniform values
-//! set by name become std140 bytes ([`pack_uniforms`]). [`gpu`] draws with wgpu.
+//! [`Frame`] type, the scene's input ([`RenderInput`]), the [`Renderer`] and [`Pipeline`] that
+//! every caller draws with (the seam between backends: which one runs is known only here), and
+//! the backend-independent half of the GL contract: which mesh data feeds which attribute
+//! ([`attribute_source`], `attributes`), how uniform values set by name become std140 bytes
+//! ([`pack_uniforms`]) and fit the declarations ([`fit_uniforms`]), and the coverage output
+//! added to the fragment stage (`coverage`). `gpu` draws with wgpu.
 //!
 //! The GL contract (DESIGN.md) as this module keeps it:
 //! - attributes are bound by name: positions as `vec4(x, y, z, 1)`, normals as `vec4(x, y, z,
 //!   0)`, and a shader that declares fewer components gets the first ones; any other attribute
-//!   is fed zeros and listed by [`gpu::Pipeline::unbound_attributes`];
+//!   is fed GL's default and listed by [`Pipeline::unbound_attributes`];
 //! - uniforms are set by name, in both stages at once (GL uniforms belong to the program); one
 //!   the scene does not set is zero, or its GLSL initializer as GL has it, and is listed in
 //!   [`Frame::unset_uniforms`]; a scene value no stage declares is listed in
@@ -18,16 +21,18 @@
 //!
 //! Tests: `tests/render.rs` (packing and attribute names without a GPU; the rest on one).
 
-pub mod gpu;
+mod attributes;
+mod coverage;
+mod gpu;
 
 use std::collections::BTreeMap;
 
 use crate::glsl::{CompiledStage, Program, Uniform};
 
-pub use gpu::{Pipeline, Renderer};
+pub use attributes::{AttributeBinding, AttributeScalar, attribute_value};
 
 /// The resolution of a scene that does not set one, as the course's program opens its window.
-pub const DEFAULT_RESOLUTION: [u32; 2] = [500, 500];
+pub use crate::scene::DEFAULT_RESOLUTION;
 
 /// What is wrong when a program cannot be rendered. A student's program that renders wrongly is
 /// a [`Frame`], not an error; these are the cases where there is no frame to judge.
@@ -630,4 +635,148 @@ pub fn pack_uniforms(
         values.keys().filter(|name| !declared.contains(&name.as_str())).cloned().collect();
     packed.buffers = buffers.into_iter().collect();
     Ok(packed)
+}
+
+/// Which renderer draws a program. `Gpu` is wgpu (a GPU, or lavapipe / llvmpipe without
+/// one); the CPU backend of DESIGN.md's Backends comes beside it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Backend {
+    Gpu,
+}
+
+/// The renderer of a process: the only type outside this module that draws. Which backend it
+/// is stays inside `render`; every backend gives the same [`Frame`]s (8-bit image, coverage,
+/// non-finite flags, bounds) under the GL contract.
+#[derive(Debug)]
+pub struct Renderer {
+    inner: RendererInner,
+}
+
+#[derive(Debug)]
+enum RendererInner {
+    Gpu(gpu::GpuRenderer),
+}
+
+/// A program ready to draw on one [`Renderer`], for any number of scenes.
+#[derive(Debug)]
+pub struct Pipeline {
+    inner: PipelineInner,
+}
+
+#[derive(Debug)]
+enum PipelineInner {
+    Gpu(gpu::GpuPipeline),
+}
+
+impl Renderer {
+    /// The GPU renderer: the first adapter of Vulkan, else of GL, or of the backends
+    /// `WGPU_BACKEND` names.
+    pub fn new() -> Result<Renderer, RenderError> {
+        Ok(Renderer { inner: RendererInner::Gpu(gpu::GpuRenderer::new()?) })
+    }
+
+    /// A GPU renderer on the first adapter of these wgpu backends, in order.
+    pub fn with_gpu_backends(order: &[wgpu::Backends]) -> Result<Renderer, RenderError> {
+        Ok(Renderer { inner: RendererInner::Gpu(gpu::GpuRenderer::with_backends(order)?) })
+    }
+
+    /// Which backend this is.
+    pub fn backend(&self) -> Backend {
+        match &self.inner {
+            RendererInner::Gpu(_) => Backend::Gpu,
+        }
+    }
+
+    /// The adapter or backend, as reports name the renderer.
+    pub fn description(&self) -> String {
+        match &self.inner {
+            RendererInner::Gpu(gpu) => gpu.description(),
+        }
+    }
+
+    /// The bits per channel of [`Frame::color`]'s values as rendered: 32, or 16 where the
+    /// adapter cannot render 32-bit floats (wgpu's GL backend on llvmpipe).
+    pub fn float_bits(&self) -> u32 {
+        match &self.inner {
+            RendererInner::Gpu(gpu) => gpu.float_bits(),
+        }
+    }
+
+    /// The wgpu adapter, when the GPU backend renders.
+    pub fn adapter_info(&self) -> Option<&wgpu::AdapterInfo> {
+        match &self.inner {
+            RendererInner::Gpu(gpu) => Some(gpu.adapter_info()),
+        }
+    }
+
+    /// Builds the pipeline of a linked program.
+    pub fn pipeline(
+        &self,
+        program: &Program,
+        options: &PipelineOptions,
+    ) -> Result<Pipeline, RenderError> {
+        match &self.inner {
+            RendererInner::Gpu(gpu) => {
+                Ok(Pipeline { inner: PipelineInner::Gpu(gpu.pipeline(program, options)?) })
+            }
+        }
+    }
+
+    /// Draws one scene and reads the images back.
+    pub fn render(
+        &self,
+        pipeline: &Pipeline,
+        input: &RenderInput<'_>,
+    ) -> Result<Frame, RenderError> {
+        let mut frames = self.render_all(pipeline, std::slice::from_ref(input))?;
+        Ok(frames.pop().expect("one frame per input"))
+    }
+
+    /// Draws several scenes with one pipeline at once (one GPU submission); the images are
+    /// those [`Renderer::render`] gives one by one. The first scene that cannot be drawn fails
+    /// the whole call.
+    pub fn render_all(
+        &self,
+        pipeline: &Pipeline,
+        inputs: &[RenderInput<'_>],
+    ) -> Result<Vec<Frame>, RenderError> {
+        match (&self.inner, &pipeline.inner) {
+            (RendererInner::Gpu(gpu), PipelineInner::Gpu(pipeline)) => {
+                gpu.render_all(pipeline, inputs)
+            }
+        }
+    }
+}
+
+impl Pipeline {
+    /// The program it draws.
+    pub fn program(&self) -> &Program {
+        match &self.inner {
+            PipelineInner::Gpu(pipeline) => pipeline.program(),
+        }
+    }
+
+    /// Every attribute of the vertex shader and what feeds it.
+    pub fn attributes(&self) -> &[AttributeBinding] {
+        match &self.inner {
+            PipelineInner::Gpu(pipeline) => pipeline.attributes(),
+        }
+    }
+
+    /// The attributes fed GL's default: their names say neither position nor normal.
+    pub fn unbound_attributes(&self) -> Vec<&str> {
+        self.attributes()
+            .iter()
+            .filter(|attribute| attribute.source == AttributeSource::Unfed)
+            .map(|attribute| attribute.name.as_str())
+            .collect()
+    }
+
+    /// Samples per pixel of the 8-bit image.
+    pub fn samples(&self) -> u32 {
+        match &self.inner {
+            PipelineInner::Gpu(pipeline) => pipeline.samples(),
+        }
+    }
 }

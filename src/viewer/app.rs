@@ -41,6 +41,8 @@ pub struct ViewerApp {
     received: u64,
     /// A message for the status line (a dropped path that cannot be read, a reload).
     message: Option<String>,
+    /// The selected submission is being graded again because its files changed.
+    regrading: bool,
 }
 
 impl ViewerApp {
@@ -66,6 +68,7 @@ impl ViewerApp {
             requested: 0,
             received: 0,
             message: None,
+            regrading: false,
         };
         app.select_scene(0);
         if !app.entries.is_empty() {
@@ -123,15 +126,11 @@ impl ViewerApp {
                         self.entries[index].graded = Some(graded.result.clone());
                     }
                     if index.is_some() && index == self.state.selected {
-                        if self.grading.is_some()
-                            && self
-                                .message
-                                .as_deref()
-                                .is_some_and(|message| message.ends_with("regrading"))
-                        {
+                        if self.grading.is_some() && self.regrading {
                             self.message = Some(format!("{} changed: regraded", graded.id));
                         }
                         self.grading = None;
+                        self.regrading = false;
                         self.watch = Some(FileWatch::new(graded.files.iter().cloned()));
                         self.graded = Some(*graded);
                         self.request_render();
@@ -156,6 +155,7 @@ impl ViewerApp {
         let changed = self.watch.as_mut().is_some_and(FileWatch::poll);
         if changed && let Some(index) = self.state.selected {
             self.message = Some(format!("{} changed: regrading", self.entries[index].id));
+            self.regrading = true;
             self.regrade(index);
         }
     }

@@ -1,0 +1,136 @@
+//! The architecture's rules, checked on the source: data flows one way through the modules in
+//! the order ARCHITECTURE.md documents (no module names one above it), and no code outside the
+//! reports reads a message's text to decide something.
+
+use std::path::{Path, PathBuf};
+
+/// The modules in the order data flows through them (ARCHITECTURE.md); each may use only those
+/// before it. `main.rs` sits on top of all.
+const ORDER: [&str; 17] = [
+    "source",
+    "diag",
+    "result",
+    "intake",
+    "glsl",
+    "reference",
+    "model",
+    "phong",
+    "scene",
+    "render",
+    "compare",
+    "checks",
+    "grade",
+    "report",
+    "batch",
+    "viewer",
+    "bench",
+];
+
+fn sources(folder: &Path, found: &mut Vec<PathBuf>) {
+    for entry in std::fs::read_dir(folder).unwrap().flatten() {
+        let path = entry.path();
+        if path.is_dir() {
+            sources(&path, found);
+        } else if path.extension().is_some_and(|extension| extension == "rs") {
+            found.push(path);
+        }
+    }
+}
+
+/// The source without comments (doc links name other modules freely).
+fn code(path: &Path) -> String {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|line| match line.find("//") {
+            Some(at) if !line[..at].contains('"') => &line[..at],
+            _ => line,
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// The top-level modules a file names through `crate::`.
+fn dependencies(code: &str) -> Vec<String> {
+    let mut names = Vec::new();
+    let mut rest = code;
+    while let Some(at) = rest.find("crate::") {
+        rest = &rest[at + "crate::".len()..];
+        if let Some(group) = rest.strip_prefix('{') {
+            let end = group.find('}').unwrap_or(group.len());
+            for part in group[..end].split(',') {
+                let name: String =
+                    part.trim().chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect();
+                names.push(name);
+            }
+        } else {
+            names.push(rest.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect());
+        }
+    }
+    names.retain(|name| !name.is_empty());
+    names
+}
+
+#[test]
+fn no_module_uses_one_above_it() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    sources(&root, &mut files);
+    files.sort();
+    let mut checked = 0;
+    let mut wrong = Vec::new();
+    for file in &files {
+        let relative = file.strip_prefix(&root).unwrap().to_string_lossy().replace('\\', "/");
+        let module = relative.split('/').next().unwrap().trim_end_matches(".rs").to_owned();
+        if module == "main" || module == "lib" {
+            continue;
+        }
+        let level = ORDER
+            .iter()
+            .position(|name| *name == module)
+            .unwrap_or_else(|| panic!("src/{relative}: module `{module}` is not in ORDER"));
+        for dependency in dependencies(&code(file)) {
+            let Some(other) = ORDER.iter().position(|name| *name == dependency) else { continue };
+            if other > level {
+                wrong.push(format!("src/{relative} ({module}) uses {dependency}"));
+            }
+        }
+        checked += 1;
+    }
+    assert!(checked > 80, "the source was found: {checked} files");
+    assert!(wrong.is_empty(), "against the data flow:\n{}", wrong.join("\n"));
+}
+
+#[test]
+fn the_order_is_the_one_architecture_md_documents() {
+    let architecture =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("ARCHITECTURE.md"))
+            .unwrap();
+    let documented = ORDER.join(" -> ");
+    assert!(architecture.contains(&documented), "ARCHITECTURE.md should say: {documented}");
+}
+
+#[test]
+fn no_decision_reads_a_message() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    sources(&root, &mut files);
+    // The one exception: naga's own error text is filtered so that a construct the rewrite
+    // already reports (a texture, fixed-function state) is not reported twice by naga.
+    let allowed = ["glsl/mod.rs"];
+    let mut wrong = Vec::new();
+    for file in &files {
+        let relative = file.strip_prefix(&root).unwrap().to_string_lossy().replace('\\', "/");
+        if allowed.contains(&relative.as_str()) {
+            continue;
+        }
+        for (number, line) in code(file).lines().enumerate() {
+            let reads =
+                ["message.contains(", "message.starts_with(", "message.ends_with(", "message =="];
+            if reads.iter().any(|pattern| line.contains(pattern)) {
+                wrong.push(format!("src/{relative}:{}: {}", number + 1, line.trim()));
+            }
+        }
+    }
+    assert!(wrong.is_empty(), "a decision reads message text:\n{}", wrong.join("\n"));
+}
