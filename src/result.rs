@@ -310,7 +310,8 @@ pub struct BatchResult {
     pub version: String,
     pub rubric: String,
     pub max_score: f64,
-    /// The adapter or backend that rendered.
+    /// The adapter or backend that rendered; in a batch whose workers did not all get the
+    /// same, each of them, separated by `; `.
     pub renderer: String,
     pub submissions: Vec<SubmissionResult>,
 }

@@ -6,6 +6,7 @@
 //! the worker block in `read`, a fragment shader whose loop never ends keeps llvmpipe busy,
 //! and the test kills a worker itself as the out-of-memory killer would.
 
+use std::collections::BTreeMap;
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -300,6 +301,217 @@ fn a_worker_killed_from_outside_is_a_crash_of_that_submission_only() {
     let message = crashed["checks"][0]["message"].as_str().unwrap();
     assert!(message.contains("crashed") && message.contains("SIGKILL"), "{message}");
     assert_eq!(submission(&json, "b_lee.c")["status"], "compile_error");
+}
+
+/// Copies a file or a folder (one level of files) under `tests/data/batch/` into a class.
+fn copy_data(class: &Path, name: &str, id: &str) {
+    let from = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/batch").join(name);
+    if from.is_dir() {
+        fs::create_dir_all(class.join(id)).unwrap();
+        for entry in fs::read_dir(&from).unwrap().flatten() {
+            fs::copy(entry.path(), class.join(id).join(entry.file_name())).unwrap();
+        }
+    } else {
+        fs::copy(&from, class.join(id)).unwrap_or_else(|error| panic!("{name}: {error}"));
+    }
+}
+
+/// The entries of a class folder, by name.
+fn entries_of(class: &Path) -> Vec<ClassEntry> {
+    shadegrade::intake::class_entries(&[class.to_owned()], None).unwrap()
+}
+
+/// Each submission's result as JSON without `seconds`, by id.
+fn results_by_id(batch: &shadegrade::grade::BatchResult) -> BTreeMap<String, Value> {
+    batch
+        .submissions
+        .iter()
+        .map(|result| {
+            let mut json = serde_json::to_value(result).unwrap();
+            json["seconds"] = Value::from(0.0);
+            (result.id.clone(), json)
+        })
+        .collect()
+}
+
+/// The issue-10 program is graded as drawing nothing: 5.5, not visibility.
+fn assert_off_screen_program_draws_nothing(results: &BTreeMap<String, Value>, what: &str) {
+    let off_screen = &results["transform_order_off_screen.c"];
+    assert_eq!(off_screen["score"], 5.5, "{what}: {off_screen:#}");
+    let visibility = &off_screen["checks"][1];
+    assert_eq!(visibility["id"], "visibility");
+    assert!(visibility["message"].as_str().unwrap().contains("nothing is drawn"), "{what}");
+}
+
+/// Issue 10: the same class gives the same JSON (apart from `seconds`) with 1, 2 and 4 workers,
+/// twice each, with the submissions in input, reversed and shuffled order, so that each
+/// worker grades them in other sequences, after other submissions. The class mixes verdicts:
+/// full marks, each kind of mistake, a program that draws nothing (the issue's), one wgpu
+/// cannot draw (its renders fail and are retried scene by scene), broken input, and corpus
+/// folders when this checkout has the corpus.
+#[test]
+fn a_class_is_graded_the_same_with_any_workers_in_any_order() {
+    let class = scratch("determinism").join("class");
+    fs::create_dir_all(&class).unwrap();
+    for example in [
+        "kim_reference.c",
+        "baek_transform_order.c",
+        "han_blown_out.c",
+        "jang_flat_shading.c",
+        "lee_missing_semicolon.c",
+    ] {
+        copy_example(&class, example, example);
+    }
+    copy_data(&class, "transform_order_off_screen.c", "transform_order_off_screen.c");
+    copy_data(&class, "uniform_too_big", "uniform_too_big");
+    garbage(&class.join("garbage.c"));
+    let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/corpus/submissions");
+    for folder in [
+        "sangho-jeon__Opengl__second_project_perfrag",
+        "yookwi__ComputerGraphicsHW8__hw8_bunny_phong",
+    ] {
+        match fs::read_dir(corpus.join(folder)) {
+            Ok(files) => {
+                fs::create_dir_all(class.join(folder)).unwrap();
+                for file in files.flatten() {
+                    fs::copy(file.path(), class.join(folder).join(file.file_name())).unwrap();
+                }
+            }
+            Err(_) => eprintln!("corpus folder {folder} left out: not in this checkout"),
+        }
+    }
+    let entries = entries_of(&class);
+    let reversed: Vec<_> = entries.iter().rev().cloned().collect();
+    // A Fisher-Yates shuffle with a fixed linear congruential generator: the same every run.
+    let shuffled = |seed: u32| {
+        let (mut order, mut state) = (entries.clone(), seed);
+        for index in (1..order.len()).rev() {
+            state = state.wrapping_mul(1_103_515_245).wrapping_add(12345);
+            order.swap(index, (state >> 16) as usize % (index + 1));
+        }
+        order
+    };
+    let runs = [
+        (1, entries.clone()),
+        (2, reversed.clone()),
+        (4, shuffled(1)),
+        (1, shuffled(2)),
+        (2, entries.clone()),
+        (4, reversed),
+    ];
+    let mut first: Option<(String, BTreeMap<String, Value>)> = None;
+    for (jobs, order) in runs {
+        let what = format!(
+            "--jobs {jobs}, order {:?}",
+            order.iter().map(|entry| &entry.id).collect::<Vec<_>>()
+        );
+        let options =
+            BatchOptions { jobs, program: Some(BINARY.into()), ..BatchOptions::default() };
+        let batch = batch::run(&order, &options, |_| {}).unwrap();
+        let ids: Vec<&str> = batch.submissions.iter().map(|result| result.id.as_str()).collect();
+        let expected: Vec<&str> = order.iter().map(|entry| entry.id.as_str()).collect();
+        assert_eq!(ids, expected, "{what}: results in input order");
+        let results = results_by_id(&batch);
+        assert_off_screen_program_draws_nothing(&results, &what);
+        assert_eq!(results["uniform_too_big"]["status"], "compile_error", "{what}");
+        match &first {
+            None => first = Some((batch.renderer.clone(), results)),
+            Some((renderer, expected)) => {
+                assert_eq!(&batch.renderer, renderer, "{what}");
+                for (id, result) in &results {
+                    assert!(
+                        result == &expected[id],
+                        "{what}: {id} differs:\n{result:#}\nfirst run:\n{:#}",
+                        expected[id]
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// An executable for [`BatchOptions::program`] that runs shadegrade with `WGPU_BACKEND` set
+/// by `choose` (shell), as a worker that finds no Vulkan adapter renders with wgpu's GL.
+fn backend_wrapper(folder: &Path, name: &str, choose: &str) -> PathBuf {
+    use std::os::unix::fs::OpenOptionsExt;
+
+    let path = folder.join(name);
+    let script = format!("#!/bin/sh\n{choose}\nexec '{BINARY}' \"$@\"\n");
+    let mut file =
+        fs::OpenOptions::new().write(true).create_new(true).mode(0o755).open(&path).unwrap();
+    file.write_all(script.as_bytes()).unwrap();
+    drop(file);
+    // A process another test thread forked while the file was open for writing holds it
+    // until that process execs, and running the script meanwhile fails with "text file
+    // busy": wait until it runs once.
+    loop {
+        match Command::new(&path).arg("--version").output() {
+            Ok(output) => {
+                assert!(output.status.success(), "{}", text(&output.stderr));
+                return path;
+            }
+            Err(error) if error.kind() == std::io::ErrorKind::ExecutableFileBusy => {
+                std::thread::sleep(Duration::from_millis(10));
+            }
+            Err(error) => panic!("{}: {error}", path.display()),
+        }
+    }
+}
+
+/// Issue 10's cause: a worker whose renderer is wgpu's GL backend (WGPU_BACKEND=gl, or no
+/// Vulkan adapter for it) never cleared the coverage image, so the program that draws nothing
+/// got 7.0 there and 5.5 on Vulkan, and the batch named only its first worker's renderer. Now
+/// a GL worker grades as a Vulkan one, and a batch whose workers got different renderers names
+/// each.
+#[test]
+fn a_worker_on_wgpu_s_gl_backend_grades_as_a_vulkan_worker_and_is_named() {
+    let root = scratch("backends");
+    let class = root.join("class");
+    fs::create_dir_all(&class).unwrap();
+    copy_example(&class, "kim_reference.c", "kim_reference.c");
+    copy_data(&class, "transform_order_off_screen.c", "transform_order_off_screen.c");
+    copy_example(&class, "han_blown_out.c", "han_blown_out.c");
+    let entries = entries_of(&class);
+    let marker = root.join("first-worker-started");
+    let wrappers = [
+        ("vulkan", "export WGPU_BACKEND=vulkan".to_owned(), 1),
+        ("gl", "export WGPU_BACKEND=gl".to_owned(), 1),
+        (
+            "mixed",
+            format!(
+                "if [ \"$1\" = worker ] && mkdir '{}' 2>/dev/null; then export WGPU_BACKEND=vulkan; else export WGPU_BACKEND=gl; fi",
+                marker.display()
+            ),
+            2,
+        ),
+    ];
+    let mut vulkan: Option<BTreeMap<String, Value>> = None;
+    for (name, choose, jobs) in wrappers {
+        let program = backend_wrapper(&root, name, &choose);
+        let options = BatchOptions { jobs, program: Some(program), ..BatchOptions::default() };
+        let batch = batch::run(&entries, &options, |_| {}).unwrap();
+        let results = results_by_id(&batch);
+        assert_off_screen_program_draws_nothing(&results, name);
+        let renderer = &batch.renderer;
+        let (on_vulkan, on_gl) = (renderer.contains(" via Vulkan"), renderer.contains(" via GL"));
+        match name {
+            "vulkan" => assert!(on_vulkan && !on_gl, "{renderer}"),
+            "gl" => assert!(on_gl && !on_vulkan, "{renderer}"),
+            _ => assert!(on_vulkan && on_gl && renderer.contains("; "), "both named: {renderer}"),
+        }
+        match &vulkan {
+            None => vulkan = Some(results),
+            Some(expected) => {
+                for (id, result) in &results {
+                    assert!(
+                        result == &expected[id],
+                        "{name}: {id} differs:\n{result:#}\non Vulkan:\n{:#}",
+                        expected[id]
+                    );
+                }
+            }
+        }
+    }
 }
 
 /// Modification times of every `resume.json` under `out`, by submission id.

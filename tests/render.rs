@@ -461,6 +461,89 @@ fn render_all_gives_the_frames_render_gives_one_by_one() {
     }
 }
 
+/// The lecture's values with the quad moved out of the window: a draw without one fragment,
+/// as a program whose transforms are multiplied in the wrong order draws the teapot.
+fn moved_out_values() -> BTreeMap<String, Vec<f32>> {
+    let mut values = lecture_values();
+    let mut translate = diag4(1.0, 1.0, 1.0, 1.0);
+    translate[12] = 10.0;
+    values.insert("utranslate".to_owned(), translate);
+    values
+}
+
+/// A scene that draws nothing after one that draws: the same pipeline, the same cached targets
+/// and readback buffers, on Vulkan and on wgpu's GL backend, with and without the float image.
+/// wgpu's GL backend clears a colour attachment by its position among those present but binds
+/// it at its slot: with the float image left out (`[colour, none, coverage]`, as grading
+/// renders) the coverage was never cleared and kept every earlier silhouette, so a program
+/// that draws nothing was graded as drawing the teapot where the reference does (issue 10).
+#[test]
+fn a_frame_never_keeps_an_earlier_render_s_pixels_on_vulkan_or_gl() {
+    let gl = Renderer::with_gpu_backends(&[wgpu::Backends::GL]).unwrap_or_else(|error| {
+        panic!("this test also renders with wgpu's GL backend (llvmpipe through EGL): {error}")
+    });
+    let program = program("glsl/seed_diffuse.vert", "glsl/seed_diffuse.frag");
+    let mesh = quad();
+    let (shown, moved_out) = (lecture_values(), moved_out_values());
+    for renderer in [renderer(), &gl] {
+        for float_image in [false, true] {
+            let what = format!("{}, float image {float_image}", renderer.description());
+            let options = PipelineOptions { float_image, ..PipelineOptions::default() };
+            let pipeline = renderer.pipeline(&program, &options).expect("pipeline");
+            let drawn = renderer.render(&pipeline, &input(&mesh, &shown, 32)).expect("render");
+            assert!(drawn.n_covered() > 0, "{what}: the quad is drawn");
+            let inputs = [
+                input(&mesh, &moved_out, 32),
+                input(&mesh, &shown, 32),
+                input(&mesh, &moved_out, 32),
+            ];
+            let frames = renderer.render_all(&pipeline, &inputs).expect("render_all");
+            for index in [0, 2] {
+                let frame = &frames[index];
+                assert_eq!(frame.n_covered(), 0, "{what}: scene {index} draws nothing");
+                assert_eq!(frame.bounds, None, "{what}: scene {index}");
+                assert!(frame.rgba8.iter().all(|&byte| byte == 255), "{what}: scene {index}");
+            }
+            assert_eq!(frames[1].coverage, drawn.coverage, "{what}");
+            assert_eq!(frames[1].rgba8, drawn.rgba8, "{what}");
+        }
+    }
+}
+
+/// Images the driver did not copy back are an error, never a frame: every pixel of a scene's
+/// coverage image carries a nonce of that scene's render, so a readback buffer that still
+/// holds an earlier render's image (or a fresh buffer's zeros) fails the render, and the next
+/// render starts from fresh targets.
+#[test]
+fn images_that_were_not_copied_back_are_an_error_not_an_earlier_frame() {
+    // A renderer of its own: the hook would reach the other tests' renders.
+    let renderer = Renderer::new().unwrap_or_else(|error| {
+        panic!("this test renders with wgpu and needs an adapter: {error}")
+    });
+    let program = program("glsl/seed_diffuse.vert", "glsl/seed_diffuse.frag");
+    let options = PipelineOptions { float_image: false, ..PipelineOptions::default() };
+    let pipeline = renderer.pipeline(&program, &options).expect("pipeline");
+    let mesh = quad();
+    let (shown, moved_out) = (lecture_values(), moved_out_values());
+    let drawn = renderer.render(&pipeline, &input(&mesh, &shown, 32)).expect("render");
+    assert!(drawn.n_covered() > 0);
+
+    // The buffers hold the quad's images from the render before.
+    renderer.lose_next_copies();
+    let error = renderer.render(&pipeline, &input(&mesh, &moved_out, 32)).unwrap_err();
+    assert!(matches!(error, RenderError::Gpu { .. }), "{error:?}");
+    assert!(error.to_string().contains("not this render's"), "{error}");
+    // Fresh targets after the failure: their buffers hold zeros, no nonce either.
+    renderer.lose_next_copies();
+    let inputs = [input(&mesh, &shown, 32), input(&mesh, &moved_out, 32)];
+    let error = renderer.render_all(&pipeline, &inputs).unwrap_err();
+    assert!(error.to_string().contains("not this render's"), "{error}");
+
+    let frames = renderer.render_all(&pipeline, &inputs).expect("the next render is whole");
+    assert!(frames[0] == drawn, "the quad's frame is as before");
+    assert_eq!(frames[1].n_covered(), 0);
+}
+
 #[test]
 fn the_adapter_is_named_with_its_backend() {
     let description = renderer().description();

@@ -113,8 +113,11 @@ pub fn run(
     let total = entries.len();
     let mut results: Vec<Option<SubmissionResult>> = vec![None; total];
     let mut fingerprints: Vec<String> = Vec::new();
-    // The renderer of this run's workers; else of the stored results (everything resumed).
-    let mut renderer: Option<String> = None;
+    // The renderers of this run's workers, each once, in the order they got ready; else the
+    // renderer of the stored results (everything resumed). Workers normally all get the same,
+    // but one that finds no Vulkan adapter renders with wgpu's GL backend, and the document
+    // must say so rather than name only the first worker's.
+    let mut renderers: Vec<String> = Vec::new();
     let mut stored_renderer: Option<String> = None;
     let mut done = 0;
     for (index, entry) in entries.iter().enumerate() {
@@ -190,7 +193,9 @@ pub fn run(
             for event in received {
                 match event {
                     Event::Ready(description) => {
-                        renderer.get_or_insert(description);
+                        if !renderers.contains(&description) {
+                            renderers.push(description);
+                        }
                     }
                     Event::Failed(error) => {
                         stop.store(true, Ordering::SeqCst);
@@ -223,7 +228,11 @@ pub fn run(
         .into_iter()
         .map(|result| result.expect("every submission was graded or resumed"))
         .collect();
-    let renderer = renderer.or(stored_renderer).unwrap_or_else(|| "none".to_owned());
+    let renderer = if renderers.is_empty() {
+        stored_renderer.unwrap_or_else(|| "none".to_owned())
+    } else {
+        renderers.join("; ")
+    };
     Ok(BatchResult::new(&rubric.name, rubric.max_score(), renderer, submissions))
 }
 

@@ -33,9 +33,14 @@ pub const STUDENT_MAIN: &str = "sg_main";
 pub const COLOR_OUTPUT: &str = "sg_Color";
 pub const FLOAT_COLOR_OUTPUT: &str = "sg_FloatColor";
 /// The locations of the fragment stage's two colour outputs: the 8-bit target, and the
-/// unclamped copy that shows NaN and Inf.
+/// unclamped copy that shows NaN and Inf. Location 1 is the renderer's coverage output
+/// (`render::coverage`), so that the one optional target, the float image, is the last: wgpu's
+/// GL backend (wgpu-hal 30, `gles::CommandEncoder::begin_render_pass`) binds colour attachment
+/// `i` at `COLOR_ATTACHMENT0 + i` but clears it as draw buffer "position among the attachments
+/// present", so a gap before the coverage left it uncleared, holding every earlier render's
+/// silhouette.
 pub const COLOR_LOCATION: u32 = 0;
-pub const FLOAT_COLOR_LOCATION: u32 = 1;
+pub const FLOAT_COLOR_LOCATION: u32 = 2;
 pub const FRAG_COLOR: &str = "sg_FragColor";
 pub const FRONT_COLOR: &str = "sg_FrontColor";
 pub const FRONT_COLOR_VARYING: &str = "sg_FrontColorVarying";

@@ -8,14 +8,16 @@
 use super::RenderError;
 use crate::glsl::adapt::FLOAT_COLOR_LOCATION;
 
-/// The location of the coverage output: `vec2(drawn, non-finite)`.
-pub const COVERAGE_LOCATION: u32 = 2;
+/// The location of the coverage output: `vec4(drawn, non-finite, 0, 0)`, between the 8-bit
+/// colour and the optional float image (see `glsl::adapt::FLOAT_COLOR_LOCATION` for why).
+pub const COVERAGE_LOCATION: u32 = 1;
 
-/// The fragment module with one more output at location [`COVERAGE_LOCATION`]: `vec2(1.0,
-/// flag)`, so the coverage image says where a fragment was written whatever colour the
-/// student computed (black, NaN, the background's own colour) and honours `discard`, and
+/// The fragment module with one more output at location [`COVERAGE_LOCATION`]: `vec4(1.0,
+/// flag, 0.0, 0.0)`, so the coverage image says where a fragment was written whatever colour
+/// the student computed (black, NaN, the background's own colour) and honours `discard`, and
 /// `flag` is 1.0 where the unclamped colour's RGB has a NaN or an infinity (GLSL's `isnan`
-/// and `isinf`), so grading needs no float image to find them.
+/// and `isinf`), so grading needs no float image to find them. (A backend may keep the other
+/// two channels for itself: the GPU backend masks them off and keeps a nonce there.)
 ///
 /// naga's GLSL front end builds the entry point as a wrapper that calls the shader's `main`,
 /// loads the outputs, composes them into a struct and returns it. This adds a member to that
@@ -44,17 +46,22 @@ pub(super) fn with_coverage_output(module: &naga::Module) -> Result<naga::Module
     let float_color = members.iter().position(|member| {
         matches!(member.binding, Some(naga::Binding::Location { location, .. }) if location == FLOAT_COLOR_LOCATION)
     });
-    let vec2 = module.types.insert(
+    if members.iter().any(|member| {
+        matches!(member.binding, Some(naga::Binding::Location { location, .. }) if location == COVERAGE_LOCATION)
+    }) {
+        return Err(unexpected("an output at the coverage's location"));
+    }
+    let vec4 = module.types.insert(
         naga::Type {
             name: None,
-            inner: TypeInner::Vector { size: naga::VectorSize::Bi, scalar: naga::Scalar::F32 },
+            inner: TypeInner::Vector { size: naga::VectorSize::Quad, scalar: naga::Scalar::F32 },
         },
         naga::Span::UNDEFINED,
     );
-    let offset = span.next_multiple_of(8);
+    let offset = span.next_multiple_of(16);
     members.push(naga::StructMember {
         name: Some("sg_Coverage".to_owned()),
-        ty: vec2,
+        ty: vec4,
         binding: Some(naga::Binding::Location {
             location: COVERAGE_LOCATION,
             interpolation: None,
@@ -65,10 +72,7 @@ pub(super) fn with_coverage_output(module: &naga::Module) -> Result<naga::Module
         offset,
     });
     let outputs = module.types.insert(
-        naga::Type {
-            name: None,
-            inner: TypeInner::Struct { members, span: (offset + 8).next_multiple_of(16) },
-        },
+        naga::Type { name: None, inner: TypeInner::Struct { members, span: offset + 16 } },
         naga::Span::UNDEFINED,
     );
 
@@ -88,7 +92,7 @@ pub(super) fn with_coverage_output(module: &naga::Module) -> Result<naga::Module
     let zero = expressions.append(Expression::Literal(Literal::F32(0.0)), naga::Span::UNDEFINED);
     let first_new = expressions.len();
     let mut append = |expression| expressions.append(expression, naga::Span::UNDEFINED);
-    // coverage = vec2(1.0, any(isnan(c.rgb)) || any(isinf(c.rgb)) ? 1.0 : 0.0)
+    // coverage = vec4(1.0, any(isnan(c.rgb)) || any(isinf(c.rgb)) ? 1.0 : 0.0, 0.0, 0.0)
     let flag = match float_color.and_then(|index| components.get(index)) {
         Some(&color) => {
             let rgb = append(Expression::Swizzle {
@@ -119,7 +123,8 @@ pub(super) fn with_coverage_output(module: &naga::Module) -> Result<naga::Module
         }
         None => zero,
     };
-    let coverage = append(Expression::Compose { ty: vec2, components: vec![one, flag] });
+    let coverage =
+        append(Expression::Compose { ty: vec4, components: vec![one, flag, zero, zero] });
     let composed = append(Expression::Compose {
         ty: outputs,
         components: components.into_iter().chain([coverage]).collect(),

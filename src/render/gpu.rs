@@ -9,12 +9,15 @@
 //! to a private folder.
 //!
 //! Every wgpu call that can fail runs inside error scopes, so a shader wgpu refuses or a failed
-//! draw is a [`RenderError`], never a panic.
+//! draw is a [`RenderError`], never a panic. Every scene's coverage image carries a nonce of
+//! its own, checked on every pixel read back, so an image the driver did not clear or copy
+//! back is an error too, never another render's pixels in a frame.
 //!
 //! Tests: `tests/render.rs`.
 
 use std::borrow::Cow;
 use std::num::NonZeroU64;
+use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
 use std::sync::{Arc, Mutex, mpsc};
 use std::time::Duration;
 
@@ -29,15 +32,17 @@ use crate::glsl::Program;
 
 /// GL's window: 8-bit UNORM, no sRGB encode (the course program writes linear values).
 const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
-/// The unclamped copy of the colour (fragment output location 1), where the adapter renders
-/// it; else [`HALF_FLOAT_FORMAT`] (wgpu's GL backend on llvmpipe finds no float colour buffer
+/// The unclamped copy of the colour (the fragment output at `glsl::adapt`'s
+/// `FLOAT_COLOR_LOCATION`), where the adapter renders it; else [`HALF_FLOAT_FORMAT`] (wgpu's GL backend on llvmpipe finds no float colour buffer
 /// extension in a core context and renders only half floats).
 const FLOAT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 const HALF_FLOAT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 /// Where the model is, and where its unclamped colour is not finite (the fragment output at
-/// [`COVERAGE_LOCATION`], added by [`with_coverage_output`]: red 1 where drawn, green 1 where
-/// NaN or infinite).
-const COVERAGE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg8Unorm;
+/// `coverage::COVERAGE_LOCATION`, added by [`with_coverage_output`]: red 1 where drawn, green
+/// 1 where NaN or infinite). Blue and alpha are never drawn (the target's write mask): they
+/// keep the render's nonce, which the clear writes and [`Readback::read_coverage`] checks on
+/// every pixel.
+const COVERAGE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// How long one draw may take before it counts as a hang (llvmpipe draws a teapot in
 /// milliseconds; only a shader that loops for very long gets near this).
@@ -59,6 +64,10 @@ pub struct GpuRenderer {
     targets: Mutex<Option<Targets>>,
     /// Errors outside any error scope land here instead of wgpu's default panic.
     uncaptured: Arc<Mutex<Vec<String>>>,
+    /// Scenes drawn so far: each scene's nonce ([`nonce`]) comes from it.
+    scenes_drawn: AtomicU32,
+    /// [`GpuRenderer::lose_next_copies`] was called.
+    lose_copies: AtomicBool,
 }
 
 impl std::fmt::Debug for GpuRenderer {
@@ -137,6 +146,8 @@ impl GpuRenderer {
                 float_format,
                 targets: Mutex::new(None),
                 uncaptured,
+                scenes_drawn: AtomicU32::new(0),
+                lose_copies: AtomicBool::new(false),
             });
         }
         Err(RenderError::NoAdapter { tried: tried.join("; ") })
@@ -296,9 +307,18 @@ impl GpuRenderer {
         let target = |format| {
             Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })
         };
-        // Without the float image, location 1 has no target and its value is dropped.
-        let float_target = if options.float_image { target(self.float_format) } else { None };
-        let single = create(1, &[target(COLOR_FORMAT), float_target, target(COVERAGE_FORMAT)]);
+        // The coverage's blue and alpha keep the nonce the clear writes.
+        let coverage_target = Some(wgpu::ColorTargetState {
+            format: COVERAGE_FORMAT,
+            blend: None,
+            write_mask: wgpu::ColorWrites::RED | wgpu::ColorWrites::GREEN,
+        });
+        // Without the float image, location 2 has no target and its value is dropped.
+        let mut single_targets = vec![target(COLOR_FORMAT), coverage_target];
+        if options.float_image {
+            single_targets.push(target(self.float_format));
+        }
+        let single = create(1, &single_targets);
         // With MSAA only the 8-bit image is multisampled: Rgba32Float is neither multisampled
         // nor resolvable on every adapter. The outputs at locations 1 and 2 have no target in
         // this pipeline, which wgpu allows (their values are dropped).
@@ -357,12 +377,20 @@ impl GpuRenderer {
         targets.reserve(&self.device, inputs.len());
         let targets = &*targets;
 
+        // A nonce per scene, so that a readback buffer still holding an earlier render's image
+        // (a clear or a copy that did not happen) is an error, never a frame.
+        let first_scene = self.scenes_drawn.fetch_add(inputs.len() as u32, Ordering::Relaxed);
+        let nonces: Vec<u16> =
+            (0..inputs.len() as u32).map(|slot| nonce(first_scene.wrapping_add(slot))).collect();
+        let copy = !self.lose_copies.swap(false, Ordering::Relaxed);
+
         let scopes = ErrorScopes::push(&self.device);
         let mut encoder = self
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frames") });
         for (slot, (input, uniforms)) in inputs.iter().zip(&packed).enumerate() {
-            self.record(&mut encoder, pipeline, targets, slot, input, uniforms);
+            let scene = Scene { slot, nonce: nonces[slot], copy };
+            self.record(&mut encoder, pipeline, targets, scene, input, uniforms);
         }
         self.queue.submit([encoder.finish()]);
         let (sender, receiver) = mpsc::channel();
@@ -411,8 +439,26 @@ impl GpuRenderer {
         }
 
         let targets = cache.as_ref().expect("still cached");
-        let mut frames = Vec::with_capacity(inputs.len());
-        for (slot, uniforms) in packed.into_iter().enumerate() {
+        match self.read_frames(targets, packed, &nonces, width, height) {
+            Ok(frames) => Ok(frames),
+            // A buffer read later than the one that failed is still mapped.
+            Err(error) => fail(&mut cache, error),
+        }
+    }
+
+    /// Every scene's images from its mapped readback buffers, each checked for its nonce.
+    fn read_frames(
+        &self,
+        targets: &Targets,
+        packed: Vec<super::UniformBuffers>,
+        nonces: &[u16],
+        width: u32,
+        height: u32,
+    ) -> Result<Vec<Frame>, RenderError> {
+        let mut frames = Vec::with_capacity(packed.len());
+        for (slot, (uniforms, &nonce)) in packed.into_iter().zip(nonces).enumerate() {
+            let (coverage, non_finite, bounds) =
+                targets.coverage.read_coverage(slot, width, height, nonce)?;
             let rgba8 = targets.color.read_rows(slot, width, height)?;
             let color = match &targets.float {
                 Some(float) => {
@@ -421,8 +467,6 @@ impl GpuRenderer {
                 }
                 None => Vec::new(),
             };
-            let (coverage, non_finite, bounds) =
-                targets.coverage.read_coverage(slot, width, height)?;
             frames.push(Frame {
                 width,
                 height,
@@ -437,6 +481,14 @@ impl GpuRenderer {
             });
         }
         Ok(frames)
+    }
+
+    /// Test hook: the next render draws but does not copy its images into the readback
+    /// buffers, as a driver that lost the copies would, so that a test can check that stale
+    /// buffers are an error and never a frame.
+    #[doc(hidden)]
+    pub fn lose_next_copies(&self) {
+        self.lose_copies.store(true, Ordering::Relaxed);
     }
 
     /// The float image's bytes as RGBA values.
@@ -456,14 +508,14 @@ impl GpuRenderer {
     }
 
     /// Records one scene: its uniforms and mesh buffers, the draw (twice with MSAA), and the
-    /// copies of the images into `slot`'s readback buffers. The targets are shared by every
+    /// copies of the images into its slot's readback buffers. The targets are shared by every
     /// scene of a submission: each scene's copies come before the next scene's clear.
     fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         pipeline: &GpuPipeline,
         targets: &Targets,
-        slot: usize,
+        scene: Scene,
         input: &RenderInput<'_>,
         uniforms: &super::UniformBuffers,
     ) {
@@ -557,13 +609,24 @@ impl GpuRenderer {
             }
         };
         {
+            // The same order as the pipeline's targets: the optional float image last.
+            let [low, high] = scene.nonce.to_le_bytes();
+            let coverage_clear = wgpu::Color {
+                r: 0.0,
+                g: 0.0,
+                b: f64::from(low) / 255.0,
+                a: f64::from(high) / 255.0,
+            };
+            let mut color_attachments = vec![
+                attachment(&targets.color.view, None, clear),
+                attachment(&targets.coverage.view, None, coverage_clear),
+            ];
+            if let Some(float) = &targets.float {
+                color_attachments.push(attachment(&float.view, None, clear));
+            }
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("single sample"),
-                color_attachments: &[
-                    attachment(&targets.color.view, None, clear),
-                    targets.float.as_ref().and_then(|float| attachment(&float.view, None, clear)),
-                    attachment(&targets.coverage.view, None, wgpu::Color::TRANSPARENT),
-                ],
+                color_attachments: &color_attachments,
                 depth_stencil_attachment: depth_attachment(&targets.depth_view),
                 timestamp_writes: None,
                 occlusion_query_set: None,
@@ -586,7 +649,7 @@ impl GpuRenderer {
             });
             draw_with(&mut pass, multisampled);
         }
-        for readback in targets.readbacks() {
+        for readback in targets.readbacks().filter(|_| scene.copy) {
             encoder.copy_texture_to_buffer(
                 wgpu::TexelCopyTextureInfo {
                     texture: &readback.texture,
@@ -595,7 +658,7 @@ impl GpuRenderer {
                     aspect: wgpu::TextureAspect::All,
                 },
                 wgpu::TexelCopyBufferInfo {
-                    buffer: &readback.buffers[slot],
+                    buffer: &readback.buffers[scene.slot],
                     layout: wgpu::TexelCopyBufferLayout {
                         offset: 0,
                         bytes_per_row: Some(readback.padded_row),
@@ -606,6 +669,22 @@ impl GpuRenderer {
             );
         }
     }
+}
+
+/// One scene of a render: its readback slot, the nonce its coverage image carries, and whether
+/// its images are copied back ([`GpuRenderer::lose_next_copies`]).
+#[derive(Debug, Clone, Copy)]
+struct Scene {
+    slot: usize,
+    nonce: u16,
+    copy: bool,
+}
+
+/// The nonce of the `scene`th scene drawn: never 0, the content of a fresh readback buffer
+/// (wgpu zeroes it), and the same again only after 65,535 scenes, far more than a buffer
+/// waits between two uses.
+fn nonce(scene: u32) -> u16 {
+    (scene % u32::from(u16::MAX)) as u16 + 1
 }
 
 /// A mesh the renderer can draw: one normal per position, indices in range.
@@ -785,16 +864,21 @@ impl Readback {
     }
 
     /// Slot `slot`'s mapped coverage image (red: drawn, green: non-finite) as the two masks and
-    /// the drawn pixels' bounds; unmaps the buffer.
+    /// the drawn pixels' bounds; unmaps the buffer. An error unless every pixel's blue and
+    /// alpha hold `nonce`: else the image is not this render's, or not all of it (a clear or a
+    /// copy that did not happen), and its coverage would be another render's.
     fn read_coverage(
         &self,
         slot: usize,
         width: u32,
         height: u32,
+        nonce: u16,
     ) -> Result<CoverageImages, RenderError> {
         let buffer = &self.buffers[slot];
         let n_pixels = width as usize * height as usize;
         let (mut coverage, mut non_finite) = (vec![false; n_pixels], vec![false; n_pixels]);
+        let nonce = nonce.to_le_bytes();
+        let mut n_foreign = 0usize;
         {
             let view = buffer.slice(..).get_mapped_range().map_err(|error| RenderError::Gpu {
                 message: format!("reading the image back failed: {error}"),
@@ -804,16 +888,25 @@ impl Readback {
                 .chunks_exact_mut(width as usize)
                 .zip(non_finite.chunks_exact_mut(width as usize));
             for (padded, (drawn, flagged)) in rows.zip(masks) {
-                let (pixels, _) = padded[..2 * width as usize].as_chunks::<2>();
+                let (pixels, _) = padded[..4 * width as usize].as_chunks::<4>();
                 for ((pixel, drawn), flagged) in
                     pixels.iter().zip(drawn.iter_mut()).zip(flagged.iter_mut())
                 {
                     *drawn = pixel[0] >= 128;
                     *flagged = pixel[1] >= 128;
+                    n_foreign += usize::from(pixel[2..] != nonce);
                 }
             }
         }
         buffer.unmap();
+        if n_foreign > 0 {
+            return Err(RenderError::Gpu {
+                message: format!(
+                    "{n_foreign} of the {n_pixels} pixels read back are not this render's \
+                     (a clear or a copy the driver did not do); no image is used"
+                ),
+            });
+        }
         let bounds = super::Bounds::of(&coverage, width);
         Ok((coverage, non_finite, bounds))
     }

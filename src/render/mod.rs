@@ -710,6 +710,16 @@ impl Renderer {
         }
     }
 
+    /// Test hook: the next render draws but does not copy its images back, as a driver that
+    /// lost the copies would, so that a test can check that stale readback buffers are an
+    /// error and never a frame.
+    #[doc(hidden)]
+    pub fn lose_next_copies(&self) {
+        match &self.inner {
+            RendererInner::Gpu(gpu) => gpu.lose_next_copies(),
+        }
+    }
+
     /// Builds the pipeline of a linked program.
     pub fn pipeline(
         &self,
