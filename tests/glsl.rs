@@ -446,3 +446,25 @@ fn glsl_110_warnings_name_what_1_20_added() {
     );
     assert!(program.linked());
 }
+
+/// Found by the fuzz test: naga's parser recurses once per nesting level, and a shader nested
+/// thousands deep overflowed the stack, which aborts the process (this test runs on a 2 MiB
+/// thread, the default). It is reported at the place it gets too deep instead.
+#[test]
+fn a_shader_nested_too_deeply_is_reported_not_compiled() {
+    let root = Path::new("memory");
+    for body in [
+        format!("float x = {}1.0{};", "(".repeat(8000), ")".repeat(8000)),
+        format!("{}{}", "{".repeat(8000), "}".repeat(8000)),
+        format!("float x = {}1.0;", "1.0 + ".repeat(8000)),
+    ] {
+        let text = format!("#version 330 core\nout vec4 color;\nvoid main() {{\n{body}\n}}\n");
+        let file = SourceFile::from_text(root.join("deep.frag"), text);
+        let submission = shadegrade::intake::from_files(root, vec![file]);
+        let (stage, diagnostics) = glsl::compile_shader(&submission, 0);
+        assert!(!stage.compiled());
+        let error = diagnostics.iter().find(|d| d.is_error()).expect("an error");
+        assert!(error.message.contains("nested too deeply"), "{error:?}");
+        assert_eq!(error.line, 4, "{error:?}");
+    }
+}

@@ -4,15 +4,17 @@
 //! The stages, in order:
 //! 1. [`scan`]: tokens and global declarations of the extracted text;
 //! 2. [`adapt`]: the line-preserving rewrite to Vulkan GLSL 450 (see its docs for what changes);
-//! 3. naga's GLSL front end and validator;
-//! 4. reflection: uniforms with their std140 offsets, attributes, varyings;
-//! 5. link checks between the stages, and [`portability`] warnings for what naga takes but a
+//! 3. [`depth`]: a shader nested too deeply for naga's recursive parser is reported, not parsed;
+//! 4. naga's GLSL front end and validator;
+//! 5. reflection: uniforms with their std140 offsets, attributes, varyings;
+//! 6. link checks between the stages, and [`portability`] warnings for what naga takes but a
 //!    strict driver would reject.
 //!
 //! Positions go back through two maps: the rewrite's (adapted byte -> extracted byte) and
 //! intake's (extracted byte -> file byte). Tests: `tests/glsl.rs` and `tests/diagnostics.rs`.
 
 pub mod adapt;
+pub mod depth;
 pub mod portability;
 pub mod scan;
 
@@ -174,6 +176,16 @@ fn compile_stage(
         uniforms: Vec::new(),
         buffer_sizes: Vec::new(),
     };
+    // Past this depth naga's parser could overflow the stack, which aborts the process.
+    if let Some(too_deep) = depth::check(&source.text, &scan.tokens) {
+        diagnostics.push(Diagnostic::at(
+            Severity::Error,
+            submission.file_of(source),
+            extracted_to_file(source, too_deep.range),
+            too_deep.message,
+        ));
+        return stage;
+    }
     let options = naga::front::glsl::Options::from(naga_stage(source.stage));
     let module = match naga::front::glsl::Frontend::default().parse(&options, &adapted.text) {
         Ok(module) => module,

@@ -1,0 +1,210 @@
+//! How deeply a shader nests, bounded before naga sees it.
+//!
+//! naga's GLSL front end is a recursive-descent parser, and its preprocessor evaluates `#if`
+//! the same way: every bracket, every prefix operator, every `if` without braces and every
+//! term of an operator chain is another call on the stack (lowering recurses over the same
+//! tree again). A shader nested a few thousand deep (`((((...`, `{{{{...`, `!!!!...`) overflows
+//! a thread's stack, and Rust aborts the whole process on a stack overflow: no `catch_unwind`
+//! can turn it into an error. So [`check`] estimates that recursion from the tokens, as
+//! [`Depth`] describes, and a shader past [`MAX_DEPTH`] is reported instead of compiled.
+//!
+//! Tests: unit tests below; `tests/fuzz.rs` feeds it mutated real shaders.
+
+use std::ops::Range;
+
+use super::scan::{Token, TokenKind, tokenize};
+
+/// The deepest a shader may nest. Measured with a debug build of shadegrade (naga at
+/// opt-level 2) on a 2 MiB thread, Rust's default for a spawned thread and the smallest stack
+/// shadegrade compiles on: naga needs at most about 2 KiB of stack per unit (`{` blocks, the
+/// most costly), and overflowed at 1078 nested blocks, 623 nested calls, 1317 parentheses,
+/// 1451 `!`. At 256 it needs about 0.5 MiB, a quarter of that stack. Real shaders stay far
+/// below: the deepest of the 173 shaders of the corpus, the example class and the test data
+/// reaches 58 (a fragment shader with an `else if` chain of eight).
+pub const MAX_DEPTH: u32 = 256;
+
+/// A place where the shader nests past [`MAX_DEPTH`], and what to tell the student.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TooDeep {
+    /// The token (in the checked text) where the depth first passes the limit.
+    pub range: Range<usize>,
+    pub message: String,
+}
+
+/// The recursion a parser spends on the tokens so far: each token of a run (an operand, an
+/// operator, `if`, `?`) costs one, an opening bracket starts a level that costs one more than
+/// the run around it, a closing `)` or `]` returns to the run around it as one operand, and
+/// `,`, `;` and a closing `}` start a new item of the level they are in, since a parser reads
+/// the items of a list and the statements of a block in a loop. An `else` continues the
+/// statement before it (an `else if` chain is one recursion deeper per `else`). Characters that
+/// are not GLSL cost nothing. Multi-character operators come as several tokens from
+/// [`tokenize`], which only over-counts.
+#[derive(Debug, Default)]
+struct Depth {
+    /// The run's cost where each open bracket opened.
+    open: Vec<u32>,
+    run: u32,
+    /// The cost of the statement the last `;` or `}` ended, for an `else` after it.
+    ended: Option<u32>,
+}
+
+impl Depth {
+    /// Adds a token (`word` is its text); returns the cost after it.
+    fn feed(&mut self, kind: TokenKind, word: &str) -> u32 {
+        let ended = self.ended.take();
+        match kind {
+            TokenKind::Punct(b'(' | b'[' | b'{') => {
+                self.open.push(self.run);
+                self.run += 1;
+            }
+            TokenKind::Punct(b')' | b']') => self.run = self.open.pop().unwrap_or(0) + 1,
+            TokenKind::Punct(b'}') => {
+                self.ended = Some(self.open.pop().unwrap_or(0) + 1);
+                self.run = self.base();
+            }
+            TokenKind::Punct(b';') => {
+                self.ended = Some(self.run);
+                self.run = self.base();
+            }
+            TokenKind::Punct(b',') => self.run = self.base(),
+            // Not GLSL: naga's lexer reports them and its parser never sees them.
+            TokenKind::Punct(b'\\' | b'@' | b'$' | b'`' | b'"' | b'\'') => {}
+            TokenKind::Identifier if word == "else" => self.run = ended.unwrap_or(self.run) + 1,
+            _ => self.run += 1,
+        }
+        self.run
+    }
+
+    /// The cost of a new item at the current level.
+    fn base(&self) -> u32 {
+        self.open.last().map_or(0, |&outer| outer + 1)
+    }
+}
+
+/// Checks a shader's tokens (from [`tokenize`] of `text`), and the conditions of its `#if`
+/// and `#elif` lines, which naga's preprocessor parses the same way.
+pub fn check(text: &str, tokens: &[Token]) -> Option<TooDeep> {
+    measure(text, tokens, MAX_DEPTH).err()
+}
+
+/// The deepest cost anywhere in a shader, as [`check`] counts it (for tests that show how far
+/// real shaders are from the limit).
+pub fn deepest(text: &str, tokens: &[Token]) -> u32 {
+    measure(text, tokens, u32::MAX).unwrap_or(u32::MAX)
+}
+
+/// The deepest cost, or the first token past `limit`.
+fn measure(text: &str, tokens: &[Token], limit: u32) -> Result<u32, TooDeep> {
+    let mut deepest = 0;
+    let mut code = Depth::default();
+    for token in tokens {
+        if token.kind == TokenKind::Directive {
+            if let Some(condition) = condition_of(text, token.range.clone()) {
+                let mut depth = Depth::default();
+                let condition_text = &text[condition.clone()];
+                for token in tokenize(condition_text) {
+                    let cost = depth.feed(token.kind, &condition_text[token.range.clone()]);
+                    if cost > limit {
+                        let start = condition.start + token.range.start;
+                        return Err(too_deep(start..condition.start + token.range.end));
+                    }
+                    deepest = deepest.max(cost);
+                }
+            }
+            continue;
+        }
+        let cost = code.feed(token.kind, &text[token.range.clone()]);
+        if cost > limit {
+            return Err(too_deep(token.range.clone()));
+        }
+        deepest = deepest.max(cost);
+    }
+    Ok(deepest)
+}
+
+/// The condition of an `#if` or `#elif` directive.
+fn condition_of(text: &str, directive: Range<usize>) -> Option<Range<usize>> {
+    let line = &text[directive.clone()];
+    let after_hash = line.strip_prefix('#')?;
+    let keyword_start = after_hash.len() - after_hash.trim_start().len() + 1;
+    let keyword_length =
+        line[keyword_start..].bytes().take_while(|byte| byte.is_ascii_alphabetic()).count();
+    let keyword = &line[keyword_start..keyword_start + keyword_length];
+    matches!(keyword, "if" | "elif")
+        .then(|| directive.start + keyword_start + keyword_length..directive.end)
+}
+
+fn too_deep(range: Range<usize>) -> TooDeep {
+    TooDeep {
+        range,
+        message: format!(
+            "this code is nested too deeply to compile: more than {MAX_DEPTH} levels of \
+             brackets, blocks, operators or `if`s reach here, which would overflow the \
+             compiler's stack (split it into smaller expressions or functions)"
+        ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn depth_of(text: &str) -> u32 {
+        let mut depth = Depth::default();
+        let tokens = tokenize(text);
+        tokens
+            .iter()
+            .map(|token| depth.feed(token.kind, &text[token.range.clone()]))
+            .max()
+            .unwrap_or(0)
+    }
+
+    fn checked(text: &str) -> Option<TooDeep> {
+        check(text, &tokenize(text))
+    }
+
+    #[test]
+    fn a_statement_costs_its_run_and_brackets_add_levels() {
+        assert_eq!(depth_of("a = b;"), 3);
+        // `c = max(a, b);`: c, =, max, then the call's level: one more than the run (4),
+        // and each argument starts again from there.
+        assert_eq!(depth_of("c = max(a, b);"), 5);
+        // Statements and functions one after the other do not add up.
+        assert_eq!(depth_of("{ x; } { y; }"), 2);
+        assert_eq!(depth_of("void f() { x; } void g() { y; }"), 5);
+        assert_eq!(depth_of(&format!("{}1{}", "(".repeat(10), ")".repeat(10))), 11);
+        // Operands after a closed bracket continue the run around it.
+        assert_eq!(depth_of("(a) + (b) + (c)"), 6);
+        // An `else` continues its `if`: `else if` chains nest.
+        assert_eq!(depth_of("if (a) x; else y;"), 5);
+        assert_eq!(depth_of("if (a) { x; } else if (b) { y; } else { z; }"), 10);
+    }
+
+    #[test]
+    fn deep_nesting_is_reported_where_it_passes_the_limit() {
+        let limit = MAX_DEPTH as usize;
+        let fine =
+            format!("void main() {{ float x = {}1.0{}; }}", "(".repeat(200), ")".repeat(200));
+        assert_eq!(checked(&fine), None);
+        for deep in [
+            format!("void main() {{ float x = {}1.0{}; }}", "(".repeat(limit), ")".repeat(limit)),
+            format!("void main() {{ {}{} }}", "{".repeat(limit), "}".repeat(limit)),
+            format!("void main() {{ bool b = {}true; }}", "!".repeat(limit)),
+            format!("void main() {{ float x = {}1.0; }}", "1.0 + ".repeat(limit)),
+            format!("void main() {{ {}return; }}", "if (true) ".repeat(limit)),
+            format!("void main() {{ if (a) {{}} {}", "else if (a) {} ".repeat(limit)),
+        ] {
+            let found = checked(&deep).unwrap_or_else(|| panic!("not reported: {deep:.60}"));
+            assert!(found.range.start > 12 && found.message.contains("nested too deeply"));
+        }
+    }
+
+    #[test]
+    fn conditions_of_if_lines_count_too() {
+        let deep = format!("#version 450\n#if {}1{}\n#endif\n", "(".repeat(300), ")".repeat(300));
+        let found = checked(&deep).expect("reported");
+        assert_eq!(&deep[found.range], "(");
+        let fine = format!("#if defined(X) && (X > 1)\n#elif {}1\n#endif\n", "(".repeat(200));
+        assert_eq!(checked(&fine), None);
+    }
+}
