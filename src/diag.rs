@@ -72,6 +72,19 @@ impl Diagnostic {
     }
 }
 
+/// The longest source line a rendered diagnostic shows, in bytes: a whole shader written as
+/// one C string on one line fits; a longer line is named by its position instead, so that
+/// rendering many diagnostics on a line of megabytes does not repeat it each time.
+pub const MAX_SHOWN_LINE_BYTES: usize = 8192;
+
+/// Whether every line codespan shows for `range` is at most [`MAX_SHOWN_LINE_BYTES`] long:
+/// the first lines and the last line of the range (codespan elides the middle of a long range).
+fn shown_lines_are_short(file: &SourceFile, range: &std::ops::Range<usize>) -> bool {
+    let (first, last) = (file.line_of(range.start), file.line_of(range.end));
+    let short = |line: u32| file.line_text(line).len() <= MAX_SHOWN_LINE_BYTES;
+    (first..=last.min(first + 4)).all(short) && short(last)
+}
+
 /// Renders diagnostics as rustc does, with the source lines from `files`.
 /// `color` chooses ANSI colors (for a terminal that wants them).
 pub fn render(diagnostics: &[Diagnostic], files: &[SourceFile], color: bool) -> String {
@@ -97,11 +110,17 @@ pub fn render(diagnostics: &[Diagnostic], files: &[SourceFile], color: bool) -> 
             .file
             .as_ref()
             .and_then(|path| files.iter().position(|file| &file.path == path));
-        match (file_index, &diagnostic.range) {
+        let range = match (file_index, &diagnostic.range) {
             (Some(index), Some(range)) => {
                 let text_len = files[index].text.len();
                 let range = range.start.min(text_len)
                     ..range.end.min(text_len).max(range.start.min(text_len));
+                Some((index, range))
+            }
+            _ => None,
+        };
+        match range {
+            Some((index, range)) if shown_lines_are_short(&files[index], &range) => {
                 report = report.with_labels(vec![Label::primary(ids[index], range)]);
             }
             _ => {
@@ -111,7 +130,8 @@ pub fn render(diagnostics: &[Diagnostic], files: &[SourceFile], color: bool) -> 
                     } else {
                         path.display().to_string()
                     };
-                    report = report.with_notes(vec![format!("in {place}")]);
+                    let why = if range.is_some() { " (a line too long to show)" } else { "" };
+                    report = report.with_notes(vec![format!("in {place}{why}")]);
                 }
             }
         }

@@ -68,6 +68,13 @@ impl SourceFile {
         LineColumn { line: line_index as u32 + 1, column: column as u32 }
     }
 
+    /// The 1-based line of a byte offset (clamped to the end of the text), without counting
+    /// the column: a lookup, however long the line.
+    pub fn line_of(&self, offset: usize) -> u32 {
+        let offset = offset.min(self.text.len());
+        self.line_starts.partition_point(|&start| start <= offset) as u32
+    }
+
     /// The text of a 1-based line, without its line ending.
     pub fn line_text(&self, line: u32) -> &str {
         let index = (line as usize).saturating_sub(1).min(self.line_starts.len() - 1);
@@ -98,5 +105,6 @@ mod tests {
         assert_eq!(file.line_column(x), LineColumn { line: 2, column: 3 });
         assert_eq!(file.line_text(1), "ab");
         assert_eq!(file.line_column(0), LineColumn { line: 1, column: 1 });
+        assert_eq!((file.line_of(0), file.line_of(x), file.line_of(usize::MAX)), (1, 2, 3));
     }
 }

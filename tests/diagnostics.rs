@@ -71,3 +71,34 @@ fn raw_strings_and_continued_literals_map_back_exactly() {
         diagnostics.iter().find(|d| d.message.contains("gl_LightSource")).expect("an error");
     assert_eq!((error.line, error.column), (6, 28), "{error:?}");
 }
+
+/// A submission of one file made in memory, and every diagnostic of compiling each shader.
+fn compiled_alone(name: &str, text: &str) -> (intake::Submission, Vec<diag::Diagnostic>) {
+    let root = Path::new("memory");
+    let file = shadegrade::source::SourceFile::from_text(root.join(name), text);
+    let submission = intake::from_files(root, vec![file]);
+    let diagnostics = (0..submission.shaders.len())
+        .flat_map(|shader| glsl::compile_shader(&submission, shader).1)
+        .collect();
+    (submission, diagnostics)
+}
+
+/// Found by the fuzz test: naga reports each character it cannot read as an error, and each
+/// was rendered with its whole line. A line of 262 144 backslashes was 87 000 errors and,
+/// rendered, over 10 GB; now the first twenty are shown and a note counts the rest, and a line
+/// too long to show is named by its position. (naga gives these errors no position, so they
+/// are at line 1, the long line here.)
+#[test]
+fn a_line_of_stray_characters_is_twenty_errors_and_a_note_rendered_without_the_line() {
+    let text = format!(
+        "{}\nout vec4 color;\nvoid main() {{ color = vec4(1.0); }}\n",
+        "\\".repeat(100_000)
+    );
+    let (submission, diagnostics) = compiled_alone("stray.frag", &text);
+    let errors = diagnostics.iter().filter(|d| d.is_error()).count();
+    assert!((1..=20).contains(&errors), "{errors} errors");
+    assert!(diagnostics.iter().any(|d| d.message.contains("more errors")), "{diagnostics:?}");
+    let rendered = diag::render(&diagnostics, &submission.files, false);
+    assert!(rendered.len() < 20_000, "{} bytes rendered", rendered.len());
+    assert!(rendered.contains("stray.frag:1:1 (a line too long to show)"), "{rendered:.2000}");
+}

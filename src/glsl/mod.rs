@@ -190,8 +190,16 @@ fn compile_stage(
     let module = match naga::front::glsl::Frontend::default().parse(&options, &adapted.text) {
         Ok(module) => module,
         Err(errors) => {
+            let mut shown = 0;
+            let mut not_shown = None;
             for error in errors.errors {
                 let range = error.meta.to_range().unwrap_or(0..0);
+                // Past the limit the rest are only counted: making each one readable costs
+                // more than naga took to find them all.
+                if shown == MAX_PARSE_ERRORS {
+                    not_shown.get_or_insert((range, 0)).1 += 1;
+                    continue;
+                }
                 let mut message = error.kind.to_string();
                 // "found TypeName(Type { .. })" is naga's token; the student's own text says it.
                 if let Some(at) = message.find(", found ")
@@ -204,7 +212,17 @@ fn compile_stage(
                 if is_covered(&message) {
                     continue;
                 }
+                shown += 1;
                 diagnostics.push(at(Severity::Error, range, message));
+            }
+            if let Some((range, count)) = not_shown {
+                let message = format!(
+                    "naga reported {count} more error{} in the {} shader from here on, not \
+                     shown: fix the ones above first",
+                    if count == 1 { "" } else { "s" },
+                    stage_word(source.stage)
+                );
+                diagnostics.push(at(Severity::Note, range, message));
             }
             return stage;
         }
@@ -231,6 +249,11 @@ fn compile_stage(
     }
     stage
 }
+
+/// naga reports every character it cannot read as an error of its own (a line of 100 000
+/// stray backslashes is 100 000 errors); a stage shows this many and counts the rest in a note,
+/// since a student fixes the first errors first and each one shown renders its source line.
+const MAX_PARSE_ERRORS: usize = 20;
 
 /// What shadegrade lets a shader use: what every wgpu adapter supports (no 64-bit floats:
 /// lavapipe's wgpu device does not enable them, so a `double` is reported, not rendered wrong).
