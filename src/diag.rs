@@ -44,6 +44,19 @@ impl Diagnostic {
         range: std::ops::Range<usize>,
         message: impl Into<String>,
     ) -> Diagnostic {
+        // A place past the end (naga's error in code the rewrite appended after the student's
+        // last byte) or inside a character is moved to the nearest place in the file, so that
+        // every range names whole characters of the file's text.
+        let text = &file.text;
+        let mut start = range.start.min(text.len());
+        while !text.is_char_boundary(start) {
+            start -= 1;
+        }
+        let mut end = range.end.clamp(start, text.len());
+        while !text.is_char_boundary(end) {
+            end += 1;
+        }
+        let range = start..end;
         let position = file.line_column(range.start);
         Diagnostic {
             severity,

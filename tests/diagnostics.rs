@@ -83,6 +83,19 @@ fn compiled_alone(name: &str, text: &str) -> (intake::Submission, Vec<diag::Diag
     (submission, diagnostics)
 }
 
+/// Found by the fuzz test: naga's errors in code the rewrite appends after the student's last
+/// byte (here after a `main` that never closes) pointed one byte past the end of the file.
+#[test]
+fn an_unterminated_main_is_reported_inside_the_file() {
+    let text = "#version 330 core\nout vec4 color;\nvoid main() {\n    color = vec4(1.0);\n";
+    let (_, diagnostics) = compiled_alone("open.frag", text);
+    assert!(diagnostics.iter().any(diag::Diagnostic::is_error), "{diagnostics:?}");
+    for diagnostic in &diagnostics {
+        let range = diagnostic.range.clone().expect("a place in the file");
+        assert!(range.start <= range.end && range.end <= text.len(), "{diagnostic:?}");
+    }
+}
+
 /// Found by the fuzz test: naga reports each character it cannot read as an error, and each
 /// was rendered with its whole line. A line of 262 144 backslashes was 87 000 errors and,
 /// rendered, over 10 GB; now the first twenty are shown and a note counts the rest, and a line
