@@ -9,6 +9,8 @@
 //! Deprecated features (`gl_FragColor`, `attribute`, `varying` under `#version 150` and later)
 //! are not warned about: only a forward-compatible context removes them, and both Mesa and
 //! glslang accept them.
+//!
+//! Tests: `tests/glsl.rs` (with glslangValidator as the oracle) and the unit test below.
 
 use std::ops::Range;
 
@@ -123,7 +125,7 @@ pub fn check(text: &str, scan: &Scan) -> Vec<Warning> {
 
     // GLSL 1.10 builds a matrix only from scalars and vectors: `mat3(uModelView)` needs 1.20.
     if version < 120 && !es {
-        let matrices: Vec<&str> = scan
+        let matrices: std::collections::HashSet<&str> = scan
             .declarations
             .iter()
             .filter(|declaration| text[declaration.type_range.clone()].starts_with("mat"))
@@ -131,33 +133,36 @@ pub fn check(text: &str, scan: &Scan) -> Vec<Warning> {
                 declaration.declarators.iter().map(|declarator| &text[declarator.name.clone()])
             })
             .collect();
+        // Whether each `(` holds a single argument (no `,` directly inside it), in one pass:
+        // scanning ahead from every token made a long shader take quadratic time.
+        let mut single_argument = vec![true; tokens.len()];
+        let mut open = Vec::new();
+        for (index, token) in tokens.iter().enumerate() {
+            match token.kind {
+                TokenKind::Punct(b'(') => open.push(index),
+                TokenKind::Punct(b')') => {
+                    open.pop();
+                }
+                TokenKind::Punct(b',') => {
+                    if let Some(&outer) = open.last() {
+                        single_argument[outer] = false;
+                    }
+                }
+                _ => {}
+            }
+        }
         for (index, token) in tokens.iter().enumerate() {
             let word = &text[token.range.clone()];
             let is_constructor = matches!(word, "mat2" | "mat3" | "mat4")
                 && tokens.get(index + 1).is_some_and(|next| next.kind == TokenKind::Punct(b'('));
+            if !is_constructor || !single_argument[index + 1] {
+                continue;
+            }
             let argument = tokens.get(index + 2).map(|argument| &text[argument.range.clone()]);
             let from_matrix = argument.is_some_and(|name| {
-                matrices.contains(&name) || (name.starts_with("gl_") && name.ends_with("Matrix"))
+                matrices.contains(name) || (name.starts_with("gl_") && name.ends_with("Matrix"))
             });
-            let single_argument = {
-                let mut depth = 0;
-                let mut single = true;
-                for next in &tokens[(index + 1).min(tokens.len())..] {
-                    match next.kind {
-                        TokenKind::Punct(b'(') => depth += 1,
-                        TokenKind::Punct(b')') => {
-                            depth -= 1;
-                            if depth == 0 {
-                                break;
-                            }
-                        }
-                        TokenKind::Punct(b',') if depth == 1 => single = false,
-                        _ => {}
-                    }
-                }
-                single
-            };
-            if is_constructor && from_matrix && single_argument {
+            if from_matrix {
                 warn_once(
                     "matrix from matrix".to_owned(),
                     token.range.clone(),
@@ -219,4 +224,22 @@ pub fn check(text: &str, scan: &Scan) -> Vec<Warning> {
         );
     }
     warnings
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Found by the fuzz test: a shader of 56 000 `1.0+` terms took minutes, since the check
+    /// for `mat3(matrix)` scanned ahead from every token to its closing parenthesis. It takes
+    /// one pass now, and still finds the constructor.
+    #[test]
+    fn a_long_shader_is_checked_in_one_pass() {
+        let text = format!(
+            "uniform mat4 m;\nvoid main() {{ float x = {}1.0; mat3 n = mat3(m); }}\n",
+            "1.0+".repeat(100_000)
+        );
+        let warnings = check(&text, &super::super::scan::scan(&text));
+        assert!(warnings.iter().any(|warning| warning.message.contains("of a matrix")));
+    }
 }
