@@ -121,7 +121,7 @@ fn condition_holds(kind: &str, tokens: &[Token], defines: &HashMap<String, Defin
         "ifndef" => tokens.first().is_some_and(|token| !defines.contains_key(&token.text)),
         _ => {
             let Some(items) = expression_items(tokens, defines, 0) else { return false };
-            let mut parser = Parser { items: &items, position: 0 };
+            let mut parser = Parser { items: &items, position: 0, depth: 0 };
             match parser.conditional() {
                 Some(value) if parser.position == items.len() => value != 0,
                 _ => false,
@@ -179,6 +179,9 @@ fn expression_items(
                     items.push(Item::Operator("("));
                     items.append(&mut expanded);
                     items.push(Item::Operator(")"));
+                    if items.len() > MAX_CONDITION_ITEMS {
+                        return None;
+                    }
                 }
                 Some(_) => return None,
                 None => items.push(Item::Number(i64::from(token.text == "true"))),
@@ -222,13 +225,36 @@ fn parse_integer(text: &str) -> Option<i64> {
     digits.parse().ok()
 }
 
+/// The deepest the parser may recurse in a condition (a parenthesis is two levels, a prefix
+/// operator or a `?:` one); a deeper condition counts as false, like any condition this cannot
+/// evaluate. A line of thousands of `(` would otherwise overflow the stack, which aborts the
+/// process.
+const MAX_CONDITION_DEPTH: u32 = 256;
+
+/// The most items a condition may expand to: a macro whose body names another macro twice,
+/// eight deep, would otherwise grow without bound.
+const MAX_CONDITION_ITEMS: usize = 4096;
+
 /// A precedence-climbing parser over the items of one condition.
 struct Parser<'a> {
     items: &'a [Item],
     position: usize,
+    /// How many `conditional` and `unary` calls are under way.
+    depth: u32,
 }
 
 impl Parser<'_> {
+    /// Runs one level of the recursive descent, or gives up past [`MAX_CONDITION_DEPTH`].
+    fn nested(&mut self, parse: impl FnOnce(&mut Self) -> Option<i64>) -> Option<i64> {
+        if self.depth == MAX_CONDITION_DEPTH {
+            return None;
+        }
+        self.depth += 1;
+        let value = parse(self);
+        self.depth -= 1;
+        value
+    }
+
     fn peek_operator(&self) -> Option<&'static str> {
         match self.items.get(self.position) {
             Some(Item::Operator(operator)) => Some(operator),
@@ -237,6 +263,10 @@ impl Parser<'_> {
     }
 
     fn conditional(&mut self) -> Option<i64> {
+        self.nested(Self::conditional_here)
+    }
+
+    fn conditional_here(&mut self) -> Option<i64> {
         let condition = self.binary(0)?;
         if self.peek_operator() == Some("?") {
             self.position += 1;
@@ -286,6 +316,10 @@ impl Parser<'_> {
     }
 
     fn unary(&mut self) -> Option<i64> {
+        self.nested(Self::unary_here)
+    }
+
+    fn unary_here(&mut self) -> Option<i64> {
         match self.items.get(self.position)? {
             Item::Number(value) => {
                 self.position += 1;
@@ -354,6 +388,28 @@ mod tests {
             ["x", "y"]
         );
         assert_eq!(active_identifiers("#if F(1)\na\n#endif\n#if 1/0\nb\n#endif\n#endif\nc"), ["c"]);
+    }
+
+    #[test]
+    fn conditions_too_deep_or_too_large_count_as_false() {
+        let deep = format!("#if {}1{}\na\n#endif\nb", "(".repeat(100_000), ")".repeat(100_000));
+        assert_eq!(active_identifiers(&deep), ["b"]);
+        assert_eq!(
+            active_identifiers(&format!("#if {}1\na\n#endif\nb", "!".repeat(100_000))),
+            ["b"]
+        );
+        let fine = format!("#if {}1{}\na\n#endif", "(".repeat(100), ")".repeat(100));
+        assert_eq!(active_identifiers(&fine), ["a"]);
+        // Each macro names the one before it 40 times: 40^8 items if expanded in full.
+        let mut text = format!("#define A0 {}1\n", "1+".repeat(40));
+        for level in 1..9 {
+            let _ = std::fmt::Write::write_fmt(
+                &mut text,
+                format_args!("#define A{level} {}0\n", format!("A{}+", level - 1).repeat(40)),
+            );
+        }
+        text.push_str("#if A8\na\n#endif\nb");
+        assert_eq!(active_identifiers(&text), ["b"]);
     }
 
     #[test]
