@@ -60,3 +60,7 @@ mod bench;
 
 /// The viewer without its window: view transform, probe, sliders, list, reload, kittest snapshots.
 mod viewer;
+
+/// Fuzzing intake, the rewrite and naga with mutated real inputs: no panic, hang or unbounded
+/// memory.
+mod fuzz;

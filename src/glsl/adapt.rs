@@ -21,7 +21,7 @@
 //!
 //! Tests: `tests/glsl.rs`.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::ops::Range;
 
 use super::scan::{Declaration, Scan, Storage, Token, TokenKind};
@@ -316,7 +316,10 @@ struct Rewriter<'a> {
     /// Names of `bool` uniforms, stored as `uint` in the block.
     bool_uniforms: Vec<String>,
     /// Attribute locations taken: the student's own, then those handed out.
-    attribute_locations_used: Vec<u32>,
+    attribute_locations_used: BTreeSet<u32>,
+    /// No location below this one is free (a search from 0 for each attribute took time
+    /// quadratic in their number: a fuzz case).
+    attribute_locations_from: u32,
     /// The compatibility inputs the shader uses, with their first use.
     compatibility_uses: BTreeMap<&'static str, Range<usize>>,
     fragment_color_written: bool,
@@ -367,6 +370,7 @@ impl<'a> Rewriter<'a> {
             loose_uniforms: Vec::new(),
             bool_uniforms: Vec::new(),
             attribute_locations_used,
+            attribute_locations_from: 0,
             compatibility_uses: BTreeMap::new(),
             fragment_color_written: false,
             front_color_used: None,
@@ -380,8 +384,10 @@ impl<'a> Rewriter<'a> {
 
     fn next_attribute_location(&mut self) -> u32 {
         let used = &self.attribute_locations_used;
-        let free = (0..).find(|location| !used.contains(location)).unwrap_or(0);
-        self.attribute_locations_used.push(free);
+        let free =
+            (self.attribute_locations_from..).find(|location| !used.contains(location)).unwrap_or(0);
+        self.attribute_locations_used.insert(free);
+        self.attribute_locations_from = free + 1;
         free
     }
 

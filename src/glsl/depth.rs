@@ -1,4 +1,4 @@
-//! How deeply a shader nests, bounded before naga sees it.
+//! How deeply a shader nests and how many globals it declares, bounded before naga sees it.
 //!
 //! naga's GLSL front end is a recursive-descent parser, and its preprocessor evaluates `#if`
 //! the same way: every bracket, every prefix operator, every `if` without braces and every
@@ -7,6 +7,12 @@
 //! a thread's stack, and Rust aborts the whole process on a stack overflow: no `catch_unwind`
 //! can turn it into an error. So [`check`] estimates that recursion from the tokens, as
 //! [`Depth`] describes, and a shader past [`MAX_DEPTH`] is reported instead of compiled.
+//!
+//! naga also takes time quadratic in the number of global declarations: every constant
+//! expression it parses (a `layout(location = N)`, which the rewrite gives each varying, an
+//! array size, a `const` initializer) starts a context that copies every global declared so
+//! far. One line of `varying vec3 a, x, x, x, ...` 16 000 names long (a fuzz case) took 24 s
+//! of a release build. So [`check_globals`] reports a shader past [`MAX_GLOBALS`].
 //!
 //! Tests: unit tests below; `tests/fuzz.rs` feeds it mutated real shaders.
 
@@ -134,6 +140,41 @@ fn condition_of(text: &str, directive: Range<usize>) -> Option<Range<usize>> {
         .then(|| directive.start + keyword_start + keyword_length..directive.end)
 }
 
+/// The most global declarators a shader may have (each name of `uniform vec3 a, b;` is one).
+/// Measured with a release build, one line of varyings: 510 names take 0.06 s, 1020 take
+/// 0.22 s, 16 000 take 24 s. Real shaders stay far below: the most among the shaders of the
+/// corpus, the example class and the test data is 37 (a corpus vertex shader).
+pub const MAX_GLOBALS: usize = 512;
+
+/// Counts the declarators at global scope (each `,` and `;` outside every bracket); the first
+/// past [`MAX_GLOBALS`] is reported.
+pub fn check_globals(text: &str, tokens: &[Token]) -> Option<TooDeep> {
+    let (mut braces, mut brackets, mut count) = (0usize, 0usize, 0usize);
+    for token in tokens {
+        match (token.kind, &text[token.range.clone()]) {
+            (TokenKind::Punct(b'{'), _) => braces += 1,
+            (TokenKind::Punct(b'}'), _) => braces = braces.saturating_sub(1),
+            (TokenKind::Punct(b'(' | b'['), _) => brackets += 1,
+            (TokenKind::Punct(b')' | b']'), _) => brackets = brackets.saturating_sub(1),
+            (TokenKind::Punct(b',' | b';'), _) if braces == 0 && brackets == 0 => {
+                count += 1;
+                if count > MAX_GLOBALS {
+                    return Some(TooDeep {
+                        range: token.range.clone(),
+                        message: format!(
+                            "this shader declares more than {MAX_GLOBALS} global names; the \
+                             compiler's time grows with the square of that number, so it is \
+                             not compiled (a real shader needs a few dozen)"
+                        ),
+                    });
+                }
+            }
+            _ => {}
+        }
+    }
+    None
+}
+
 fn too_deep(range: Range<usize>) -> TooDeep {
     TooDeep {
         range,
@@ -197,6 +238,20 @@ mod tests {
             let found = checked(&deep).unwrap_or_else(|| panic!("not reported: {deep:.60}"));
             assert!(found.range.start > 12 && found.message.contains("nested too deeply"));
         }
+    }
+
+    #[test]
+    fn a_shader_with_too_many_globals_is_reported_at_the_first_past_the_limit() {
+        let names = |count: usize| vec!["x"; count].join(", ");
+        let fine = format!(
+            "varying vec3 {};\nvoid f(float a, float b) {{ float c, d; }}\n",
+            names(MAX_GLOBALS)
+        );
+        assert_eq!(check_globals(&fine, &tokenize(&fine)), None);
+        let many = format!("varying vec3 {};\n", names(MAX_GLOBALS + 1));
+        let found = check_globals(&many, &tokenize(&many)).expect("reported");
+        assert_eq!(&many[found.range.clone()], ";");
+        assert!(found.message.contains("more than 512 global names"));
     }
 
     #[test]

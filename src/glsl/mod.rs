@@ -177,7 +177,9 @@ fn compile_stage(
         buffer_sizes: Vec::new(),
     };
     // Past this depth naga's parser could overflow the stack, which aborts the process.
-    if let Some(too_deep) = depth::check(&source.text, &scan.tokens) {
+    // Past so many globals naga's time grows with their square.
+    let too_big = || depth::check_globals(&source.text, &scan.tokens);
+    if let Some(too_deep) = depth::check(&source.text, &scan.tokens).or_else(too_big) {
         diagnostics.push(Diagnostic::at(
             Severity::Error,
             submission.file_of(source),

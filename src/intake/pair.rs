@@ -358,20 +358,25 @@ fn top_level_statements(tokens: &[Token]) -> Vec<&[Token]> {
     let mut start = 0;
     let mut depth = 0usize;
     let mut had_block = false;
+    // Whether the statement so far has a `(`: kept as the tokens go, since looking back at
+    // each `}` took time quadratic in a shader of many unbalanced braces (a fuzz case).
+    let mut is_function = false;
     for (index, token) in tokens.iter().enumerate() {
-        if token.is_punct(b'{') {
+        if token.is_punct(b'(') {
+            is_function = true;
+        } else if token.is_punct(b'{') {
             depth += 1;
             had_block = true;
         } else if token.is_punct(b'}') {
             depth = depth.saturating_sub(1);
             // A function body ends its statement; an interface block goes on to its `;`.
-            let is_function = tokens[start..index].iter().any(|t| t.is_punct(b'('));
             if depth == 0
                 && is_function
                 && !tokens.get(index + 1).is_some_and(|next| next.is_punct(b';'))
             {
                 start = index + 1;
                 had_block = false;
+                is_function = false;
             }
         } else if token.is_punct(b';') && depth == 0 {
             if !had_block {
@@ -379,6 +384,7 @@ fn top_level_statements(tokens: &[Token]) -> Vec<&[Token]> {
             }
             start = index + 1;
             had_block = false;
+            is_function = false;
         }
     }
     statements
