@@ -108,6 +108,10 @@ struct CheckArgs {
     /// Speed against accuracy (README: what each costs).
     #[arg(long, value_enum, default_value_t)]
     quality: shadegrade::grade::Quality,
+    /// Stop grading after SECS seconds and write what is known by then: the checks not run
+    /// are failed and say why (for Gradescope, whose own timeout shows the student nothing).
+    #[arg(long, value_name = "SECS", value_parser = parse_seconds)]
+    deadline: Option<std::time::Duration>,
 }
 
 #[derive(Args)]
@@ -409,10 +413,13 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
 }
 
 fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
-    use anyhow::Context;
-    use shadegrade::grade::{BatchResult, GradeOptions, Grader};
-    use shadegrade::report;
+    use shadegrade::checks::NotGraded;
+    use shadegrade::grade::{GradeOptions, Grader, Status};
+    use shadegrade::report::{self, words};
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::{Arc, mpsc};
 
+    let started = std::time::Instant::now();
     let rubric = match &args.rubric {
         Some(path) => shadegrade::scene::rubric::load(path)?,
         None => shadegrade::scene::rubric::Rubric::builtin(),
@@ -422,40 +429,79 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
     options.fragment_name = args.pair.fragment.clone();
     options.quality = args.quality;
     // Held until the end: a second run into the same folder is refused, not interleaved.
-    let _lock = args.out.as_deref().map(report::files::OutputLock::acquire).transpose()?;
-    let mut grader = Grader::new(options)?;
+    let lock = args.out.as_deref().map(report::files::OutputLock::acquire).transpose()?;
     let id = args
         .path
         .file_name()
         .map_or_else(|| "submission".to_owned(), |name| name.to_string_lossy().into_owned());
-    let mut images = report::images::ImageWriter::new();
-    let (result, _) = shadegrade::batch::grade_one(
-        &mut grader,
-        &mut images,
-        &id,
-        &args.path,
-        args.out.as_deref(),
-    );
-    let batch = BatchResult::new(
+    if args.gradescope.is_some() {
+        // Written before any heavy work: if this process is killed (out of memory), the
+        // student sees this rather than Gradescope's bare failure. The real result replaces it.
+        let why = NotGraded::Crashed {
+            what: "grading stopped before it wrote its result".to_owned(),
+            limit: Some("the autograder's memory or time limit may have ended it".to_owned()),
+        };
+        let stub = words::unfinished_result(&id, &args.path, Status::Crashed, why, &rubric, 0.0);
+        write_check_files(&args, &stub, "")?;
+    }
+
+    // Grading runs on its own thread so that this one can keep the deadline: a thread cannot
+    // be stopped, so past the deadline the process writes what it knows and exits.
+    let compiled = Arc::new(AtomicBool::new(false));
+    let (sender, received) = mpsc::channel();
+    {
+        let compiled = compiled.clone();
+        let (path, out, id) = (args.path.clone(), args.out.clone(), id.clone());
+        std::thread::Builder::new().name("grading".to_owned()).spawn(move || {
+            let graded = Grader::new(options).map(|mut grader| {
+                let milestone_id = id.clone();
+                grader.on_compiled(move || {
+                    compiled.store(true, Ordering::SeqCst);
+                    shadegrade::batch::strike_test_fault(&milestone_id);
+                });
+                let mut images = report::images::ImageWriter::new();
+                let (result, _) = shadegrade::batch::grade_one(
+                    &mut grader,
+                    &mut images,
+                    &id,
+                    &path,
+                    out.as_deref(),
+                );
+                (result, grader.renderer_description())
+            });
+            let _ = sender.send(graded);
+        })?;
+    }
+    let left = args.deadline.map(|deadline| deadline.saturating_sub(started.elapsed()));
+    let graded = match left {
+        Some(left) => received.recv_timeout(left).ok(),
+        None => received.recv().ok(),
+    };
+    let (result, renderer) = match graded {
+        Some(graded) => graded?,
+        None => {
+            let Some(deadline) = args.deadline else {
+                anyhow::bail!("grading stopped without a result (the grading thread panicked)");
+            };
+            let seconds = deadline.as_secs_f64().to_string();
+            let result = words::past_deadline_result(
+                &id,
+                &args.path,
+                compiled.load(Ordering::SeqCst),
+                &seconds,
+                &rubric,
+                started.elapsed().as_secs_f64(),
+            );
+            (result, "unknown (grading stopped at its deadline)".to_owned())
+        }
+    };
+    let batch = shadegrade::grade::BatchResult::new(
         &rubric.name,
         rubric.max_score(),
-        grader.renderer_description(),
+        renderer,
         vec![result.clone()],
     );
-    if let Some(path) = &args.gradescope {
-        report::files::write_atomic(path, report::gradescope::to_json(&result).as_bytes())
-            .with_context(|| format!("cannot write {}", path.display()))?;
-    }
-    if let Some(out) = &args.out {
-        report::files::write_atomic(
-            &out.join("results.json"),
-            report::json::to_json(&batch).as_bytes(),
-        )?;
-        report::files::write_atomic(
-            &out.join("feedback.txt"),
-            report::feedback::feedback_text(&result).as_bytes(),
-        )?;
-    }
+    write_check_files(&args, &result, &report::json::to_json(&batch))?;
     let text = if args.json {
         report::json::to_json(&batch)
     } else {
@@ -469,7 +515,38 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
         if use_color() { colorize(&text) } else { text }
     };
     write_stdout(&text)?;
-    Ok(ExitCode::from(batch.exit_code()))
+    let code = ExitCode::from(batch.exit_code());
+    if result.status == Status::Timeout {
+        // The grading thread may still be running: end it with the process.
+        use std::io::Write;
+        let _ = std::io::stdout().flush();
+        drop(lock);
+        std::process::exit(i32::from(batch.exit_code()));
+    }
+    Ok(code)
+}
+
+/// Writes `check`'s files for `result`: Gradescope's results.json, and `--out`'s results.json
+/// (the batch document `batch_json`, unless empty) and feedback.txt; each atomically.
+fn write_check_files(
+    args: &CheckArgs,
+    result: &shadegrade::grade::SubmissionResult,
+    batch_json: &str,
+) -> anyhow::Result<()> {
+    use anyhow::Context;
+    use shadegrade::report;
+    if let Some(path) = &args.gradescope {
+        report::files::write_atomic(path, report::gradescope::to_json(result).as_bytes())
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    if let (Some(out), false) = (&args.out, batch_json.is_empty()) {
+        report::files::write_atomic(&out.join("results.json"), batch_json.as_bytes())?;
+        report::files::write_atomic(
+            &out.join("feedback.txt"),
+            report::feedback::feedback_text(result).as_bytes(),
+        )?;
+    }
+    Ok(())
 }
 
 /// Green passes, red failures, for a terminal.

@@ -105,3 +105,79 @@ fn check_grades_one_file_and_writes_the_gradescope_file() {
     assert_eq!(json["submissions"][0]["score"], 20.0);
     assert_eq!(json["rubric"], "hw22");
 }
+
+/// `check --deadline`: a Gradescope run past its deadline still writes results.json in time,
+/// with the checks not run failed and saying why, and `compile` passed when the shaders had
+/// compiled. The test hook makes grading hang right after the compile milestone.
+#[test]
+fn check_past_its_deadline_writes_what_it_knows_in_time() {
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cli-deadline");
+    let _ = std::fs::remove_dir_all(&out);
+    std::fs::create_dir_all(&out).unwrap();
+    let gradescope = out.join("gradescope.json");
+    let started = std::time::Instant::now();
+    let output = Command::new(env!("CARGO_BIN_EXE_shadegrade"))
+        .args(["check", "submissions/kim_reference.c", "--deadline", "30", "--gradescope"])
+        .arg(&gradescope)
+        .arg("--out")
+        .arg(out.join("files"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("NO_COLOR", "1")
+        .env(shadegrade::batch::FAULT_VARIABLE, "hang:kim_reference.c")
+        .output()
+        .expect("the binary runs");
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    // The deadline, not the hang, ended the run (the hang sleeps for ever).
+    assert!(started.elapsed() < std::time::Duration::from_secs(300), "{stdout}");
+    assert_eq!(output.status.code(), Some(1), "{stdout}");
+    assert!(stdout.contains("PASS  compile"), "{stdout}");
+    assert!(stdout.contains("deadline of 30 s"), "{stdout}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&gradescope).unwrap()).unwrap();
+    // Not graded to the end scores 0, as a worker's timeout does; `compile` still says it
+    // passed.
+    assert_eq!(json["score"], 0.0, "{json}");
+    let tests = json["tests"].as_array().unwrap();
+    assert_eq!(tests.len(), 6);
+    assert_eq!(tests[0]["status"], "passed", "{json}");
+    for test in &tests[1..] {
+        assert_eq!(test["status"], "failed", "{test}");
+        assert!(test["output"].as_str().unwrap().contains("deadline of 30 s"), "{test}");
+    }
+    let results: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("files").join("results.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(results["submissions"][0]["status"], "timeout");
+    assert_eq!(results["submissions"][0]["score"], 0.0);
+    assert!(out.join("files").join("feedback.txt").is_file());
+}
+
+/// Before any grading `check --gradescope` writes a stub, so a run killed for memory shows
+/// the student a reason; here a deadline too short for anything replaces it with the real
+/// past-deadline result, with nothing compiled.
+#[test]
+fn check_with_a_deadline_too_short_for_anything_fails_every_check_and_says_why() {
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cli-deadline-short");
+    let _ = std::fs::remove_dir_all(&out);
+    std::fs::create_dir_all(&out).unwrap();
+    let gradescope = out.join("gradescope.json");
+    let (code, stdout, stderr) = shadegrade(&[
+        "check",
+        "submissions/kim_reference.c",
+        "--deadline",
+        "0.001",
+        "--gradescope",
+        gradescope.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{stdout}{stderr}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&gradescope).unwrap()).unwrap();
+    assert_eq!(json["score"], 0.0, "{json}");
+    let tests = json["tests"].as_array().unwrap();
+    assert!(tests.iter().all(|test| test["status"] == "failed"), "{json}");
+    assert!(tests[0]["output"].as_str().unwrap().contains("before your shaders were compiled"));
+    let (code, _, stderr) =
+        shadegrade(&["check", "submissions/kim_reference.c", "--deadline", "0"]);
+    assert_eq!(code, 2, "a deadline of 0 is refused: {stderr}");
+}

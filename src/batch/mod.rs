@@ -32,7 +32,7 @@ pub use options::{
     BatchOptions, DEFAULT_TIMEOUT, GradeConfig, STARTUP_TIMEOUT, WorkerConfig, default_jobs,
 };
 pub use resume::{Fnv1a64, STORED_RESULT, fingerprint};
-pub use worker::{FAULT_VARIABLE, serve};
+pub use worker::{FAULT_VARIABLE, serve, strike_test_fault};
 
 use std::collections::HashSet;
 use std::io;

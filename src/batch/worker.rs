@@ -130,6 +130,14 @@ impl Fault {
     }
 }
 
+/// Runs the test hook of [`FAULT_VARIABLE`] for submission `id`, as a worker does before it
+/// grades it; `check` runs it once the shaders have compiled, so that the tests can make a
+/// `check --deadline` run out of time. Does nothing unless the variable names `id`.
+#[doc(hidden)]
+pub fn strike_test_fault(id: &str) {
+    Fault::from_environment().strike(id);
+}
+
 /// What the parent knows for making results of submissions a worker did not finish.
 pub(super) struct Unfinished {
     pub rubric: Rubric,

@@ -115,15 +115,19 @@ pub enum NotGraded {
     InternalError { what: String },
     /// The file name cannot travel to a worker.
     InvalidName,
+    /// `check --deadline` passed before the shaders were compiled.
+    PastDeadline { seconds: String },
 }
 
 /// How far a submission that was not graded to the end got, for its other checks' message.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub enum NotGradedStage {
     /// Nothing could be rendered.
     NothingRendered,
     /// The worker did not finish.
     Unfinished,
+    /// `check --deadline` passed before the check ran.
+    PastDeadline { seconds: String },
 }
 
 /// What grading says about the whole submission, on its first failing check.
@@ -136,6 +140,24 @@ pub enum Remark {
 }
 
 impl CheckOutcome {
+    /// Every check of `checks` for a submission whose grading passed `check --deadline`:
+    /// `compile` passes when the shaders had compiled, every other check is failed and says
+    /// that it was not run.
+    pub fn past_deadline(checks: &[Check], compiled: bool, seconds: &str) -> Vec<CheckOutcome> {
+        let seconds = seconds.to_owned();
+        let stage = NotGradedStage::PastDeadline { seconds: seconds.clone() };
+        let mut outcomes =
+            CheckOutcome::not_graded(checks, NotGraded::PastDeadline { seconds }, stage.clone());
+        if compiled {
+            for (outcome, check) in outcomes.iter_mut().zip(checks) {
+                if check.id == CheckId::Compile {
+                    *outcome = CheckOutcome::passed(check);
+                }
+            }
+        }
+        outcomes
+    }
+
     /// A check decided by its parts (scenes, or a check's own parts): points in proportion to
     /// the parts that passed; `failed` lists the findings of the others, in order.
     pub fn from_parts(check: &Check, parts: Vec<Option<Finding>>) -> CheckOutcome {
@@ -195,7 +217,7 @@ impl CheckOutcome {
                 let finding = if index == main {
                     Finding::NotGraded(why.clone())
                 } else {
-                    Finding::NotChecked(stage)
+                    Finding::NotChecked(stage.clone())
                 };
                 zero(check.id, check.points, finding)
             })

@@ -111,6 +111,9 @@ pub struct Grader {
     reference_per_fragment: Vec<Frame>,
     /// The catalogue variants' images per scene, rendered the first time diagnosis needs them.
     variants: Option<Vec<(&'static Mistake, Vec<Frame>)>>,
+    /// Called by [`Grader::grade`] once a submission's shaders have compiled (see
+    /// [`Grader::on_compiled`]).
+    on_compiled: Option<Box<dyn FnMut() + Send>>,
 }
 
 impl Grader {
@@ -136,10 +139,18 @@ impl Grader {
             reference_frames: Vec::new(),
             reference_per_fragment: Vec::new(),
             variants: None,
+            on_compiled: None,
         };
         grader.reference_frames = grader.render_reference(&grader.reference.pipeline)?;
         grader.reference_per_fragment = grader.render_reference(&per_fragment.pipeline)?;
         Ok(grader)
+    }
+
+    /// Calls `milestone` each time [`Grader::grade`] has compiled a submission's shaders, before
+    /// it renders: `check --deadline` tells a submission that compiled from one that did not
+    /// when its time runs out.
+    pub fn on_compiled(&mut self, milestone: impl FnMut() + Send + 'static) {
+        self.on_compiled = Some(Box::new(milestone));
     }
 
     pub fn options(&self) -> &GradeOptions {
@@ -469,6 +480,9 @@ impl Grader {
                 };
             }
         };
+        if let Some(milestone) = &mut self.on_compiled {
+            milestone();
+        }
         let mut notes: Vec<Note> = compiled
             .pipeline
             .unbound_attributes()

@@ -61,6 +61,36 @@ pub fn unfinished_result(
     seconds: f64,
 ) -> SubmissionResult {
     let checks = CheckOutcome::not_graded(&rubric.checks, why, NotGradedStage::Unfinished);
+    verdict_result(id, path, status, checks, rubric, seconds)
+}
+
+/// The result of a submission whose grading passed `check --deadline`: `compile` passes when
+/// the shaders had compiled (so the student knows), the other checks say they were not run,
+/// and the score is 0, as for every submission not graded to the end (a worker's timeout,
+/// Gradescope's top-level score).
+pub fn past_deadline_result(
+    id: &str,
+    path: &Path,
+    compiled: bool,
+    deadline_seconds: &str,
+    rubric: &Rubric,
+    seconds: f64,
+) -> SubmissionResult {
+    let checks = CheckOutcome::past_deadline(&rubric.checks, compiled, deadline_seconds);
+    let mut result = verdict_result(id, path, Status::Timeout, checks, rubric, seconds);
+    result.score = 0.0;
+    result
+}
+
+/// The result of a verdict that is only its status and checks.
+fn verdict_result(
+    id: &str,
+    path: &Path,
+    status: Status,
+    checks: Vec<CheckOutcome>,
+    rubric: &Rubric,
+    seconds: f64,
+) -> SubmissionResult {
     let verdict = Verdict {
         status,
         checks,
@@ -249,6 +279,9 @@ pub fn finding_message(finding: &Finding, rubric: &Rubric) -> String {
         Finding::NotChecked(NotGradedStage::Unfinished) => {
             "not checked: grading did not finish".to_owned()
         }
+        Finding::NotChecked(NotGradedStage::PastDeadline { seconds }) => format!(
+            "not checked: grading stopped at its deadline of {seconds} s, before this check ran"
+        ),
     }
 }
 
@@ -287,6 +320,11 @@ fn not_graded_message(why: &NotGraded) -> String {
         NotGraded::InvalidName => "The submission's file name is not valid UTF-8, so it could \
                                    not be graded; rename it."
             .to_owned(),
+        NotGraded::PastDeadline { seconds } => format!(
+            "Grading stopped at its deadline of {seconds} s before your shaders were compiled: \
+             the grading machine may be very busy, or something in your submission takes far \
+             too long to read; tell your instructor if this happens again."
+        ),
     }
 }
 
