@@ -1,8 +1,15 @@
 //! A student's text file as shadegrade reads it, and positions inside it.
 //!
-//! Every file is decoded once, here: a UTF-8 byte-order mark is dropped, valid UTF-8 is kept
-//! as it is, and any other byte sequence (EUC-KR, Windows code pages) is decoded lossily, so that
-//! no input ever makes the tool panic. GLSL itself is ASCII, so only comments are affected.
+//! Every file is decoded once, here, with encoding_rs, into UTF-8 text whose lines and
+//! characters are the ones the student's editor shows (so a byte offset in the decoded text
+//! gives the student's own line and column):
+//! - a byte-order mark decides: UTF-8, UTF-16 LE or UTF-16 BE (Visual Studio saves either);
+//! - without one, valid UTF-8 is kept as it is;
+//! - otherwise the legacy 8-bit text of the course's students, EUC-KR (as CP949, its Windows
+//!   superset) when the bytes are valid there, else Windows-1252, which decodes every byte.
+//!
+//! No input makes the tool panic; [`SourceFile::encoding`] says what was assumed, and intake
+//! notes it when it is not UTF-8. GLSL itself is ASCII, so only comments and strings differ.
 //! Line endings are kept as they are (CRLF stays CRLF); positions count `\n` as the line break.
 //! Tests: `tests/intake.rs`.
 
@@ -15,8 +22,9 @@ pub struct SourceFile {
     pub path: PathBuf,
     /// The decoded text. Byte offsets elsewhere in shadegrade index into this string.
     pub text: String,
-    /// True when the file was not valid UTF-8 and was decoded lossily.
-    pub lossy: bool,
+    /// The encoding the file was read in: `UTF-8`, `UTF-16LE`, `UTF-16BE`, `EUC-KR` (read as
+    /// CP949) or `windows-1252`.
+    pub encoding: &'static str,
     /// Byte offset of the start of each line.
     line_starts: Vec<usize>,
 }
@@ -29,19 +37,15 @@ pub struct LineColumn {
 }
 
 impl SourceFile {
-    /// Decodes `bytes` read from `path`.
+    /// Decodes `bytes` read from `path`, as the module says.
     pub fn from_bytes(path: impl Into<PathBuf>, bytes: &[u8]) -> SourceFile {
-        let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
-        let (text, lossy) = match std::str::from_utf8(bytes) {
-            Ok(text) => (text.to_owned(), false),
-            Err(_) => (String::from_utf8_lossy(bytes).into_owned(), true),
-        };
-        SourceFile::new(path, text, lossy)
+        let (text, encoding) = decode(bytes);
+        SourceFile::new(path, text, encoding)
     }
 
     /// Wraps text that is already decoded.
     pub fn from_text(path: impl Into<PathBuf>, text: impl Into<String>) -> SourceFile {
-        SourceFile::new(path, text.into(), false)
+        SourceFile::new(path, text.into(), encoding_rs::UTF_8.name())
     }
 
     /// Reads and decodes a file from disk.
@@ -49,10 +53,15 @@ impl SourceFile {
         Ok(SourceFile::from_bytes(path, &std::fs::read(path)?))
     }
 
-    fn new(path: impl Into<PathBuf>, text: String, lossy: bool) -> SourceFile {
+    fn new(path: impl Into<PathBuf>, text: String, encoding: &'static str) -> SourceFile {
         let mut line_starts = vec![0];
         line_starts.extend(text.match_indices('\n').map(|(index, _)| index + 1));
-        SourceFile { path: path.into(), text, lossy, line_starts }
+        SourceFile { path: path.into(), text, encoding, line_starts }
+    }
+
+    /// Whether the file was read in another encoding than UTF-8.
+    pub fn is_legacy_encoding(&self) -> bool {
+        self.encoding != encoding_rs::UTF_8.name()
     }
 
     /// The line and column of a byte offset (clamped to the end of the text).
@@ -89,22 +98,72 @@ impl SourceFile {
     }
 }
 
+/// The text of `bytes` and the name of the encoding it was read in.
+fn decode(bytes: &[u8]) -> (String, &'static str) {
+    use encoding_rs::{EUC_KR, UTF_8, WINDOWS_1252};
+    if let Some((encoding, bom_length)) = encoding_rs::Encoding::for_bom(bytes) {
+        // Malformed UTF-16 (an odd length, a lone surrogate) becomes U+FFFD, never a panic.
+        let (text, _) = encoding.decode_without_bom_handling(&bytes[bom_length..]);
+        return (text.into_owned(), encoding.name());
+    }
+    if let Ok(text) = std::str::from_utf8(bytes) {
+        return (text.to_owned(), UTF_8.name());
+    }
+    if let Some(text) = EUC_KR.decode_without_bom_handling_and_without_replacement(bytes) {
+        return (text.into_owned(), EUC_KR.name());
+    }
+    let (text, _) = WINDOWS_1252.decode_without_bom_handling(bytes);
+    (text.into_owned(), WINDOWS_1252.name())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn positions_count_characters_and_survive_bad_bytes() {
-        let file = SourceFile::from_bytes(
-            "a.c",
-            b"\xEF\xBB\xBFab\r\n\xB0\xA1x = 1;\n", /* two invalid bytes decode to two U+FFFD */
+    fn positions_count_characters_in_any_encoding() {
+        // EUC-KR: B0 A1 is one Hangul syllable, so `x` is in column 2.
+        let file = SourceFile::from_bytes("a.c", b"\xEF\xBB\xBFab\r\n\xB0\xA1x = 1;\n");
+        // A UTF-8 byte-order mark decides: the two bytes are not UTF-8, so two U+FFFD.
+        assert_eq!(
+            (file.text.as_str(), file.encoding),
+            ("ab\r\n\u{FFFD}\u{FFFD}x = 1;\n", "UTF-8")
         );
-        assert_eq!(file.text.as_bytes()[0], b'a');
-        assert!(file.lossy);
+        let file = SourceFile::from_bytes("a.c", b"ab\r\n\xB0\xA1x = 1;\n");
+        assert_eq!((file.text.as_str(), file.encoding), ("ab\r\n\u{AC00}x = 1;\n", "EUC-KR"));
         let x = file.text.find('x').unwrap();
-        assert_eq!(file.line_column(x), LineColumn { line: 2, column: 3 });
+        assert_eq!(file.line_column(x), LineColumn { line: 2, column: 2 });
         assert_eq!(file.line_text(1), "ab");
         assert_eq!(file.line_column(0), LineColumn { line: 1, column: 1 });
         assert_eq!((file.line_of(0), file.line_of(x), file.line_of(usize::MAX)), (1, 2, 3));
+    }
+
+    #[test]
+    fn a_byte_order_mark_decides_and_legacy_text_falls_back_to_windows_1252() {
+        let utf16 = |big: bool| {
+            let mut bytes = if big { vec![0xFE, 0xFF] } else { vec![0xFF, 0xFE] };
+            for unit in "// \u{D55C}\nvoid main() {}\n".encode_utf16() {
+                bytes.extend(if big { unit.to_be_bytes() } else { unit.to_le_bytes() });
+            }
+            bytes
+        };
+        for (big, name) in [(false, "UTF-16LE"), (true, "UTF-16BE")] {
+            let file = SourceFile::from_bytes("a.c", &utf16(big));
+            assert_eq!(
+                (file.text.as_str(), file.encoding),
+                ("// \u{D55C}\nvoid main() {}\n", name)
+            );
+            assert!(file.is_legacy_encoding());
+        }
+        // 0x81 0x20 is not EUC-KR (0x81 leads a two-byte character whose second byte is
+        // never a space): Windows-1252, where 0xE9 is é.
+        let file = SourceFile::from_bytes("a.c", b"// caf\xE9 \x81 \nx;\n");
+        assert_eq!(file.encoding, "windows-1252");
+        assert_eq!(file.line_column(file.text.find('x').unwrap()).line, 2);
+        assert!(file.text.starts_with("// caf\u{E9} "));
+        // A truncated UTF-16 file ends in U+FFFD, never a panic.
+        let mut odd = utf16(false);
+        odd.pop();
+        assert!(SourceFile::from_bytes("a.c", &odd).text.ends_with('\u{FFFD}'));
     }
 }

@@ -363,7 +363,8 @@ fn comments_character_literals_and_switched_off_code_hide_nothing_real() {
 #[test]
 fn euc_kr_bom_and_crlf_decode_without_panic() {
     let sub = load("euc_kr_crlf.c");
-    assert!(sub.files[0].lossy);
+    // A UTF-8 byte-order mark decides, even over the EUC-KR bytes after it: they become U+FFFD.
+    assert_eq!(sub.files[0].encoding, "UTF-8");
     assert!(sub.files[0].text.starts_with("/*"), "the BOM is dropped");
     let vs = shader(&sub, "vsSource");
     let replaced = vs.text.split("// ").nth(1).unwrap().split('\n').next().unwrap();
@@ -620,4 +621,38 @@ fn corpus_loads_and_maps() {
     ];
     assert_eq!(values, expected);
     assert!(sub.diagnostics.is_empty());
+}
+
+/// A Korean student's program (Korean in comments and in a C string the shaders do not use),
+/// saved as UTF-8, CP949, and UTF-16 LE and BE with a byte-order mark (as Visual Studio can):
+/// each reads as the same text, with the same shaders at the same lines and columns, and a
+/// note says which encoding was assumed when it is not UTF-8.
+#[test]
+fn korean_programs_in_cp949_and_utf16_read_as_their_utf8_original() {
+    let original = load("encodings/korean_utf8.c");
+    assert_eq!(original.files[0].encoding, "UTF-8");
+    assert!(messages(&original).is_empty(), "{:?}", messages(&original));
+    assert!(original.files[0].text.contains("// 조명과 재질 값은 강의 코드와 같다"));
+    for (file, encoding, note) in [
+        ("korean_cp949.c", "EUC-KR", "read as EUC-KR (CP949)"),
+        ("korean_utf16le.c", "UTF-16LE", "read as UTF-16LE"),
+        ("korean_utf16be.c", "UTF-16BE", "read as UTF-16BE"),
+    ] {
+        let sub = load(&format!("encodings/{file}"));
+        assert_eq!(sub.files[0].encoding, encoding, "{file}");
+        assert_eq!(sub.files[0].text, original.files[0].text, "{file}");
+        assert_eq!(names(&sub), ["vsSource", "fsSource"], "{file}");
+        let vs = shader(&sub, "vsSource");
+        assert_eq!(vs.text, shader(&original, "vsSource").text, "{file}");
+        // The line of the file, and the column counted in characters.
+        assert_eq!(position_of(&sub, vs, "gl_Position"), (38, 6), "{file}");
+        let said = messages(&sub);
+        assert!(
+            said.len() == 1 && said[0].ends_with(&format!("is not UTF-8; it was {note}")),
+            "{file}: {said:?}"
+        );
+        let pair = intake::pick_pair(&sub, None, None).expect("a pair");
+        let program = shadegrade::glsl::compile_program(&sub, pair.vertex, pair.fragment);
+        assert!(program.diagnostics.is_empty(), "{file}: {:?}", program.diagnostics);
+    }
 }

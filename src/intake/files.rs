@@ -216,14 +216,34 @@ impl Root {
         diagnostics: &mut Vec<Diagnostic>,
     ) -> Option<SourceFile> {
         let bytes = self.read_bytes(path, diagnostics)?;
-        if bytes.contains(&0) {
+        // NUL is looked for after decoding: UTF-16 text has NUL bytes, not NUL characters.
+        let file = SourceFile::from_bytes(path, &bytes);
+        if file.text.contains('\0') {
             diagnostics.push(Diagnostic::general(
                 Severity::Note,
                 format!("{} is a binary file (it has NUL bytes); skipped", path.display()),
             ));
             return None;
         }
-        Some(SourceFile::from_bytes(path, &bytes))
+        if file.is_legacy_encoding() {
+            // Named inside the submission (`shaders/phong.frag`), as the student knows it.
+            let inside = path
+                .strip_prefix(&self.given)
+                .ok()
+                .filter(|inside| !inside.as_os_str().is_empty())
+                .or_else(|| path.file_name().map(Path::new))
+                .unwrap_or(path);
+            diagnostics.push(Diagnostic::general(
+                Severity::Note,
+                format!(
+                    "{} is not UTF-8; it was read as {}{}",
+                    inside.display(),
+                    file.encoding,
+                    if file.encoding == "EUC-KR" { " (CP949)" } else { "" }
+                ),
+            ));
+        }
+        Some(file)
     }
 
     fn read_bytes(&mut self, path: &Path, diagnostics: &mut Vec<Diagnostic>) -> Option<Vec<u8>> {
