@@ -656,3 +656,39 @@ fn korean_programs_in_cp949_and_utf16_read_as_their_utf8_original() {
         assert!(program.diagnostics.is_empty(), "{file}: {:?}", program.diagnostics);
     }
 }
+
+/// A name the C program asks GL for that no shader declares is a typo the student's own
+/// machine hides (GL answers -1 and the value is never set): warned at the C line.
+#[test]
+fn a_location_name_no_shader_declares_is_warned_at_the_c_line() {
+    let original = std::fs::read_to_string("submissions/kim_reference.c").unwrap();
+    assert!(intake::load(Path::new("submissions/kim_reference.c")).unwrap().diagnostics.is_empty());
+    let typos = original
+        .replace(r#"(prog, "light_diffuse")"#, r#"(prog, "light_difuse")"#)
+        .replace(r#"(prog, "aNormal")"#, r#"(prog, "aNormals")"#);
+    let line_of = |needle: &str| typos.lines().position(|line| line.contains(needle)).unwrap();
+    let folder = Path::new(env!("CARGO_TARGET_TMPDIR")).join("intake-typos");
+    std::fs::create_dir_all(&folder).unwrap();
+    std::fs::write(folder.join("main.c"), &typos).unwrap();
+    let sub = intake::load(&folder.join("main.c")).unwrap();
+    let warned: Vec<(usize, &str)> = sub
+        .diagnostics
+        .iter()
+        .map(|diagnostic| (diagnostic.line as usize, diagnostic.message.as_str()))
+        .collect();
+    assert_eq!(
+        warned,
+        [
+            (
+                line_of("light_difuse") + 1,
+                "no shader declares a uniform named `light_difuse`: glGetUniformLocation \
+                 returns -1 for it, so on your machine it is never set (a typo?)"
+            ),
+            (
+                line_of("aNormals") + 1,
+                "no shader declares an attribute named `aNormals`: glGetAttribLocation returns \
+                 -1 for it, so on your machine it is never fed (a typo?)"
+            ),
+        ]
+    );
+}

@@ -172,7 +172,69 @@ fn assemble(submission: &mut Submission, beside: Option<&Path>) {
     read_student_values(submission, &c_files);
     if submission.shaders.is_empty() {
         explain_no_shaders(submission, &c_files, &missing);
+    } else if missing.is_empty() {
+        warn_undeclared_locations(submission, &c_files);
     }
+}
+
+/// Warns at each `glGetUniformLocation(prog, "NAME")`, `glGetAttribLocation(prog, "NAME")`
+/// or `glBindAttribLocation(prog, i, "NAME")` whose NAME no shader of the submission mentions:
+/// on the student's machine GL answers -1 and the uniform is never set or the attribute never
+/// fed (a typo such as `"light_postion"`), whatever the grader's scenes do. A struct member or
+/// array element (`light.position`, `lights[0]`) counts by its first name. Not done when a
+/// shader file the program names is missing: its names would all look undeclared.
+fn warn_undeclared_locations(submission: &mut Submission, c_files: &[Option<CFile>]) {
+    let mut mentioned: HashSet<&str> = HashSet::new();
+    for shader in &submission.shaders {
+        mentioned.extend(shader.text.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_')));
+    }
+    let mut warnings = Vec::new();
+    for (file_index, c_file) in c_files.iter().enumerate() {
+        let Some(c_file) = c_file else { continue };
+        let tokens: Vec<_> = c_file.lexed.tokens.iter().filter(|token| token.active).collect();
+        for (index, call) in tokens.iter().enumerate() {
+            let what = match call.text.as_str() {
+                "glGetUniformLocation" | "glGetUniformLocationARB" => "a uniform",
+                "glGetAttribLocation" | "glGetAttribLocationARB" | "glBindAttribLocation" => {
+                    "an attribute"
+                }
+                _ => continue,
+            };
+            if call.kind != TokenKind::Identifier
+                || !tokens.get(index + 1).is_some_and(|open| open.is_punct(b'('))
+            {
+                continue;
+            }
+            // The name is the call's last argument: the literal before the closing bracket.
+            let Some(literal) = tokens[index + 2..]
+                .iter()
+                .take_while(|token| !token.is_punct(b')') && !token.is_punct(b';'))
+                .last()
+                .filter(|token| token.kind == TokenKind::String)
+            else {
+                continue;
+            };
+            let Some(name) = literal.string.as_ref().map(|value| value.text.as_str()) else {
+                continue;
+            };
+            let first = name.split(['.', '[']).next().unwrap_or(name).trim();
+            if first.is_empty() || mentioned.contains(first) {
+                continue;
+            }
+            warnings.push(Diagnostic::at(
+                Severity::Warning,
+                &submission.files[file_index],
+                literal.offset..literal.end,
+                format!(
+                    "no shader declares {what} named `{name}`: {} returns -1 for it, so on your \
+                     machine it is never {} (a typo?)",
+                    call.text,
+                    if what == "a uniform" { "set" } else { "fed" }
+                ),
+            ));
+        }
+    }
+    submission.diagnostics.extend(warnings);
 }
 
 /// The shaders embedded in one C file's literals.
