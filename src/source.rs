@@ -92,6 +92,15 @@ impl SourceFile {
         self.text[start..end].trim_end_matches(['\n', '\r'])
     }
 
+    /// The byte range of a 1-based line's text (clamped to the last line), without its line
+    /// ending and leading blanks: what a diagnostic about a whole statement underlines.
+    pub fn line_range(&self, line: u32) -> std::ops::Range<usize> {
+        let index = (line as usize).saturating_sub(1).min(self.line_starts.len() - 1);
+        let text = self.line_text(line);
+        let start = self.line_starts[index] + (text.len() - text.trim_start().len());
+        start..self.line_starts[index] + text.len()
+    }
+
     /// Number of lines (a final line without `\n` counts).
     pub fn line_count(&self) -> usize {
         self.line_starts.len()

@@ -692,3 +692,35 @@ fn a_location_name_no_shader_declares_is_warned_at_the_c_line() {
         ]
     );
 }
+
+/// The program's own light makes the formula undefined: a direction (w = 0) has no distance,
+/// an attenuation of (0, 0, 0) divides by zero. Warned at the line that sets it.
+#[test]
+fn an_own_light_with_w_zero_or_no_attenuation_is_warned_where_it_is_set() {
+    let original = std::fs::read_to_string("submissions/kim_reference.c").unwrap();
+    let position = "GLfloat light_pos[4] = { 2.0, 2.0, -2.0, 1.0 };";
+    let attenuation = "GLfloat light_att[4] = { 1.0, 0.0, 0.0, 1.0 };";
+    assert!(original.contains(position) && original.contains(attenuation), "the data changed");
+    let edited = original
+        .replace(position, "GLfloat light_pos[4] = { 2.0, 2.0, -2.0, 0.0 };")
+        .replace(attenuation, "GLfloat light_att[4] = { 0.0, 0.0, 0.0, 1.0 };");
+    let folder = Path::new(env!("CARGO_TARGET_TMPDIR")).join("intake-own-light");
+    std::fs::create_dir_all(&folder).unwrap();
+    std::fs::write(folder.join("main.c"), &edited).unwrap();
+    let sub = intake::load(&folder.join("main.c")).unwrap();
+    let set_line = |name: &str| {
+        sub.values.iter().find(|value| value.name == name).map(|value| value.line).unwrap()
+    };
+    let warned: Vec<(u32, &str)> = sub
+        .diagnostics
+        .iter()
+        .map(|diagnostic| (diagnostic.line, diagnostic.message.split(':').next().unwrap()))
+        .collect();
+    assert_eq!(
+        warned,
+        [
+            (set_line("light_position"), "your program's `light_position` has w = 0"),
+            (set_line("light_att"), "your program's `light_att` is (0, 0, 0)"),
+        ]
+    );
+}

@@ -170,11 +170,41 @@ fn assemble(submission: &mut Submission, beside: Option<&Path>) {
     find_references(submission, &c_files, &declarations);
     let missing = note_missing_files(submission, &c_files, beside);
     read_student_values(submission, &c_files);
+    warn_undefined_own_values(submission);
     if submission.shaders.is_empty() {
         explain_no_shaders(submission, &c_files, &missing);
     } else if missing.is_empty() {
         warn_undeclared_locations(submission, &c_files);
     }
+}
+
+/// Warns where the program's own light makes the homework's formula undefined: a light
+/// position with w = 0 is a direction, so the distance d of the attenuation has no value, and
+/// an attenuation of (0, 0, 0) divides by zero. The student's own picture then shows whatever
+/// their driver makes of it. Keyed by the lecture's names (`light_position`, `light_att`).
+fn warn_undefined_own_values(submission: &mut Submission) {
+    let mut warnings = Vec::new();
+    for value in &submission.values {
+        let problem = match (value.name.as_str(), value.values.as_slice()) {
+            ("light_position", [_, _, _, w]) if *w == 0.0 => {
+                "your program's `light_position` has w = 0: that is a direction, not a point, so \
+                 the distance d in 1/(a + b d + c d^2) has no value; give it w = 1"
+            }
+            ("light_att", [a, b, c, ..]) if [a, b, c].iter().all(|&&k| k == 0.0) => {
+                "your program's `light_att` is (0, 0, 0): 1/(a + b d + c d^2) divides by zero; \
+                 the lecture's (1, 0, 0) means no attenuation"
+            }
+            _ => continue,
+        };
+        let file = &submission.files[value.file];
+        warnings.push(Diagnostic::at(
+            Severity::Warning,
+            file,
+            file.line_range(value.line),
+            problem,
+        ));
+    }
+    submission.diagnostics.extend(warnings);
 }
 
 /// Warns at each `glGetUniformLocation(prog, "NAME")`, `glGetAttribLocation(prog, "NAME")`
