@@ -306,6 +306,24 @@ fn file_range(source: &ShaderSource, adapted: &Adapted, range: Range<usize>) -> 
     extracted_to_file(source, start..end.max(start))
 }
 
+/// Maps a range of adapted text to the student's file, or `None` when it lies in text the
+/// rewrite added (its `main`, the declarations it inserts): the rewrite copies the student's
+/// bytes one to one, while each byte it adds maps to the same extracted byte as its neighbours.
+pub fn student_range(
+    source: &ShaderSource,
+    adapted: &Adapted,
+    range: Range<usize>,
+) -> Option<Range<usize>> {
+    let map = &adapted.map;
+    let copied = |index: usize| {
+        (index > 0 && map.get(index) == map.get(index - 1).map(|&before| before + 1).as_ref())
+            || map.get(index + 1) == map.get(index).map(|&here| here + 1).as_ref()
+    };
+    let inside = range.start < range.end && range.end <= map.len();
+    (inside && copied(range.start) && copied(range.end - 1))
+        .then(|| file_range(source, adapted, range))
+}
+
 /// A validation error with its causes, as one sentence.
 fn error_chain(error: &dyn std::error::Error) -> String {
     let mut message = error.to_string();
