@@ -12,7 +12,10 @@
 //!   [`Submission`] of [`ShaderSource`]s, each with a source map back to the student's file;
 //! - [`glsl`] rewrites legacy GLSL for naga without moving a line, compiles and validates it,
 //!   reflects uniforms (std140 offsets), attributes and varyings, and links the two stages
-//!   into a [`Program`]; [`reference`](mod@reference) is the lecture's own program;
+//!   into a [`Program`];
+//! - [`exec`] runs a compiled stage's naga IR on the CPU: an interpreter translated once per
+//!   entry point, in f32 as the GPU computes or in f64, with an operation budget and a trace of
+//!   every evaluated expression; [`reference`](mod@reference) is the lecture's own program;
 //! - [`model`] reads the course's `teapot.obj` format and Wavefront OBJ and builds the
 //!   project's own teapot; [`phong`] is the HW#22 model in f64 with a rasterizer of its own and
 //!   the catalogue of mistakes; [`scene`] reads scene files and rubrics;
@@ -40,6 +43,7 @@ pub mod bench;
 pub mod checks;
 pub mod compare;
 pub mod diag;
+pub mod exec;
 pub mod glsl;
 pub mod grade;
 pub mod intake;
