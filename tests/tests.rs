@@ -25,6 +25,10 @@ mod scene;
 /// Rendered diagnostics of whole submissions, at the student's own lines.
 mod diagnostics;
 
+/// The CPU interpreter of naga IR: operations and their extremes, whole programs, the budget,
+/// the trace, the corpus, and agreement with the GPU backend.
+mod exec;
+
 /// The wgpu renderer and the GL contract (clip z, depth test, uniforms and attributes by name).
 mod render;
 

@@ -50,15 +50,12 @@ pub trait Float:
     /// The same for a conversion to `uint`.
     const UINT_RANGE: (Self, Self);
     const PI: Self;
-    /// `atan(0, 0)` as llvmpipe's polynomial gives it in f32 (2.3561912, a few ULP below
-    /// 3π/4); in f64, 3π/4.
-    const ATAN2_OF_ZEROS: Self;
 
     fn from_word(word: u64) -> Self;
     fn to_word(self) -> u64;
+    /// An f32 value (a literal, a uniform, a bit cast) exactly, subnormals included: only
+    /// arithmetic flushes them.
     fn from_f32(value: f32) -> Self;
-    /// Widens without flushing (the result of a bit cast keeps its bits).
-    fn widen(value: f32) -> Self;
     /// Rounds to this precision (f32: to nearest, as a GPU stores an input).
     fn from_f64(value: f64) -> Self;
     fn to_f64(self) -> f64;
@@ -69,8 +66,9 @@ pub trait Float:
     /// Truncation toward zero of a value already clamped into the target range.
     fn truncate_to_i32(self) -> i32;
     fn truncate_to_u32(self) -> u32;
-    /// Subnormal results become zero of the same sign in f32 (llvmpipe's FTZ/DAZ); f64 keeps
-    /// them.
+    /// A subnormal becomes zero of the same sign in f32 (llvmpipe's FTZ and DAZ: every
+    /// arithmetic operand and result is flushed, while copies, selects, negation and `abs`,
+    /// which are bit operations, keep a subnormal as it is); f64 keeps them.
     fn flush(self) -> Self;
 
     fn is_nan(self) -> bool;
@@ -118,7 +116,6 @@ impl Float for f32 {
     const INT_RANGE: (f32, f32) = (-2147483648.0, 2147483520.0);
     const UINT_RANGE: (f32, f32) = (0.0, 4294967040.0);
     const PI: f32 = std::f32::consts::PI;
-    const ATAN2_OF_ZEROS: f32 = f32::from_bits(0x4016_cbd6);
 
     fn from_word(word: u64) -> f32 {
         f32::from_bits(word as u32)
@@ -127,13 +124,10 @@ impl Float for f32 {
         u64::from(self.to_bits())
     }
     fn from_f32(value: f32) -> f32 {
-        value.flush()
-    }
-    fn widen(value: f32) -> f32 {
         value
     }
     fn from_f64(value: f64) -> f32 {
-        (value as f32).flush()
+        value as f32
     }
     fn to_f64(self) -> f64 {
         f64::from(self)
@@ -264,7 +258,6 @@ impl Float for f64 {
     const INT_RANGE: (f64, f64) = (-2147483648.0, 2147483647.0);
     const UINT_RANGE: (f64, f64) = (0.0, 4294967295.0);
     const PI: f64 = std::f64::consts::PI;
-    const ATAN2_OF_ZEROS: f64 = 0.75 * std::f64::consts::PI;
 
     fn from_word(word: u64) -> f64 {
         f64::from_bits(word)
@@ -273,9 +266,6 @@ impl Float for f64 {
         self.to_bits()
     }
     fn from_f32(value: f32) -> f64 {
-        f64::from(value)
-    }
-    fn widen(value: f32) -> f64 {
         f64::from(value)
     }
     fn from_f64(value: f64) -> f64 {
@@ -464,16 +454,18 @@ pub fn step<F: Float>(edge: F, x: F) -> F {
     if x < edge { F::ZERO } else { F::ONE }
 }
 
-/// `smoothstep(e0, e1, x)` = `t * t * (3 - 2 t)` with `t = clamp((x - e0) / (e1 - e0), 0, 1)`;
-/// `e0 == e1` divides by zero: an infinite `t` clamps to 0 or 1, `0 / 0` (x == e0) gives 0.
+/// `smoothstep(e0, e1, x)` = `t * (t * (3 - 2 t))` with `t = clamp((x - e0) / (e1 - e0), 0, 1)`,
+/// associated as NIR builds it; `e0 == e1` divides by zero: an infinite `t` clamps to 0 or 1,
+/// `0 / 0` (x == e0) to 0.
 pub fn smoothstep<F: Float>(edge0: F, edge1: F, x: F) -> F {
     let t = clamp(((x - edge0).flush() / (edge1 - edge0).flush()).flush(), F::ZERO, F::ONE);
     let three = F::from_f32(3.0);
     let two = F::from_f32(2.0);
-    ((t * t).flush() * (three - (two * t).flush()).flush()).flush()
+    (t * (t * (three - (two * t).flush()).flush()).flush()).flush()
 }
 
-/// `mix(x, y, a)` = `x * (1 - a) + y * a`, unfused, as GLSL defines it.
+/// `mix(x, y, a)` = `x * (1 - a) + y * a`, each step rounded, as GLSL defines it and llvmpipe
+/// computes it.
 pub fn mix<F: Float>(x: F, y: F, a: F) -> F {
     ((x * (F::ONE - a).flush()).flush() + (y * a).flush()).flush()
 }
@@ -488,31 +480,45 @@ pub fn inverse_sqrt<F: Float>(x: F) -> F {
     (F::ONE / x.sqrt()).flush()
 }
 
-/// `pow(x, y)`, as llvmpipe: `pow(±0, y)` is 0 for every `y` (even `y <= 0`, which GLSL
-/// leaves undefined), a negative or NaN base gives NaN (even for an integral `y`), and where
-/// `y * log2(x)` is NaN (`pow(+Inf, 0)`, `pow(1, NaN)`, `pow(x, NaN)`) the result is NaN; every
-/// other case is libm's correctly-rounded-or-close `pow`.
+/// `pow(x, y)`, as llvmpipe computes it (`exp2(y * log2(x))` with a test for zero that is
+/// also true for NaN): `pow(±0, y)` and `pow(NaN, y)` are 0 for every `y` (even `y <= 0`,
+/// which GLSL leaves undefined), a negative base gives NaN (even with an integral `y`), and
+/// where `y * log2(x)` is NaN (`pow(+Inf, 0)`, `pow(1, ±Inf)`, `pow(x, NaN)`) the result is NaN.
+/// Every other case is libm's `pow`.
 pub fn pow<F: Float>(x: F, y: F) -> F {
-    if x == F::ZERO {
+    if x == F::ZERO || x.is_nan() {
         return F::ZERO;
     }
-    if x.is_nan() || x < F::ZERO || y.is_nan() {
-        return nan();
-    }
-    if (x.log2() * y).is_nan() {
+    if x < F::ZERO || (x.log2() * y).is_nan() {
         return nan();
     }
     x.powf(y).flush()
 }
 
-/// `atan(y, x)`: libm's `atan2`, except that `atan(±0, ±0)` is about ±3π/4 (the sign of `y`,
-/// whatever the sign of `x`), which is what llvmpipe's polynomial gives where GLSL leaves it
-/// undefined ([`Float::ATAN2_OF_ZEROS`]).
+/// `atan(x)`: libm's, except that `atan(NaN)` is 0, as llvmpipe's polynomial gives it (NIR's
+/// range reduction takes `min(|x|, 1) / max(|x|, 1)`, which drops the NaN).
+pub fn atan<F: Float>(x: F) -> F {
+    if x.is_nan() { F::ZERO } else { x.atan().flush() }
+}
+
+/// `atan(y, x)` built as NIR builds it for llvmpipe (`nir_atan2`), with libm's `atan` inside,
+/// so that the undefined and special cases come out as on the GPU: `atan(±0, ±0)` is ±3π/4
+/// (NIR takes 0/0 as 1 and the sign from `min(y, 1 / x')`), `atan(±Inf, ±Inf)` is ±π/4 or
+/// ±3π/4, and a NaN gives 0 or π/2 rather than NaN (`atan(NaN, x)` is 0 for `x > 0`, π/2 for
+/// `x <= 0`; `atan(y, NaN)` is 0).
 pub fn atan2<F: Float>(y: F, x: F) -> F {
-    if y == F::ZERO && x == F::ZERO {
-        return F::ATAN2_OF_ZEROS.copysign(y);
-    }
-    y.atan2(x).flush()
+    // On the left half-plane the coordinates turn a quarter, so that the division never
+    // divides by zero on the vertical line.
+    let flip = F::ZERO >= x;
+    let (s, t) = if flip { (x.abs(), y) } else { (y, x.abs()) };
+    // A huge denominator is scaled down so that its reciprocal does not flush to zero.
+    let scale = if t.abs() >= F::from_f32(1e18) { F::from_f32(0.25) } else { F::ONE };
+    let reciprocal = (F::ONE / (t * scale).flush()).flush();
+    let quotient = ((s * scale).flush() * reciprocal).flush();
+    let tangent = if x.abs() == y.abs() { F::ONE } else { quotient.abs() };
+    let quarter = if flip { F::from_f32(std::f32::consts::FRAC_PI_2) } else { F::ZERO };
+    let arc = (atan(tangent) + quarter).flush();
+    if min(y, reciprocal) < F::ZERO { -arc } else { arc }
 }
 
 /// `radians(x)` = `x * (π / 180)`.

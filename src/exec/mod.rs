@@ -30,8 +30,9 @@
 //! # Precision
 //!
 //! [`Float`] is `f32` or `f64`. In `f32` every operation rounds to f32 as the GPU does, NaN and
-//! Inf propagate, and subnormal results are flushed to zero (sign kept), as llvmpipe runs with
-//! x86's FTZ/DAZ. In `f64` literals, uniforms and inputs are the same f32 values widened
+//! Inf propagate, and subnormal operands and results of arithmetic are flushed to zero (sign
+//! kept), as llvmpipe runs with x86's FTZ and DAZ (a copy, a select, negation and `abs` keep a
+//! subnormal, as those are bit operations there). In `f64` literals, uniforms and inputs are the same f32 values widened
 //! exactly and everything after is f64 (no flushing), for stability analysis. Transcendental
 //! functions are the pure-Rust `libm` crate's, so results are the same bits on every OS.
 //!
@@ -65,21 +66,24 @@
 //!   `mod` (naga writes it as `x - y * floor(x / y)`), `min` and `max` (a NaN argument gives
 //!   the other one), `clamp` (`min(max(x, lo), hi)`: `clamp(NaN, lo, hi) == lo`), `saturate`,
 //!   `mix` (`x * (1 - a) + y * a`), `step` (`x < edge ? 0 : 1`, so NaN gives 1),
-//!   `smoothstep` (`edge0 == edge1` divides by zero: 0 below, 1 at or above), `fma` (a rounded
+//!   `smoothstep` (`edge0 == edge1` divides by zero: 0 at or below, 1 above; llvmpipe agrees
+//!   for two equal values, but folds `smoothstep(e, e, x)` of one variable), `fma` (a rounded
 //!   multiply then a rounded add, as llvmpipe lowers it);
-//! - `sqrt` (NaN below zero), `inversesqrt` (`1 / sqrt(x)`: +Inf at 0, NaN below), `exp`,
-//!   `exp2`, `log` and `log2` (`-Inf` at 0, NaN below), `pow` (`pow(0, y) == 0` for every `y`,
-//!   `pow(x < 0, y)` is NaN, NaN where `y * log2(x)` is NaN: `pow(+Inf, 0)`, `pow(1, Inf)`),
-//!   `ldexp`, `frexp`, `modf`;
-//! - `sin`, `cos`, `tan`, `asin`, `acos` (NaN outside [-1, 1]), `atan(x)`, `atan(y, x)`
-//!   (`atan(±0, ±0)` is ±2.3561912, llvmpipe's value near ±3π/4, by the sign of `y`),
+//! - `sqrt` (NaN below zero), `inversesqrt` (`1 / sqrt(x)`: +Inf at +0, -Inf at -0, NaN
+//!   below), `exp`, `exp2`, `log` and `log2` (`-Inf` at 0, NaN below), `pow` (`pow(0, y)` and
+//!   `pow(NaN, y)` are 0 for every `y`, a negative base gives NaN, and so does every case where
+//!   `y * log2(x)` is NaN: `pow(+Inf, 0)`, `pow(1, Inf)`, `pow(x, NaN)`), `ldexp`, `frexp`,
+//!   `modf`;
+//! - `sin`, `cos`, `tan`, `asin`, `acos` (NaN outside [-1, 1]), `atan(x)` (`atan(NaN)` is 0),
+//!   `atan(y, x)` (built as NIR builds it around libm's `atan`: `atan(±0, ±0)` is ±3π/4 by the
+//!   sign of `y`, `atan(NaN, x)` is 0 for `x > 0` and π/2 otherwise, `atan(y, NaN)` is 0),
 //!   `sinh`, `cosh`, `tanh`, `asinh`, `acosh`, `atanh`, `radians`, `degrees`;
 //! - `length` (`sqrt(dot(v, v))`: overflows to Inf above about 1.8e19 per component),
-//!   `distance`, `dot` (summed left to right), `normalize` (`v * inversesqrt(dot(v, v))`:
-//!   `normalize(vec3(0))` is NaN in every component, a vector longer than about 1.8e19 gives
-//!   zeros), `cross`, `reflect`, `refract`, `faceforward`;
+//!   `distance`, `dot` (summed left to right), `normalize` (`v / sqrt(dot(v, v))`, as llvmpipe
+//!   computes it: `normalize(vec3(0))` is NaN in every component, a vector longer than about
+//!   1.8e19 gives zeros), `cross`, `reflect`, `refract`, `faceforward`;
 //! - matrix products (each component summed from the last column to the first, as Mesa builds
-//!   them), `matrixCompMult` (naga's component-wise product), `outerProduct`, `transpose`,
+//!   them), `outerProduct`, `transpose`,
 //!   `determinant`, `inverse` (the adjugate times `1 / determinant`: a singular matrix gives
 //!   Inf and NaN);
 //! - `all`, `any`, `not`, `isnan`, `isinf`, the component-wise comparisons (`lessThan`, ...);

@@ -175,11 +175,13 @@ pub(crate) fn execute<F: Float, O: Observer>(
                 for i in 0..n as usize {
                     let x = r[src as usize + i];
                     r[dst as usize + i] = match op {
-                        ConvertOp::FloatToSint => u64::from(float::to_i32(F::from_word(x)) as u32),
-                        ConvertOp::FloatToUint => u64::from(float::to_u32(F::from_word(x))),
+                        ConvertOp::FloatToSint => {
+                            u64::from(float::to_i32(F::from_word(x).flush()) as u32)
+                        }
+                        ConvertOp::FloatToUint => u64::from(float::to_u32(F::from_word(x).flush())),
                         ConvertOp::SintToFloat => F::from_i32(x as u32 as i32).to_word(),
                         ConvertOp::UintToFloat => F::from_u32(x as u32).to_word(),
-                        ConvertOp::FloatToBool => u64::from(F::from_word(x) != F::ZERO),
+                        ConvertOp::FloatToBool => u64::from(F::from_word(x).flush() != F::ZERO),
                         ConvertOp::IntToBool => u64::from(x as u32 != 0),
                         ConvertOp::BoolToFloat => {
                             if x != 0 {
@@ -190,7 +192,9 @@ pub(crate) fn execute<F: Float, O: Observer>(
                         }
                         ConvertOp::BoolToInt => u64::from(x != 0),
                         ConvertOp::FloatBitsToInt => u64::from(F::from_word(x).to_f32().to_bits()),
-                        ConvertOp::IntBitsToFloat => F::widen(f32::from_bits(x as u32)).to_word(),
+                        ConvertOp::IntBitsToFloat => {
+                            F::from_f32(f32::from_bits(x as u32)).to_word()
+                        }
                     };
                 }
             }
@@ -223,10 +227,10 @@ pub(crate) fn execute<F: Float, O: Observer>(
                 r[dst as usize] = squared.sqrt().to_word();
             }
             Op::Normalize { dst, src, n } => {
-                let scale =
-                    float::inverse_sqrt(dot::<F>(r, src as usize, src as usize, n as usize));
+                // llvmpipe divides by the length (rather than multiply by inversesqrt).
+                let length = dot::<F>(r, src as usize, src as usize, n as usize).sqrt();
                 for i in 0..n as usize {
-                    r[dst as usize + i] = (f::<F>(r, src as usize + i) * scale).flush().to_word();
+                    r[dst as usize + i] = (f::<F>(r, src as usize + i) / length).flush().to_word();
                 }
             }
             Op::Cross { dst, a, b } => {
@@ -244,7 +248,8 @@ pub(crate) fn execute<F: Float, O: Observer>(
             Op::FaceForward { dst, normal, incident, reference, n } => {
                 let facing = dot::<F>(r, reference as usize, incident as usize, n as usize);
                 for i in 0..n as usize {
-                    let value = f::<F>(r, normal as usize + i);
+                    // A select of N or -N: bit operations, no flush.
+                    let value = F::from_word(r[normal as usize + i]);
                     r[dst as usize + i] = if facing < F::ZERO { value } else { -value }.to_word();
                 }
             }
@@ -389,9 +394,10 @@ fn copy(r: &mut [u64], dst: usize, src: usize, n: usize) {
     }
 }
 
+/// An arithmetic operand: a subnormal reads as zero (DAZ).
 #[inline]
 fn f<F: Float>(r: &[u64], slot: usize) -> F {
-    F::from_word(r[slot])
+    F::from_word(r[slot]).flush()
 }
 
 /// `a[0] * b[0] + a[1] * b[1] + ...`, left to right, every step rounded (and flushed), as
@@ -521,8 +527,8 @@ fn binary<F: Float>(
     macro_rules! floats {
         (|$x:ident, $y:ident| $e:expr) => {
             for i in 0..n {
-                let $x = F::from_word(r[a + i * a_step]);
-                let $y = F::from_word(r[b + i * b_step]);
+                let $x = F::from_word(r[a + i * a_step]).flush();
+                let $y = F::from_word(r[b + i * b_step]).flush();
                 r[dst + i] = F::flush($e).to_word();
             }
         };
@@ -530,8 +536,8 @@ fn binary<F: Float>(
     macro_rules! compare {
         (|$x:ident, $y:ident| $e:expr) => {
             for i in 0..n {
-                let $x = F::from_word(r[a + i * a_step]);
-                let $y = F::from_word(r[b + i * b_step]);
+                let $x = F::from_word(r[a + i * a_step]).flush();
+                let $y = F::from_word(r[b + i * b_step]).flush();
                 r[dst + i] = u64::from($e);
             }
         };
@@ -613,7 +619,7 @@ fn math<F: Float>(
     macro_rules! floats1 {
         (|$x:ident| $e:expr) => {
             for i in 0..n as usize {
-                let $x = F::from_word(r[slot(0, i)]);
+                let $x = F::from_word(r[slot(0, i)]).flush();
                 r[dst + i] = F::flush($e).to_word();
             }
         };
@@ -621,8 +627,8 @@ fn math<F: Float>(
     macro_rules! floats2 {
         (|$x:ident, $y:ident| $e:expr) => {
             for i in 0..n as usize {
-                let $x = F::from_word(r[slot(0, i)]);
-                let $y = F::from_word(r[slot(1, i)]);
+                let $x = F::from_word(r[slot(0, i)]).flush();
+                let $y = F::from_word(r[slot(1, i)]).flush();
                 r[dst + i] = F::flush($e).to_word();
             }
         };
@@ -630,9 +636,9 @@ fn math<F: Float>(
     macro_rules! floats3 {
         (|$x:ident, $y:ident, $z:ident| $e:expr) => {
             for i in 0..n as usize {
-                let $x = F::from_word(r[slot(0, i)]);
-                let $y = F::from_word(r[slot(1, i)]);
-                let $z = F::from_word(r[slot(2, i)]);
+                let $x = F::from_word(r[slot(0, i)]).flush();
+                let $y = F::from_word(r[slot(1, i)]).flush();
+                let $z = F::from_word(r[slot(2, i)]).flush();
                 r[dst + i] = F::flush($e).to_word();
             }
         };
@@ -648,7 +654,12 @@ fn math<F: Float>(
         };
     }
     match op {
-        MathOp::FloatAbs => floats1!(|x| x.abs()),
+        // A bit operation (clear the sign): a subnormal stays as it is.
+        MathOp::FloatAbs => {
+            for i in 0..n as usize {
+                r[dst + i] = F::from_word(r[slot(0, i)]).abs().to_word();
+            }
+        }
         MathOp::SintAbs => ints!(|x, _y, _z| (x as i32).wrapping_abs() as u32),
         MathOp::FloatMin => floats2!(|x, y| float::min(x, y)),
         MathOp::SintMin => ints!(|x, y, _z| (x as i32).min(y as i32) as u32),
@@ -669,7 +680,7 @@ fn math<F: Float>(
         MathOp::Tanh => floats1!(|x| x.tanh()),
         MathOp::Acos => floats1!(|x| x.acos()),
         MathOp::Asin => floats1!(|x| x.asin()),
-        MathOp::Atan => floats1!(|x| x.atan()),
+        MathOp::Atan => floats1!(|x| float::atan(x)),
         MathOp::Atan2 => floats2!(|y, x| float::atan2(y, x)),
         MathOp::Asinh => floats1!(|x| x.asinh()),
         MathOp::Acosh => floats1!(|x| x.acosh()),
@@ -698,7 +709,7 @@ fn math<F: Float>(
         MathOp::QuantizeToF16 => floats1!(|x| x.quantize_to_f16()),
         MathOp::Ldexp => {
             for i in 0..n as usize {
-                let x = F::from_word(r[slot(0, i)]);
+                let x = F::from_word(r[slot(0, i)]).flush();
                 let exponent = r[slot(1, i)] as u32 as i32;
                 r[dst + i] = x.ldexp(exponent).flush().to_word();
             }
