@@ -11,13 +11,19 @@
 //! the test says it skipped, and fails when `SHADEGRADE_REQUIRE_CORPUS=1`.
 
 use std::collections::BTreeMap;
+use std::path::Path;
 use std::sync::OnceLock;
 
 use proptest::prelude::*;
-use shadegrade::exec::{EntryPoint, Float, Resources, RunOptions, Value};
+use shadegrade::exec::{
+    self, Binding, BuiltIn, EntryPoint, ExecError, Float, Interface, Resources, RunOptions, Value,
+    ValueKind,
+};
 use shadegrade::glsl::{self, Program};
-use shadegrade::intake::Submission;
+use shadegrade::intake::{self, Submission};
+use shadegrade::phong::{self, Lighting, Transform};
 use shadegrade::render::{MeshRef, PipelineOptions, RenderInput, Renderer, pack_uniforms};
+use shadegrade::scene::rubric::Rubric;
 
 const NAN: f64 = f64::NAN;
 const INF: f64 = f64::INFINITY;
@@ -1305,4 +1311,731 @@ proptest! {
         let failures = compare_random_shader(&body, tolerances, &uniform_sets)?;
         prop_assert!(failures.is_empty(), "{}", failures.join("\n"));
     }
+}
+
+// ---- whole programs ----
+
+/// The uniforms of a rubric scene on the built-in teapot, rounded to f32 as a GPU gets them,
+/// and the same values back in f64 for the model (so both sides start from the same numbers).
+fn scene_uniforms(scene: &str) -> (BTreeMap<String, Vec<f32>>, BTreeMap<String, Vec<f64>>) {
+    let rubric = Rubric::builtin();
+    let scene = rubric.scenes.iter().find(|s| s.name == scene).expect("the rubric has the scene");
+    let mesh = scene.load_model().expect("the built-in teapot");
+    let uniforms = scene.uniforms_for(&mesh);
+    let single: BTreeMap<String, Vec<f32>> = uniforms
+        .iter()
+        .map(|(name, values)| (name.clone(), values.iter().map(|&v| v as f32).collect()))
+        .collect();
+    let widened = single
+        .iter()
+        .map(|(name, values)| (name.clone(), values.iter().map(|&v| f64::from(v)).collect()))
+        .collect();
+    (single, widened)
+}
+
+fn vertex_inputs(position: [f32; 3], normal: [f32; 3]) -> [Value; 2] {
+    let p = position.map(f64::from);
+    let n = normal.map(f64::from);
+    [Value::vec(&[p[0], p[1], p[2], 1.0]), Value::vec(&[n[0], n[1], n[2], 0.0])]
+}
+
+fn relative_error(actual: f64, expected: f64) -> f64 {
+    (actual - expected).abs() / expected.abs().max(1e-3)
+}
+
+/// Runs a Phong vertex program (the lecture's form: `aPosition`, `aNormal` in, `vColor` and
+/// `gl_Position` out) at teapot vertices in f32 and f64 and compares with the f64 model of
+/// `src/phong/` (`shade_vertex`): f64 to 1e-12, f32 to 1e-5 (relative).
+fn check_against_model(program: &Program, scene: &str) {
+    let (uniforms, widened) = scene_uniforms(scene);
+    let lighting = Lighting::from_uniforms(&widened);
+    let transform = Transform::from_uniforms(&widened);
+    let packed = pack_uniforms(program, &uniforms).expect("the scene's uniforms pack");
+    let resources = Resources::from_uniform_buffers(&packed);
+    let entry = EntryPoint::for_stage(&program.vertex).expect("the interpreter takes the shader");
+    let mesh = shadegrade::model::builtin_teapot();
+    let mut single = entry.invocation::<f32>(&resources, &RunOptions::default()).unwrap();
+    let mut double = entry.invocation::<f64>(&resources, &RunOptions::default()).unwrap();
+    for index in [0, 17, 250, 399, mesh.positions.len() - 1] {
+        let (position, normal) = (mesh.positions[index], mesh.normals[index]);
+        let model = phong::shade_vertex(
+            &lighting,
+            &transform,
+            glam::DVec3::from(position.map(f64::from)),
+            glam::DVec3::from(normal.map(f64::from)),
+        );
+        let inputs = vertex_inputs(position, normal);
+        for (precision, outputs, limit) in [
+            ("f32", single.run(&inputs).unwrap().clone(), 1e-5),
+            ("f64", double.run(&inputs).unwrap().clone(), 1e-12),
+        ] {
+            let color = outputs.location(0).expect("vColor").components().to_vec();
+            let position = outputs.position().expect("gl_Position").components().to_vec();
+            // The rewrite's main maps GL's clip z to wgpu's: z' = (z + w) / 2.
+            let clip = model.clip;
+            let expected_position = [clip.x, clip.y, 0.5 * (clip.z + clip.w), clip.w];
+            for k in 0..4 {
+                assert!(
+                    relative_error(color[k], model.color[k]) < limit,
+                    "{precision} vColor[{k}] at vertex {index}: {} against the model's {}",
+                    color[k],
+                    model.color[k]
+                );
+                assert!(
+                    relative_error(position[k], expected_position[k]) < limit,
+                    "{precision} gl_Position[{k}] at vertex {index}: {} against {}",
+                    position[k],
+                    expected_position[k]
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_lecture_vertex_shader_matches_the_f64_model() {
+    let submission = shadegrade::reference::submission();
+    let program = glsl::compile_program(&submission, 0, 1);
+    assert!(program.linked());
+    for scene in ["diffuse_ambient_1", "diffuse_ambient_3", "colored", "quadratic", "off_center"] {
+        check_against_model(&program, scene);
+    }
+}
+
+#[test]
+fn kim_reference_c_matches_the_f64_model() {
+    let submission = intake::load(Path::new("submissions/kim_reference.c")).expect("readable");
+    let pair = intake::pick_pair(&submission, None, None).expect("a pair");
+    let program = glsl::compile_program(&submission, pair.vertex, pair.fragment);
+    assert!(program.linked());
+    check_against_model(&program, "diffuse_ambient_1");
+}
+
+/// Describes the lecture's stages: attributes and varyings by location, the built-ins.
+#[test]
+fn inputs_and_outputs_are_described_by_location_and_built_in() {
+    let submission = shadegrade::reference::submission();
+    let program = glsl::compile_program(&submission, 0, 1);
+    let vertex = EntryPoint::for_stage(&program.vertex).unwrap();
+    let described = |interfaces: &[Interface]| -> Vec<(Option<String>, Binding, ValueKind, u32)> {
+        interfaces.iter().map(|i| (i.name.clone(), i.binding, i.kind, i.size)).collect()
+    };
+    assert_eq!(
+        described(vertex.inputs()),
+        vec![
+            (Some("aPosition".into()), Binding::Location(0), ValueKind::Float, 4),
+            (Some("aNormal".into()), Binding::Location(1), ValueKind::Float, 4),
+        ]
+    );
+    assert_eq!(
+        described(vertex.outputs()),
+        vec![
+            (Some("vColor".into()), Binding::Location(0), ValueKind::Float, 4),
+            (Some("gl_Position".into()), Binding::BuiltIn(BuiltIn::Position), ValueKind::Float, 4),
+        ]
+    );
+    let fragment = EntryPoint::for_stage(&program.fragment).unwrap();
+    assert_eq!(
+        described(fragment.inputs()),
+        vec![(Some("vColor".into()), Binding::Location(0), ValueKind::Float, 4)]
+    );
+    assert_eq!(fragment.outputs().len(), 2, "the 8-bit colour and its unclamped copy");
+
+    // Built-in inputs: gl_FragCoord, gl_FrontFacing, and the vertex and instance index (in
+    // Vulkan GLSL's names: the rewrite does not map GL's gl_VertexID and gl_InstanceID yet).
+    let (_, program) = compile(
+        "#version 450\nlayout(location = 0) in vec4 aPosition;\nlayout(location = 0) out float id;\nvoid main() { id = float(gl_VertexIndex * 10 + gl_InstanceIndex); gl_Position = aPosition; }\n",
+        "#version 450\nlayout(location = 0) in float id;\nlayout(location = 0) out vec4 color;\nvoid main() { color = vec4(gl_FragCoord.xy, gl_FrontFacing ? 1.0 : -1.0, id); }\n",
+    );
+    let vertex = EntryPoint::for_stage(&program.vertex).unwrap();
+    let bindings: Vec<Binding> = vertex.inputs().iter().map(|i| i.binding).collect();
+    assert!(bindings.contains(&Binding::BuiltIn(BuiltIn::VertexIndex)));
+    assert!(bindings.contains(&Binding::BuiltIn(BuiltIn::InstanceIndex)));
+    let inputs: Vec<Value> = vertex
+        .inputs()
+        .iter()
+        .map(|input| match input.binding {
+            Binding::BuiltIn(BuiltIn::VertexIndex) => Value::uint(7),
+            Binding::BuiltIn(BuiltIn::InstanceIndex) => Value::uint(2),
+            _ => Value::vec(&[0.0, 0.0, 0.0, 1.0]),
+        })
+        .collect();
+    let outputs = vertex.run::<f32>(&inputs, &Resources::new(), &RunOptions::default()).unwrap();
+    assert_eq!(outputs.location(0).unwrap().components(), &[72.0]);
+
+    let fragment = EntryPoint::for_stage(&program.fragment).unwrap();
+    let inputs: Vec<Value> = fragment
+        .inputs()
+        .iter()
+        .map(|input| match input.binding {
+            Binding::BuiltIn(BuiltIn::Position) => Value::vec(&[10.5, 20.5, 0.25, 1.0]),
+            Binding::BuiltIn(BuiltIn::FrontFacing) => Value::bool(false),
+            _ => Value::float(3.0),
+        })
+        .collect();
+    let outputs = fragment.run::<f32>(&inputs, &Resources::new(), &RunOptions::default()).unwrap();
+    assert_eq!(outputs.location(1).unwrap().components(), &[10.5, 20.5, -1.0, 3.0]);
+}
+
+/// A small fragment program over the uniforms `a`..`d` with a body of its own (helper
+/// functions before `main`), run on the CPU in f32.
+fn run_fragment_program(functions: &str, body: &str, values: [f32; 4]) -> [f64; 4] {
+    let fragment = format!(
+        "#version 330\nuniform float a;\nuniform float b;\nuniform float c;\nuniform float d;\nout vec4 color;\n{functions}\nvoid main() {{\n{body}\n}}\n"
+    );
+    let (_, program) = compile(PASS_THROUGH_VERTEX, &fragment);
+    let entry = EntryPoint::for_stage(&program.fragment).expect("the interpreter takes it");
+    cpu_color::<f32>(&entry, &program, &uniforms_abcd(values))
+}
+
+#[test]
+fn helper_functions_with_in_out_and_inout_parameters() {
+    let functions = "
+void split(in vec3 v, out float len, out vec3 direction) { len = length(v); direction = v / len; }
+void accumulate(inout vec4 sum, vec4 x) { sum += x; x = vec4(0.0); }
+float twice(float x) { x = x * 2.0; return x; }
+float early(float x) { if (x > 1.0) { return 1.0; } return x; }";
+    let body = "
+    float len; vec3 direction; split(vec3(a, b, 0.0), len, direction);
+    vec4 sum = vec4(1.0); vec4 x = vec4(c); accumulate(sum, x); accumulate(sum, x);
+    float t = twice(d);
+    color = vec4(len, direction.y, sum.x + x.x, t + early(a) + early(0.5));";
+    // len 5, direction (0.6, 0.8); sum 1 + 2c, x unchanged (an `in` copy); twice(d) = 2d, d unchanged.
+    assert_eq!(
+        run_fragment_program(functions, body, [3.0, 4.0, 2.0, 0.25]),
+        [5.0, 0.8f32 as f64, 7.0, 2.0]
+    );
+}
+
+#[test]
+fn loops_with_break_continue_and_nesting() {
+    let body = "
+    float sum = 0.0;
+    for (int i = 0; i < 10; i++) { if (i == 2) continue; if (i == 6) break; sum += float(i); }
+    float product = 1.0; int k = 0;
+    while (k < int(a)) { k++; product *= 2.0; }
+    float nested = 0.0;
+    for (int i = 0; i < 4; i++) { for (int j = 0; j < 4; j++) { if (j > i) break; nested += 1.0; } }
+    int n = 0; do { n += 3; } while (n < 10);
+    color = vec4(sum, product, nested, float(n));";
+    // 0 + 1 + 3 + 4 + 5 = 13; 2^5; 1 + 2 + 3 + 4 = 10; 3, 6, 9, 12.
+    assert_eq!(run_fragment_program("", body, [5.0, 0.0, 0.0, 0.0]), [13.0, 32.0, 10.0, 12.0]);
+}
+
+#[test]
+fn switch_with_fall_through_and_default() {
+    let functions = "
+float pick(int k) {
+    float r = 0.0;
+    switch (k) {
+        case 0: r = 10.0; break;
+        case 1:
+        case 2: r = 20.0;
+        case 3: r += 1.0; break;
+        default: r = -1.0;
+        case 5: r -= 5.0;
+    }
+    return r;
+}";
+    let body = "color = vec4(pick(int(a)), pick(int(b)), pick(int(c)), pick(int(d)));";
+    // 0 -> 10; 1 -> 21 (falls into 2 and 3); 4 -> default -1 then falls into 5: -6; 5 -> -5.
+    assert_eq!(
+        run_fragment_program(functions, body, [0.0, 1.0, 4.0, 5.0]),
+        [10.0, 21.0, -6.0, -5.0]
+    );
+    assert_eq!(
+        run_fragment_program(functions, body, [2.0, 3.0, 7.0, -1.0]),
+        [21.0, 1.0, -6.0, -6.0]
+    );
+}
+
+#[test]
+fn struct_uniforms_and_arrays_of_them() {
+    let fragment = "#version 330
+struct Light { vec4 position; vec3 color; float k; };
+uniform Light light;
+uniform Light lights[2];
+uniform float a;
+out vec4 color;
+void main() { color = vec4(light.color * light.k, lights[int(a)].k + lights[1].position.y); }
+";
+    let (_, program) = compile(PASS_THROUGH_VERTEX, fragment);
+    let entry = EntryPoint::for_stage(&program.fragment).unwrap();
+    let uniforms = BTreeMap::from([
+        ("light".to_owned(), vec![1.0, 2.0, 3.0, 4.0, 0.5, 0.25, 1.0, 2.0]),
+        (
+            "lights".to_owned(),
+            vec![0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 10.0, 0.0, 7.0, 0.0, 0.0, 0.0, 0.0, 0.0, 20.0],
+        ),
+        ("a".to_owned(), vec![0.0]),
+    ]);
+    assert_eq!(cpu_color::<f32>(&entry, &program, &uniforms), [1.0, 0.5, 2.0, 17.0]);
+}
+
+#[test]
+fn discard_ends_the_fragment_without_colour() {
+    let body = "if (a > 0.5) discard; color = vec4(a);";
+    let fragment =
+        format!("#version 330\nuniform float a;\nout vec4 color;\nvoid main() {{ {body} }}\n");
+    let (_, program) = compile(PASS_THROUGH_VERTEX, &fragment);
+    let entry = EntryPoint::for_stage(&program.fragment).unwrap();
+    for (value, discarded) in [(0.25f32, false), (0.75, true)] {
+        let packed =
+            pack_uniforms(&program, &BTreeMap::from([("a".to_owned(), vec![value])])).unwrap();
+        let outputs = entry
+            .run::<f32>(&[], &Resources::from_uniform_buffers(&packed), &RunOptions::default())
+            .unwrap();
+        assert_eq!(outputs.discarded, discarded, "a = {value}");
+        if !discarded {
+            assert_eq!(outputs.location(1).unwrap().components(), &[0.25; 4]);
+        }
+    }
+}
+
+/// Private globals start from their initializer in every invocation: nothing leaks from one
+/// invocation to the next.
+#[test]
+fn every_invocation_starts_afresh() {
+    let fragment = "#version 330\nuniform float a;\nin float x;\nout vec4 color;\nfloat total = 1.0;\nvoid add(float v) { total += v; }\nvoid main() { float local; local += x; add(x); color = vec4(total, local, a, 0.0); }\n";
+    let (_, program) = compile(
+        "#version 330\nin vec4 aPosition;\nout float x;\nvoid main() { x = 1.0; gl_Position = aPosition; }\n",
+        fragment,
+    );
+    let entry = EntryPoint::for_stage(&program.fragment).unwrap();
+    let packed = pack_uniforms(&program, &BTreeMap::from([("a".to_owned(), vec![2.0])])).unwrap();
+    let resources = Resources::from_uniform_buffers(&packed);
+    let mut invocation = entry.invocation::<f32>(&resources, &RunOptions::default()).unwrap();
+    for x in [5.0, 7.0, 5.0] {
+        let outputs = invocation.run(&[Value::float(x)]).unwrap();
+        assert_eq!(outputs.location(1).unwrap().components(), &[1.0 + x, x, 2.0, 0.0]);
+    }
+}
+
+/// Out-of-range indices, as wgpu's bounds-check policy on Vulkan makes them: clamped into
+/// vectors, matrices and local arrays; into a uniform array, the bytes at that offset of the
+/// buffer (zero past its end). The GPU agrees.
+#[test]
+fn out_of_range_indices_follow_the_bounds_check_policy() {
+    let fragment = "#version 330
+uniform float a;
+uniform float b;
+uniform float arr[3];
+uniform vec4 after;
+out vec4 color;
+void main() {
+    float local[3] = float[3](1.0, 2.0, 3.0);
+    vec4 v = vec4(5.0, 6.0, 7.0, 8.0);
+    color = vec4(arr[int(a)], local[int(a)], v[int(b)], mat2(1.0, 2.0, 3.0, 4.0)[int(b)].y);
+}
+";
+    let (_, program) = compile(PASS_THROUGH_VERTEX, fragment);
+    let entry = EntryPoint::for_stage(&program.fragment).unwrap();
+    let set = |a: f32, b: f32| {
+        BTreeMap::from([
+            ("arr".to_owned(), vec![10.0, 20.0, 30.0]),
+            ("after".to_owned(), vec![40.0, 50.0, 60.0, 70.0]),
+            ("a".to_owned(), vec![a]),
+            ("b".to_owned(), vec![b]),
+        ])
+    };
+    // std140: a at 0, b at 4, arr at 16, 32, 48 (a 16-byte stride), after at 64, 80 bytes in all.
+    let cases = [
+        ((1.0, 1.0), [20.0, 2.0, 6.0, 4.0]),
+        // arr[3] is `after.x`; arr[-1] reads 16 bytes before arr: `a` itself.
+        ((3.0, 4.0), [40.0, 3.0, 8.0, 4.0]),
+        ((-1.0, -1.0), [-1.0, 3.0, 8.0, 4.0]),
+        // Past the buffer's end: zero.
+        ((4.0, 9.0), [0.0, 3.0, 8.0, 4.0]),
+        ((1000.0, 2.0), [0.0, 3.0, 7.0, 4.0]),
+    ];
+    let sets: Vec<_> = cases.iter().map(|((a, b), _)| set(*a, *b)).collect();
+    let gpu = gpu_colors(&program, &sets);
+    for ((inputs, expected), (uniforms, gpu)) in cases.iter().zip(sets.iter().zip(gpu)) {
+        let cpu = cpu_color::<f32>(&entry, &program, uniforms);
+        assert_eq!(&cpu, expected, "CPU with (a, b) = {inputs:?}");
+        assert_eq!(gpu.map(f64::from), cpu, "the GPU disagrees with (a, b) = {inputs:?}");
+    }
+}
+
+/// f32 rounds as the GPU does; f64 widens every float (for the stability analysis).
+#[test]
+fn f32_and_f64_modes_differ_where_f32_rounds() {
+    let body = "color = vec4(a + 1.0, (a + b) - a, d * 1e-3 * 1e-3, c);";
+    let fragment = format!(
+        "#version 330\nuniform float a;\nuniform float b;\nuniform float c;\nuniform float d;\nout vec4 color;\nvoid main() {{ {body} }}\n"
+    );
+    let (_, program) = compile(PASS_THROUGH_VERTEX, &fragment);
+    let entry = EntryPoint::for_stage(&program.fragment).unwrap();
+    let uniforms = BTreeMap::from([
+        ("a".to_owned(), vec![16777216.0]),
+        ("b".to_owned(), vec![1e-3]),
+        ("c".to_owned(), vec![0.1]),
+        ("d".to_owned(), vec![1e-33]),
+    ]);
+    let single = cpu_color::<f32>(&entry, &program, &uniforms);
+    let double = cpu_color::<f64>(&entry, &program, &uniforms);
+    assert_eq!(single[0], 16777216.0, "2^24 + 1 rounds back to 2^24 in f32");
+    assert_eq!(double[0], 16777217.0);
+    assert_eq!(single[1], 0.0, "1e-3 is lost next to 2^24 in f32");
+    assert!((double[1] - f64::from(1e-3f32)).abs() < 1e-8, "{}", double[1]);
+    assert_eq!(single[2], 0.0, "1e-39 is subnormal: flushed in f32");
+    assert!(double[2] > 0.0, "kept in f64");
+    // The same f32 uniform, widened exactly.
+    assert_eq!(double[3], f64::from(0.1f32));
+}
+
+// ---- the budget ----
+
+/// The fragment program's loop (and whatever else) with a fresh budget.
+fn budget_program(body: &str) -> (Submission, Program) {
+    let fragment =
+        format!("#version 330\nuniform float a;\nout vec4 color;\nvoid main() {{\n{body}\n}}\n");
+    compile(PASS_THROUGH_VERTEX, &fragment)
+}
+
+fn run_with_budget<F: Float>(program: &Program, budget: u64) -> Result<[f64; 4], ExecError> {
+    let entry = EntryPoint::for_stage(&program.fragment).unwrap();
+    let packed = pack_uniforms(program, &BTreeMap::from([("a".to_owned(), vec![1.0])])).unwrap();
+    let outputs =
+        entry.run::<F>(&[], &Resources::from_uniform_buffers(&packed), &RunOptions { budget })?;
+    Ok(outputs.location(1).unwrap().components().try_into().unwrap())
+}
+
+fn line_of(submission: &Submission, program: &Program, error: &ExecError) -> u32 {
+    let span = error.span().expect("the error has a span");
+    exec::locate(submission, &program.fragment, span).expect("in the student's text").line
+}
+
+#[test]
+fn an_honest_loop_of_100000_iterations_fits_the_default_budget() {
+    let (_, program) = budget_program(
+        "    float sum = 0.0;\n    for (int i = 0; i < 100000; i++) { sum += a; }\n    color = vec4(sum);",
+    );
+    assert_eq!(run_with_budget::<f32>(&program, exec::DEFAULT_BUDGET).unwrap()[0], 100000.0);
+    // A smaller budget stops the same loop, at its line.
+    let (submission, program) = budget_program(
+        "    float sum = 0.0;\n    for (int i = 0; i < 100000; i++) { sum += a; }\n    color = vec4(sum);",
+    );
+    let error = run_with_budget::<f32>(&program, 10_000).unwrap_err();
+    assert!(matches!(error, ExecError::Budget { budget: 10_000, .. }), "{error:?}");
+    assert_eq!(line_of(&submission, &program, &error), 6, "the line of the `for`");
+}
+
+/// A counter that sticks at 2^24 in f32 never reaches the end: the budget stops it, with the
+/// loop's line, the same way on every machine; in f64 the same loop ends after four rounds.
+#[test]
+fn a_loop_stuck_at_two_to_the_24_spends_the_budget() {
+    let (submission, program) = budget_program(
+        "    float n = 0.0;\n    for (float i = 16777216.0; i < 16777220.0; i += a) {\n        n += 1.0;\n    }\n    color = vec4(n);",
+    );
+    let first = run_with_budget::<f32>(&program, exec::DEFAULT_BUDGET).unwrap_err();
+    let second = run_with_budget::<f32>(&program, exec::DEFAULT_BUDGET).unwrap_err();
+    assert_eq!(first, second, "deterministic");
+    assert!(matches!(first, ExecError::Budget { budget: exec::DEFAULT_BUDGET, .. }), "{first:?}");
+    assert_eq!(line_of(&submission, &program, &first), 6, "the line of the `for`");
+    assert_eq!(run_with_budget::<f64>(&program, exec::DEFAULT_BUDGET).unwrap()[0], 4.0);
+}
+
+/// The span is the innermost loop running when the budget runs out, even in a called function.
+#[test]
+fn the_budget_names_the_innermost_running_loop() {
+    let fragment = "#version 330
+uniform float a;
+out vec4 color;
+float spin(float x) {
+    while (x > 0.0) {
+        x += a;
+    }
+    return x;
+}
+void main() {
+    float s = 0.0;
+    for (int i = 0; i < 3; i++) {
+        s += spin(a);
+    }
+    color = vec4(s);
+}
+";
+    let (submission, program) = compile(PASS_THROUGH_VERTEX, fragment);
+    let error = run_with_budget::<f32>(&program, 5000).unwrap_err();
+    assert_eq!(line_of(&submission, &program, &error), 5, "the `while` inside spin()");
+    assert!(error.to_string().contains("5000 operations"), "{error}");
+}
+
+// ---- the trace ----
+
+/// The 1-based line of the first occurrence of `needle` in a file of the submission.
+fn line_in_file(submission: &Submission, needle: &str) -> u32 {
+    let file = &submission.files[0];
+    let offset = file.text.find(needle).unwrap_or_else(|| panic!("`{needle}` is in the file"));
+    file.line_column(offset).line
+}
+
+/// The text of the student's file a trace step's span covers.
+fn step_text<'s>(
+    submission: &'s Submission,
+    stage: &glsl::CompiledStage,
+    span: exec::Span,
+) -> Option<&'s str> {
+    let location = exec::locate(submission, stage, span)?;
+    let file = submission.files.iter().find(|file| file.path == location.file)?;
+    file.text.get(location.range)
+}
+
+#[test]
+fn the_trace_gives_dot_l_n_at_its_line_in_kim_reference_c() {
+    let submission = intake::load(Path::new("submissions/kim_reference.c")).unwrap();
+    let pair = intake::pick_pair(&submission, None, None).unwrap();
+    let program = glsl::compile_program(&submission, pair.vertex, pair.fragment);
+    let (uniforms, widened) = scene_uniforms("diffuse_ambient_1");
+    let packed = pack_uniforms(&program, &uniforms).unwrap();
+    let entry = EntryPoint::for_stage(&program.vertex).unwrap();
+    let mesh = shadegrade::model::builtin_teapot();
+    let (position, normal) = (mesh.positions[250], mesh.normals[250]);
+    let trace = entry
+        .trace::<f32>(
+            &vertex_inputs(position, normal),
+            &Resources::from_uniform_buffers(&packed),
+            &RunOptions::default(),
+        )
+        .unwrap();
+    assert!(trace.result.is_ok());
+    assert!(trace.first_non_finite.is_none());
+
+    let texts: Vec<Option<&str>> =
+        trace.steps.iter().map(|step| step_text(&submission, &program.vertex, step.span)).collect();
+    // Every step is in the student's own text (none in the rewrite's `main`).
+    assert!(texts.iter().all(Option::is_some), "{texts:?}");
+    let dot =
+        texts.iter().position(|text| *text == Some("dot(L, N)")).expect("dot(L, N) is traced");
+    let step = &trace.steps[dot];
+    assert_eq!(step.operation, "dot");
+    let location = exec::locate(&submission, &program.vertex, step.span).unwrap();
+    assert_eq!(location.line, line_in_file(&submission, "max(dot(L, N), 0.0)"));
+    assert!(location.file.ends_with("kim_reference.c"));
+
+    let model = phong::shade_vertex(
+        &Lighting::from_uniforms(&widened),
+        &Transform::from_uniforms(&widened),
+        glam::DVec3::from(position.map(f64::from)),
+        glam::DVec3::from(normal.map(f64::from)),
+    );
+    let exec::Scalar::Float(value) = step.value[0] else { panic!("a float") };
+    assert!(relative_error(value, model.n_dot_l) < 1e-5, "{value} against {}", model.n_dot_l);
+
+    // In evaluation order: L and N are loaded before the dot, its max after.
+    let before = |text: &str| texts[..dot].contains(&Some(text));
+    assert!(before("L") && before("N"));
+    assert!(texts[dot + 1..].contains(&Some("max(dot(L, N), 0.0)")));
+    // Sub-expressions have whole spans: field selections and built-in calls.
+    assert!(texts.contains(&Some("light_att.x")));
+    assert!(texts.contains(&Some("normalize(vNormal.xyz)")));
+}
+
+#[test]
+fn the_trace_names_the_first_nan_normalize_of_a_zero_vector() {
+    let vertex = "#version 120
+attribute vec4 aPosition;
+attribute vec4 aNormal;
+uniform vec4 light_position;
+varying vec4 vColor;
+void main() {
+    vec3 N = normalize(aNormal.xyz);
+    vec3 L = normalize(light_position.xyz - aPosition.xyz);
+    vColor = vec4(max(dot(L, N), 0.0));
+    gl_Position = aPosition;
+}
+";
+    let fragment = "#version 120\nvarying vec4 vColor;\nvoid main() { gl_FragColor = vColor; }\n";
+    let (submission, program) = compile(vertex, fragment);
+    let packed = pack_uniforms(
+        &program,
+        &BTreeMap::from([("light_position".to_owned(), vec![1.0, 2.0, 3.0, 1.0])]),
+    )
+    .unwrap();
+    let entry = EntryPoint::for_stage(&program.vertex).unwrap();
+    let inputs = vertex_inputs([0.0, 0.0, 0.0], [0.0, 0.0, 0.0]);
+    let trace = entry
+        .trace::<f32>(&inputs, &Resources::from_uniform_buffers(&packed), &RunOptions::default())
+        .unwrap();
+    let first = trace.first_non_finite.expect("a NaN is made");
+    assert_eq!(first.operation, "normalize of a zero vector gives NaN");
+    assert!(first.value.is_nan());
+    let location = exec::locate(&submission, &program.vertex, first.span).unwrap();
+    assert_eq!(location.line, 7);
+    assert_eq!(step_text(&submission, &program.vertex, first.span), Some("normalize(aNormal.xyz)"));
+    let step = first.step.expect("the step that recorded it");
+    assert_eq!(trace.steps[step].span, first.span);
+    // The NaN goes on into the colour: max(NaN, 0) is 0 (a NaN argument gives the other).
+    let outputs = trace.result.unwrap();
+    assert_eq!(outputs.location(0).unwrap().components(), &[0.0; 4]);
+}
+
+#[test]
+fn the_trace_names_a_division_by_zero_and_survives_the_budget() {
+    let body = "    float k = 1.0 / (a - 1.0);\n    float n = 0.0;\n    while (n >= 0.0) { n += k; }\n    color = vec4(n);";
+    let (submission, program) = budget_program(body);
+    let entry = EntryPoint::for_stage(&program.fragment).unwrap();
+    let packed = pack_uniforms(&program, &BTreeMap::from([("a".to_owned(), vec![1.0])])).unwrap();
+    let trace = entry
+        .trace::<f32>(&[], &Resources::from_uniform_buffers(&packed), &RunOptions { budget: 2000 })
+        .unwrap();
+    let first = trace.first_non_finite.as_ref().expect("1 / 0");
+    assert_eq!(first.operation, "division by zero gives an infinity");
+    assert_eq!(exec::locate(&submission, &program.fragment, first.span).unwrap().line, 5);
+    // The loop never ends (n is +Inf): the steps up to the budget are kept.
+    let error = trace.result.as_ref().unwrap_err();
+    assert_eq!(line_of(&submission, &program, error), 7);
+    assert!(trace.steps.len() > 100);
+}
+
+// ---- refused constructs ----
+
+#[test]
+fn derivatives_are_refused_with_the_students_line() {
+    let fragment = "#version 330\nuniform float a;\nout vec4 color;\nvoid main() {\n    color = vec4(dFdx(a));\n}\n";
+    let (submission, program) = compile(PASS_THROUGH_VERTEX, fragment);
+    let error = EntryPoint::for_stage(&program.fragment).unwrap_err();
+    let ExecError::Unsupported { construct, span } = &error else { panic!("{error:?}") };
+    assert!(construct.contains("derivatives (`dFdx`"), "{construct}");
+    assert_eq!(exec::locate(&submission, &program.fragment, *span).unwrap().line, 5);
+    assert!(error.to_string().starts_with("the CPU interpreter does not support derivatives"));
+}
+
+/// Textures never reach the interpreter from a student's legacy GLSL (the rewrite reports a
+/// sampler first), but a module that has one is refused by name, at the sampling call.
+#[test]
+fn texture_sampling_is_refused_naming_it() {
+    let source = "#version 450
+layout(set = 0, binding = 0) uniform texture2D t;
+layout(set = 0, binding = 1) uniform sampler s;
+layout(location = 0) out vec4 color;
+void main() { color = texture(sampler2D(t, s), vec2(0.5)); }
+";
+    let options = naga::front::glsl::Options::from(naga::ShaderStage::Fragment);
+    let module =
+        naga::front::glsl::Frontend::default().parse(&options, source).expect("naga parses it");
+    let info = naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::default(),
+    )
+    .validate(&module)
+    .expect("valid");
+    let error = EntryPoint::new(&module, &info, naga::ShaderStage::Fragment).unwrap_err();
+    let ExecError::Unsupported { construct, span } = &error else { panic!("{error:?}") };
+    assert!(construct.contains("texture"), "{construct}");
+    let text = &source[span.to_range().expect("a span")];
+    assert!(text.contains("sampler2D(t, s)"), "the span covers the sampling call: `{text}`");
+    // No vertex entry point in a fragment module.
+    assert!(matches!(
+        EntryPoint::new(&module, &info, naga::ShaderStage::Vertex),
+        Err(ExecError::NoEntryPoint { stage: "vertex" })
+    ));
+}
+
+// ---- coverage ----
+
+/// One row of the coverage table.
+struct Coverage {
+    shader: String,
+    outcome: Result<usize, String>,
+}
+
+/// Every compiling shader of every submission under `root`, translated and run once (zero
+/// inputs, zero uniforms).
+fn coverage(root: &Path) -> Vec<Coverage> {
+    let mut entries: Vec<_> =
+        std::fs::read_dir(root).expect("readable").map(|e| e.unwrap().path()).collect();
+    entries.sort();
+    let mut rows = Vec::new();
+    for path in entries {
+        let Ok(submission) = intake::load(&path) else { continue };
+        for index in 0..submission.shaders.len() {
+            let (stage, _) = glsl::compile_shader(&submission, index);
+            if !stage.compiled() {
+                continue;
+            }
+            let name = format!(
+                "{}: {} ({})",
+                path.file_name().unwrap().to_string_lossy(),
+                submission.shaders[index].name,
+                glsl::stage_word(stage.stage)
+            );
+            let outcome = EntryPoint::for_stage(&stage)
+                .map_err(|error| {
+                    let line = error
+                        .span()
+                        .and_then(|span| exec::locate(&submission, &stage, span))
+                        .map_or(String::new(), |location| format!(" (line {})", location.line));
+                    format!("refused: {error}{line}")
+                })
+                .and_then(|entry| {
+                    let buffers: Vec<(u32, Vec<u8>)> = stage
+                        .buffer_sizes
+                        .iter()
+                        .map(|&(binding, size)| {
+                            (binding, vec![0u8; size.next_multiple_of(16) as usize])
+                        })
+                        .collect();
+                    let mut resources = Resources::new();
+                    for (binding, bytes) in &buffers {
+                        resources = resources.with_uniform_buffer(0, *binding, bytes);
+                    }
+                    let inputs: Vec<Value> = entry.inputs().iter().map(Value::zero).collect();
+                    entry
+                        .run::<f32>(&inputs, &resources, &RunOptions::default())
+                        .map(|_| entry.operation_count())
+                        .map_err(|error| format!("failed: {error}"))
+                });
+            rows.push(Coverage { shader: name, outcome });
+        }
+    }
+    rows
+}
+
+fn print_coverage(title: &str, rows: &[Coverage]) {
+    println!("{title}: {} compiling shaders", rows.len());
+    println!("| shader | on the CPU |\n| --- | --- |");
+    for row in rows {
+        match &row.outcome {
+            Ok(operations) => println!("| {} | supported ({operations} operations) |", row.shader),
+            Err(why) => println!("| {} | {why} |", row.shader),
+        }
+    }
+    let supported = rows.iter().filter(|row| row.outcome.is_ok()).count();
+    println!("{title}: {supported} of {} supported", rows.len());
+}
+
+/// Every compiling shader of the example class and of the corpus runs on the CPU: they are the
+/// coverage target. The table is printed (`cargo test --test tests exec::coverage -- --nocapture`).
+#[test]
+fn coverage_of_the_example_class_and_the_corpus() {
+    let class = coverage(&Path::new(env!("CARGO_MANIFEST_DIR")).join("submissions"));
+    print_coverage("submissions/", &class);
+    assert!(class.len() >= 16, "the example class has its shaders");
+    let refused: Vec<&Coverage> = class.iter().filter(|row| row.outcome.is_err()).collect();
+    assert!(
+        refused.is_empty(),
+        "{:?}",
+        refused.iter().map(|r| (&r.shader, &r.outcome)).collect::<Vec<_>>()
+    );
+
+    let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/corpus/submissions");
+    if !corpus.is_dir() {
+        assert!(
+            std::env::var("SHADEGRADE_REQUIRE_CORPUS").as_deref() != Ok("1"),
+            "SHADEGRADE_REQUIRE_CORPUS=1 but ../shared/corpus/submissions is not in this checkout"
+        );
+        println!("skipped: ../shared/corpus/submissions is not in this checkout");
+        return;
+    }
+    let rows = coverage(&corpus);
+    print_coverage("corpus", &rows);
+    assert!(rows.len() >= 40, "the corpus has its compiling shaders");
+    let refused: Vec<&Coverage> = rows.iter().filter(|row| row.outcome.is_err()).collect();
+    assert!(
+        refused.is_empty(),
+        "{:?}",
+        refused.iter().map(|r| (&r.shader, &r.outcome)).collect::<Vec<_>>()
+    );
 }

@@ -588,8 +588,18 @@ impl<'a> Lowerer<'a> {
             }
         }
         if let Some(source) = self.source {
-            span =
-                widen(source.text, span, derived && matches!(expression, Expression::Math { .. }));
+            span = widen(
+                source.text,
+                span,
+                derived
+                    && matches!(
+                        expression,
+                        Expression::Math { .. }
+                            | Expression::Relational { .. }
+                            | Expression::Derivative { .. }
+                            | Expression::ImageSample { .. }
+                    ),
+            );
             // A field or index whose base is an expression: include the base.
             if let Expression::AccessIndex { base, .. }
             | Expression::Access { base, .. }
@@ -1679,6 +1689,11 @@ fn operands(expression: &Expression) -> Vec<Handle<Expression>> {
             [Some(arg), arg1, arg2, arg3].into_iter().flatten().collect()
         }
         Expression::As { expr, .. } => vec![expr],
+        Expression::Derivative { expr, .. } => vec![expr],
+        Expression::ImageSample { image, sampler, coordinate, .. } => {
+            vec![image, sampler, coordinate]
+        }
+        Expression::ImageLoad { image, coordinate, .. } => vec![image, coordinate],
         _ => Vec::new(),
     }
 }
