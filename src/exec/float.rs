@@ -148,7 +148,9 @@ impl Float for f32 {
         self as u32
     }
     fn flush(self) -> f32 {
-        if self.is_subnormal() { 0.0f32.copysign(self) } else { self }
+        // A zero exponent field is zero or subnormal: keep only the sign.
+        let bits = self.to_bits();
+        if bits & 0x7f80_0000 == 0 { f32::from_bits(bits & 0x8000_0000) } else { self }
     }
     fn is_nan(self) -> bool {
         f32::is_nan(self)

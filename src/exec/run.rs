@@ -282,37 +282,27 @@ pub(crate) fn execute<F: Float, O: Observer>(
                     r[dst as usize + i] = value.to_word();
                 }
             }
+            // The destination is a fresh slot, never an operand: results go straight there.
             Op::MatrixProduct { dst, a, b, rows, inner, columns } => {
-                let mut result = [F::ZERO; 16];
+                let (dst, a, b) = (dst as usize, a as usize, b as usize);
+                let (rows, inner) = (rows as usize, inner as usize);
                 for column in 0..columns as usize {
-                    for row in 0..rows as usize {
-                        let mut left = [F::ZERO; 4];
-                        let mut right = [F::ZERO; 4];
-                        for k in 0..inner as usize {
-                            left[k] = f::<F>(r, a as usize + k * rows as usize + row);
-                            right[k] = f::<F>(r, b as usize + column * inner as usize + k);
-                        }
-                        result[column * rows as usize + row] =
-                            matrix_sum(&left[..inner as usize], &right[..inner as usize]);
+                    let right = b + column * inner;
+                    for row in 0..rows {
+                        let term = |k: usize| {
+                            (f::<F>(r, a + k * rows + row) * f::<F>(r, right + k)).flush()
+                        };
+                        r[dst + column * rows + row] = matrix_sum(inner, term).to_word();
                     }
-                }
-                for (i, value) in result.iter().take((rows * columns) as usize).enumerate() {
-                    r[dst as usize + i] = value.to_word();
                 }
             }
             Op::VectorMatrixProduct { dst, vector, matrix, rows, columns } => {
-                let mut result = [F::ZERO; 4];
-                for (column, value) in result.iter_mut().enumerate().take(columns as usize) {
-                    let mut left = [F::ZERO; 4];
-                    let mut right = [F::ZERO; 4];
-                    for k in 0..rows as usize {
-                        left[k] = f::<F>(r, matrix as usize + column * rows as usize + k);
-                        right[k] = f::<F>(r, vector as usize + k);
-                    }
-                    *value = matrix_sum(&left[..rows as usize], &right[..rows as usize]);
-                }
-                for (i, value) in result.iter().take(columns as usize).enumerate() {
-                    r[dst as usize + i] = value.to_word();
+                let (dst, vector, matrix, rows) =
+                    (dst as usize, vector as usize, matrix as usize, rows as usize);
+                for column in 0..columns as usize {
+                    let left = matrix + column * rows;
+                    let term = |k: usize| (f::<F>(r, left + k) * f::<F>(r, vector + k)).flush();
+                    r[dst + column] = matrix_sum(rows, term).to_word();
                 }
             }
             Op::Outer { dst, a, b, rows, columns } => {
@@ -387,8 +377,11 @@ pub(crate) fn execute<F: Float, O: Observer>(
 }
 
 fn copy(r: &mut [u64], dst: usize, src: usize, n: usize) {
-    if n == 1 {
-        r[dst] = r[src];
+    // Small copies (a scalar, a vector) are the common case: a loop beats a memmove call.
+    if n <= 4 {
+        for i in 0..n {
+            r[dst + i] = r[src + i];
+        }
     } else {
         r.copy_within(src..src + n, dst);
     }
@@ -418,14 +411,13 @@ fn dot<F: Float>(r: &[u64], a: usize, b: usize, n: usize) -> F {
     sum
 }
 
-/// One component of a matrix product, summed from the last term to the first, as Mesa's SPIR-V
-/// translation builds it (`vtn_ssa_matrix_multiply`: the last product, then a multiply-add per
-/// earlier column, which llvmpipe does unfused).
-fn matrix_sum<F: Float>(a: &[F], b: &[F]) -> F {
-    let last = a.len() - 1;
-    let mut sum = (a[last] * b[last]).flush();
-    for k in (0..last).rev() {
-        sum = ((a[k] * b[k]).flush() + sum).flush();
+/// One component of a matrix product, `term(0) + ... + term(count - 1)` summed from the last
+/// term to the first, as Mesa's SPIR-V translation builds it (`vtn_ssa_matrix_multiply`: the
+/// last product, then a multiply-add per earlier column, which llvmpipe does unfused).
+fn matrix_sum<F: Float>(count: usize, term: impl Fn(usize) -> F) -> F {
+    let mut sum = term(count - 1);
+    for k in (0..count - 1).rev() {
+        sum = (term(k) + sum).flush();
     }
     sum
 }
