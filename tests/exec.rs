@@ -1832,6 +1832,41 @@ fn the_trace_gives_dot_l_n_at_its_line_in_kim_reference_c() {
     assert!(texts.contains(&Some("normalize(vNormal.xyz)")));
 }
 
+/// A constructor of constants runs once, when the invocation is set up, yet the trace still
+/// shows it, with its value, before the expression that uses it.
+#[test]
+fn the_trace_shows_constants_computed_once() {
+    let (submission, program) = budget_program(
+        "    vec4 tint = vec4(0.25, 0.5, 0.75, 1.0);\n    vec4 grey = vec4(0.5);\n    color = tint * grey * a;",
+    );
+    let entry = EntryPoint::for_stage(&program.fragment).unwrap();
+    let packed = pack_uniforms(&program, &BTreeMap::from([("a".to_owned(), vec![2.0])])).unwrap();
+    let trace = entry
+        .trace::<f32>(&[], &Resources::from_uniform_buffers(&packed), &RunOptions::default())
+        .unwrap();
+    let texts: Vec<Option<&str>> = trace
+        .steps
+        .iter()
+        .map(|step| step_text(&submission, &program.fragment, step.span))
+        .collect();
+    let floats = |index: usize| -> Vec<f64> {
+        trace.steps[index]
+            .value
+            .iter()
+            .map(|scalar| match scalar {
+                exec::Scalar::Float(x) => *x,
+                other => panic!("a float, not {other:?}"),
+            })
+            .collect()
+    };
+    let grey = texts.iter().position(|text| *text == Some("vec4(0.5)")).expect("traced");
+    assert_eq!(floats(grey), [0.5; 4]);
+    let product = texts.iter().position(|text| *text == Some("tint * grey")).expect("traced");
+    assert!(grey < product, "{texts:?}");
+    assert_eq!(floats(product), [0.125, 0.25, 0.375, 0.5]);
+    assert_eq!(trace.result.unwrap().location(1).unwrap().components(), &[0.25, 0.5, 0.75, 1.0]);
+}
+
 #[test]
 fn the_trace_names_the_first_nan_normalize_of_a_zero_vector() {
     let vertex = "#version 120

@@ -137,6 +137,7 @@ pub(crate) fn lower(
 
     let mut program = lowerer.program;
     program.prologue.push(Op::Finish);
+    compact(&mut program);
     program.inputs = inputs.iter().map(|(_, port)| port.clone()).collect();
     program.outputs = outputs.iter().map(|(_, port)| port.clone()).collect();
     debug_assert_eq!(program.trace_ranges.len(), program.ops.len());
@@ -216,6 +217,8 @@ struct Frame<'a> {
     is_entry: bool,
     /// Expressions that appear in an `Emit`: the others are constants or handles.
     emitted: Vec<bool>,
+    /// Expressions whose value is a constant (computed once, in the prologue).
+    constant: Vec<bool>,
 }
 
 impl<'a> Frame<'a> {
@@ -241,6 +244,7 @@ impl<'a> Frame<'a> {
             breakables: Vec::new(),
             is_entry,
             emitted,
+            constant: vec![false; count],
         }
     }
 }
@@ -767,6 +771,7 @@ impl<'a> Lowerer<'a> {
             self.lower_expression(frame, handle)?
         };
         frame.expressions[handle.index()] = lowered;
+        frame.constant[handle.index()] = constant;
         Ok(lowered)
     }
 
@@ -800,8 +805,28 @@ impl<'a> Lowerer<'a> {
 
     /// Lowers an expression of an `Emit`.
     fn emit(&mut self, frame: &mut Frame<'a>, handle: Handle<Expression>) -> Result<(), ExecError> {
-        let lowered = self.lower_expression(frame, handle)?;
+        // A rearrangement of constants (naga's front end emits `vec4(0.0)` and the like) is
+        // computed once, in the prologue, with the same semantics. Its trace point is recorded
+        // after the next operation, as an alias's is, so the trace still shows it.
+        let expression = &frame.function.expressions[handle];
+        let folded = folded_word(expression)
+            .filter(|_| operands(expression).iter().all(|&operand| is_constant(frame, operand)));
+        let foldable = folded.is_some();
+        let lowered = match folded {
+            Some(word) => {
+                let lowered =
+                    self.in_prologue(|lowerer| lowerer.lower_expression(frame, handle))?;
+                if let Lowered1::Value(slot) = lowered
+                    && let Some(point) = self.trace_point(frame, handle, slot, word)
+                {
+                    self.pending_trace.push(point);
+                }
+                lowered
+            }
+            None => self.lower_expression(frame, handle)?,
+        };
         frame.expressions[handle.index()] = lowered;
+        frame.constant[handle.index()] = foldable;
         Ok(())
     }
 
@@ -1672,6 +1697,39 @@ impl<'a> Lowerer<'a> {
     }
 }
 
+/// Is the expression a constant: lowered as one, or not lowered yet and not emitted, and not a
+/// variable, argument or call result (so it will be lowered as a constant when first used)?
+fn is_constant(frame: &Frame<'_>, handle: Handle<Expression>) -> bool {
+    let index = handle.index();
+    frame.constant[index]
+        || (matches!(frame.expressions[index], Lowered1::Pending)
+            && !frame.emitted[index]
+            && !matches!(
+                frame.function.expressions[handle],
+                Expression::GlobalVariable(_)
+                    | Expression::LocalVariable(_)
+                    | Expression::FunctionArgument(_)
+                    | Expression::CallResult(_)
+            ))
+}
+
+/// For an expression that may be computed once when its operands are constants, the word its
+/// trace step carries. Only rearrangements and exact conversions qualify: they read no memory,
+/// call nothing, and cannot turn finite operands into a NaN or an infinity, so folding them
+/// hides no [`super::NonFinite`] origin from the trace (naga's front end already folds the
+/// constant arithmetic it can; what it leaves, such as `1.0 / 0.0`, runs as written).
+fn folded_word(expression: &Expression) -> Option<&'static str> {
+    match *expression {
+        Expression::Compose { .. } | Expression::Splat { .. } => Some("constructor"),
+        Expression::Swizzle { .. } => Some("swizzle"),
+        Expression::Access { .. } => Some("index"),
+        Expression::AccessIndex { .. } => Some("field"),
+        Expression::Select { .. } => Some("select"),
+        Expression::As { convert: Some(_), .. } => Some("conversion"),
+        _ => None,
+    }
+}
+
 /// The operands an expression reads, for spans derived from theirs.
 fn operands(expression: &Expression) -> Vec<Handle<Expression>> {
     match *expression {
@@ -2020,4 +2078,57 @@ pub(crate) fn glsl_type_name(module: &naga::Module, inner: &TypeInner) -> String
             .unwrap_or_else(|| "struct".into()),
         _ => "value".into(),
     }
+}
+
+/// Removes the operations that do nothing, a jump to the next operation and a straight-line
+/// run that charges nothing, pointing every jump at the operation that followed the removed
+/// ones; their trace points move to that operation, which runs at the same moment.
+fn compact(program: &mut Program) {
+    let count = program.ops.len();
+    let removable = |index: usize, op: &Op| match *op {
+        Op::Jump { target } => target as usize == index + 1,
+        Op::Charge { cost, .. } => cost == 0,
+        _ => false,
+    };
+    let keep: Vec<bool> = program.ops.iter().enumerate().map(|(i, op)| !removable(i, op)).collect();
+    // new_index[i]: where operation i (or, if it goes, the next one kept) ends up.
+    let mut new_index = Vec::with_capacity(count + 1);
+    let mut kept = 0u32;
+    for &keeps in &keep {
+        new_index.push(kept);
+        kept += u32::from(keeps);
+    }
+    new_index.push(kept);
+    let mut ops = Vec::with_capacity(kept as usize);
+    let mut ranges = Vec::with_capacity(kept as usize);
+    let mut own = Vec::with_capacity(kept as usize);
+    let mut carried: Option<u32> = None;
+    for (index, &keeps) in keep.iter().enumerate() {
+        let (start, end) = program.trace_ranges[index];
+        if !keeps {
+            carried.get_or_insert(start);
+            continue;
+        }
+        let mut op = program.ops[index];
+        match &mut op {
+            Op::Jump { target }
+            | Op::JumpIfFalse { target, .. }
+            | Op::JumpIfTrue { target, .. } => {
+                *target = new_index[*target as usize];
+            }
+            _ => {}
+        }
+        ops.push(op);
+        ranges.push((carried.take().unwrap_or(start), end));
+        own.push(program.own_points[index]);
+    }
+    for table in &mut program.switches {
+        for (_, target) in &mut table.cases {
+            *target = new_index[*target as usize];
+        }
+        table.default = new_index[table.default as usize];
+    }
+    program.ops = ops;
+    program.trace_ranges = ranges;
+    program.own_points = own;
 }
