@@ -1,7 +1,9 @@
 //! Micro-benchmarks of grading's hot functions (criterion): FLIP and the plain difference at
 //! 512 x 512, the f64 CPU reference rasterizer on the built-in teapot, naga compiling the
-//! reference pair, and one wgpu render of the teapot at 512 x 512 (skipped, saying why, when
-//! there is no adapter). Measurements, not tests: CI only compiles them.
+//! reference pair, one wgpu render of the teapot at 512 x 512 (skipped, saying why, when
+//! there is no adapter), and the naga IR interpreter (`exec`): translating the lecture's
+//! vertex shader and one invocation of it and of a pass-through fragment shader, in f32 and
+//! f64. Measurements, not tests: CI only compiles them.
 //!
 //! `cargo bench --bench hot -- --quick`; the whole pipeline is measured by `shadegrade bench`
 //! (`src/bench/`). With `SHADEGRADE_BENCH_REPORT=DIR` set, this binary instead runs that whole
@@ -141,7 +143,60 @@ fn render(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(hot, images, compile, render);
+/// The interpreter per invocation: the lecture's vertex shader (about 15 000 runs per grade,
+/// one per teapot vertex and scene) and the lecture's pass-through fragment shader (about 1.2
+/// million, one per covered pixel).
+fn interpreter(c: &mut Criterion) {
+    use shadegrade::exec::{EntryPoint, Resources, RunOptions, Value};
+    let submission = reference::submission();
+    let program = glsl::compile_program(&submission, 0, 1);
+    let (_, mesh, uniforms) = scene();
+    let uniforms: BTreeMap<String, Vec<f32>> = uniforms
+        .into_iter()
+        .map(|(name, values)| (name, values.into_iter().map(|v| v as f32).collect()))
+        .collect();
+    let packed = shadegrade::render::pack_uniforms(&program, &uniforms).expect("the scene packs");
+    let resources = Resources::from_uniform_buffers(&packed);
+    let vertex = EntryPoint::for_stage(&program.vertex).expect("the interpreter takes it");
+    let fragment = EntryPoint::for_stage(&program.fragment).expect("the interpreter takes it");
+    let options = RunOptions::default();
+    let vertices: Vec<[Value; 2]> = mesh
+        .positions
+        .iter()
+        .zip(&mesh.normals)
+        .map(|(p, n)| {
+            let (p, n) = (p.map(f64::from), n.map(f64::from));
+            [Value::vec(&[p[0], p[1], p[2], 1.0]), Value::vec(&[n[0], n[1], n[2], 0.0])]
+        })
+        .collect();
+    let mut group = c.benchmark_group("exec interpreter");
+    group.bench_function("translate the lecture's vertex shader", |bench| {
+        bench.iter(|| EntryPoint::for_stage(black_box(&program.vertex)).expect("translates"))
+    });
+    let mut single = vertex.invocation::<f32>(&resources, &options).expect("binds");
+    let mut next = 0;
+    group.bench_function("lecture vertex shader, one vertex, f32", |bench| {
+        bench.iter(|| {
+            next = (next + 1) % vertices.len();
+            single.run(black_box(&vertices[next])).expect("runs").values.len()
+        })
+    });
+    let mut double = vertex.invocation::<f64>(&resources, &options).expect("binds");
+    group.bench_function("lecture vertex shader, one vertex, f64", |bench| {
+        bench.iter(|| {
+            next = (next + 1) % vertices.len();
+            double.run(black_box(&vertices[next])).expect("runs").values.len()
+        })
+    });
+    let mut pass_through = fragment.invocation::<f32>(&resources, &options).expect("binds");
+    let color = [Value::vec(&[0.25, 0.5, 0.75, 1.0])];
+    group.bench_function("pass-through fragment shader, one fragment, f32", |bench| {
+        bench.iter(|| pass_through.run(black_box(&color)).expect("runs").values.len())
+    });
+    group.finish();
+}
+
+criterion_group!(hot, images, compile, render, interpreter);
 
 /// The whole bench in this (release) build, written to `dir`.
 fn full_report(dir: &std::path::Path) {
