@@ -156,7 +156,7 @@ fn interpreter(c: &mut Criterion) {
         .map(|(name, values)| (name, values.into_iter().map(|v| v as f32).collect()))
         .collect();
     let packed = shadegrade::render::pack_uniforms(&program, &uniforms).expect("the scene packs");
-    let resources = Resources::from_uniform_buffers(&packed);
+    let resources = Resources::from_uniform_buffers(&packed.buffers);
     let vertex = EntryPoint::for_stage(&program.vertex).expect("the interpreter takes it");
     let fragment = EntryPoint::for_stage(&program.fragment).expect("the interpreter takes it");
     let options = RunOptions::default();

@@ -6,12 +6,13 @@ use std::path::{Path, PathBuf};
 
 /// The modules in the order data flows through them (ARCHITECTURE.md); each may use only those
 /// before it. `main.rs` sits on top of all.
-const ORDER: [&str; 17] = [
+const ORDER: [&str; 18] = [
     "source",
     "diag",
     "result",
     "intake",
     "glsl",
+    "exec",
     "reference",
     "model",
     "phong",

@@ -19,6 +19,7 @@ use shadegrade::exec::{
     self, Binding, BuiltIn, EntryPoint, ExecError, Float, Interface, Resources, RunOptions, Value,
     ValueKind,
 };
+use shadegrade::glsl::adapt::{COLOR_LOCATION, FLOAT_COLOR_LOCATION};
 use shadegrade::glsl::{self, Program};
 use shadegrade::intake::{self, Submission};
 use shadegrade::phong::{self, Lighting, Transform};
@@ -62,18 +63,18 @@ fn uniforms_abcd(values: [f32; 4]) -> BTreeMap<String, Vec<f32>> {
         .collect()
 }
 
-/// The fragment stage's unclamped colour (location 1, `sg_FloatColor`) on the CPU.
+/// The fragment stage's unclamped colour (`FLOAT_COLOR_LOCATION`, `sg_FloatColor`) on the CPU.
 fn cpu_color<F: Float>(
     entry: &EntryPoint,
     program: &Program,
     uniforms: &BTreeMap<String, Vec<f32>>,
 ) -> [f64; 4] {
     let packed = pack_uniforms(program, uniforms).expect("uniforms pack");
-    let resources = Resources::from_uniform_buffers(&packed);
+    let resources = Resources::from_uniform_buffers(&packed.buffers);
     let inputs: Vec<Value> = entry.inputs().iter().map(Value::zero).collect();
     let outputs =
         entry.run::<F>(&inputs, &resources, &RunOptions::default()).expect("the shader runs");
-    let color = outputs.location(1).expect("the float colour output");
+    let color = outputs.location(FLOAT_COLOR_LOCATION).expect("the float colour output");
     color.components().try_into().expect("a vec4")
 }
 
@@ -1351,7 +1352,7 @@ fn check_against_model(program: &Program, scene: &str) {
     let lighting = Lighting::from_uniforms(&widened);
     let transform = Transform::from_uniforms(&widened);
     let packed = pack_uniforms(program, &uniforms).expect("the scene's uniforms pack");
-    let resources = Resources::from_uniform_buffers(&packed);
+    let resources = Resources::from_uniform_buffers(&packed.buffers);
     let entry = EntryPoint::for_stage(&program.vertex).expect("the interpreter takes the shader");
     let mesh = shadegrade::model::builtin_teapot();
     let mut single = entry.invocation::<f32>(&resources, &RunOptions::default()).unwrap();
@@ -1439,7 +1440,20 @@ fn inputs_and_outputs_are_described_by_location_and_built_in() {
         described(fragment.inputs()),
         vec![(Some("vColor".into()), Binding::Location(0), ValueKind::Float, 4)]
     );
-    assert_eq!(fragment.outputs().len(), 2, "the 8-bit colour and its unclamped copy");
+    // The 8-bit colour and its unclamped copy, where the rewrite puts them (the coverage
+    // output between them is added by `render` to the module it draws, not to the program).
+    assert_eq!(
+        described(fragment.outputs()),
+        vec![
+            (Some("sg_Color".into()), Binding::Location(COLOR_LOCATION), ValueKind::Float, 4),
+            (
+                Some("sg_FloatColor".into()),
+                Binding::Location(FLOAT_COLOR_LOCATION),
+                ValueKind::Float,
+                4
+            ),
+        ]
+    );
 
     // Built-in inputs: gl_FragCoord, gl_FrontFacing, and the vertex and instance index (in
     // Vulkan GLSL's names: the rewrite does not map GL's gl_VertexID and gl_InstanceID yet).
@@ -1474,7 +1488,10 @@ fn inputs_and_outputs_are_described_by_location_and_built_in() {
         })
         .collect();
     let outputs = fragment.run::<f32>(&inputs, &Resources::new(), &RunOptions::default()).unwrap();
-    assert_eq!(outputs.location(1).unwrap().components(), &[10.5, 20.5, -1.0, 3.0]);
+    assert_eq!(
+        outputs.location(FLOAT_COLOR_LOCATION).unwrap().components(),
+        &[10.5, 20.5, -1.0, 3.0]
+    );
 }
 
 /// A small fragment program over the uniforms `a`..`d` with a body of its own (helper
@@ -1583,11 +1600,15 @@ fn discard_ends_the_fragment_without_colour() {
         let packed =
             pack_uniforms(&program, &BTreeMap::from([("a".to_owned(), vec![value])])).unwrap();
         let outputs = entry
-            .run::<f32>(&[], &Resources::from_uniform_buffers(&packed), &RunOptions::default())
+            .run::<f32>(
+                &[],
+                &Resources::from_uniform_buffers(&packed.buffers),
+                &RunOptions::default(),
+            )
             .unwrap();
         assert_eq!(outputs.discarded, discarded, "a = {value}");
         if !discarded {
-            assert_eq!(outputs.location(1).unwrap().components(), &[0.25; 4]);
+            assert_eq!(outputs.location(FLOAT_COLOR_LOCATION).unwrap().components(), &[0.25; 4]);
         }
     }
 }
@@ -1603,11 +1624,14 @@ fn every_invocation_starts_afresh() {
     );
     let entry = EntryPoint::for_stage(&program.fragment).unwrap();
     let packed = pack_uniforms(&program, &BTreeMap::from([("a".to_owned(), vec![2.0])])).unwrap();
-    let resources = Resources::from_uniform_buffers(&packed);
+    let resources = Resources::from_uniform_buffers(&packed.buffers);
     let mut invocation = entry.invocation::<f32>(&resources, &RunOptions::default()).unwrap();
     for x in [5.0, 7.0, 5.0] {
         let outputs = invocation.run(&[Value::float(x)]).unwrap();
-        assert_eq!(outputs.location(1).unwrap().components(), &[1.0 + x, x, 2.0, 0.0]);
+        assert_eq!(
+            outputs.location(FLOAT_COLOR_LOCATION).unwrap().components(),
+            &[1.0 + x, x, 2.0, 0.0]
+        );
     }
 }
 
@@ -1696,9 +1720,12 @@ fn budget_program(body: &str) -> (Submission, Program) {
 fn run_with_budget<F: Float>(program: &Program, budget: u64) -> Result<[f64; 4], ExecError> {
     let entry = EntryPoint::for_stage(&program.fragment).unwrap();
     let packed = pack_uniforms(program, &BTreeMap::from([("a".to_owned(), vec![1.0])])).unwrap();
-    let outputs =
-        entry.run::<F>(&[], &Resources::from_uniform_buffers(&packed), &RunOptions { budget })?;
-    Ok(outputs.location(1).unwrap().components().try_into().unwrap())
+    let outputs = entry.run::<F>(
+        &[],
+        &Resources::from_uniform_buffers(&packed.buffers),
+        &RunOptions { budget },
+    )?;
+    Ok(outputs.location(FLOAT_COLOR_LOCATION).unwrap().components().try_into().unwrap())
 }
 
 fn line_of(submission: &Submission, program: &Program, error: &ExecError) -> u32 {
@@ -1795,7 +1822,7 @@ fn the_trace_gives_dot_l_n_at_its_line_in_kim_reference_c() {
     let trace = entry
         .trace::<f32>(
             &vertex_inputs(position, normal),
-            &Resources::from_uniform_buffers(&packed),
+            &Resources::from_uniform_buffers(&packed.buffers),
             &RunOptions::default(),
         )
         .unwrap();
@@ -1842,7 +1869,11 @@ fn the_trace_shows_constants_computed_once() {
     let entry = EntryPoint::for_stage(&program.fragment).unwrap();
     let packed = pack_uniforms(&program, &BTreeMap::from([("a".to_owned(), vec![2.0])])).unwrap();
     let trace = entry
-        .trace::<f32>(&[], &Resources::from_uniform_buffers(&packed), &RunOptions::default())
+        .trace::<f32>(
+            &[],
+            &Resources::from_uniform_buffers(&packed.buffers),
+            &RunOptions::default(),
+        )
         .unwrap();
     let texts: Vec<Option<&str>> = trace
         .steps
@@ -1864,7 +1895,10 @@ fn the_trace_shows_constants_computed_once() {
     let product = texts.iter().position(|text| *text == Some("tint * grey")).expect("traced");
     assert!(grey < product, "{texts:?}");
     assert_eq!(floats(product), [0.125, 0.25, 0.375, 0.5]);
-    assert_eq!(trace.result.unwrap().location(1).unwrap().components(), &[0.25, 0.5, 0.75, 1.0]);
+    assert_eq!(
+        trace.result.unwrap().location(FLOAT_COLOR_LOCATION).unwrap().components(),
+        &[0.25, 0.5, 0.75, 1.0]
+    );
 }
 
 #[test]
@@ -1891,7 +1925,11 @@ void main() {
     let entry = EntryPoint::for_stage(&program.vertex).unwrap();
     let inputs = vertex_inputs([0.0, 0.0, 0.0], [0.0, 0.0, 0.0]);
     let trace = entry
-        .trace::<f32>(&inputs, &Resources::from_uniform_buffers(&packed), &RunOptions::default())
+        .trace::<f32>(
+            &inputs,
+            &Resources::from_uniform_buffers(&packed.buffers),
+            &RunOptions::default(),
+        )
         .unwrap();
     let first = trace.first_non_finite.expect("a NaN is made");
     assert_eq!(first.operation, "normalize of a zero vector gives NaN");
@@ -1913,7 +1951,11 @@ fn the_trace_names_a_division_by_zero_and_survives_the_budget() {
     let entry = EntryPoint::for_stage(&program.fragment).unwrap();
     let packed = pack_uniforms(&program, &BTreeMap::from([("a".to_owned(), vec![1.0])])).unwrap();
     let trace = entry
-        .trace::<f32>(&[], &Resources::from_uniform_buffers(&packed), &RunOptions { budget: 2000 })
+        .trace::<f32>(
+            &[],
+            &Resources::from_uniform_buffers(&packed.buffers),
+            &RunOptions { budget: 2000 },
+        )
         .unwrap();
     let first = trace.first_non_finite.as_ref().expect("1 / 0");
     assert_eq!(first.operation, "division by zero gives an infinity");

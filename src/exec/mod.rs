@@ -9,7 +9,7 @@
 //! # let uniforms = std::collections::BTreeMap::new();
 //! let entry = EntryPoint::for_stage(&program.vertex)?;
 //! let packed = shadegrade::render::pack_uniforms(&program, &uniforms).unwrap();
-//! let resources = Resources::from_uniform_buffers(&packed);
+//! let resources = Resources::from_uniform_buffers(&packed.buffers);
 //! let mut invocation = entry.invocation::<f32>(&resources, &RunOptions::default())?;
 //! let position = Value::vec(&[0.0, 1.0, 0.0, 1.0]);
 //! let normal = Value::vec(&[0.0, 0.0, -1.0, 0.0]);
@@ -136,7 +136,6 @@ use run::{Exit, Observer, Silent};
 
 use crate::glsl::CompiledStage;
 use crate::intake::{Stage, Submission};
-use crate::render::UniformBuffers;
 
 /// A span of the adapted GLSL text naga parsed (byte offsets), as naga's IR carries them.
 pub type Span = naga::Span;
@@ -235,7 +234,9 @@ pub enum Interpolation {
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Interface {
     /// The name in the adapted shader (the student's, or the rewrite's: `sg_Color` and
-    /// `sg_FloatColor` are the fragment colour at locations 0 and 1).
+    /// `sg_FloatColor` are the fragment colour at `glsl::adapt::COLOR_LOCATION` (0) and
+    /// `glsl::adapt::FLOAT_COLOR_LOCATION` (2); location 1, the coverage, is added by `render`
+    /// to the module it draws, not to the compiled program `for_stage` takes).
     pub name: Option<String>,
     pub binding: Binding,
     pub kind: ValueKind,
@@ -319,11 +320,13 @@ impl<'a> Resources<'a> {
         self.buffers.push((group, binding, bytes));
         self
     }
-    /// The buffers [`crate::render::pack_uniforms`] made for the GPU (all in group 0), so the
-    /// CPU reads exactly the bytes the GPU gets.
-    pub fn from_uniform_buffers(packed: &'a UniformBuffers) -> Resources<'a> {
+    /// The buffers [`crate::render::pack_uniforms`] made for the GPU (its
+    /// [`UniformBuffers::buffers`](crate::render::UniformBuffers::buffers): binding and bytes,
+    /// all in group 0), so the CPU reads exactly the bytes the GPU gets. It takes the list, not
+    /// the struct, because `exec` comes before `render` in the data flow (ARCHITECTURE.md).
+    pub fn from_uniform_buffers(buffers: &'a [(u32, Vec<u8>)]) -> Resources<'a> {
         let mut resources = Resources::new();
-        for (binding, bytes) in &packed.buffers {
+        for (binding, bytes) in buffers {
             resources = resources.with_uniform_buffer(0, *binding, bytes);
         }
         resources
