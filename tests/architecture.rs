@@ -125,7 +125,11 @@ fn no_decision_reads_a_message() {
         if allowed.contains(&relative.as_str()) {
             continue;
         }
-        for (number, line) in code(file).lines().enumerate() {
+        // A file's unit tests (its `#[cfg(test)] mod tests`, at the end of the file) may assert
+        // what a message says: that is their subject, not a decision.
+        let code = code(file);
+        let decides = code.split("#[cfg(test)]").next().unwrap_or_default();
+        for (number, line) in decides.lines().enumerate() {
             let reads =
                 ["message.contains(", "message.starts_with(", "message.ends_with(", "message =="];
             if reads.iter().any(|pattern| line.contains(pattern)) {
