@@ -832,6 +832,39 @@ fn cases() -> Vec<Case> {
             ],
         ),
         case(
+            "vec2(lessThanEqual(vec2(a, b), vec2(c, d))), vec2(greaterThan(vec2(a, b), vec2(c, d)))",
+            Exact,
+            Exact,
+            vec![
+                ([1.0, 2.0, 2.0, 2.0], vec![1.0, 1.0, 0.0, 0.0]),
+                ([nan, 3.0, 1.0, 2.0], vec![0.0, 0.0, 0.0, 1.0]),
+                ([-0.0, inf, 0.0, inf], vec![1.0, 1.0, 0.0, 0.0]),
+            ],
+        ),
+        case(
+            "vec2(greaterThanEqual(vec2(a, b), vec2(c, d))), vec2(not(equal(vec2(a, b), vec2(c, d))))",
+            Exact,
+            Exact,
+            vec![
+                ([1.0, 2.0, 2.0, 2.0], vec![0.0, 1.0, 1.0, 0.0]),
+                // Every comparison with NaN is false, so `not(equal(..))` of a NaN is true.
+                ([nan, 3.0, nan, 2.0], vec![0.0, 1.0, 1.0, 1.0]),
+                ([-0.0, inf, 0.0, inf], vec![1.0, 1.0, 0.0, 0.0]),
+            ],
+        ),
+        case(
+            "ldexp(a, int(b)), ldexp(c, int(d)), 0.0, 0.0",
+            Exact,
+            Exact,
+            vec![
+                ([1.5, 3.0, 1.0, -126.0], vec![12.0, f(f32::MIN_POSITIVE), 0.0, 0.0]),
+                // Past the largest exponent it overflows; a subnormal result is flushed.
+                ([1.0, 128.0, 1.0, -127.0], vec![INF, 0.0, 0.0, 0.0]),
+                ([nan, 1.0, -3e38, 1.0], vec![NAN, -INF, 0.0, 0.0]),
+                ([0.0, 100.0, inf, -5.0], vec![0.0, INF, 0.0, 0.0]),
+            ],
+        ),
+        case(
             "float(floatBitsToInt(a)), intBitsToFloat(int(b)), float(floatBitsToUint(-a)), uintBitsToFloat(uint(c))",
             Exact,
             Exact,
@@ -1492,6 +1525,50 @@ fn inputs_and_outputs_are_described_by_location_and_built_in() {
         outputs.location(FLOAT_COLOR_LOCATION).unwrap().components(),
         &[10.5, 20.5, -1.0, 3.0]
     );
+}
+
+/// `modf` and `frexp` are in naga's IR but not in its GLSL front end (naga 30 leaves them out,
+/// gfx-rs/naga#2526), so no student shader reaches them: they are checked through a WGSL
+/// module, by hand, and not against lavapipe.
+#[test]
+fn modf_and_frexp_give_both_parts() {
+    let wgsl = "
+struct U { a: f32, b: f32, c: f32, d: f32 }
+@group(0) @binding(0) var<uniform> u: U;
+@fragment
+fn main() -> @location(0) vec4<f32> {
+    let m = modf(u.a);
+    let e = frexp(u.b);
+    return vec4<f32>(m.fract, m.whole, e.fract, f32(e.exp));
+}
+";
+    let module = naga::front::wgsl::parse_str(wgsl).expect("the WGSL parses");
+    let info = naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::all(),
+    )
+    .validate(&module)
+    .expect("the WGSL validates");
+    let entry = EntryPoint::new(&module, &info, naga::ShaderStage::Fragment).unwrap();
+    let rows: [([f32; 2], [f64; 4]); 6] = [
+        ([2.75, 8.0], [0.75, 2.0, 0.5, 4.0]),
+        ([-2.75, -0.375], [-0.75, -2.0, -0.75, -1.0]),
+        ([0.0, 0.0], [0.0, 0.0, 0.0, 0.0]),
+        ([1e20, 3e38], [0.0, f64::from(1e20f32), f64::from(3e38f32) / 2f64.powi(128), 128.0]),
+        // modf is `x - trunc(x)`, so an infinity has a NaN part; frexp is libm's, which gives
+        // an infinity or a NaN back with exponent 0.
+        ([INF as f32, INF as f32], [NAN, INF, INF, 0.0]),
+        ([NAN as f32, -INF as f32], [NAN, NAN, -INF, 0.0]),
+    ];
+    for (inputs, expected) in rows {
+        let bytes: Vec<u8> =
+            [inputs[0], inputs[1], 0.0, 0.0].iter().flat_map(|x| x.to_le_bytes()).collect();
+        let resources = Resources::new().with_uniform_buffer(0, 0, &bytes);
+        let outputs = entry.run::<f32>(&[], &resources, &RunOptions::default()).unwrap();
+        let actual = outputs.location(0).unwrap().components();
+        let same = actual.iter().zip(expected).all(|(&x, y)| x == y || (x.is_nan() && y.is_nan()));
+        assert!(same, "modf({}), frexp({}): {actual:?}, not {expected:?}", inputs[0], inputs[1]);
+    }
 }
 
 /// A small fragment program over the uniforms `a`..`d` with a body of its own (helper

@@ -72,8 +72,11 @@
 //! - `sqrt` (NaN below zero), `inversesqrt` (`1 / sqrt(x)`: +Inf at +0, -Inf at -0, NaN
 //!   below), `exp`, `exp2`, `log` and `log2` (`-Inf` at 0, NaN below), `pow` (`pow(0, y)` and
 //!   `pow(NaN, y)` are 0 for every `y`, a negative base gives NaN, and so does every case where
-//!   `y * log2(x)` is NaN: `pow(+Inf, 0)`, `pow(1, Inf)`, `pow(x, NaN)`), `ldexp`, `frexp`,
-//!   `modf`;
+//!   `y * log2(x)` is NaN: `pow(+Inf, 0)`, `pow(1, Inf)`, `pow(x, NaN)`), `ldexp` (a subnormal
+//!   result is flushed, past the largest exponent it is Inf), and `frexp` and `modf`, which
+//!   naga's GLSL front end does not parse (so `tests/exec.rs` checks them through WGSL, not
+//!   against lavapipe): `modf` is `x - trunc(x)` and `trunc(x)` (a NaN part for ±Inf),
+//!   `frexp` is libm's (±Inf and NaN come back with exponent 0);
 //! - `sin`, `cos`, `tan`, `asin`, `acos` (NaN outside [-1, 1]), `atan(x)` (`atan(NaN)` is 0),
 //!   `atan(y, x)` (built as NIR builds it around libm's `atan`: `atan(±0, ±0)` is ±3π/4 by the
 //!   sign of `y`, `atan(NaN, x)` is 0 for `x > 0` and π/2 otherwise, `atan(y, NaN)` is 0),
