@@ -384,8 +384,9 @@ impl<'a> Rewriter<'a> {
 
     fn next_attribute_location(&mut self) -> u32 {
         let used = &self.attribute_locations_used;
-        let free =
-            (self.attribute_locations_from..).find(|location| !used.contains(location)).unwrap_or(0);
+        let free = (self.attribute_locations_from..)
+            .find(|location| !used.contains(location))
+            .unwrap_or(0);
         self.attribute_locations_used.insert(free);
         self.attribute_locations_from = free + 1;
         free
