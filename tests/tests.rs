@@ -46,6 +46,9 @@ mod reference;
 /// Grading one submission: checks, calibration against the mistake catalogue, statuses.
 mod grade;
 
+/// A pass/fail pair beside each calibrated threshold of the checks and of diagnosis.
+mod thresholds;
+
 /// The report writers: results.json, grades.csv, Gradescope, feedback, report.html (and Chromium).
 mod report;
 

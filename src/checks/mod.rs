@@ -16,7 +16,7 @@
 //! - every catalogue mistake fails the check it targets by a wide margin (the smallest, the
 //!   linear-for-quadratic attenuation formula, differs by a mean of 10+ steps in `quadratic`).
 //!
-//! Tests: `tests/grade.rs`.
+//! Tests: `tests/grade.rs`; `tests/thresholds.rs` holds a pass/fail pair beside each threshold.
 
 mod ambient;
 mod attenuation;

@@ -170,6 +170,12 @@ impl Grader {
         &self.reference_frames
     }
 
+    /// The reference's image of each scene in its per-fragment form (a student is compared with
+    /// the closer of the two forms).
+    pub fn reference_per_fragment_frames(&self) -> &[Frame] {
+        &self.reference_per_fragment
+    }
+
     fn render_reference(&self, pipeline: &Pipeline) -> Result<Vec<Frame>, RenderError> {
         let inputs: Vec<RenderInput> =
             self.scenes.iter().map(|prepared| self.input(prepared, &prepared.uniforms)).collect();

@@ -1,0 +1,27 @@
+#version 140
+// The ambient term weighted by 0.965 "so that white is not clipped": a slightly too dark
+// colour. fails: ambient_1 is 5 steps darker, one more than a match allows.
+in vec4 aPosition;
+in vec4 aNormal;
+out vec4 vColor;
+uniform mat4 uscale;
+uniform mat4 utranslate;
+uniform vec4 light_position;
+uniform vec4 light_ambient;
+uniform vec4 light_diffuse;
+uniform vec4 light_att;
+uniform vec4 material_ambient;
+uniform vec4 material_diffuse;
+void main(void) {
+    vec4 vPosition = uscale * utranslate * aPosition;
+    vec4 ambient = 0.965 * light_ambient * material_ambient;
+    mat4 mNormal = transpose(inverse(uscale * utranslate));
+    vec4 vNormal = mNormal * aNormal;
+    vec3 N = normalize(vNormal.xyz);
+    vec3 L = normalize(light_position.xyz - vPosition.xyz);
+    float d = length(light_position.xyz - vPosition.xyz);
+    float denom = light_att.x + light_att.y * d + light_att.z * d * d;
+    vec4 diffuse = max(dot(L, N), 0.0) * light_diffuse * material_diffuse / denom;
+    vColor = ambient + diffuse;
+    gl_Position = vPosition;
+}

@@ -1,0 +1,6 @@
+#version 140
+in vec4 color;
+void main()
+{
+    gl_FragColor = color;
+}

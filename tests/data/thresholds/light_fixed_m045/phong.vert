@@ -1,0 +1,28 @@
+#version 140
+// The light hard-coded at (-0.45, 2, -2) for the light vector instead of light_position
+// (the distance still uses it): the lit side faces another light; naturalness' lit-side
+// test fails (tests/thresholds.rs).
+in vec4 aPosition;
+in vec4 aNormal;
+out vec4 vColor;
+uniform mat4 uscale;
+uniform mat4 utranslate;
+uniform vec4 light_position;
+uniform vec4 light_ambient;
+uniform vec4 light_diffuse;
+uniform vec4 light_att;
+uniform vec4 material_ambient;
+uniform vec4 material_diffuse;
+void main(void) {
+    vec4 vPosition = uscale * utranslate * aPosition;
+    vec4 ambient = light_ambient * material_ambient;
+    mat4 mNormal = transpose(inverse(uscale * utranslate));
+    vec4 vNormal = mNormal * aNormal;
+    vec3 N = normalize(vNormal.xyz);
+    vec3 L = normalize(vec3(-0.45, 2.0, -2.0) - vPosition.xyz);
+    float d = length(light_position.xyz - vPosition.xyz);
+    float denom = light_att.x + light_att.y * d + light_att.z * d * d;
+    vec4 diffuse = max(dot(L, N), 0.0) * light_diffuse * material_diffuse / denom;
+    vColor = ambient + diffuse;
+    gl_Position = vPosition;
+}
