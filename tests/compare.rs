@@ -101,3 +101,65 @@ fn flip_over_the_bounds_is_flip_over_the_whole_image() {
     let black = compare::heat_map(&[0.0], 1, 1);
     assert!(same.chunks_exact(4).all(|pixel| pixel == black.as_slice()));
 }
+
+/// A mask drawn as text, `#` for true, one line a row (blank lines and indentation ignored).
+fn drawn(rows: &str) -> Vec<bool> {
+    rows.lines()
+        .map(str::trim)
+        .filter(|row| !row.is_empty())
+        .flat_map(|row| row.chars().map(|c| c == '#'))
+        .collect()
+}
+
+/// The edge mask of a 2 x 2 square, drawn by hand from the rule in `compare::edge_mask_within`:
+/// a coverage change between a pixel and its right or lower neighbour marks the square of side
+/// 2 + 2r whose upper-left corner is r pixels up and left of that pixel (so a change marks one
+/// row or column more below and right of it than above and left). Not derived from
+/// `edge_mask`: an oracle for both, which would also agree if both marked nothing.
+#[test]
+fn the_edge_mask_of_a_square_is_the_one_drawn_by_hand() {
+    let (width, height) = (8, 7);
+    let coverage = drawn(
+        "
+        ........
+        ........
+        ..##....
+        ..##....
+        ........
+        ........
+        ........",
+    );
+    let radius_0 = drawn(
+        "
+        ........
+        ..###...
+        .####...
+        .####...
+        .####...
+        ........
+        ........",
+    );
+    let radius_1 = drawn(
+        "
+        .#####..
+        ######..
+        ######..
+        ######..
+        ######..
+        ######..
+        ........",
+    );
+    let whole = Bounds { x0: 0, y0: 0, x1: width, y1: height };
+    assert_eq!(compare::edge_mask_within(&[&coverage], width, height, 0, whole), radius_0);
+    assert_eq!(compare::edge_mask_within(&[&coverage], width, height, 1, whole), radius_1);
+    assert_eq!(compare::edge_mask(&[&coverage], width, height, 1), radius_1);
+    // A region: the rows and columns of the whole mask inside it, row by row.
+    let region = Bounds { x0: 4, y0: 0, x1: 7, y1: 2 };
+    let cut = drawn("##. \n ##.");
+    assert_eq!(compare::edge_mask_within(&[&coverage], width, height, 1, region), cut);
+    // Two masks: the union of their edges; no change at all marks nothing.
+    let empty = vec![false; (width * height) as usize];
+    let full = vec![true; (width * height) as usize];
+    assert_eq!(compare::edge_mask_within(&[&empty, &coverage], width, height, 0, whole), radius_0);
+    assert_eq!(compare::edge_mask_within(&[&empty, &full], width, height, 1, whole), empty);
+}

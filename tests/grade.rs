@@ -5,7 +5,7 @@
 use std::path::Path;
 use std::sync::{Mutex, OnceLock};
 
-use shadegrade::grade::{GradeOptions, Grader, Status, SubmissionResult};
+use shadegrade::grade::{GradeOptions, Grader, MistakeId, Status, SubmissionResult};
 use shadegrade::phong::mistakes::CATALOGUE;
 use shadegrade::scene::rubric::Rubric;
 
@@ -151,4 +151,103 @@ fn garbage_and_empty_input_are_statuses() {
     let empty = Path::new(env!("CARGO_TARGET_TMPDIR")).join("grade").join("empty");
     std::fs::create_dir_all(&empty).unwrap();
     assert_eq!(grade("empty", &empty).status, Status::NoShaders);
+}
+
+/// The f64 model of `phong` drawn by its own rasterizer under a rubric scene, as 8-bit RGBA with
+/// its coverage: an oracle that shares no code with the GLSL reference or with wgpu.
+fn cpu_model(
+    prepared: &shadegrade::grade::PreparedScene,
+    interpolation: shadegrade::phong::Interpolation,
+) -> (Vec<u8>, Vec<bool>) {
+    use shadegrade::phong::{Lighting, Transform};
+    let uniforms = prepared.scene.uniforms_for(&prepared.mesh);
+    let image = shadegrade::phong::render_reference(
+        &prepared.mesh.positions,
+        &prepared.mesh.normals,
+        &prepared.mesh.triangles,
+        &Lighting::from_uniforms(&uniforms),
+        &Transform::from_uniforms(&uniforms),
+        prepared.scene.resolution,
+        prepared.scene.background,
+        interpolation,
+    )
+    .expect("a rubric scene is defined");
+    (image.to_rgba8(), image.coverage)
+}
+
+/// Correct programs written differently from the lecture's (`tests/data/correct/`: GLSL 1.10
+/// with helper functions and no inverse(), GLSL 3.30 core per fragment, GLSL ES 3.00) get full
+/// marks, and their images are checked against oracles the grader does not choose between:
+///
+/// - the per-vertex reference alone (the lecture's shaders): the per-vertex programs compute
+///   the same function in other words, measured mean 0.0001 steps and no pixel over 24; the
+///   per-fragment one still matches it on its own, measured mean 2.45 and 1.66% of the pixels
+///   over 24 steps, both in nonuniform_scale (margins 1.55 steps and 0.34 points of percent);
+/// - `phong`'s f64 model drawn by its own rasterizer in the program's interpolation, away from
+///   silhouettes: at most one step, measured one step (f32 rounding), on every rubric scene.
+///
+/// (The per-fragment program normalizes its normal in both stages, as the f64 model does; one
+/// that interpolates the unnormalized normal, as the grader's own per-fragment form does,
+/// differs from the model by up to 31 steps under the non-uniform scale, and is graded against
+/// that form.)
+#[test]
+fn correct_programs_written_differently_match_the_lecture_and_the_f64_model() {
+    use shadegrade::phong::Interpolation;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/correct");
+    for (name, interpolation, max_mean, max_bad) in [
+        ("helpers_110", Interpolation::PerVertex, 0.01, 0.0),
+        ("per_fragment_330", Interpolation::PerFragment, 2.5, 0.017),
+        ("es300", Interpolation::PerVertex, 0.01, 0.0),
+    ] {
+        let (result, graded) = grade_with_frames(name, &root.join(name));
+        assert_eq!((result.status, result.score), (Status::Graded, 20.0), "{}", summary(&result));
+        assert!(result.mistakes.is_empty(), "{}", summary(&result));
+        let grader = grader().lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        for (index, prepared) in grader.scenes().iter().enumerate() {
+            let scene = &prepared.scene.name;
+            let student = &graded.frames[index];
+            let lecture = shadegrade::checks::agreement(student, &grader.reference_frames()[index]);
+            assert!(
+                lecture.n_pixels > 10_000
+                    && lecture.mean_step <= max_mean
+                    && lecture.bad_fraction <= max_bad,
+                "{name} in {scene}, against the per-vertex reference: {lecture:?}"
+            );
+            let (model, coverage) = cpu_model(prepared, interpolation);
+            let [width, height] = prepared.scene.resolution;
+            let edges =
+                shadegrade::compare::edge_mask(&[&student.coverage, &coverage], width, height, 1);
+            let difference =
+                shadegrade::compare::difference(&model, &student.rgba8, width, height, &edges);
+            assert!(
+                difference.max_channel_interior <= 1,
+                "{name} in {scene}, against the f64 model: {difference:?}"
+            );
+        }
+    }
+}
+
+/// Catalogue mistakes written into a program that is not the lecture's (the GLSL ES 3.00 one
+/// of `tests/data/correct/`), so that the images diagnosis compares are not the very ones its
+/// variants render (distance 0): each is still named. (The example class does the same for
+/// the mistakes its students made, in `tests/class.rs`.)
+#[test]
+fn catalogue_mistakes_in_another_program_are_named() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/correct/es300");
+    let vertex = std::fs::read_to_string(root.join("phong.vert")).unwrap();
+    let fragment = std::fs::read_to_string(root.join("phong.frag")).unwrap();
+    let colour = "vColor = light_ambient.rgb * material_ambient.rgb\n        + kd * light_diffuse.rgb * material_diffuse.rgb;";
+    let cases = [
+        (MistakeId::NoDiffuseClamp, "max(dot(normal, l), 0.0)", "dot(normal, l)"),
+        (MistakeId::AttenuationWrongFormula, "light_att.z * d2", "light_att.z * d"),
+        (MistakeId::MissingDiffuse, colour, "vColor = light_ambient.rgb * material_ambient.rgb;"),
+        (MistakeId::ConstantColor, colour, "vColor = material_diffuse.rgb;"),
+    ];
+    for (mistake, from, to) in cases {
+        assert!(vertex.contains(from), "{mistake}: the program has no `{from}`");
+        let result =
+            grade_shaders(&format!("es300_{mistake}"), &vertex.replace(from, to), &fragment);
+        let named: Vec<MistakeId> = result.mistakes.iter().map(|named| named.id).collect();
+        assert_eq!(named, [mistake], "{}", summary(&result));
+    }
 }

@@ -10,7 +10,9 @@
 //! tie in depth (at most 0.2% of the pixels), FLIP mean under 0.005
 //! (measured at most 0.0020, on diffuse_ambient_3: one-step differences spread over many
 //! pixels where a value falls near an 8-bit rounding tie), and coverage differing on under 0.5%
-//! of the model's pixels (measured 0). Set on lavapipe, Mesa 22.3.6.
+//! of the model's pixels (measured 0). Set on lavapipe, Mesa 22.3.6. Each case also asserts how
+//! many pixels the model covers (exactly, for the rubric's scenes), so that two renderers that
+//! both draw nothing cannot agree.
 
 use std::collections::BTreeMap;
 
@@ -51,6 +53,9 @@ struct Agreement {
     coverage_mismatch: f64,
     /// Covered pixels away from silhouettes that differ by more than one step, as a fraction.
     over_one_step: f64,
+    /// Pixels the model covers: on the GPU, and in the CPU reference.
+    covered: usize,
+    covered_cpu: usize,
 }
 
 /// The fraction of covered pixels, away from `edges`, where the two images differ by more than
@@ -106,16 +111,27 @@ fn agreement(
         compare::edge_mask(&[&frame.coverage, &cpu.coverage], resolution[0], resolution[1], 1);
     let difference =
         compare::difference(&cpu_rgba8, &frame.rgba8, resolution[0], resolution[1], &edges);
-    let covered = frame.coverage.iter().filter(|&&c| c).count().max(1);
+    let covered = frame.n_covered();
     let mismatched = frame.coverage.iter().zip(&cpu.coverage).filter(|(a, b)| a != b).count();
     Agreement {
         difference,
-        coverage_mismatch: mismatched as f64 / covered as f64,
+        coverage_mismatch: mismatched as f64 / covered.max(1) as f64,
         over_one_step: over_one_step(&frame, &cpu_rgba8, &edges),
+        covered,
+        covered_cpu: cpu.coverage.iter().filter(|&&c| c).count(),
     }
 }
 
-fn assert_agrees(name: &str, agreement: &Agreement) {
+/// Asserts the agreement, and that the CPU reference covers `covered` pixels (at least that
+/// many for random scenes, exactly for the rubric's): two renderers drawing nothing would
+/// agree on everything else.
+fn assert_agrees(name: &str, agreement: &Agreement, covered: std::ops::RangeInclusive<usize>) {
+    assert!(
+        covered.contains(&agreement.covered_cpu) && agreement.covered > 0,
+        "{name}: the CPU reference covers {} pixels (expected {covered:?}), the GPU {}",
+        agreement.covered_cpu,
+        agreement.covered
+    );
     let difference = &agreement.difference;
     assert!(
         agreement.over_one_step <= MAX_DEPTH_TIE_FRACTION
@@ -143,7 +159,14 @@ fn gpu_and_cpu_references_agree_on_every_rubric_scene() {
             result.difference.max_channel,
             result.coverage_mismatch
         ));
-        assert_agrees(&scene.name, &result);
+        // Measured (both renderers): the fitted scenes 53232 pixels, off_center 19767 and
+        // nonuniform_scale 19743.
+        let covered = match scene.name.as_str() {
+            "off_center" => 19767,
+            "nonuniform_scale" => 19743,
+            _ => 53232,
+        };
+        assert_agrees(&scene.name, &result, covered..=covered);
     }
     eprintln!("{table}");
 }
@@ -241,7 +264,8 @@ proptest! {
         uniforms.insert("material_ambient".to_owned(), vec![material[0], material[1], material[2], 1.0]);
         uniforms.insert("material_diffuse".to_owned(), vec![material[2], material[0], material[1], 1.0]);
         let result = agreement(&mesh, &uniforms, [128, 128]);
-        assert_agrees("random scene", &result);
+        // The smallest of the 24 covers 296 pixels of 128 x 128.
+        assert_agrees("random scene", &result, 200..=128 * 128);
     }
 }
 
@@ -273,5 +297,5 @@ fn a_depth_tie_found_by_the_property_test_stays_within_the_bound() {
         result.over_one_step > 0.0,
         "the tie is still there, so this case still tests the bound"
     );
-    assert_agrees("depth tie", &result);
+    assert_agrees("depth tie", &result, 2321..=2321);
 }
