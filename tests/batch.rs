@@ -131,7 +131,14 @@ fn a_class_is_graded_in_input_order_and_the_same_with_one_or_two_workers() {
     assert_eq!(two["tool"], "shadegrade");
     assert_eq!(two["rubric"], "hw22");
     assert_eq!(two["max_score"], 20.0);
-    assert!(two["renderer"].as_str().unwrap().contains("llvmpipe"), "{}", two["renderer"]);
+    // The workers' adapter is the one this process gets, whatever the machine has (llvmpipe
+    // here, a GPU elsewhere), named with its wgpu backend.
+    let renderer = crate::grade::grader()
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner())
+        .renderer_description();
+    assert_eq!(two["renderer"], renderer.as_str());
+    assert!(renderer.contains(" via Vulkan") || renderer.contains(" via GL"), "{renderer}");
     let alice = submission(&two, "alice.c");
     assert_eq!(alice["status"], "graded");
     assert_eq!(alice["score"], 20.0, "{alice:#}");
@@ -146,9 +153,10 @@ fn a_class_is_graded_in_input_order_and_the_same_with_one_or_two_workers() {
 
 #[test]
 fn a_shader_that_loops_for_ever_times_out_and_the_next_submission_is_graded() {
-    // `i += 0` never reaches 4. llvmpipe cuts every loop off after 65535 iterations, so on this
-    // renderer the loop does end, after about 6 s per 500x500 draw on two cores (a real GPU
-    // hangs); either way no submission takes longer than the limit.
+    // `i += 0` never reaches 4, nor `j += 0`. llvmpipe cuts every loop off after 65535
+    // iterations, so on this renderer the two nested loops end after 65535^2 iterations a
+    // fragment, far longer than any limit a class would set (a real GPU hangs); the test does
+    // not depend on how fast the machine is.
     let class = scratch("endless_loop").join("class");
     fs::create_dir_all(&class).unwrap();
     let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/batch/endless_loop.c");
@@ -514,18 +522,40 @@ fn a_worker_on_wgpu_s_gl_backend_grades_as_a_vulkan_worker_and_is_named() {
     }
 }
 
-/// Modification times of every `resume.json` under `out`, by submission id.
-fn stored_times(out: &Path) -> Vec<(String, std::time::SystemTime)> {
-    let mut times: Vec<_> = fs::read_dir(out)
+/// The content of every `resume.json` under `out`, by submission id.
+fn stored(out: &Path) -> Vec<(String, String)> {
+    let mut stored: Vec<_> = fs::read_dir(out)
         .unwrap()
         .flatten()
         .filter_map(|entry| {
-            let modified = fs::metadata(entry.path().join("resume.json")).ok()?.modified().ok()?;
-            Some((entry.file_name().to_string_lossy().into_owned(), modified))
+            let content = fs::read_to_string(entry.path().join("resume.json")).ok()?;
+            Some((entry.file_name().to_string_lossy().into_owned(), content))
         })
         .collect();
-    times.sort();
-    times
+    stored.sort();
+    stored
+}
+
+/// `grade --json ARGS`: the document, and the ids the progress lines on stderr (one a
+/// submission, stderr not being a terminal) say were kept from `resume.json` and not graded.
+fn grade_json_kept(args: &[&str]) -> (Value, Vec<String>) {
+    let mut all = vec!["grade", "--json"];
+    all.extend_from_slice(args);
+    let output = shadegrade(&all);
+    let stderr = text(&output.stderr);
+    let json = serde_json::from_str(&text(&output.stdout))
+        .unwrap_or_else(|error| panic!("not one JSON document ({error}):\nstderr:\n{stderr}"));
+    let progress: Vec<&str> = stderr.lines().filter(|line| line.starts_with('[')).collect();
+    assert_eq!(progress.len(), 3, "one progress line a submission:\n{stderr}");
+    let kept = progress
+        .iter()
+        .filter_map(|line| {
+            let words: Vec<&str> = line.split_whitespace().collect();
+            let at = words.iter().position(|word| *word == "kept")?;
+            Some(words[at + 1].to_owned())
+        })
+        .collect();
+    (json, kept)
 }
 
 #[test]
@@ -538,7 +568,8 @@ fn resume_keeps_what_was_graded_and_grades_what_changed() {
     garbage(&class.join("bora.c"));
     let (out_arg, class_arg) = (path_arg(&out), path_arg(&class));
 
-    let (_, first) = grade_json(&[class_arg, "--out", out_arg, "--jobs", "2"]);
+    let (first, kept) = grade_json_kept(&[class_arg, "--out", out_arg, "--jobs", "2"]);
+    assert!(kept.is_empty(), "{kept:?}");
     assert_eq!(ids(&first), ["alice.c", "bora.c", "dana_empty"]);
     let on_disk: Value =
         serde_json::from_str(&fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
@@ -549,31 +580,32 @@ fn resume_keeps_what_was_graded_and_grades_what_changed() {
         }
     }
     assert!(out.join("grades.csv").is_file() && out.join("report.html").is_file());
-    let times = stored_times(&out);
-    assert_eq!(times.len(), 3);
+    let before = stored(&out);
+    assert_eq!(before.len(), 3);
 
     // Nothing changed: nothing is graded again (not even a worker starts), so every result,
-    // `seconds` included, is the stored one and no resume.json is written again.
-    std::thread::sleep(Duration::from_millis(20));
-    let (_, second) = grade_json(&[class_arg, "--out", out_arg, "--resume"]);
+    // `seconds` included, is the stored one and every resume.json is as it was.
+    let (second, kept) = grade_json_kept(&[class_arg, "--out", out_arg, "--resume"]);
+    assert_eq!(kept, ["alice.c", "bora.c", "dana_empty"]);
     assert_eq!(second, first);
-    assert_eq!(stored_times(&out), times);
+    assert_eq!(stored(&out), before);
 
-    // One submission changed: only it is graded again.
+    // One submission changed: only it is graded again, and only its resume.json changes.
     copy_example(&class, "lee_missing_semicolon.c", "bora.c");
-    let (_, third) = grade_json(&[class_arg, "--out", out_arg, "--resume"]);
+    let (third, kept) = grade_json_kept(&[class_arg, "--out", out_arg, "--resume"]);
+    assert_eq!(kept, ["alice.c", "dana_empty"]);
     assert_eq!(submission(&third, "bora.c")["status"], "compile_error");
     assert_eq!(submission(&third, "alice.c"), submission(&first, "alice.c"));
     assert_eq!(submission(&third, "dana_empty"), submission(&first, "dana_empty"));
-    let after = stored_times(&out);
-    assert_eq!(after[0], times[0]);
-    assert_ne!(after[1], times[1], "bora.c was graded again");
-    assert_eq!(after[2], times[2]);
+    let after = stored(&out);
+    assert_eq!(after[0], before[0]);
+    assert_ne!(after[1], before[1], "bora.c was graded again");
+    assert_eq!(after[2], before[2]);
 
     // Without --resume everything is graded again.
-    let (_, fourth) = grade_json(&[class_arg, "--out", out_arg]);
+    let (fourth, kept) = grade_json_kept(&[class_arg, "--out", out_arg]);
+    assert!(kept.is_empty(), "{kept:?}");
     assert_eq!(without_seconds(fourth), without_seconds(third));
-    assert!(stored_times(&out).iter().zip(&after).all(|(now, before)| now.1 != before.1));
 }
 
 #[test]

@@ -1,6 +1,8 @@
 //! `bench::run` on the small setting over three example submissions with every preset and the
 //! peer: the report is complete and consistent, its text and SVG name what they show. No
-//! timing is asserted (times are measurements, never expectations).
+//! timing is asserted, not even that one is positive or smaller than another (times are
+//! measurements, never expectations): a time is only required to be a duration (finite, not
+//! negative), and the figures derived from times to be derived as documented.
 //!
 //! The peer (`tests/gl/glrender.c`) is built with gcc against Debian's `libegl-dev libgl-dev`
 //! (`.ci/run` installs them); without them this test fails and says so.
@@ -9,10 +11,22 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use shadegrade::bench::{self, BenchOptions};
-use shadegrade::grade::Quality;
+use shadegrade::grade::{Quality, Status};
 
 const SUBSET: [&str; 3] =
     ["kim_reference.c", "oh_attenuation_missing.c", "lee_missing_semicolon.c"];
+
+/// A measured time: a number of seconds, whatever its size.
+fn assert_durations(what: &str, seconds: &[f64]) {
+    for &value in seconds {
+        assert!(value.is_finite() && value >= 0.0, "{what}: {value} is not a duration");
+    }
+}
+
+/// `a == b` up to the rounding of a sum or a quotient.
+fn assert_same(what: &str, a: f64, b: f64) {
+    assert!((a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0), "{what}: {a} vs {b}");
+}
 
 fn class() -> PathBuf {
     let folder =
@@ -50,11 +64,37 @@ fn the_small_bench_reports_every_preset_growth_and_the_peer() {
     assert_eq!(presets, [Quality::Fast, Quality::Standard, Quality::Exact]);
     for preset in &report.presets {
         let name = bench::preset_name(preset.preset);
-        let timed: Vec<&str> = preset.submissions.iter().map(|t| t.id.as_str()).collect();
-        assert_eq!(timed, ids, "{name}");
-        assert!(preset.startup_seconds > 0.0 && preset.class_seconds > 0.0, "{name}");
-        assert!(preset.submissions.iter().all(|timing| timing.seconds > 0.0), "{name}");
-        assert!(bench::stage_total(&preset.stages) > 0.0, "{name}");
+        // One timing per submission, with the verdict it timed.
+        let timed: Vec<(&str, Status, f64)> =
+            preset.submissions.iter().map(|t| (t.id.as_str(), t.status, t.score)).collect();
+        assert_eq!(
+            timed,
+            [
+                ("kim_reference.c", Status::Graded, 20.0),
+                ("lee_missing_semicolon.c", Status::CompileError, 0.0),
+                ("oh_attenuation_missing.c", Status::Graded, 16.0),
+            ],
+            "{name}"
+        );
+        let seconds: Vec<f64> = preset.submissions.iter().map(|timing| timing.seconds).collect();
+        assert_durations(name, &seconds);
+        assert_durations(
+            name,
+            &[
+                preset.startup_seconds,
+                preset.first_pass_seconds,
+                preset.class_seconds,
+                preset.median_seconds,
+                preset.median_verdict_seconds,
+                preset.outside_stages_seconds,
+            ],
+        );
+        // The preset's stages are its submissions' (each timing's median pass) added up, and
+        // its mean is theirs.
+        let stages: f64 =
+            preset.submissions.iter().map(|timing| bench::stage_total(&timing.stages)).sum();
+        assert_same(name, bench::stage_total(&preset.stages), stages);
+        assert_same(name, preset.mean_seconds, seconds.iter().sum::<f64>() / 3.0);
         for fraction in [preset.verdicts_differ, preset.scores_differ, preset.mistakes_differ] {
             assert!((0.0..=1.0).contains(&fraction), "{name}: {fraction}");
         }
@@ -110,14 +150,30 @@ fn the_small_bench_reports_every_preset_growth_and_the_peer() {
     );
     assert_eq!(peer.submission, "kim_reference.c");
     assert_eq!(peer.images, 12);
-    assert!(peer.peer_seconds > 0.0 && peer.shadegrade_seconds > 0.0);
-    assert!(peer.ratio.is_finite() && peer.ratio > 0.0);
-    assert!(peer.shadegrade_verdict_seconds > 0.0);
-    assert!(peer.shadegrade_verdict_seconds <= peer.shadegrade_seconds, "images cost something");
-    assert!(peer.class_median_verdict_seconds > 0.0);
-    assert!(peer.class_median_verdict_seconds <= peer.class_median_seconds);
-    let ratio = peer.class_median_verdict_seconds / peer.peer_seconds;
-    assert!((peer.ratio_class_median_verdict - ratio).abs() < 1e-12);
+    assert_durations(
+        "peer",
+        &[
+            peer.peer_seconds,
+            peer.shadegrade_seconds,
+            peer.shadegrade_verdict_seconds,
+            peer.class_median_seconds,
+            peer.class_median_verdict_seconds,
+            peer.shadegrade_startup_seconds,
+        ],
+    );
+    // The ratios are the times they say, over the peer's; the class median is the standard
+    // preset's.
+    assert_same("per image", peer.peer_per_image_seconds, peer.peer_seconds / 12.0);
+    assert_same("ratio", peer.ratio, peer.shadegrade_seconds / peer.peer_seconds);
+    let verdict = peer.shadegrade_verdict_seconds / peer.peer_seconds;
+    assert_same("ratio_verdict", peer.ratio_verdict, verdict);
+    let median = peer.class_median_seconds / peer.peer_seconds;
+    assert_same("ratio_class_median", peer.ratio_class_median, median);
+    let median_verdict = peer.class_median_verdict_seconds / peer.peer_seconds;
+    assert_same("ratio_class_median_verdict", peer.ratio_class_median_verdict, median_verdict);
+    assert_same("class median", peer.class_median_seconds, report.presets[1].median_seconds);
+    // Both drew the same images: the goal of the fidelity tests (tests/fidelity.rs), under
+    // 0.5/255 on average in every scene.
     assert!(peer.max_mean_channel_difference < 0.5, "{}", peer.max_mean_channel_difference);
 
     // The text and the picture name what they show.

@@ -1,6 +1,8 @@
-/* A student's HW#22 whose fragment shader loops for ever: `i += 0` never reaches 4.
-   tests/batch.rs expects it to time out (on a real GPU the draw hangs; llvmpipe cuts each loop
-   off after 65535 iterations, which makes every 500x500 draw take seconds). */
+/* A student's HW#22 whose fragment shader loops for ever: `i += 0` never reaches 4, nor
+   `j += 0`. tests/batch.rs expects it to time out on any machine: a real GPU hangs in the
+   draw, and llvmpipe, which cuts each loop off after 65535 iterations, still runs 65535^2
+   iterations a fragment (one loop alone took about 6 s a 500x500 draw on two cores, so the
+   test passed only because that was longer than its time limit). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <GL/glew.h>
@@ -41,8 +43,10 @@ static char* fsSource = "#version 140 \n"
 "in vec4 vColor; \n"
 "void main(void) { \n"
 "    vec4 color = vColor; \n"
-"    for (int i = 0; i < 4; i += 0) { \n"
-"        color = 0.5 * color + 0.5 * vColor; \n"
+"    for (int j = 0; j < 4; j += 0) { \n"
+"        for (int i = 0; i < 4; i += 0) { \n"
+"            color = 0.5 * color + 0.5 * vColor; \n"
+"        } \n"
 "    } \n"
 "    gl_FragColor = color; \n"
 "}";
