@@ -62,7 +62,9 @@ fn extract_reports_a_compile_error_at_the_c_line_and_exits_1() {
 
 #[test]
 fn adapted_shows_the_glsl_naga_compiles() {
-    let (_, stdout, _) = shadegrade(&["extract", "submissions/choi_glsl120.c", "--adapted"]);
+    let (code, stdout, stderr) =
+        shadegrade(&["extract", "submissions/choi_glsl120.c", "--adapted"]);
+    assert_eq!(code, 0, "choi's shaders compile: {stderr}");
     assert!(stdout.contains("#version 450"), "{stdout}");
     assert!(stdout.contains("layout(location = 0) in vec4 aPosition;"), "{stdout}");
 }

@@ -364,11 +364,27 @@ fn explains(
     rule: &(&str, &str, &str, &str, &str),
     difference: &(String, String, String, String),
 ) -> bool {
+    // An empty field matches anything; said here rather than left to `contains("")`.
+    let part_of = |field: &str, text: &str| field.is_empty() || text.contains(field);
     let (folder, shader, ours, theirs, _) = rule;
-    difference.0.contains(folder)
+    part_of(folder, &difference.0)
         && (shader.is_empty() || difference.1 == *shader)
-        && difference.2.contains(ours)
-        && difference.3.contains(theirs)
+        && part_of(ours, &difference.2)
+        && part_of(theirs, &difference.3)
+}
+
+#[test]
+fn every_known_difference_names_what_it_explains() {
+    for rule in KNOWN_DIFFERENCES {
+        let (folder, shader, ours, theirs, why) = rule;
+        assert!(
+            !(ours.is_empty() && theirs.is_empty()),
+            "{rule:?}: a rule must name a diagnostic of either side, or it explains anything"
+        );
+        assert!(!why.is_empty(), "{rule:?}: say why the difference is intended");
+        let nothing = (String::new(), String::new(), String::new(), String::new());
+        assert!(!explains(rule, &nothing), "{folder} {shader}: matches an empty difference");
+    }
 }
 
 #[test]

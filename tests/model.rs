@@ -375,17 +375,20 @@ fn builtin_teapot_matches_the_course_teapot() {
     let course = course_teapot(&corpus);
     let ours = model::builtin_teapot();
 
-    // The same frame: the same bounds, to within a few tenths of a percent.
+    // The same frame: the same bounds, measured within 0.025% (0.1% allowed).
     let extent = |mesh: &Mesh| {
         let (min, max) = mesh.bounds();
         vec(max) - vec(min)
     };
     let ratios = extent(&ours) / extent(&course);
     println!("extent ratios (built-in / course): {ratios}");
-    assert!((ratios - glam::Vec3::ONE).abs().max_element() < 0.01, "{ratios}");
+    assert!((ratios - glam::Vec3::ONE).abs().max_element() < 0.001, "{ratios}");
     let (course_min, _) = course.bounds();
     let (ours_min, _) = ours.bounds();
-    assert!(vec(course_min).distance(vec(ours_min)) < 0.1);
+    let corners = vec(course_min).distance(vec(ours_min));
+    println!("lowest corners {corners:.6} apart");
+    // Measured under 0.0001 (printed 0.0000 at four places), on a teapot about 3 across.
+    assert!(corners < 0.001, "{corners}");
 
     // Y up, the spout towards +X, in both.
     for mesh in [&course, &ours] {
@@ -415,7 +418,8 @@ fn builtin_teapot_matches_the_course_teapot() {
     println!(
         "normals pointing away from the centroid: built-in {ours_out:.3}, course {course_out:.3}"
     );
-    assert!((ours_out - course_out).abs() < 0.03);
+    // Measured 0.775 and 0.783.
+    assert!((ours_out - course_out).abs() < 0.015, "{ours_out} {course_out}");
     let mut angles: Vec<f32> = ours
         .positions
         .iter()

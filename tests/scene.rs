@@ -55,7 +55,10 @@ fn explicit_matrices_turn_fit_off_and_models_resolve_beside_the_file() {
     assert_eq!(scene.fit, None);
     assert_eq!(scene.resolution, [256, 128]);
     assert!(matches!(&scene.model, ModelSource::File(path) if path.ends_with("course_good.obj")));
-    assert!(scene.load_model().is_ok());
+    // The file's header says 4 vertices and 4 triangles: the tetrahedron of tests/data/model.
+    let mesh = scene.load_model().unwrap_or_else(|error| panic!("the model beside it: {error}"));
+    assert_eq!((mesh.positions.len(), mesh.triangles.len()), (4, 4));
+    assert_eq!(mesh.positions[1], [1.0, 0.0, 0.0]);
 }
 
 #[test]

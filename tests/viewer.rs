@@ -369,8 +369,14 @@ fn a_folder_with_shader_files_is_one_submission_and_a_file_is_one() {
 #[test]
 fn the_example_class_lists_all_its_students() {
     let listed = entries::entries_of(&submissions()).unwrap();
-    assert!(listed.len() >= 10, "{listed:?}");
-    assert!(listed.iter().any(|entry| entry.id == "kim_reference.c"));
+    let mut files: Vec<String> = std::fs::read_dir(submissions())
+        .unwrap()
+        .map(|entry| entry.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    files.sort();
+    assert_eq!(files.len(), 16, "the example class");
+    let ids: Vec<&str> = listed.iter().map(|entry| entry.id.as_str()).collect();
+    assert_eq!(ids, files);
 }
 
 #[test]
@@ -444,7 +450,23 @@ fn the_watch_sees_a_changed_added_or_removed_file_once() {
     assert!(watch.changed_now(), "a file that appears");
     std::fs::remove_file(&shader).unwrap();
     assert!(watch.changed_now(), "a file that disappears");
-    assert!(!watch.poll(), "poll looks at most once per interval");
+
+    // poll() looks at most once per interval, and a change it does not look at yet is not
+    // lost: the next look reports it. Whether this poll came within the interval is measured,
+    // not assumed (a loaded machine may take longer between two statements).
+    let looked_at = std::time::Instant::now();
+    assert!(!watch.changed_now());
+    std::fs::write(&shader, "void main() {}").unwrap();
+    let polled = watch.poll();
+    if looked_at.elapsed() < shadegrade::viewer::watch::POLL_INTERVAL {
+        assert!(!polled, "poll looked again within the interval");
+    }
+    assert_eq!(watch.changed_now(), !polled, "the change is reported once, by poll or after");
+    // Once the interval has passed, poll looks.
+    std::fs::remove_file(&later).unwrap();
+    std::thread::sleep(shadegrade::viewer::watch::POLL_INTERVAL);
+    assert!(watch.poll(), "poll looks once the interval has passed");
+    assert!(!watch.poll() && !watch.changed_now(), "and reports the change once");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -478,7 +500,8 @@ fn the_workbench_grades_and_re_renders_with_the_sliders() {
     let frames = bench.render(scene, &sliders).unwrap();
     assert_eq!(frames.size(), [500, 500]);
     let student = frames.student.as_ref().expect("the reference student renders");
-    assert!(frames.flip_mean < 0.01, "the reference student matches: {}", frames.flip_mean);
+    // The same program draws the same image: no FLIP error at all.
+    assert_eq!(frames.flip_mean, 0.0, "the reference student matches");
     assert_eq!(frames.flip.len(), 500 * 500);
     assert_eq!(frames.heat_map.len(), 500 * 500 * 4);
     assert_eq!(student.rgba8, before.reference.rgba8, "a correct program draws the reference");
@@ -490,7 +513,8 @@ fn the_workbench_grades_and_re_renders_with_the_sliders() {
     let terms = readout.terms.expect("the teapot covers the centre");
     assert!(terms.distance > 0.0 && terms.attenuation == 1.0, "{terms:?}");
     let expected = (terms.ambient + terms.diffuse).x;
-    assert!((f64::from(readout.reference.color[0]) - expected).abs() < 0.02, "{readout:?}");
+    // The f32 render of the f64 terms: measured 2.2e-6 apart, f32 rounding of a colour near 1.
+    assert!((f64::from(readout.reference.color[0]) - expected).abs() < 1e-5, "{readout:?}");
 
     // Moving the light's ambient to zero darkens both images alike.
     let mut dark = sliders;
@@ -544,7 +568,9 @@ fn the_workbench_compiles_each_submission_once_per_grade_at_the_graders_quality(
     for scene in 0..scenes.len() {
         let frames = bench.render(scene, &sliders).unwrap();
         assert_eq!(frames.size(), [250, 250]);
-        assert!(frames.student.is_ok());
+        let student = frames.student.as_ref().unwrap_or_else(|error| panic!("{error}"));
+        assert!(student.n_covered() > 0, "scene {scene}: the teapot is drawn");
+        assert_eq!(student.rgba8, frames.reference.rgba8, "kim's program draws the reference");
     }
     assert_eq!(compiled() - before, 1, "renders compile nothing: neither side, nor the reference");
 }
