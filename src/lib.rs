@@ -21,6 +21,8 @@
 //!   the catalogue of mistakes; [`scene`] reads scene files and rubrics;
 //! - [`render`] draws a [`Program`] under the GL contract (8-bit image, coverage, non-finite
 //!   flags, an optional float image) with the backend it hides;
+//! - [`bind`] reads what a student's uniforms and attributes mean (the rubric's roles, by
+//!   name, by the C program, by the words of a name) and sets a scene's values into them;
 //! - [`compare`] measures two images (FLIP, per-channel statistics, edge masks);
 //! - [`checks`] judge a student's images against the reference's, one file per rubric check,
 //!   into typed outcomes, and name the catalogue mistake that explains them;
@@ -40,6 +42,7 @@
 
 pub mod batch;
 pub mod bench;
+pub mod bind;
 pub mod checks;
 pub mod compare;
 pub mod diag;

@@ -55,6 +55,38 @@ struct PairArgs {
     /// The fragment shader to use, by variable or file name.
     #[arg(long = "fs", value_name = "NAME")]
     fragment: Option<String>,
+    /// Read the student's uniform or attribute NAME as the rubric's ROLE (`uLP=light_position`),
+    /// whatever its name or the C program says; may be given several times.
+    #[arg(long = "bind", value_name = "NAME=ROLE", value_parser = parse_bind)]
+    bind: Vec<(String, String)>,
+}
+
+/// `NAME=ROLE` of `--bind`.
+fn parse_bind(text: &str) -> Result<(String, String), String> {
+    match text.split_once('=') {
+        Some((name, role)) if !name.trim().is_empty() && !role.trim().is_empty() => {
+            Ok((name.trim().to_owned(), role.trim().to_owned()))
+        }
+        _ => Err(format!("`{text}` is not NAME=ROLE (for example uLightPos=light_position)")),
+    }
+}
+
+/// `--bind`'s pairs, each role checked against the rubric's.
+fn checked_binds(
+    pairs: &[(String, String)],
+    rubric: &shadegrade::scene::rubric::Rubric,
+) -> anyhow::Result<std::collections::BTreeMap<String, String>> {
+    use shadegrade::scene::rubric::{role_exists, role_names};
+    for (name, role) in pairs {
+        if !role_exists(&rubric.roles, role) {
+            anyhow::bail!(
+                "--bind {name}={role}: `{role}` is not a role of rubric {}; the roles are: {}",
+                rubric.name,
+                role_names(&rubric.roles).join(", ")
+            );
+        }
+    }
+    Ok(pairs.iter().cloned().collect())
 }
 
 #[derive(Args)]
@@ -276,11 +308,15 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Worker(args) => worker(args),
         Command::Extract(args) => {
             let submission = shadegrade::intake::load(&args.path)?;
+            let rubric = shadegrade::scene::rubric::Rubric::builtin();
+            let binds = checked_binds(&args.pair.bind, &rubric)?;
             let report = shadegrade::report::extract::build(
                 &submission,
                 args.pair.vertex.as_deref(),
                 args.pair.fragment.as_deref(),
                 args.adapted,
+                &rubric,
+                &binds,
             );
             let text = if args.json {
                 serde_json::to_string_pretty(&report)? + "\n"
@@ -321,16 +357,16 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
         return Ok(ExitCode::from(1));
     }
 
+    let rubric = match &args.rubric {
+        Some(path) => rubric::load(path)?,
+        None => rubric::Rubric::builtin(),
+    };
     let scene_path = PathBuf::from(&args.scene);
     let scene = if scene_path.extension().is_some_and(|extension| extension == "toml")
         || scene_path.is_file()
     {
         scene::load(&scene_path)?
     } else {
-        let rubric = match &args.rubric {
-            Some(path) => rubric::load(path)?,
-            None => rubric::Rubric::builtin(),
-        };
         let names: Vec<&str> = rubric.scenes.iter().map(|scene| scene.name.as_str()).collect();
         rubric.scene(&args.scene).cloned().with_context(|| {
             format!(
@@ -344,11 +380,15 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     let mesh = args.model.as_deref().map(shadegrade::model::load).transpose()?;
     let prepared = shadegrade::grade::scenes::prepare(&scene, mesh)
         .with_context(|| format!("scene {} cannot be rendered", scene.name))?;
-    let (uniforms, truncations) = shadegrade::render::fit_uniforms(&program, &prepared.uniforms);
+    let binds = checked_binds(&args.pair.bind, &rubric)?;
+    let bindings = shadegrade::bind::bind(&rubric, &binds, &program, &submission);
+    let values = bindings.apply(&prepared.uniforms);
+    let (uniforms, truncations) = shadegrade::render::fit_uniforms(&program, &values);
 
     let renderer = shadegrade::render::Renderer::new()?;
     let options = shadegrade::render::PipelineOptions {
         samples: if args.msaa { 4 } else { 1 },
+        attributes: bindings.attributes.clone(),
         ..Default::default()
     };
     let pipeline = renderer.pipeline(&program, &options)?;
@@ -428,6 +468,7 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
     options.vertex_name = args.pair.vertex.clone();
     options.fragment_name = args.pair.fragment.clone();
     options.quality = args.quality;
+    options.bind = checked_binds(&args.pair.bind, &rubric)?;
     // Held until the end: a second run into the same folder is refused, not interleaved.
     let lock = args.out.as_deref().map(report::files::OutputLock::acquire).transpose()?;
     let id = args
@@ -563,9 +604,11 @@ fn grade(args: GradeArgs) -> anyhow::Result<ExitCode> {
         vertex_name: args.pair.vertex.clone(),
         fragment_name: args.pair.fragment.clone(),
         quality: args.quality,
+        bind: Default::default(),
     };
     // The rubric is checked here, before any worker starts, so that a broken one is one error.
-    grade.load_rubric()?;
+    let rubric = grade.load_rubric()?;
+    let grade = GradeConfig { bind: checked_binds(&args.pair.bind, &rubric)?, ..grade };
     let entries = shadegrade::intake::class_entries(&args.dirs, args.out.as_deref())?;
     if entries.is_empty() {
         anyhow::bail!(

@@ -279,6 +279,18 @@ pub enum DifferenceMetric {
     Absolute,
 }
 
+/// One role bound to a name of the student's program other than the lecture's.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct BindingResult {
+    /// The rubric's (or a derived) role, such as `light_position`.
+    pub role: String,
+    /// The student's uniform, struct member or attribute.
+    pub name: String,
+    /// What it was read as and why, in a sentence ("your `uLightPos` was read as the light's
+    /// position: your program sets it from `light_pos` (main.c line 41)").
+    pub evidence: String,
+}
+
 /// Everything about one graded submission.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SubmissionResult {
@@ -291,6 +303,13 @@ pub struct SubmissionResult {
     pub checks: Vec<CheckResult>,
     pub mistakes: Vec<MistakeResult>,
     pub diagnostics: Vec<DiagnosticResult>,
+    /// The roles read from names other than the lecture's (DESIGN.md's Roles), and why.
+    #[serde(default)]
+    pub bindings: Vec<BindingResult>,
+    /// Why the instructor should look at this submission (a role nothing could be read as,
+    /// two readings with equal evidence). A flag, not a status: it never changes the score.
+    #[serde(default)]
+    pub review: Vec<String>,
     /// The rendered scenes, when images were written.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub images: Vec<SceneImages>,

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 /// The modules in the order data flows through them (ARCHITECTURE.md); each may use only those
 /// before it. `main.rs` sits on top of all.
-const ORDER: [&str; 18] = [
+const ORDER: [&str; 19] = [
     "source",
     "diag",
     "result",
@@ -18,6 +18,7 @@ const ORDER: [&str; 18] = [
     "phong",
     "scene",
     "render",
+    "bind",
     "compare",
     "checks",
     "grade",

@@ -90,6 +90,8 @@ fn submission(id: &str, status: Status, score: f64) -> SubmissionResult {
         checks: Vec::new(),
         mistakes: Vec::new(),
         diagnostics: Vec::new(),
+        bindings: Vec::new(),
+        review: Vec::new(),
         images: Vec::new(),
         pair: String::new(),
         seconds: 1.5,
@@ -142,6 +144,14 @@ fn class() -> BatchResult {
         rendered: String::new(),
     }];
     bob.images = scenes([0.01, 0.02, 0.25]);
+    bob.bindings = vec![shadegrade::result::BindingResult {
+        role: "light_position".into(),
+        name: "uLightPos".into(),
+        evidence: "your `uLightPos` was read as the light's position: your program sets it from \
+                   `light_pos` (bob.c line 41)"
+            .into(),
+    }];
+    bob.review = vec!["no uniform of the program could be read as the ambient light".into()];
 
     let mut carol = submission("carol", Status::CompileError, 0.0);
     carol.checks = vec![CheckResult {
@@ -300,18 +310,32 @@ fn csv_has_one_row_per_student_and_a_column_per_check() {
             "diffuse",
             "attenuation",
             "naturalness",
-            "mistakes"
+            "mistakes",
+            "review"
         ]
     );
     assert_eq!(rows.len(), 1 + batch.submissions.len());
-    assert!(rows.iter().all(|row| row.len() == 11), "{rows:?}");
-    assert_eq!(rows[1], ["alice", "graded", "20", "20", "2", "2", "4", "4", "4", "4", ""]);
+    assert!(rows.iter().all(|row| row.len() == 12), "{rows:?}");
+    assert_eq!(rows[1], ["alice", "graded", "20", "20", "2", "2", "4", "4", "4", "4", "", ""]);
     assert_eq!(
         rows[3],
-        ["bob", "graded", "16", "20", "2", "2", "4", "4", "0", "4", "attenuation_on_ambient"]
+        [
+            "bob",
+            "graded",
+            "16",
+            "20",
+            "2",
+            "2",
+            "4",
+            "4",
+            "0",
+            "4",
+            "attenuation_on_ambient",
+            "no uniform of the program could be read as the ambient light"
+        ]
     );
     // A compile error has only the compile check: the other cells are empty.
-    assert_eq!(rows[4], ["carol", "compile_error", "0", "20", "0", "", "", "", "", "", ""]);
+    assert_eq!(rows[4], ["carol", "compile_error", "0", "20", "0", "", "", "", "", "", "", ""]);
     assert_eq!(rows[5][..4], ["dave", "timeout", "0", "20"]);
     // The hostile id comes back as it is; a comma and a quote are quoted, quotes doubled.
     assert_eq!(rows[6][0], HOSTILE);
@@ -443,6 +467,8 @@ fn feedback_shows_score_checks_mistake_diagnostics_and_images() {
     assert!(bob.contains("-> likely mistake: attenuation_on_ambient"));
     assert!(bob.contains("warning: submissions/bob.c:12:5: inverse() needs #version 140"), "{bob}");
     assert!(bob.lines().all(|line| line.chars().count() <= 88), "wrapped: {bob}");
+    assert!(bob.contains("How your program's inputs were read\n  your `uLightPos` was read as"));
+    assert!(bob.contains("For your instructor to look at\n  no uniform of the program"), "{bob}");
 
     let carol = feedback::feedback_text(by_id(&batch, "carol"));
     assert!(carol.contains("Score: 0 / 20 (compile error)"), "{carol}");
@@ -549,6 +575,8 @@ fn html_has_a_header_and_one_row_per_student() {
     assert!(page.contains("class=\"check partial\""), "erin's 2 of 4");
     assert!(page.contains("<summary><code>attenuation_on_ambient</code></summary>"));
     assert!(page.contains("gl_FragColr = color;"), "carol's diagnostic");
+    assert_eq!(page.matches("<details class=\"review\">").count(), 1, "bob's review mark");
+    assert!(page.contains("<li>no uniform of the program could be read as the ambient light</li>"));
     // Captions name the metric of each difference image.
     assert!(page.contains("FLIP 0.009</span>"), "{page}");
     assert!(

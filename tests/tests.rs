@@ -32,6 +32,9 @@ mod exec;
 /// The wgpu renderer and the GL contract (clip z, depth test, uniforms and attributes by name).
 mod render;
 
+/// Binding by role: renamed programs, the C program's evidence, --bind and [bind], review.
+mod bind;
+
 /// The binary as a user runs it.
 mod cli;
 

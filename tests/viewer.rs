@@ -332,6 +332,8 @@ fn result(id: &str, path: &Path, score: f64, status: Status) -> SubmissionResult
         checks: Vec::new(),
         mistakes: Vec::new(),
         diagnostics: Vec::new(),
+        bindings: Vec::new(),
+        review: Vec::new(),
         images: Vec::new(),
         pair: String::new(),
         seconds: 0.0,

@@ -202,6 +202,7 @@ pub fn run(
                         failure.get_or_insert(error);
                     }
                     Event::Done { index, result, renderer: description } => {
+                        let result = *result;
                         if let Some(out) = &options.out {
                             let stored = Stored {
                                 fingerprint: fingerprints[index].clone(),

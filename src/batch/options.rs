@@ -79,6 +79,9 @@ pub struct GradeConfig {
     /// The speed-accuracy preset (`--quality`).
     #[serde(default)]
     pub quality: Quality,
+    /// `--bind NAME=ROLE`.
+    #[serde(default)]
+    pub bind: std::collections::BTreeMap<String, String>,
 }
 
 impl GradeConfig {
@@ -96,6 +99,7 @@ impl GradeConfig {
         options.vertex_name.clone_from(&self.vertex_name);
         options.fragment_name.clone_from(&self.fragment_name);
         options.quality = self.quality;
+        options.bind.clone_from(&self.bind);
         Ok(options)
     }
 }

@@ -185,7 +185,7 @@ fn seconds_text(duration: Duration) -> String {
 /// What a driver thread tells the thread that called [`run`].
 pub(super) enum Event {
     Ready(String),
-    Done { index: usize, result: SubmissionResult, renderer: String },
+    Done { index: usize, result: Box<SubmissionResult>, renderer: String },
     Failed(BatchError),
 }
 
@@ -238,7 +238,7 @@ impl Shared<'_> {
             let renderer = current.renderer.clone();
             let (result, kept) = current.grade(&request, &self.unfinished);
             worker = kept;
-            if events.send(Event::Done { index, result, renderer }).is_err() {
+            if events.send(Event::Done { index, result: Box::new(result), renderer }).is_err() {
                 break;
             }
         }

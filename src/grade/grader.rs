@@ -18,6 +18,7 @@ use std::time::Instant;
 use super::options::GradeOptions;
 use super::scenes::{self, PrepareError, PreparedScene};
 use super::verdict::{Note, Verdict};
+use crate::bind::{self, Bindings};
 use crate::checks::{
     self, CheckOutcome, Diagnosis, Evidence, Finding, NotGraded, NotGradedStage, Remark,
     SceneEvidence,
@@ -60,6 +61,8 @@ pub struct Compiled {
     pub submission: Submission,
     pub pair: PairChoice,
     pub pipeline: Pipeline,
+    /// What the program's uniforms and attributes mean: how a scene's values reach it.
+    pub bindings: Bindings,
     /// Intake's and the compiler's diagnostics, rendered at the student's lines.
     pub diagnostics: Vec<DiagnosticResult>,
 }
@@ -128,9 +131,18 @@ impl Grader {
             .map(|scene| scenes::prepare(scene, None))
             .collect::<Result<Vec<_>, _>>()?;
         let pipeline_options = pipeline_options(&options);
-        let reference = compile_reference(&renderer, &reference::submission(), &pipeline_options)?;
-        let per_fragment =
-            compile_reference(&renderer, &reference::per_fragment_submission(), &pipeline_options)?;
+        let reference = compile_reference(
+            &renderer,
+            &options.rubric,
+            &reference::submission(),
+            &pipeline_options,
+        )?;
+        let per_fragment = compile_reference(
+            &renderer,
+            &options.rubric,
+            &reference::per_fragment_submission(),
+            &pipeline_options,
+        )?;
         let mut grader = Grader {
             options,
             renderer,
@@ -266,10 +278,13 @@ impl Grader {
             let why = NotGraded::DoesNotCompile { errors };
             return rejected(Status::CompileError, why, submission, diagnostics, reason);
         }
-        let pipeline = self.renderer.pipeline(&program, &pipeline_options(&self.options));
+        let bindings = bind::bind(&self.options.rubric, &self.options.bind, &program, &submission);
+        let mut options = pipeline_options(&self.options);
+        options.attributes = bindings.attributes.clone();
+        let pipeline = self.renderer.pipeline(&program, &options);
         times.pipeline += lap();
         match pipeline {
-            Ok(pipeline) => Ok(Compiled { submission, pair, pipeline, diagnostics }),
+            Ok(pipeline) => Ok(Compiled { submission, pair, pipeline, bindings, diagnostics }),
             Err(error) => {
                 let why = NotGraded::CannotDraw { error: error.to_string() };
                 rejected(Status::CompileError, why, submission, diagnostics, reason)
@@ -284,8 +299,8 @@ impl Grader {
         compiled: &Compiled,
         prepared: &PreparedScene,
     ) -> Result<(Frame, Vec<render::Truncation>), RenderError> {
-        let (uniforms, truncations) =
-            render::fit_uniforms(compiled.pipeline.program(), &prepared.uniforms);
+        let values = compiled.bindings.apply(&prepared.uniforms);
+        let (uniforms, truncations) = render::fit_uniforms(compiled.pipeline.program(), &values);
         let frame = self.renderer.render(&compiled.pipeline, &self.input(prepared, &uniforms))?;
         Ok((frame, truncations))
     }
@@ -302,8 +317,8 @@ impl Grader {
             .scenes
             .iter()
             .map(|prepared| {
-                let (uniforms, cuts) =
-                    render::fit_uniforms(compiled.pipeline.program(), &prepared.uniforms);
+                let values = compiled.bindings.apply(&prepared.uniforms);
+                let (uniforms, cuts) = render::fit_uniforms(compiled.pipeline.program(), &values);
                 for cut in cuts {
                     if !truncations.contains(&cut) {
                         truncations.push(cut);
@@ -341,7 +356,12 @@ impl Grader {
         compiled: &Compiled,
     ) -> Option<(Frame, Vec<render::Truncation>)> {
         let template = &self.scenes.first()?.scene;
-        let prepared = scenes::own_values(&compiled.submission, template)?;
+        let prepared = scenes::own_values(
+            &compiled.submission,
+            &compiled.bindings,
+            &self.options.rubric,
+            template,
+        )?;
         self.render_scene(compiled, &prepared).ok()
     }
 
@@ -448,8 +468,9 @@ impl Grader {
                 let name = format!("mistake/{}", mistake.id);
                 let submission = reference::from_shaders(&name, &vertex, &fragment);
                 // A variant that cannot render is left out of diagnosis rather than stopping it.
-                let frames = compile_reference(&self.renderer, &submission, &options)
-                    .and_then(|compiled| self.render_reference(&compiled.pipeline));
+                let frames =
+                    compile_reference(&self.renderer, &self.options.rubric, &submission, &options)
+                        .and_then(|compiled| self.render_reference(&compiled.pipeline));
                 if let Ok(frames) = frames {
                     variants.push((mistake, frames));
                 }
@@ -542,6 +563,8 @@ impl Grader {
             diagnostics: compiled.diagnostics.clone(),
             notes,
             pair: compiled.pair.reason.clone(),
+            bindings: compiled.bindings.reported().cloned().collect(),
+            review: compiled.bindings.review.clone(),
         };
         let compiled = Some(compiled);
         Graded { verdict, compiled, submission: None, frames, own_values, scenes_match, times }
@@ -560,7 +583,16 @@ impl Grader {
             why,
             NotGradedStage::NothingRendered,
         );
-        Verdict { status, checks, mistakes: Vec::new(), diagnostics, notes: Vec::new(), pair }
+        Verdict {
+            status,
+            checks,
+            mistakes: Vec::new(),
+            diagnostics,
+            notes: Vec::new(),
+            pair,
+            bindings: Vec::new(),
+            review: Vec::new(),
+        }
     }
 }
 
@@ -591,14 +623,22 @@ fn pipeline_options(options: &GradeOptions) -> PipelineOptions {
 /// The reference (or a catalogue variant of it) compiled into a pipeline.
 fn compile_reference(
     renderer: &Renderer,
+    rubric: &scene::rubric::Rubric,
     submission: &Submission,
     options: &PipelineOptions,
 ) -> Result<Compiled, RenderError> {
     let pair = intake::pick_pair(submission, None, None)
         .expect("the reference has one vertex and one fragment shader");
     let program = glsl::compile_program(submission, pair.vertex, pair.fragment);
+    let bindings = bind::bind(rubric, &Default::default(), &program, submission);
     let pipeline = renderer.pipeline(&program, options)?;
-    Ok(Compiled { submission: submission.clone(), pair, pipeline, diagnostics: Vec::new() })
+    Ok(Compiled {
+        submission: submission.clone(),
+        pair,
+        pipeline,
+        bindings,
+        diagnostics: Vec::new(),
+    })
 }
 
 /// Diagnostics as JSON shows them, each also rendered with the student's source line.

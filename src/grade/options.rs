@@ -20,6 +20,8 @@ pub struct GradeOptions {
     /// Also render the unclamped float image of every scene (the viewer's pixel probe shows
     /// it); grading itself needs only the non-finite flags that come with the coverage.
     pub float_image: bool,
+    /// `--bind NAME=ROLE`: the instructor's bindings for one run, before the rubric's [bind].
+    pub bind: std::collections::BTreeMap<String, String>,
 }
 
 impl GradeOptions {
@@ -30,6 +32,7 @@ impl GradeOptions {
             fragment_name: None,
             quality: Quality::Standard,
             float_image: false,
+            bind: std::collections::BTreeMap::new(),
         }
     }
 }

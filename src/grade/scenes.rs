@@ -7,9 +7,11 @@
 
 use std::collections::BTreeMap;
 
+use crate::bind::Bindings;
 use crate::intake::Submission;
 use crate::model::Mesh;
 use crate::phong::UndefinedScene;
+use crate::scene::rubric::Rubric;
 use crate::scene::{self, Scene};
 
 /// One scene, ready to render: its mesh and its uniform values.
@@ -45,7 +47,7 @@ pub fn prepare(scene: &Scene, mesh: Option<Mesh>) -> Result<PreparedScene, Prepa
     Ok(PreparedScene { scene: scene.clone(), mesh, uniforms })
 }
 
-/// The uniforms that hold the lecture's lighting: a program that sets none of them has no own
+/// The roles that hold the lecture's lighting: a program that sets none of them has no own
 /// scene.
 pub const LIGHTING_UNIFORMS: [&str; 6] = [
     "light_position",
@@ -58,18 +60,32 @@ pub const LIGHTING_UNIFORMS: [&str; 6] = [
 
 /// The scene of the student's own values (the program's `glUniform*` calls), on the built-in
 /// teapot, with `template`'s resolution and background, fitted unless the program sets
-/// `uscale` or `utranslate` itself. `None` when the program sets no lighting value. It is not
-/// checked for defined-ness: the student's own values may be anything, and what they show is
-/// what naturalness judges.
-pub fn own_values(submission: &Submission, template: &Scene) -> Option<PreparedScene> {
-    if !submission.values.iter().any(|value| LIGHTING_UNIFORMS.contains(&value.name.as_str())) {
+/// `uscale` or `utranslate` itself. The values are keyed by role where the student's name is
+/// bound to one (so a renamed `uLightPos` is the light's position here too), over the
+/// rubric's defaults for the roles the program does not set. `None` when the program sets no
+/// lighting role. It is not checked for defined-ness: the student's own values may be
+/// anything, and what they show is what naturalness judges.
+pub fn own_values(
+    submission: &Submission,
+    bindings: &Bindings,
+    rubric: &Rubric,
+    template: &Scene,
+) -> Option<PreparedScene> {
+    let own: BTreeMap<String, Vec<f64>> =
+        submission.values.iter().map(|value| (value.name.clone(), value.values.clone())).collect();
+    let own = bindings.by_role(&own);
+    if !own.keys().any(|name| LIGHTING_UNIFORMS.contains(&name.as_str())) {
         return None;
     }
     let mut scene = template.clone();
     scene.name = "own_values".to_owned();
     scene.description = "your program's own light and material values".to_owned();
-    scene.uniforms =
-        submission.values.iter().map(|value| (value.name.clone(), value.values.clone())).collect();
+    scene.uniforms = rubric
+        .roles
+        .iter()
+        .filter_map(|role| Some((role.name.clone(), role.default.clone()?)))
+        .collect();
+    scene.uniforms.extend(own);
     let has_transform = scene.uniforms.contains_key(scene::SCALE_UNIFORM)
         || scene.uniforms.contains_key(scene::TRANSLATE_UNIFORM);
     scene.fit = if has_transform { None } else { Some(scene::DEFAULT_FIT) };

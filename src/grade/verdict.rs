@@ -22,6 +22,10 @@ pub struct Verdict {
     pub notes: Vec<Note>,
     /// Which shaders were graded, and why those.
     pub pair: String,
+    /// The roles bound to names other than the lecture's, and why.
+    pub bindings: Vec<crate::bind::Binding>,
+    /// Why the instructor should look (a role nothing could be read as, a tie).
+    pub review: Vec<crate::bind::Review>,
 }
 
 impl Verdict {

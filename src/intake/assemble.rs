@@ -13,7 +13,7 @@ use super::lexer::{Lexed, TokenKind, lex};
 use super::shader_file;
 use super::stage::{self, AnyStage};
 use super::values;
-use super::{Bracket, IntakeError, ShaderReference, ShaderSource, Stage, Submission};
+use super::{Bracket, HostProblem, IntakeError, ShaderReference, ShaderSource, Stage, Submission};
 use crate::diag::{Diagnostic, Severity};
 use crate::source::SourceFile;
 
@@ -173,8 +173,11 @@ fn assemble(submission: &mut Submission, beside: Option<&Path>) {
     warn_undefined_own_values(submission);
     if submission.shaders.is_empty() {
         explain_no_shaders(submission, &c_files, &missing);
-    } else if missing.is_empty() {
-        warn_undeclared_locations(submission, &c_files);
+    } else {
+        if missing.is_empty() {
+            warn_undeclared_locations(submission, &c_files);
+        }
+        warn_depth_test(submission, &c_files);
     }
 }
 
@@ -184,13 +187,16 @@ fn assemble(submission: &mut Submission, beside: Option<&Path>) {
 /// their driver makes of it. Keyed by the lecture's names (`light_position`, `light_att`).
 fn warn_undefined_own_values(submission: &mut Submission) {
     let mut warnings = Vec::new();
+    let mut problems = Vec::new();
     for value in &submission.values {
         let problem = match (value.name.as_str(), value.values.as_slice()) {
             ("light_position", [_, _, _, w]) if *w == 0.0 => {
+                problems.push(HostProblem::OwnLightAtInfinity);
                 "your program's `light_position` has w = 0: that is a direction, not a point, so \
                  the distance d in 1/(a + b d + c d^2) has no value; give it w = 1"
             }
             ("light_att", [a, b, c, ..]) if [a, b, c].iter().all(|&&k| k == 0.0) => {
+                problems.push(HostProblem::OwnAttenuationZero);
                 "your program's `light_att` is (0, 0, 0): 1/(a + b d + c d^2) divides by zero; \
                  the lecture's (1, 0, 0) means no attenuation"
             }
@@ -205,6 +211,46 @@ fn warn_undefined_own_values(submission: &mut Submission) {
         ));
     }
     submission.diagnostics.extend(warnings);
+    submission.host_problems.extend(problems);
+}
+
+/// Warns at the first draw call of a program that never enables the depth test: on the
+/// student's machine the teapot's far side then shows through its near side wherever it is
+/// drawn later (the grader always tests depth, as the course's program does).
+fn warn_depth_test(submission: &mut Submission, c_files: &[Option<CFile>]) {
+    let mut first_draw = None;
+    for (file_index, c_file) in c_files.iter().enumerate() {
+        let Some(c_file) = c_file else { continue };
+        let tokens: Vec<_> = c_file.lexed.tokens.iter().filter(|token| token.active).collect();
+        for (index, token) in tokens.iter().enumerate() {
+            if token.kind != TokenKind::Identifier {
+                continue;
+            }
+            if token.text == "GL_DEPTH_TEST"
+                && index >= 2
+                && tokens[index - 2].text.starts_with("glEnable")
+            {
+                return;
+            }
+            let draws = matches!(
+                token.text.as_str(),
+                "glDrawElements" | "glDrawArrays" | "glDrawRangeElements" | "glMultiDrawArrays"
+            );
+            if draws && first_draw.is_none() {
+                first_draw = Some((file_index, token.offset..token.end));
+            }
+        }
+    }
+    let Some((file_index, range)) = first_draw else { return };
+    submission.diagnostics.push(Diagnostic::at(
+        Severity::Warning,
+        &submission.files[file_index],
+        range,
+        "your program never calls glEnable(GL_DEPTH_TEST): on your machine the far side of the \
+         teapot shows through wherever it is drawn after the near side (the grader tests depth, \
+         as the lecture's program does)",
+    ));
+    submission.host_problems.push(HostProblem::DepthTestNeverEnabled);
 }
 
 /// Warns at each `glGetUniformLocation(prog, "NAME")`, `glGetAttribLocation(prog, "NAME")`
@@ -219,6 +265,7 @@ fn warn_undeclared_locations(submission: &mut Submission, c_files: &[Option<CFil
         mentioned.extend(shader.text.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_')));
     }
     let mut warnings = Vec::new();
+    let mut problems = Vec::new();
     for (file_index, c_file) in c_files.iter().enumerate() {
         let Some(c_file) = c_file else { continue };
         let tokens: Vec<_> = c_file.lexed.tokens.iter().filter(|token| token.active).collect();
@@ -251,6 +298,10 @@ fn warn_undeclared_locations(submission: &mut Submission, c_files: &[Option<CFil
             if first.is_empty() || mentioned.contains(first) {
                 continue;
             }
+            problems.push(HostProblem::UndeclaredName {
+                name: name.to_owned(),
+                uniform: what == "a uniform",
+            });
             warnings.push(Diagnostic::at(
                 Severity::Warning,
                 &submission.files[file_index],
@@ -265,6 +316,7 @@ fn warn_undeclared_locations(submission: &mut Submission, c_files: &[Option<CFil
         }
     }
     submission.diagnostics.extend(warnings);
+    submission.host_problems.extend(problems);
 }
 
 /// The shaders embedded in one C file's literals.
@@ -615,6 +667,12 @@ fn read_student_values(submission: &mut Submission, c_files: &[Option<CFile>]) {
             &c_file.lexed.tokens,
             &elsewhere,
             &mut found,
+        );
+        super::feeds::read_feeds(
+            file_index,
+            &submission.files[file_index],
+            &c_file.lexed.tokens,
+            &mut submission.attribute_feeds,
         );
     }
     submission.values = found;

@@ -31,6 +31,7 @@ mod class;
 mod code;
 mod conditionals;
 mod embedded;
+mod feeds;
 pub mod files;
 mod lexer;
 mod pair;
@@ -101,6 +102,49 @@ pub struct StudentValue {
     #[serde(skip)]
     pub file: usize,
     pub line: u32,
+    /// The C array or variable the numbers came from (`light_pos`), when the call names one:
+    /// what it says is evidence of the uniform's role.
+    #[serde(skip)]
+    pub variable: Option<String>,
+    /// The C variable holding the uniform's location (`loc_light_pos`), when there is one.
+    #[serde(skip)]
+    pub location: Option<String>,
+}
+
+/// A `glVertexAttribPointer` call of the student's program: which attribute it feeds (by name,
+/// through `glGetAttribLocation`, or by number) and from which buffer, as the last
+/// `glBindBuffer(GL_ARRAY_BUFFER, ...)` before it named it, with the array its
+/// `glBufferData` uploaded.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct AttributeFeed {
+    pub attribute: FedAttribute,
+    /// The buffer variable (`vbo_normals`), and the C array uploaded into it (`normals`).
+    pub buffer: String,
+    pub data: Option<String>,
+    /// Index into [`Submission::files`] and the 1-based line of the call.
+    pub file: usize,
+    pub line: u32,
+}
+
+/// Something in the student's C program that makes the picture on the student's own machine
+/// differ from what is graded: each is also a warning at its line, and a review reason.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum HostProblem {
+    /// `glGetUniformLocation`/`glGetAttribLocation` of a name no shader declares (a typo).
+    UndeclaredName { name: String, uniform: bool },
+    /// The program draws but never calls `glEnable(GL_DEPTH_TEST)`.
+    DepthTestNeverEnabled,
+    /// The program's own `light_position` has w = 0.
+    OwnLightAtInfinity,
+    /// The program's own `light_att` is (0, 0, 0).
+    OwnAttenuationZero,
+}
+
+/// How a `glVertexAttribPointer` call names its attribute.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum FedAttribute {
+    Name(String),
+    Location(u32),
 }
 
 /// Everything intake found in one submission.
@@ -121,6 +165,10 @@ pub struct Submission {
     /// Every place the program names one of `shaders`, in file order: what [`pick_pair`] reads
     /// to prefer the pair the program really uses.
     pub references: Vec<ShaderReference>,
+    /// The program's `glVertexAttribPointer` calls, in file order.
+    pub attribute_feeds: Vec<AttributeFeed>,
+    /// What makes the student's own picture differ from the graded one.
+    pub host_problems: Vec<HostProblem>,
 }
 
 /// A place where the student's program names one of its shaders: a shader file's name in a

@@ -84,15 +84,27 @@ pub(crate) fn read_values(
         } else {
             wrapper_values(&tokens, index, &resolve)
         };
-        if let Some((name, numbers)) = found {
+        if let Some(Read { name, numbers, variable, location }) = found {
             let line = file.line_column(token.offset).line;
-            let value = StudentValue { name, values: numbers, file: file_index, line };
+            let value =
+                StudentValue { name, values: numbers, file: file_index, line, variable, location };
             match values.iter_mut().find(|existing| existing.name == value.name) {
                 Some(existing) => *existing = value,
                 None => values.push(value),
             }
         }
     }
+}
+
+/// What one call sets: the uniform, its numbers, and the C names they came through.
+struct Read {
+    name: String,
+    numbers: Vec<f64>,
+    /// The array or variable holding the numbers (`light_pos`), when there is one.
+    variable: Option<String>,
+    /// The variable holding the location (`loc_light`), when the location is not a direct
+    /// `glGetUniformLocation` call.
+    location: Option<String>,
 }
 
 /// `glUniform{1,2,3,4}{f,i,ui,d}[v]` and `glUniformMatrix{2,3,4}[x{2,3,4}]{f,d}v`.
@@ -145,11 +157,14 @@ impl UniformCall {
         open: usize,
         locations: &HashMap<String, String>,
         resolve: &dyn Fn(&str) -> Option<Vec<f64>>,
-    ) -> Option<(String, Vec<f64>)> {
+    ) -> Option<Read> {
         let (arguments, _) = split_arguments(tokens, open)?;
         let location = arguments.first()?;
-        let name = uniform_location_at(tokens, location.start)
-            .or_else(|| locations.get(&code::spelling(&tokens[location.clone()])).cloned())?;
+        let location_name = code::spelling(&tokens[location.clone()]);
+        let (name, location_variable) = match uniform_location_at(tokens, location.start) {
+            Some(name) => (name, None),
+            None => (locations.get(&location_name).cloned()?, Some(location_name)),
+        };
         if !self.vector {
             if arguments.len() != 1 + self.components {
                 return None;
@@ -166,15 +181,25 @@ impl UniformCall {
                     })
                 })
                 .collect();
-            return Some((name, numbers?));
+            let variable = match arguments[1..] {
+                [ref first, ..] => simple_name(&tokens[first.clone()]),
+                [] => None,
+            };
+            return Some(Read { name, numbers: numbers?, variable, location: location_variable });
         }
         let pointer = arguments.get(if self.matrix { 3 } else { 2 })?;
         let count = arguments.get(1).and_then(|count| number_expression(&tokens[count.clone()]));
-        let array = pointer_target(&tokens[pointer.clone()]).and_then(|name| resolve(&name))?;
+        let variable = pointer_target(&tokens[pointer.clone()]);
+        let array = variable.as_deref().and_then(resolve)?;
         // Fewer numbers than the call reads means the variable is not what it seems (a
         // function's result, or a student's bug that makes GL read past the array).
         let wanted = self.components * count.map_or(1, |count| count.max(1.0) as usize);
-        (array.len() >= wanted).then(|| (name, array[..wanted].to_vec()))
+        (array.len() >= wanted).then(|| Read {
+            name,
+            numbers: array[..wanted].to_vec(),
+            variable,
+            location: location_variable,
+        })
     }
 }
 
@@ -200,7 +225,7 @@ fn wrapper_values(
     tokens: &[Token],
     index: usize,
     resolve: &dyn Fn(&str) -> Option<Vec<f64>>,
-) -> Option<(String, Vec<f64>)> {
+) -> Option<Read> {
     let lowercase = tokens[index].text.to_ascii_lowercase();
     if !(lowercase.starts_with("set") || lowercase.starts_with("uniform")) {
         return None;
@@ -220,18 +245,24 @@ fn wrapper_values(
         return None;
     }
     let mut numbers = Vec::new();
+    let mut variable = None;
     for argument in rest {
         let argument = &tokens[argument.clone()];
         match number_expression(argument) {
             Some(number) => numbers.push(number),
-            None => numbers.extend(resolve(&pointer_target(argument)?)?),
+            None => {
+                let target = pointer_target(argument)?;
+                numbers.extend(resolve(&target)?);
+                variable.get_or_insert(target);
+            }
         }
     }
-    match wrapper_components(&lowercase) {
-        Some(components) if numbers.len() < components => None,
-        Some(components) => Some((name, numbers[..components].to_vec())),
-        None => Some((name, numbers)),
-    }
+    let numbers = match wrapper_components(&lowercase) {
+        Some(components) if numbers.len() < components => return None,
+        Some(components) => numbers[..components].to_vec(),
+        None => numbers,
+    };
+    Some(Read { name, numbers, variable, location: None })
 }
 
 /// How many numbers a wrapper's name says it sets: `setVec3` 3, `setMat4` 16, `setFloat` 1,

@@ -446,6 +446,116 @@ fn uniform_slots(stage: &CompiledStage, uniform: &Uniform) -> Vec<Slot> {
     out
 }
 
+/// One part of a declared uniform that a value can be set into: the uniform itself, or a
+/// member of a struct uniform (`light.position`), or a member of an array of structs' first
+/// element (`lights[0].position`), named as `glGetUniformLocation` names it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UniformLeaf {
+    pub name: String,
+    /// The top-level uniform it is part of, and where its numbers start among that uniform's
+    /// numbers (in the order [`RenderInput::uniforms`] lists them), and how many.
+    pub uniform: String,
+    pub start: usize,
+    pub count: usize,
+    /// The GLSL type of the part (`vec4`, `mat3`, `float`).
+    pub glsl_type: String,
+    pub is_matrix: bool,
+    /// How many numbers the whole uniform takes.
+    pub uniform_count: usize,
+}
+
+/// Every settable part of the program's uniforms, each uniform once (the vertex stage's first).
+pub fn uniform_leaves(program: &Program) -> Vec<UniformLeaf> {
+    let mut leaves: Vec<UniformLeaf> = Vec::new();
+    let mut seen: Vec<String> = Vec::new();
+    for stage in [&program.vertex, &program.fragment] {
+        let Some((module, _)) = &stage.module else { continue };
+        for uniform in &stage.uniforms {
+            if seen.contains(&uniform.name) {
+                continue;
+            }
+            seen.push(uniform.name.clone());
+            let Some(ty) = uniform_type(stage, uniform) else { continue };
+            let total = uniform_slots(stage, uniform).len();
+            let first = leaves.len();
+            add_leaves(module, ty, &uniform.name, &uniform.glsl_type, 0, &mut leaves);
+            for leaf in &mut leaves[first..] {
+                leaf.uniform = uniform.name.clone();
+                leaf.uniform_count = total;
+            }
+        }
+    }
+    leaves
+}
+
+fn add_leaves(
+    module: &naga::Module,
+    ty: naga::Handle<naga::Type>,
+    name: &str,
+    glsl_type: &str,
+    start: usize,
+    out: &mut Vec<UniformLeaf>,
+) {
+    use naga::TypeInner;
+    let count = |ty| {
+        let mut slots_found = Vec::new();
+        slots(module, ty, 0, false, &mut slots_found);
+        slots_found.len()
+    };
+    match &module.types[ty].inner {
+        TypeInner::Struct { members, .. } => {
+            let mut at = start;
+            for member in members {
+                let member_name = member.name.clone().unwrap_or_default();
+                let member_type = crate::glsl::type_name(module, member.ty);
+                add_leaves(
+                    module,
+                    member.ty,
+                    &format!("{name}.{member_name}"),
+                    &member_type,
+                    at,
+                    out,
+                );
+                at += count(member.ty);
+            }
+        }
+        TypeInner::Array { base, size: naga::ArraySize::Constant(_), .. }
+            if matches!(module.types[*base].inner, TypeInner::Struct { .. }) =>
+        {
+            let base_type = crate::glsl::type_name(module, *base);
+            add_leaves(module, *base, &format!("{name}[0]"), &base_type, start, out);
+        }
+        inner => out.push(UniformLeaf {
+            name: name.to_owned(),
+            uniform: String::new(),
+            start,
+            count: count(ty),
+            glsl_type: glsl_type.to_owned(),
+            is_matrix: matches!(inner, TypeInner::Matrix { .. }),
+            uniform_count: 0,
+        }),
+    }
+}
+
+/// The naga type of one reflected uniform (a member of its stage's uniform block).
+fn uniform_type(stage: &CompiledStage, uniform: &Uniform) -> Option<naga::Handle<naga::Type>> {
+    let (module, _) = stage.module.as_ref()?;
+    for (_, global) in module.global_variables.iter() {
+        if global.space != naga::AddressSpace::Uniform
+            || global.binding.as_ref().map_or(0, |binding| binding.binding) != uniform.binding
+        {
+            continue;
+        }
+        let naga::TypeInner::Struct { members, .. } = &module.types[global.ty].inner else {
+            continue;
+        };
+        if let Some(member) = members.iter().find(|member| member.offset == uniform.offset) {
+            return Some(member.ty);
+        }
+    }
+    None
+}
+
 /// A scene value cut to the size the shaders declare (see [`fit_uniforms`]).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Truncation {

@@ -1,5 +1,6 @@
 //! `grades.csv`: one row per student for a gradebook, columns
-//! `id,status,score,max_score,<one per check id, in rubric order>,mistakes`.
+//! `id,status,score,max_score,<one per check id, in rubric order>,mistakes,review` (`review`:
+//! the reasons the instructor should look, `; `-separated, empty for none).
 //!
 //! RFC 4180 (CRLF line ends; a field with a comma, quote or line break is quoted, quotes
 //! doubled), and safe to open in a spreadsheet: a field that starts with `=`, `+`, `-`, `@`,
@@ -45,6 +46,7 @@ pub fn grades_csv(batch: &BatchResult) -> String {
     let mut header = vec!["id".to_string(), "status".into(), "score".into(), "max_score".into()];
     header.extend(columns.iter().map(|id| id.as_str().to_owned()));
     header.push("mistakes".into());
+    header.push("review".into());
     let mut out = row(&header);
     for submission in &batch.submissions {
         let mut cells = vec![
@@ -60,6 +62,7 @@ pub fn grades_csv(batch: &BatchResult) -> String {
         let mistakes: Vec<&str> =
             submission.mistakes.iter().map(|mistake| mistake.id.as_str()).collect();
         cells.push(mistakes.join(";"));
+        cells.push(submission.review.join("; "));
         out.push_str(&row(&cells));
     }
     out

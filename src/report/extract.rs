@@ -18,6 +18,10 @@ pub struct ExtractReport {
     pub program: Option<ProgramReport>,
     /// The student's own uniform values by GLSL name.
     pub values: serde_json::Map<String, serde_json::Value>,
+    /// The roles read from names other than the lecture's (as grading reads them), and the
+    /// review reasons, when the pair links.
+    pub bindings: Vec<crate::result::BindingResult>,
+    pub review: Vec<String>,
     pub diagnostics: Vec<Diagnostic>,
 }
 
@@ -63,8 +67,12 @@ pub fn build(
     vertex_name: Option<&str>,
     fragment_name: Option<&str>,
     with_adapted: bool,
+    rubric: &crate::scene::rubric::Rubric,
+    command_line: &std::collections::BTreeMap<String, String>,
 ) -> ExtractReport {
     let mut diagnostics = submission.diagnostics.clone();
+    let mut bindings = Vec::new();
+    let mut review = Vec::new();
     let mut compiled: Vec<Option<CompiledStage>> = vec![None; submission.shaders.len()];
     let mut program_report = None;
     match intake::pick_pair(submission, vertex_name, fragment_name) {
@@ -77,6 +85,18 @@ pub fn build(
                 linked: program.linked(),
                 reason: pair.reason.clone(),
             });
+            if program.linked() {
+                let bound = crate::bind::bind(rubric, command_line, &program, submission);
+                bindings = bound
+                    .reported()
+                    .map(|binding| crate::result::BindingResult {
+                        role: binding.role.clone(),
+                        name: binding.name.clone(),
+                        evidence: super::words::binding_message(binding),
+                    })
+                    .collect();
+                review = bound.review.iter().map(super::words::review_message).collect();
+            }
             compiled[pair.vertex] = Some(program.vertex);
             compiled[pair.fragment] = Some(program.fragment);
         }
@@ -138,6 +158,8 @@ pub fn build(
         shaders,
         program: program_report,
         values,
+        bindings,
+        review,
         diagnostics,
     }
 }
@@ -204,6 +226,18 @@ pub fn to_text(report: &ExtractReport, submission: &Submission, color: bool) -> 
         let _ = writeln!(out, "\nthe program's own uniform values:");
         for (name, value) in &report.values {
             let _ = writeln!(out, "    {name} = {value}");
+        }
+    }
+    if !report.bindings.is_empty() {
+        let _ = writeln!(out, "\nhow its inputs are read (roles not by the lecture's names):");
+        for binding in &report.bindings {
+            let _ = writeln!(out, "    {} = {}: {}", binding.role, binding.name, binding.evidence);
+        }
+    }
+    if !report.review.is_empty() {
+        let _ = writeln!(out, "\nfor the instructor's review:");
+        for reason in &report.review {
+            let _ = writeln!(out, "    {reason}");
         }
     }
     if !report.diagnostics.is_empty() {

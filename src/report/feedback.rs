@@ -34,6 +34,19 @@ pub fn feedback_text(submission: &SubmissionResult) -> String {
         out.push_str(&labels::wrap(&format!("Shaders graded: {}", submission.pair), WIDTH, ""));
     }
 
+    if !submission.bindings.is_empty() {
+        out.push_str("\nHow your program's inputs were read\n");
+        for binding in &submission.bindings {
+            out.push_str(&labels::wrap(&binding.evidence, WIDTH, "  "));
+        }
+    }
+    if !submission.review.is_empty() {
+        out.push_str("\nFor your instructor to look at\n");
+        for reason in &submission.review {
+            out.push_str(&labels::wrap(reason, WIDTH, "  "));
+        }
+    }
+
     if !submission.mistakes.is_empty() {
         let heading =
             if submission.mistakes.len() == 1 { "Likely mistake" } else { "Likely mistakes" };

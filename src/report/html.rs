@@ -231,6 +231,17 @@ fn row(page: &mut String, submission: &SubmissionResult, columns: &[CheckId]) {
         }
         page.push_str("</pre></details>");
     }
+    if !submission.review.is_empty() {
+        let _ = write!(
+            page,
+            "<details class=\"review\"><summary>&#9873; review</summary><ul>{}</ul></details>",
+            submission
+                .review
+                .iter()
+                .map(|reason| format!("<li>{}</li>", escape_html(reason)))
+                .collect::<String>()
+        );
+    }
     page.push_str("</td>");
 
     // Score, with a bar.
@@ -460,6 +471,8 @@ td.check.partial { background: var(--partial); color: var(--partial-ink); }
 td.check.fail { background: var(--fail); color: var(--fail-ink); }
 td.check.none { color: var(--muted); cursor: default; }
 td.tally { text-align: center; font-variant-numeric: tabular-nums; }
+details.review summary { color: #b35900; font-weight: 600; }
+details.review ul { margin: 4px 0 0; padding-left: 16px; font-size: 12px; max-width: 320px; }
 td.mistakes { min-width: 220px; max-width: 260px; font-size: 12px; }
 td.mistakes summary code { white-space: nowrap; }
 td.mistakes details + details { margin-top: 4px; }

@@ -8,12 +8,14 @@
 
 use std::path::Path;
 
+use crate::bind::{Binding, Evidence, Review};
 use crate::checks::{BAD_STEP, CheckOutcome, Finding, NotGraded, NotGradedStage, Quantity, Remark};
 use crate::diag::Severity;
 use crate::grade::{Note, Verdict};
+use crate::intake::HostProblem;
 use crate::result::{
-    CheckId, CheckResult, DiagnosticResult, MistakeId, MistakeResult, SceneImages, Status,
-    SubmissionResult,
+    BindingResult, CheckId, CheckResult, DiagnosticResult, MistakeId, MistakeResult, SceneImages,
+    Status, SubmissionResult,
 };
 use crate::scene::rubric::Rubric;
 
@@ -44,9 +46,100 @@ pub fn submission_result(
             .map(|&id| MistakeResult { id, message: mistake_message(id).to_owned() })
             .collect(),
         diagnostics,
+        bindings: verdict
+            .bindings
+            .iter()
+            .map(|binding| BindingResult {
+                role: binding.role.clone(),
+                name: binding.name.clone(),
+                evidence: binding_message(binding),
+            })
+            .collect(),
+        review: verdict.review.iter().map(review_message).collect(),
         images,
         pair: verdict.pair.clone(),
         seconds,
+    }
+}
+
+/// Why a role was read from a name, as the rest of a sentence "... : {this}".
+pub fn evidence_message(evidence: &Evidence) -> String {
+    match evidence {
+        Evidence::SameName => "it has the lecture's name".to_owned(),
+        Evidence::CommandLine => "--bind says so".to_owned(),
+        Evidence::Rubric => "the rubric's [bind] table says so".to_owned(),
+        Evidence::Variable { variable, file, line } => {
+            format!("your program sets it from `{variable}` ({file} line {line})")
+        }
+        Evidence::LectureValue { file, line } => {
+            format!("your program sets it to the lecture's value for it ({file} line {line})")
+        }
+        Evidence::Buffer { buffer, file, line } => {
+            format!("your program feeds it from `{buffer}` ({file} line {line})")
+        }
+        Evidence::Words => "its name says so".to_owned(),
+        Evidence::OnlyOneLeft => "it is the only attribute left for it".to_owned(),
+    }
+}
+
+/// A binding as the feedback says it.
+pub fn binding_message(binding: &Binding) -> String {
+    format!(
+        "your `{}` was read as {}: {}",
+        binding.name,
+        binding.meaning,
+        evidence_message(&binding.evidence)
+    )
+}
+
+/// A review reason in words, for the instructor (and the student's feedback).
+pub fn review_message(review: &Review) -> String {
+    match review {
+        Review::Unbound { meaning, attribute: false, .. } => format!(
+            "no uniform of the program could be read as {meaning}, so the rubric's scenes \
+             cannot set it (--bind NAME=ROLE names it)"
+        ),
+        Review::Unbound { meaning, attribute: true, .. } => format!(
+            "no attribute of the program could be read as {meaning}, so the model cannot feed \
+             it (--bind NAME=ROLE names it)"
+        ),
+        Review::Ambiguous { meaning, chosen, other, other_meaning } if meaning == other_meaning => {
+            format!(
+                "`{chosen}` and `{other}` could both be {meaning}; `{chosen}` was read as it \
+                 (--bind NAME=ROLE decides)"
+            )
+        }
+        Review::Ambiguous { meaning, chosen, other, other_meaning } if chosen == other => format!(
+            "`{chosen}` could be {meaning} or {other_meaning}; it was read as {meaning} \
+             (--bind NAME=ROLE decides)"
+        ),
+        Review::Ambiguous { meaning, chosen, other, other_meaning } => format!(
+            "`{chosen}` was read as {meaning}, and `{other}` could be {other_meaning} as well \
+             (--bind NAME=ROLE decides)"
+        ),
+        Review::Host(problem) => match problem {
+            HostProblem::UndeclaredName { name, uniform: true } => format!(
+                "the C program asks for uniform `{name}`, which no shader declares: on the \
+                 student's machine it is never set (a typo?)"
+            ),
+            HostProblem::UndeclaredName { name, uniform: false } => format!(
+                "the C program asks for attribute `{name}`, which no shader declares: on the \
+                 student's machine it is never fed (a typo?)"
+            ),
+            HostProblem::DepthTestNeverEnabled => {
+                "the C program never enables the depth test: the student's own picture shows the \
+                 teapot's far side through its near side"
+                    .to_owned()
+            }
+            HostProblem::OwnLightAtInfinity => {
+                "the C program's own light_position has w = 0, where the distance d has no value"
+                    .to_owned()
+            }
+            HostProblem::OwnAttenuationZero => {
+                "the C program's own light_att is (0, 0, 0): its 1/(a + b d + c d^2) divides by zero"
+                    .to_owned()
+            }
+        },
     }
 }
 
@@ -98,6 +191,8 @@ fn verdict_result(
         diagnostics: Vec::new(),
         notes: Vec::new(),
         pair: String::new(),
+        bindings: Vec::new(),
+        review: Vec::new(),
     };
     submission_result(id, path, &verdict, rubric, Vec::new(), Vec::new(), seconds)
 }

@@ -23,6 +23,91 @@ pub struct Rubric {
     pub title: String,
     pub scenes: Vec<Scene>,
     pub checks: Vec<Check>,
+    /// What the lecture's program takes, by meaning: scenes set roles, and the grader binds
+    /// each to what a student declared (`bind`). Every scene's values start from the roles'
+    /// defaults.
+    pub roles: Vec<Role>,
+    /// The course's own names: a student's uniform or attribute name -> the role it is.
+    pub bind: std::collections::BTreeMap<String, String>,
+}
+
+/// A role of the rubric: one input of the lecture's program, named as the lecture names it
+/// (`light_position`), with what it means and how a student's name for it reads.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Role {
+    /// The lecture's name, which scenes set.
+    pub name: String,
+    /// `uniform` or `attribute`.
+    #[serde(default = "uniform_kind")]
+    pub kind: RoleKind,
+    /// The lecture's GLSL type (`vec4`, `mat4`; attributes: `vec4`).
+    #[serde(rename = "type")]
+    pub glsl_type: String,
+    /// What it is, for sentences: "the light's position".
+    pub meaning: String,
+    /// How a student's name for it reads: each entry is one reading, its words space-separated
+    /// with the main word first (`"position light"`: the name must say position, and light
+    /// counts for it). See `bind::words`.
+    #[serde(default)]
+    pub words: Vec<String>,
+    /// The value when a scene does not set it (the lecture's own value). Transform roles that
+    /// `fit` computes have none.
+    #[serde(default)]
+    pub default: Option<Vec<f64>>,
+    /// A program that has nothing for it is flagged for the instructor's review.
+    #[serde(default = "yes")]
+    pub required: bool,
+    /// For an attribute: what the model feeds it, `position` or `normal`.
+    #[serde(default)]
+    pub source: Option<String>,
+}
+
+/// Whether a role is a uniform or an attribute.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RoleKind {
+    Uniform,
+    Attribute,
+}
+
+/// The roles the grader fills from a rubric's own, for programs written another course's way:
+/// each is computed from the HW#22 roles it names (`bind::derived`), and a rubric's [bind] or
+/// `--bind` may name it. Name, meaning.
+pub const DERIVED_ROLES: [(&str, &str); 11] = [
+    ("model_matrix", "the model matrix (uscale * utranslate)"),
+    ("view_matrix", "the view matrix (identity: the lecture has no camera)"),
+    ("projection_matrix", "the projection matrix (identity: the lecture has none)"),
+    ("model_view_matrix", "the model-view matrix (uscale * utranslate)"),
+    ("mvp_matrix", "the model-view-projection matrix (uscale * utranslate)"),
+    ("normal_matrix", "the normal matrix (the inverse transpose of uscale * utranslate)"),
+    ("ambient_product", "the ambient product (light_ambient * material_ambient)"),
+    ("diffuse_product", "the diffuse product (light_diffuse * material_diffuse)"),
+    ("attenuation_constant", "the constant attenuation a"),
+    ("attenuation_linear", "the linear attenuation b"),
+    ("attenuation_quadratic", "the quadratic attenuation c"),
+];
+
+/// Whether `name` is a role of `roles` or a derived one.
+pub fn role_exists(roles: &[Role], name: &str) -> bool {
+    roles.iter().any(|role| role.name == name) || DERIVED_ROLES.iter().any(|(n, _)| *n == name)
+}
+
+/// Every role's name, the rubric's then the derived ones.
+pub fn role_names(roles: &[Role]) -> Vec<&str> {
+    roles
+        .iter()
+        .map(|role| role.name.as_str())
+        .chain(DERIVED_ROLES.iter().map(|(name, _)| *name))
+        .collect()
+}
+
+fn uniform_kind() -> RoleKind {
+    RoleKind::Uniform
+}
+
+fn yes() -> bool {
+    true
 }
 
 /// A check of the rubric: which scenes it looks at and what it is worth. What a check does is
@@ -59,6 +144,10 @@ struct RubricToml {
     scenes: Vec<SceneToml>,
     #[serde(rename = "check", default)]
     checks: Vec<toml::Spanned<CheckToml>>,
+    #[serde(rename = "role", default)]
+    roles: Vec<toml::Spanned<Role>>,
+    #[serde(default)]
+    bind: std::collections::BTreeMap<String, toml::Spanned<String>>,
 }
 
 impl Rubric {
@@ -148,5 +237,67 @@ fn parse_file(file: &SourceFile) -> Result<Rubric, SceneError> {
         }
         checks.push(check);
     }
-    Ok(Rubric { name: rubric.name, title: rubric.title, scenes, checks })
+    let mut roles: Vec<Role> = Vec::new();
+    for spanned in rubric.roles {
+        let invalid = |message: String| {
+            let position = file.line_column(spanned.span().start);
+            SceneError::Invalid {
+                path: file.path.clone(),
+                line: position.line,
+                column: position.column,
+                message,
+            }
+        };
+        let role = spanned.get_ref().clone();
+        if roles.iter().any(|other| other.name == role.name) {
+            return Err(invalid(format!("two roles are named `{}`", role.name)));
+        }
+        if let Some(default) = &role.default
+            && default.iter().any(|value| !value.is_finite())
+        {
+            return Err(invalid(format!("role `{}`: its default must be finite", role.name)));
+        }
+        match (role.kind, role.source.as_deref()) {
+            (RoleKind::Attribute, Some("position" | "normal")) | (RoleKind::Uniform, None) => {}
+            (RoleKind::Attribute, _) => {
+                return Err(invalid(format!(
+                    "role `{}`: an attribute role needs source = \"position\" or \"normal\"",
+                    role.name
+                )));
+            }
+            (RoleKind::Uniform, Some(_)) => {
+                return Err(invalid(format!(
+                    "role `{}`: only an attribute role has a source",
+                    role.name
+                )));
+            }
+        }
+        roles.push(role);
+    }
+    let mut bind = std::collections::BTreeMap::new();
+    for (name, role) in rubric.bind {
+        if !role_exists(&roles, role.get_ref()) {
+            let position = file.line_column(role.span().start);
+            return Err(SceneError::Invalid {
+                path: file.path.clone(),
+                line: position.line,
+                column: position.column,
+                message: format!(
+                    "[bind] {name}: `{}` is not a role; the roles are: {}",
+                    role.get_ref(),
+                    role_names(&roles).join(", ")
+                ),
+            });
+        }
+        bind.insert(name, role.into_inner());
+    }
+    // A role a scene does not set takes its default: no scene leaves a value at an invalid zero.
+    for scene in &mut scenes {
+        for role in &roles {
+            if let Some(default) = &role.default {
+                scene.uniforms.entry(role.name.clone()).or_insert_with(|| default.clone());
+            }
+        }
+    }
+    Ok(Rubric { name: rubric.name, title: rubric.title, scenes, checks, roles, bind })
 }

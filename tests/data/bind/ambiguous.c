@@ -1,0 +1,147 @@
+/* HW#22 ambient + diffuse
+ * ambient 항은 색 두 개를 곱해서 만듦 (ambientColor x ambientTint).
+ * 두 값은 setLightAndMaterial() 의 colorA, colorB.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <GL/glew.h>
+#include <GL/glut.h>
+
+GLuint prog;
+int nVertex, nFace;
+GLfloat *vertex, *normal;
+GLuint *face;
+
+static char* vsSource = "#version 140 \n"
+"in vec4 aPosition; \n"
+"in vec4 aNormal; \n"
+"out vec4 vColor; \n"
+"uniform mat4 uscale; \n"
+"uniform mat4 utranslate; \n"
+"uniform vec4 light_position; \n"
+"uniform vec4 ambientColor; \n"
+"uniform vec4 ambientTint; \n"
+"uniform vec4 light_diffuse; \n"
+"uniform vec4 light_att; \n"
+"uniform vec4 material_diffuse; \n"
+"void main(void) { \n"
+"    vec4 vPosition = uscale * utranslate * aPosition; \n"
+"    vec4 ambient = ambientColor * ambientTint; \n"
+"    mat4 mNormal = transpose(inverse(uscale * utranslate)); \n"
+"    vec4 vNormal = mNormal * aNormal; \n"
+"    vec3 N = normalize(vNormal.xyz); \n"
+"    vec3 L = normalize(light_position.xyz - vPosition.xyz); \n"
+"    float d = length(light_position.xyz - vPosition.xyz); \n"
+"    float denom = light_att.x + light_att.y * d + light_att.z * d * d; \n"
+"    vec4 diffuse = max(dot(L, N), 0.0) * light_diffuse * material_diffuse / denom; \n"
+"    vColor = ambient + diffuse; \n"
+"    gl_Position = vPosition; \n"
+"}";
+
+static char* fsSource = "#version 140 \n"
+"in vec4 vColor; \n"
+"void main(void) { \n"
+"    gl_FragColor = vColor; \n"
+"}";
+
+void setLightAndMaterial(void) {
+    GLfloat light_pos[4] = { 2.0, 2.0, -2.0, 1.0 };
+    GLfloat colorA[4] = { 0.25, 0.25, 0.25, 1.0 };
+    GLfloat colorB[4] = { 0.9, 0.9, 0.9, 1.0 };
+    GLfloat light_dif[4] = { 1.0, 1.0, 1.0, 1.0 };
+    GLfloat light_att[4] = { 1.0, 0.0, 0.0, 1.0 };
+    GLfloat mat_dif[4] = { 1.0, 1.0, 1.0, 1.0 };
+    GLuint loc;
+
+    loc = glGetUniformLocation(prog, "light_position");
+    glUniform4fv(loc, 1, light_pos);
+    loc = glGetUniformLocation(prog, "ambientColor");
+    glUniform4fv(loc, 1, colorA);
+    loc = glGetUniformLocation(prog, "ambientTint");
+    glUniform4fv(loc, 1, colorB);
+    loc = glGetUniformLocation(prog, "light_diffuse");
+    glUniform4fv(loc, 1, light_dif);
+    loc = glGetUniformLocation(prog, "light_att");
+    glUniform4fv(loc, 1, light_att);
+    loc = glGetUniformLocation(prog, "material_diffuse");
+    glUniform4fv(loc, 1, mat_dif);
+}
+
+/* 정점/법선은 w 를 붙여 4개씩 */
+static void readVec4s(FILE* f, GLfloat* dst, int count, GLfloat w) {
+    int i;
+    for (i = 0; i < count; i++) {
+        fscanf(f, "%f %f %f", dst + 4 * i, dst + 4 * i + 1, dst + 4 * i + 2);
+        dst[4 * i + 3] = w;
+    }
+}
+
+void readModel(const char* name) {
+    FILE* f = fopen(name, "r");
+    int i;
+    if (!f) { printf("%s 를 열 수 없음\n", name); exit(1); }
+    fscanf(f, "%d %d", &nVertex, &nFace);
+    vertex = malloc(sizeof(GLfloat) * 4 * nVertex);
+    normal = malloc(sizeof(GLfloat) * 4 * nVertex);
+    face = malloc(sizeof(GLuint) * 3 * nFace);
+    readVec4s(f, vertex, nVertex, 1.0f);
+    readVec4s(f, normal, nVertex, 0.0f);
+    for (i = 0; i < 3 * nFace; i++) fscanf(f, "%u", &face[i]);
+    fclose(f);
+}
+
+void myinit(void) {
+    GLuint vs = glCreateShader(GL_VERTEX_SHADER);
+    GLuint fs = glCreateShader(GL_FRAGMENT_SHADER);
+    GLuint vbo[3], loc;
+    GLfloat scale[16] = { 0.01, 0, 0, 0, 0, 0.01, 0, 0, 0, 0, 0.01, 0, 0, 0, 0, 1 };
+    GLfloat translate[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, -0.1, 0, 1 };
+    glShaderSource(vs, 1, (const GLchar**)&vsSource, NULL);
+    glCompileShader(vs);
+    glShaderSource(fs, 1, (const GLchar**)&fsSource, NULL);
+    glCompileShader(fs);
+    prog = glCreateProgram();
+    glAttachShader(prog, vs);
+    glAttachShader(prog, fs);
+    glLinkProgram(prog);
+    glUseProgram(prog);
+
+    readModel("teapot.obj");
+    glGenBuffers(3, vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, vbo[0]);
+    glBufferData(GL_ARRAY_BUFFER, sizeof(GLfloat) * 4 * nVertex, vertex, GL_STATIC_DRAW);
+    loc = glGetAttribLocation(prog, "aPosition");
+    glEnableVertexAttribArray(loc);
+    glVertexAttribPointer(loc, 4, GL_FLOAT, GL_FALSE, 0, 0);
+    glBindBuffer(GL_ARRAY_BUFFER, vbo[1]);
+    glBufferData(GL_ARRAY_BUFFER, sizeof(GLfloat) * 4 * nVertex, normal, GL_STATIC_DRAW);
+    loc = glGetAttribLocation(prog, "aNormal");
+    glEnableVertexAttribArray(loc);
+    glVertexAttribPointer(loc, 4, GL_FLOAT, GL_FALSE, 0, 0);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, vbo[2]);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, sizeof(GLuint) * 3 * nFace, face, GL_STATIC_DRAW);
+
+    glUniformMatrix4fv(glGetUniformLocation(prog, "uscale"), 1, GL_FALSE, scale);
+    glUniformMatrix4fv(glGetUniformLocation(prog, "utranslate"), 1, GL_FALSE, translate);
+    setLightAndMaterial();
+    glClearColor(1.0, 1.0, 1.0, 1.0);
+    glEnable(GL_DEPTH_TEST);
+}
+
+void mydisplay(void) {
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glDrawElements(GL_TRIANGLES, 3 * nFace, GL_UNSIGNED_INT, 0);
+    glFlush();
+}
+
+int main(int argc, char** argv) {
+    glutInit(&argc, argv);
+    glutInitDisplayMode(GLUT_RGBA | GLUT_DEPTH);
+    glutInitWindowSize(500, 500);
+    glutCreateWindow("HW#22");
+    glewInit();
+    myinit();
+    glutDisplayFunc(mydisplay);
+    glutMainLoop();
+    return 0;
+}
