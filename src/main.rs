@@ -144,6 +144,11 @@ struct CheckArgs {
     /// are failed and say why (for Gradescope, whose own timeout shows the student nothing).
     #[arg(long, value_name = "SECS", value_parser = parse_seconds)]
     deadline: Option<std::time::Duration>,
+    /// Which renderer draws: gpu (wgpu: a GPU, or lavapipe/llvmpipe), cpu (shadegrade's own
+    /// interpreter and rasterizer: the same bits on every machine, no driver needed), or auto
+    /// (cpu for every program it can run, gpu for the others).
+    #[arg(long, value_enum, default_value_t)]
+    backend: shadegrade::render::BackendChoice,
 }
 
 #[derive(Args)]
@@ -179,9 +184,12 @@ struct RenderArgs {
     model: Option<PathBuf>,
     #[command(flatten)]
     pair: PairArgs,
-    /// 4x multisampling for the 8-bit image.
+    /// 4x multisampling for the 8-bit image (the GPU backend: `auto` chooses it).
     #[arg(long)]
     msaa: bool,
+    /// Which renderer draws: auto, gpu or cpu (as for check).
+    #[arg(long, value_enum, default_value_t)]
+    backend: shadegrade::render::BackendChoice,
     /// Where to write the 8-bit RGBA image.
     #[arg(short, long, value_name = "OUT.png")]
     output: PathBuf,
@@ -225,6 +233,11 @@ struct GradeArgs {
     /// Speed against accuracy: resolution, samples and image comparison (README).
     #[arg(long, value_enum, default_value_t)]
     quality: shadegrade::grade::Quality,
+    /// Which renderer draws: gpu (wgpu: a GPU, or lavapipe/llvmpipe), cpu (shadegrade's own
+    /// interpreter and rasterizer: the same bits on every machine, no driver needed), or auto
+    /// (cpu for every program it can run, gpu for the others).
+    #[arg(long, value_enum, default_value_t)]
+    backend: shadegrade::render::BackendChoice,
     #[command(flatten)]
     pair: PairArgs,
 }
@@ -385,7 +398,7 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     let values = bindings.apply(&prepared.uniforms);
     let (uniforms, truncations) = shadegrade::render::fit_uniforms(&program, &values);
 
-    let renderer = shadegrade::render::Renderer::new()?;
+    let renderer = shadegrade::render::Renderer::with_backend(args.backend)?;
     let options = shadegrade::render::PipelineOptions {
         samples: if args.msaa { 4 } else { 1 },
         attributes: bindings.attributes.clone(),
@@ -469,6 +482,7 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
     options.fragment_name = args.pair.fragment.clone();
     options.quality = args.quality;
     options.bind = checked_binds(&args.pair.bind, &rubric)?;
+    options.backend = args.backend;
     // Held until the end: a second run into the same folder is refused, not interleaved.
     let lock = args.out.as_deref().map(report::files::OutputLock::acquire).transpose()?;
     let id = args
@@ -605,6 +619,7 @@ fn grade(args: GradeArgs) -> anyhow::Result<ExitCode> {
         fragment_name: args.pair.fragment.clone(),
         quality: args.quality,
         bind: Default::default(),
+        backend: args.backend,
     };
     // The rubric is checked here, before any worker starts, so that a broken one is one error.
     let rubric = grade.load_rubric()?;

@@ -10,7 +10,7 @@ use shadegrade::grade::{Status, SubmissionResult};
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct Expected {
+pub struct Expected {
     status: String,
     score: f64,
     /// Every check that does not pass, with the points it earns.
@@ -22,7 +22,7 @@ fn status_name(status: Status) -> String {
     serde_json::to_value(status).unwrap().as_str().unwrap().to_owned()
 }
 
-fn verdict_problems(result: &SubmissionResult, expected: &Expected) -> Vec<String> {
+pub fn verdict_problems(result: &SubmissionResult, expected: &Expected) -> Vec<String> {
     let mut problems = Vec::new();
     if status_name(result.status) != expected.status {
         problems.push(format!("status {:?}, expected {}", result.status, expected.status));

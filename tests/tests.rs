@@ -35,6 +35,9 @@ mod render;
 /// Binding by role: renamed programs, the C program's evidence, --bind and [bind], review.
 mod bind;
 
+/// The CPU backend against the GPU backend: parity table, verdicts without drivers, budget.
+mod backends;
+
 /// The binary as a user runs it.
 mod cli;
 

@@ -82,6 +82,9 @@ pub struct GradeConfig {
     /// `--bind NAME=ROLE`.
     #[serde(default)]
     pub bind: std::collections::BTreeMap<String, String>,
+    /// `--backend`.
+    #[serde(default)]
+    pub backend: crate::render::BackendChoice,
 }
 
 impl GradeConfig {
@@ -100,6 +103,7 @@ impl GradeConfig {
         options.fragment_name.clone_from(&self.fragment_name);
         options.quality = self.quality;
         options.bind.clone_from(&self.bind);
+        options.backend = self.backend;
         Ok(options)
     }
 }

@@ -109,6 +109,9 @@ pub enum NotGraded {
     SceneCannotBeDrawn { scene: String, error: String },
     /// The batch's time limit passed.
     Timeout { seconds: String },
+    /// On the CPU backend, a shader invocation spent its operation budget in scene `scene`:
+    /// `place` is the loop's `file:line`, when it is in the student's text.
+    LoopDoesNotEnd { scene: String, stage: String, budget: u64, place: Option<String> },
     /// The worker died; `limit` says which resource limit may have ended it.
     Crashed { what: String, limit: Option<String> },
     /// The grader itself failed (a panic).

@@ -123,7 +123,7 @@ impl Grader {
     /// Creates the renderer, prepares the rubric's scenes, compiles the reference and renders
     /// it under each scene, in both its forms.
     pub fn new(options: GradeOptions) -> Result<Grader, GradeError> {
-        let renderer = Renderer::new()?;
+        let renderer = Renderer::with_backend(options.backend)?;
         let scenes = options
             .rubric
             .scenes
@@ -516,16 +516,56 @@ impl Grader {
             .into_iter()
             .map(|name| Note::UnfedAttribute { name: name.to_owned() })
             .collect();
+        if let Some(reason) = compiled.pipeline.fallback() {
+            notes.push(Note::DrawnOnGpu { reason: reason.to_owned() });
+        }
         let (frames, truncations) = match self.render_scenes(&compiled) {
             Ok(rendered) => rendered,
             Err((scene, error)) => {
-                let why = NotGraded::SceneCannotBeDrawn { scene, error: error.to_string() };
-                let verdict = self.not_graded(
-                    Status::CompileError,
-                    why,
-                    compiled.diagnostics.clone(),
-                    compiled.pair.reason.clone(),
-                );
+                let mut diagnostics = compiled.diagnostics.clone();
+                let (status, why) = match error {
+                    RenderError::Budget { stage, budget, span } => {
+                        let shader = match stage {
+                            intake::Stage::Vertex => &compiled.pipeline.program().vertex,
+                            intake::Stage::Fragment => &compiled.pipeline.program().fragment,
+                        };
+                        let place = crate::exec::locate(&compiled.submission, shader, span);
+                        let text = format!(
+                            "this loop did not end within {budget} operations of the {stage} \
+                             shader (scene {scene})"
+                        );
+                        if let Some(place) = &place
+                            && let Some(file) =
+                                compiled.submission.files.iter().find(|f| f.path == place.file)
+                        {
+                            let diagnostic = Diagnostic::at(
+                                diag::Severity::Error,
+                                file,
+                                place.range.clone(),
+                                text,
+                            );
+                            diagnostics.extend(diagnostic_results(
+                                std::slice::from_ref(&diagnostic),
+                                &compiled.submission.files,
+                            ));
+                        }
+                        let place = place.map(|place| {
+                            let name = place.file.file_name().map_or_else(
+                                || place.file.display().to_string(),
+                                |name| name.to_string_lossy().into_owned(),
+                            );
+                            format!("{name}:{}", place.line)
+                        });
+                        let stage = stage.to_string();
+                        (Status::Timeout, NotGraded::LoopDoesNotEnd { scene, stage, budget, place })
+                    }
+                    error => (
+                        Status::CompileError,
+                        NotGraded::SceneCannotBeDrawn { scene, error: error.to_string() },
+                    ),
+                };
+                let verdict =
+                    self.not_graded(status, why, diagnostics, compiled.pair.reason.clone());
                 return Graded {
                     verdict,
                     compiled: Some(compiled),

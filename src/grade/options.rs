@@ -22,6 +22,8 @@ pub struct GradeOptions {
     pub float_image: bool,
     /// `--bind NAME=ROLE`: the instructor's bindings for one run, before the rubric's [bind].
     pub bind: std::collections::BTreeMap<String, String>,
+    /// `--backend`: which renderer draws (DESIGN.md's Backends).
+    pub backend: crate::render::BackendChoice,
 }
 
 impl GradeOptions {
@@ -33,6 +35,7 @@ impl GradeOptions {
             quality: Quality::Standard,
             float_image: false,
             bind: std::collections::BTreeMap::new(),
+            backend: crate::render::BackendChoice::default(),
         }
     }
 }

@@ -44,4 +44,6 @@ pub enum Note {
     UniformNeverSet { name: String },
     /// A uniform declared smaller than the scenes' values: it gets the first numbers.
     UniformTruncated { name: String, glsl_type: String, declared: usize, given: usize },
+    /// Under `--backend auto`, the CPU backend could not run the program, so the GPU drew it.
+    DrawnOnGpu { reason: String },
 }

@@ -42,7 +42,10 @@ pub mod raster;
 use glam::{DMat3, DMat4, DVec3, DVec4};
 
 pub use check::{Site, UndefinedScene, check_defined};
-pub use raster::{ProbeSample, RasterVertex, ReferenceImage, rasterize, rasterize_with};
+pub use raster::{
+    FragmentSite, Interpolated, ProbeSample, RasterVertex, ReferenceImage, raster, rasterize,
+    rasterize_with,
+};
 
 /// The lecture's light and material uniforms, as `setLightAndMaterial` hands them to
 /// `glUniform4fv` (promoted from `GLfloat` to f64).

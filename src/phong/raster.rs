@@ -79,6 +79,54 @@ pub struct RasterVertex {
     pub normal: DVec3,
 }
 
+/// What the rasterizer draws: a vertex with a clip-space position and values that are
+/// interpolated (blended) between vertices, linearly in clip space when clipping and
+/// perspective-correctly for a fragment. The reference's [`RasterVertex`] is one; the CPU
+/// backend's vertex of a student's varyings is another.
+pub trait Interpolated: Clone {
+    /// `gl_Position`.
+    fn clip(&self) -> DVec4;
+    /// The weighted sum of vertices, every value alike.
+    fn blend(parts: &[(f64, &Self)]) -> Self;
+}
+
+impl Interpolated for RasterVertex {
+    fn clip(&self) -> DVec4 {
+        self.clip
+    }
+
+    fn blend(parts: &[(f64, &Self)]) -> Self {
+        let mut sum = RasterVertex::ZERO;
+        for &(weight, vertex) in parts {
+            sum.clip += vertex.clip * weight;
+            sum.color += vertex.color * weight;
+            sum.probe.n_dot_l += vertex.probe.n_dot_l * weight;
+            sum.probe.distance += vertex.probe.distance * weight;
+            sum.probe.attenuation += vertex.probe.attenuation * weight;
+            sum.probe.ambient += vertex.probe.ambient * weight;
+            sum.probe.diffuse += vertex.probe.diffuse * weight;
+            sum.position += vertex.position * weight;
+            sum.normal += vertex.normal * weight;
+        }
+        sum
+    }
+}
+
+/// Where a fragment is, as a fragment shader sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FragmentSite {
+    /// `[column, row from the top]`.
+    pub pixel: [u32; 2],
+    /// The window depth in [0, 1] (`gl_FragCoord.z`).
+    pub depth: f64,
+    /// `1/w` interpolated in window space (`gl_FragCoord.w`).
+    pub inverse_w: f64,
+    /// Counter-clockwise in GL's window coordinates (y up), GL's default front face.
+    pub front_facing: bool,
+    /// The index into the triangles drawn (for a `flat` value's provoking vertex).
+    pub triangle: usize,
+}
+
 impl RasterVertex {
     const ZERO: RasterVertex = RasterVertex {
         clip: DVec4::ZERO,
@@ -93,23 +141,6 @@ impl RasterVertex {
         position: DVec3::ZERO,
         normal: DVec3::ZERO,
     };
-
-    /// The weighted sum of vertices, every field alike.
-    fn blend<const N: usize>(parts: [(f64, &RasterVertex); N]) -> RasterVertex {
-        let mut sum = RasterVertex::ZERO;
-        for (weight, vertex) in parts {
-            sum.clip += vertex.clip * weight;
-            sum.color += vertex.color * weight;
-            sum.probe.n_dot_l += vertex.probe.n_dot_l * weight;
-            sum.probe.distance += vertex.probe.distance * weight;
-            sum.probe.attenuation += vertex.probe.attenuation * weight;
-            sum.probe.ambient += vertex.probe.ambient * weight;
-            sum.probe.diffuse += vertex.probe.diffuse * weight;
-            sum.position += vertex.position * weight;
-            sum.normal += vertex.normal * weight;
-        }
-        sum
-    }
 }
 
 /// The reference's picture: one entry per pixel, row 0 at the top, `width * height` entries in
@@ -203,31 +234,80 @@ pub fn rasterize_with<E>(
     mut shade: impl FnMut(&RasterVertex, [u32; 2]) -> Result<(DVec4, ProbeSample), E>,
 ) -> Result<ReferenceImage, E> {
     let [width, height] = resolution;
-    let mut image = ReferenceImage::cleared(width, height, background);
+    let ReferenceImage {
+        mut color, mut coverage, mut probe, mut depth, mut fragment_count, ..
+    } = ReferenceImage::cleared(width, height, background);
+    raster(
+        vertices,
+        triangles,
+        resolution,
+        &mut depth,
+        Some(&mut fragment_count),
+        |fragment, site| {
+            let index = site.pixel[1] as usize * width as usize + site.pixel[0] as usize;
+            let (shaded, sample) = shade(fragment, site.pixel)?;
+            color[index] = shaded;
+            coverage[index] = true;
+            probe[index] = Some(sample);
+            Ok(true)
+        },
+    )?;
+    Ok(ReferenceImage { width, height, color, coverage, probe, depth, fragment_count })
+}
+
+/// The rasterizer itself, for any [`Interpolated`] vertex: clips, snaps, covers by the
+/// top-left rule, tests depth (LESS, against `depth`, `width * height` values, row 0 at the
+/// top), and calls `shade` for each fragment that passes, with its interpolated vertex and
+/// where it is. `shade` returns whether the fragment was written (`false`: discarded, so the
+/// depth stays), or an error that stops the drawing. `counts`, when given, counts every
+/// fragment of each pixel before the depth test.
+///
+/// Panics if a triangle names a vertex past the end of `vertices`, or `depth` is too short.
+pub fn raster<V: Interpolated, E>(
+    vertices: &[V],
+    triangles: &[[u32; 3]],
+    resolution: [u32; 2],
+    depth: &mut [f64],
+    mut counts: Option<&mut [u32]>,
+    mut shade: impl FnMut(&V, &FragmentSite) -> Result<bool, E>,
+) -> Result<(), E> {
+    let [width, height] = resolution;
     if width == 0 || height == 0 {
-        return Ok(image);
+        return Ok(());
     }
-    let mut polygon = Vec::with_capacity(16);
-    let mut scratch = Vec::with_capacity(16);
-    for corners in triangles {
+    assert!(depth.len() >= width as usize * height as usize, "a depth value per pixel");
+    let mut polygon: Vec<V> = Vec::with_capacity(16);
+    let mut scratch: Vec<V> = Vec::with_capacity(16);
+    for (triangle, corners) in triangles.iter().enumerate() {
         polygon.clear();
-        polygon.extend(corners.map(|index| vertices[index as usize]));
+        polygon.extend(corners.map(|index| vertices[index as usize].clone()));
         clip_polygon(&mut polygon, &mut scratch);
         if polygon.len() < 3 {
             continue;
         }
         let screen: Vec<ScreenVertex> =
-            polygon.iter().map(|vertex| ScreenVertex::new(vertex.clip, width, height)).collect();
+            polygon.iter().map(|vertex| ScreenVertex::new(vertex.clip(), width, height)).collect();
         for i in 1..polygon.len() - 1 {
+            let target =
+                Target { width, height, depth: &mut *depth, counts: counts.as_deref_mut() };
             draw_triangle(
-                &mut image,
+                target,
+                triangle,
                 [&screen[0], &screen[i], &screen[i + 1]],
                 [&polygon[0], &polygon[i], &polygon[i + 1]],
                 &mut shade,
             )?;
         }
     }
-    Ok(image)
+    Ok(())
+}
+
+/// The buffers one triangle is drawn into.
+struct Target<'a> {
+    width: u32,
+    height: u32,
+    depth: &'a mut [f64],
+    counts: Option<&'a mut [u32]>,
 }
 
 /// The signed distances to the clip planes; a point is inside where all are `>= 0`. Each is
@@ -243,18 +323,18 @@ const CLIP_PLANES: [fn(DVec4) -> f64; 7] = [
 ];
 
 /// Clips the convex polygon in place against every plane of [`CLIP_PLANES`].
-fn clip_polygon(polygon: &mut Vec<RasterVertex>, scratch: &mut Vec<RasterVertex>) {
+fn clip_polygon<V: Interpolated>(polygon: &mut Vec<V>, scratch: &mut Vec<V>) {
     for plane in CLIP_PLANES {
-        if polygon.iter().all(|vertex| plane(vertex.clip) >= 0.0) {
+        if polygon.iter().all(|vertex| plane(vertex.clip()) >= 0.0) {
             continue;
         }
         scratch.clear();
         for (i, current) in polygon.iter().enumerate() {
             let next = &polygon[(i + 1) % polygon.len()];
-            let (current_distance, next_distance) = (plane(current.clip), plane(next.clip));
+            let (current_distance, next_distance) = (plane(current.clip()), plane(next.clip()));
             let current_inside = current_distance >= 0.0;
             if current_inside {
-                scratch.push(*current);
+                scratch.push(current.clone());
             }
             if current_inside != (next_distance >= 0.0) {
                 // From the inside vertex towards the outside one, whichever way the edge runs,
@@ -265,7 +345,7 @@ fn clip_polygon(polygon: &mut Vec<RasterVertex>, scratch: &mut Vec<RasterVertex>
                     (next, current, next_distance, current_distance)
                 };
                 let t = inside_distance / (inside_distance - outside_distance);
-                scratch.push(RasterVertex::blend([(1.0 - t, inside), (t, outside)]));
+                scratch.push(V::blend(&[(1.0 - t, inside), (t, outside)]));
             }
         }
         std::mem::swap(polygon, scratch);
@@ -343,18 +423,23 @@ fn last_sample_at_or_before(fixed: i64) -> i64 {
     (fixed - SUBPIXEL / 2).div_euclid(SUBPIXEL)
 }
 
-fn draw_triangle<E>(
-    image: &mut ReferenceImage,
+fn draw_triangle<V: Interpolated, E>(
+    target: Target<'_>,
+    triangle: usize,
     screen: [&ScreenVertex; 3],
-    vertices: [&RasterVertex; 3],
-    shade: &mut impl FnMut(&RasterVertex, [u32; 2]) -> Result<(DVec4, ProbeSample), E>,
+    vertices: [&V; 3],
+    shade: &mut impl FnMut(&V, &FragmentSite) -> Result<bool, E>,
 ) -> Result<(), E> {
+    let Target { width, height, depth: depth_buffer, mut counts } = target;
     let [s0, s1, s2] = screen;
     let doubled_area = Edge::new(s0, s1, 1).value(s2.x, s2.y);
     if doubled_area == 0 {
         return Ok(());
     }
     let sign = doubled_area.signum();
+    // Image y runs down: a triangle counter-clockwise in GL's window (y up) has a negative
+    // doubled area here.
+    let front_facing = doubled_area < 0;
     let doubled_area = doubled_area.abs() as f64;
     // Edge i is opposite vertex i, so its value over the doubled area is vertex i's barycentric.
     let edges = [Edge::new(s1, s2, sign), Edge::new(s2, s0, sign), Edge::new(s0, s1, sign)];
@@ -364,9 +449,9 @@ fn draw_triangle<E>(
     let min_y = s0.y.min(s1.y).min(s2.y);
     let max_y = s0.y.max(s1.y).max(s2.y);
     let columns = first_sample_at_or_after(min_x).max(0)
-        ..=last_sample_at_or_before(max_x).min(i64::from(image.width) - 1);
+        ..=last_sample_at_or_before(max_x).min(i64::from(width) - 1);
     let rows = first_sample_at_or_after(min_y).max(0)
-        ..=last_sample_at_or_before(max_y).min(i64::from(image.height) - 1);
+        ..=last_sample_at_or_before(max_y).min(i64::from(height) - 1);
 
     for row in rows {
         let sample_y = row * SUBPIXEL + SUBPIXEL / 2;
@@ -378,28 +463,29 @@ fn draw_triangle<E>(
             }
             // The bounds above keep row and column within the image, so they fit in u32.
             let pixel = [column as u32, row as u32];
-            let index = image.index(pixel[0], pixel[1]);
-            image.fragment_count[index] += 1;
+            let index = pixel[1] as usize * width as usize + pixel[0] as usize;
+            if let Some(counts) = counts.as_deref_mut() {
+                counts[index] += 1;
+            }
             let barycentric = values.map(|value| value as f64 / doubled_area);
             let depth =
                 (0..3).map(|i| barycentric[i] * screen[i].depth).sum::<f64>().clamp(0.0, 1.0);
             // LESS: equal depths keep the earlier fragment, and a NaN depth never passes.
-            if depth.partial_cmp(&image.depth[index]) != Some(Ordering::Less) {
+            if depth.partial_cmp(&depth_buffer[index]) != Some(Ordering::Less) {
                 continue;
             }
             let perspective = [0, 1, 2].map(|i| barycentric[i] * screen[i].inverse_w);
             let total: f64 = perspective.iter().sum();
             let weights = perspective.map(|weight| weight / total);
-            let fragment = RasterVertex::blend([
+            let fragment = V::blend(&[
                 (weights[0], vertices[0]),
                 (weights[1], vertices[1]),
                 (weights[2], vertices[2]),
             ]);
-            let (color, probe) = shade(&fragment, pixel)?;
-            image.depth[index] = depth;
-            image.color[index] = color;
-            image.coverage[index] = true;
-            image.probe[index] = Some(probe);
+            let site = FragmentSite { pixel, depth, inverse_w: total, front_facing, triangle };
+            if shade(&fragment, &site)? {
+                depth_buffer[index] = depth;
+            }
         }
     }
     Ok(())

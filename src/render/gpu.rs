@@ -364,7 +364,7 @@ impl GpuRenderer {
         }
         let mut packed = Vec::with_capacity(inputs.len());
         for input in inputs {
-            check_mesh(input.mesh)?;
+            super::check_mesh(input.mesh)?;
             packed.push(pack_uniforms(&pipeline.program, input.uniforms)?);
         }
 
@@ -561,8 +561,15 @@ impl GpuRenderer {
                     usage: wgpu::BufferUsages::VERTEX,
                 })
             });
-            let index_bytes: Vec<u8> =
-                mesh.triangles.iter().flatten().flat_map(|index| index.to_le_bytes()).collect();
+            // GL's provoking vertex (the one a `flat` varying comes from) is a triangle's last;
+            // Vulkan's is its first. Each triangle goes to the GPU rotated, last vertex first:
+            // the same triangle, the same winding, GL's flat colour.
+            let index_bytes: Vec<u8> = mesh
+                .triangles
+                .iter()
+                .flat_map(|&[a, b, c]| [c, a, b])
+                .flat_map(|index| index.to_le_bytes())
+                .collect();
             let indices = self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("indices"),
                 contents: &index_bytes,
@@ -688,25 +695,6 @@ fn nonce(scene: u32) -> u16 {
 }
 
 /// A mesh the renderer can draw: one normal per position, indices in range.
-fn check_mesh(mesh: super::MeshRef<'_>) -> Result<(), RenderError> {
-    if mesh.normals.len() != mesh.positions.len() {
-        return Err(RenderError::Mesh(format!(
-            "{} positions but {} normals (one normal per position is needed)",
-            mesh.positions.len(),
-            mesh.normals.len()
-        )));
-    }
-    if let Some(index) =
-        mesh.triangles.iter().flatten().find(|&&index| index as usize >= mesh.positions.len())
-    {
-        return Err(RenderError::Mesh(format!(
-            "a triangle uses vertex {index}, but there are only {} vertices",
-            mesh.positions.len()
-        )));
-    }
-    Ok(())
-}
-
 /// A student program ready to draw, for any number of scenes.
 pub struct GpuPipeline {
     program: Program,

@@ -23,6 +23,7 @@
 
 mod attributes;
 mod coverage;
+mod cpu;
 mod gpu;
 
 use std::collections::BTreeMap;
@@ -72,9 +73,19 @@ pub enum RenderError {
     /// A resolution of zero or above what the adapter can render.
     #[error("cannot render {width} x {height}: each side must be 1 to {max} pixels")]
     Resolution { width: u32, height: u32, max: u32 },
-    /// A sample count other than 1 or 4 (what every wgpu adapter supports).
-    #[error("{0} samples per pixel: shadegrade renders with 1 or 4")]
+    /// A sample count other than 1 or 4 (what every wgpu adapter supports), or other than 1 on
+    /// the CPU backend.
+    #[error("{0} samples per pixel: shadegrade renders with 1 or 4, and the CPU backend with 1")]
     Samples(u32),
+    /// The CPU backend does not model a construct of the shader (a texture, a derivative).
+    #[error("the CPU backend cannot run the {stage} shader: {error}")]
+    Unsupported { stage: crate::intake::Stage, error: crate::exec::ExecError },
+    /// A shader invocation spent the CPU backend's operation budget: a loop that does not end.
+    #[error(
+        "the {stage} shader did not finish within {budget} operations on the CPU backend (a loop \
+         that does not end?)"
+    )]
+    Budget { stage: crate::intake::Stage, budget: u64, span: crate::exec::Span },
     /// The GPU reported an error while drawing or reading back.
     #[error("the GPU failed while rendering: {message}")]
     Gpu { message: String },
@@ -747,12 +758,66 @@ pub fn pack_uniforms(
     Ok(packed)
 }
 
-/// Which renderer draws a program. `Gpu` is wgpu (a GPU, or lavapipe / llvmpipe without
-/// one); the CPU backend of DESIGN.md's Backends comes beside it.
+/// Refuses a mesh the renderers cannot draw: a normal count that differs from the positions',
+/// or a triangle past the last vertex.
+pub(crate) fn check_mesh(mesh: MeshRef<'_>) -> Result<(), RenderError> {
+    if mesh.normals.len() != mesh.positions.len() {
+        return Err(RenderError::Mesh(format!(
+            "{} positions but {} normals (one normal per position is needed)",
+            mesh.positions.len(),
+            mesh.normals.len()
+        )));
+    }
+    if let Some(index) =
+        mesh.triangles.iter().flatten().find(|&&index| index as usize >= mesh.positions.len())
+    {
+        return Err(RenderError::Mesh(format!(
+            "a triangle uses vertex {index}, but there are only {} vertices",
+            mesh.positions.len()
+        )));
+    }
+    Ok(())
+}
+
+/// Which renderer draws a program: `Gpu` is wgpu (a GPU, or lavapipe / llvmpipe without
+/// one), `Cpu` shadegrade's own interpreter and rasterizer (`cpu`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Backend {
     Gpu,
+    Cpu,
+}
+
+impl Backend {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Backend::Gpu => "gpu",
+            Backend::Cpu => "cpu",
+        }
+    }
+}
+
+/// Which backend a renderer uses (`--backend`): `Auto` draws on the CPU backend every program
+/// it can run, and on the GPU backend the others (a texture, 4x multisampling), so that a
+/// grade is the same on every machine wherever it can be. The default is `Gpu` until the CPU
+/// backend is as fast (README: it is about 4x slower per submission today).
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+    clap::ValueEnum,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum BackendChoice {
+    Auto,
+    #[default]
+    Gpu,
+    Cpu,
 }
 
 /// The renderer of a process: the only type outside this module that draws. Which backend it
@@ -761,40 +826,72 @@ pub enum Backend {
 #[derive(Debug)]
 pub struct Renderer {
     inner: RendererInner,
+    /// The CPU backend's operation budget per invocation.
+    budget: u64,
 }
 
 #[derive(Debug)]
 enum RendererInner {
     Gpu(gpu::GpuRenderer),
+    Cpu(cpu::CpuRenderer),
+    /// The CPU backend, and the GPU one made the first time a program needs it.
+    Auto {
+        cpu: cpu::CpuRenderer,
+        gpu: std::sync::OnceLock<Result<gpu::GpuRenderer, String>>,
+    },
 }
 
 /// A program ready to draw on one [`Renderer`], for any number of scenes.
 #[derive(Debug)]
 pub struct Pipeline {
     inner: PipelineInner,
+    /// Under `auto`, why the CPU backend could not draw it.
+    fallback: Option<String>,
 }
 
 #[derive(Debug)]
 enum PipelineInner {
-    Gpu(gpu::GpuPipeline),
+    Gpu(Box<gpu::GpuPipeline>),
+    Cpu(Box<cpu::CpuPipeline>),
 }
 
 impl Renderer {
     /// The GPU renderer: the first adapter of Vulkan, else of GL, or of the backends
     /// `WGPU_BACKEND` names.
     pub fn new() -> Result<Renderer, RenderError> {
-        Ok(Renderer { inner: RendererInner::Gpu(gpu::GpuRenderer::new()?) })
+        Renderer::with_backend(BackendChoice::Gpu)
+    }
+
+    /// The renderer `--backend` names. `Auto` and `Cpu` need no driver to start.
+    pub fn with_backend(choice: BackendChoice) -> Result<Renderer, RenderError> {
+        let inner = match choice {
+            BackendChoice::Gpu => RendererInner::Gpu(gpu::GpuRenderer::new()?),
+            BackendChoice::Cpu => RendererInner::Cpu(cpu::CpuRenderer),
+            BackendChoice::Auto => {
+                RendererInner::Auto { cpu: cpu::CpuRenderer, gpu: std::sync::OnceLock::new() }
+            }
+        };
+        Ok(Renderer { inner, budget: crate::exec::DEFAULT_BUDGET })
     }
 
     /// A GPU renderer on the first adapter of these wgpu backends, in order.
     pub fn with_gpu_backends(order: &[wgpu::Backends]) -> Result<Renderer, RenderError> {
-        Ok(Renderer { inner: RendererInner::Gpu(gpu::GpuRenderer::with_backends(order)?) })
+        Ok(Renderer {
+            inner: RendererInner::Gpu(gpu::GpuRenderer::with_backends(order)?),
+            budget: crate::exec::DEFAULT_BUDGET,
+        })
     }
 
-    /// Which backend this is.
+    /// The CPU backend's operation budget per shader invocation (see `exec`).
+    pub fn set_budget(&mut self, budget: u64) {
+        self.budget = budget;
+    }
+
+    /// Which backend this renderer starts with (`Cpu` for `auto`).
     pub fn backend(&self) -> Backend {
         match &self.inner {
             RendererInner::Gpu(_) => Backend::Gpu,
+            RendererInner::Cpu(_) | RendererInner::Auto { .. } => Backend::Cpu,
         }
     }
 
@@ -802,6 +899,10 @@ impl Renderer {
     pub fn description(&self) -> String {
         match &self.inner {
             RendererInner::Gpu(gpu) => gpu.description(),
+            RendererInner::Cpu(cpu) => cpu.description(),
+            RendererInner::Auto { cpu, .. } => {
+                format!("{}, and the GPU backend for the shaders it cannot run", cpu.description())
+            }
         }
     }
 
@@ -810,6 +911,7 @@ impl Renderer {
     pub fn float_bits(&self) -> u32 {
         match &self.inner {
             RendererInner::Gpu(gpu) => gpu.float_bits(),
+            RendererInner::Cpu(_) | RendererInner::Auto { .. } => 32,
         }
     }
 
@@ -817,6 +919,7 @@ impl Renderer {
     pub fn adapter_info(&self) -> Option<&wgpu::AdapterInfo> {
         match &self.inner {
             RendererInner::Gpu(gpu) => Some(gpu.adapter_info()),
+            RendererInner::Cpu(_) | RendererInner::Auto { .. } => None,
         }
     }
 
@@ -825,21 +928,52 @@ impl Renderer {
     /// error and never a frame.
     #[doc(hidden)]
     pub fn lose_next_copies(&self) {
-        match &self.inner {
-            RendererInner::Gpu(gpu) => gpu.lose_next_copies(),
+        if let RendererInner::Gpu(gpu) = &self.inner {
+            gpu.lose_next_copies();
         }
     }
 
-    /// Builds the pipeline of a linked program.
+    fn gpu(&self) -> Result<&gpu::GpuRenderer, RenderError> {
+        match &self.inner {
+            RendererInner::Gpu(gpu) => Ok(gpu),
+            RendererInner::Auto { gpu, .. } => gpu
+                .get_or_init(|| gpu::GpuRenderer::new().map_err(|error| error.to_string()))
+                .as_ref()
+                .map_err(|tried| RenderError::NoAdapter { tried: tried.clone() }),
+            RendererInner::Cpu(_) => {
+                Err(RenderError::NoAdapter { tried: "--backend cpu uses no GPU".to_owned() })
+            }
+        }
+    }
+
+    /// Builds the pipeline of a linked program. Under `auto`, a program the CPU backend cannot
+    /// run goes to the GPU backend ([`Pipeline::fallback`] says why).
     pub fn pipeline(
         &self,
         program: &Program,
         options: &PipelineOptions,
     ) -> Result<Pipeline, RenderError> {
+        let gpu_pipeline = |fallback: Option<String>| -> Result<Pipeline, RenderError> {
+            Ok(Pipeline {
+                inner: PipelineInner::Gpu(Box::new(self.gpu()?.pipeline(program, options)?)),
+                fallback,
+            })
+        };
         match &self.inner {
-            RendererInner::Gpu(gpu) => {
-                Ok(Pipeline { inner: PipelineInner::Gpu(gpu.pipeline(program, options)?) })
-            }
+            RendererInner::Gpu(_) => gpu_pipeline(None),
+            RendererInner::Cpu(cpu) => Ok(Pipeline {
+                inner: PipelineInner::Cpu(Box::new(cpu.pipeline(program, options, self.budget)?)),
+                fallback: None,
+            }),
+            RendererInner::Auto { cpu, .. } => match cpu.pipeline(program, options, self.budget) {
+                Ok(pipeline) => {
+                    Ok(Pipeline { inner: PipelineInner::Cpu(Box::new(pipeline)), fallback: None })
+                }
+                Err(error @ (RenderError::Unsupported { .. } | RenderError::Samples(_))) => {
+                    gpu_pipeline(Some(error.to_string()))
+                }
+                Err(error) => Err(error),
+            },
         }
     }
 
@@ -861,10 +995,9 @@ impl Renderer {
         pipeline: &Pipeline,
         inputs: &[RenderInput<'_>],
     ) -> Result<Vec<Frame>, RenderError> {
-        match (&self.inner, &pipeline.inner) {
-            (RendererInner::Gpu(gpu), PipelineInner::Gpu(pipeline)) => {
-                gpu.render_all(pipeline, inputs)
-            }
+        match &pipeline.inner {
+            PipelineInner::Gpu(gpu_pipeline) => self.gpu()?.render_all(gpu_pipeline, inputs),
+            PipelineInner::Cpu(cpu_pipeline) => cpu::CpuRenderer.render_all(cpu_pipeline, inputs),
         }
     }
 }
@@ -874,13 +1007,28 @@ impl Pipeline {
     pub fn program(&self) -> &Program {
         match &self.inner {
             PipelineInner::Gpu(pipeline) => pipeline.program(),
+            PipelineInner::Cpu(pipeline) => pipeline.program(),
         }
+    }
+
+    /// The backend that draws it.
+    pub fn backend(&self) -> Backend {
+        match &self.inner {
+            PipelineInner::Gpu(_) => Backend::Gpu,
+            PipelineInner::Cpu(_) => Backend::Cpu,
+        }
+    }
+
+    /// Under `auto`, why the CPU backend could not draw this program (the GPU backend does).
+    pub fn fallback(&self) -> Option<&str> {
+        self.fallback.as_deref()
     }
 
     /// Every attribute of the vertex shader and what feeds it.
     pub fn attributes(&self) -> &[AttributeBinding] {
         match &self.inner {
             PipelineInner::Gpu(pipeline) => pipeline.attributes(),
+            PipelineInner::Cpu(pipeline) => pipeline.attributes(),
         }
     }
 
@@ -897,6 +1045,7 @@ impl Pipeline {
     pub fn samples(&self) -> u32 {
         match &self.inner {
             PipelineInner::Gpu(pipeline) => pipeline.samples(),
+            PipelineInner::Cpu(_) => 1,
         }
     }
 }

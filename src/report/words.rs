@@ -396,6 +396,14 @@ fn not_graded_message(why: &NotGraded) -> String {
         NotGraded::SceneCannotBeDrawn { scene, error } => {
             format!("scene {scene} cannot be drawn with these shaders: {error}")
         }
+        NotGraded::LoopDoesNotEnd { scene, stage, budget, place: Some(place) } => format!(
+            "In scene {scene}, your {stage} shader did not finish within {budget} operations: the \
+             loop at {place} does not end (or runs far too long). Check that every loop ends."
+        ),
+        NotGraded::LoopDoesNotEnd { scene, stage, budget, place: None } => format!(
+            "In scene {scene}, your {stage} shader did not finish within {budget} operations: a \
+             loop does not end (or runs far too long). Check that every loop ends."
+        ),
         NotGraded::Timeout { seconds } => format!(
             "Grading stopped after {seconds} s, the time limit: a shader probably loops forever \
              (or for far too long). Check that every loop in your shaders ends."
@@ -540,6 +548,9 @@ pub fn note_message(note: &Note) -> String {
         Note::UniformTruncated { name, glsl_type, declared, given } => format!(
             "uniform `{name}` is `{glsl_type}` in your shader, so it gets the first {declared} of the scene's {given} numbers"
         ),
+        Note::DrawnOnGpu { reason } => {
+            format!("drawn on the GPU backend, since {reason}")
+        }
     }
 }
 

@@ -69,6 +69,8 @@ impl Workbench {
         let mut options = GradeOptions::new(rubric);
         options.quality = quality;
         options.float_image = true;
+        // The viewer renders live, as the sliders move: on the GPU (DESIGN.md's Backends).
+        options.backend = crate::render::BackendChoice::Gpu;
         let grader = Grader::new(options)?;
         Ok(Workbench { grader, images: ImageWriter::new(), student: None })
     }

@@ -1,0 +1,411 @@
+//! The CPU backend: a student's program drawn with shadegrade's own naga IR interpreter
+//! (`exec`) and GL rasterizer (`phong::raster`, the one the f64 reference draws with), under
+//! the same GL contract as the GPU backend and into the same [`Frame`]s. It needs no driver,
+//! gives the same bits on every machine, and stops a shader that does not finish (the
+//! operation budget) with the loop's place.
+//!
+//! Per scene: the vertex stage runs once per mesh vertex (inputs fed as `attributes` says,
+//! GL's defaults for the unfed ones), its `gl_Position` is taken back from the rewrite's
+//! [0, w] depth range to GL's [-w, w] for clipping, the triangles are clipped, snapped and
+//! covered by the top-left rule, the depth test is LESS, and the fragment stage runs once per
+//! fragment that passes it, on perspective-correct varyings (`flat` ones from the triangle's
+//! last vertex, GL's provoking vertex; `noperspective` ones linearly in the window). Its colour
+//! at location 0 is clamped and rounded to 8 bits; the unclamped copy gives the float image and
+//! the NaN/Inf flags; a `discard` leaves the pixel and its depth alone. `gl_FragCoord` has
+//! its origin at the top left, as the GPU backend's Vulkan gives it.
+//!
+//! One sample per pixel: a pipeline asked for 4x multisampling is refused
+//! ([`RenderError::Samples`]), and `auto` draws it on the GPU.
+//!
+//! Tests: `tests/render.rs` (parity with the GPU backend).
+
+use glam::DVec4;
+
+use super::attributes::{AttributeBinding, AttributeScalar, attribute_value, vertex_attributes};
+use super::{Bounds, Frame, PipelineOptions, RenderError, RenderInput, pack_uniforms};
+use crate::exec::{
+    Binding, BuiltIn, EntryPoint, ExecError, Interface, Interpolation, Outputs, Resources,
+    RunOptions, Value, ValueKind,
+};
+use crate::glsl::Program;
+use crate::glsl::adapt::{COLOR_LOCATION, FLOAT_COLOR_LOCATION};
+use crate::intake::Stage;
+use crate::phong::raster::{FragmentSite, Interpolated, raster};
+
+/// The most varying components a vertex carries (GL guarantees 60 at least; a homework shader
+/// uses a handful).
+const MAX_VARYINGS: usize = 64;
+
+/// The CPU renderer: nothing to set up.
+#[derive(Debug, Default)]
+pub(super) struct CpuRenderer;
+
+/// A program translated for the interpreter.
+#[derive(Debug)]
+pub(super) struct CpuPipeline {
+    program: Program,
+    vertex: EntryPoint,
+    fragment: EntryPoint,
+    attributes: Vec<AttributeBinding>,
+    /// Each vertex output at a location: where its components sit in [`CpuVertex::values`].
+    varyings: Vec<Varying>,
+    budget: u64,
+    float_image: bool,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Varying {
+    location: u32,
+    offset: usize,
+    size: usize,
+    interpolation: Interpolation,
+}
+
+impl CpuRenderer {
+    pub(super) fn description(&self) -> String {
+        format!("shadegrade's CPU interpreter (version {})", env!("CARGO_PKG_VERSION"))
+    }
+
+    pub(super) fn pipeline(
+        &self,
+        program: &Program,
+        options: &PipelineOptions,
+        budget: u64,
+    ) -> Result<CpuPipeline, RenderError> {
+        if options.samples != 1 {
+            return Err(RenderError::Samples(options.samples));
+        }
+        if !program.linked() {
+            return Err(RenderError::NotLinked);
+        }
+        let unsupported =
+            |stage: Stage| move |error: ExecError| RenderError::Unsupported { stage, error };
+        let vertex = EntryPoint::for_stage(&program.vertex).map_err(unsupported(Stage::Vertex))?;
+        let fragment =
+            EntryPoint::for_stage(&program.fragment).map_err(unsupported(Stage::Fragment))?;
+        let (module, _) = program.vertex.module.as_ref().ok_or(RenderError::NotLinked)?;
+        let attributes = vertex_attributes(program, module, options)?;
+        let mut varyings = Vec::new();
+        let mut offset = 0;
+        for output in vertex.outputs() {
+            if let Binding::Location(location) = output.binding {
+                let size = output.size as usize;
+                if offset + size > MAX_VARYINGS {
+                    return Err(RenderError::Unsupported {
+                        stage: Stage::Vertex,
+                        error: ExecError::Unsupported {
+                            construct: format!("more than {MAX_VARYINGS} varying components"),
+                            span: crate::exec::Span::UNDEFINED,
+                        },
+                    });
+                }
+                let interpolation = fragment
+                    .inputs()
+                    .iter()
+                    .find(|input| input.binding == output.binding)
+                    .and_then(|input| input.interpolation)
+                    .or(output.interpolation)
+                    .unwrap_or(Interpolation::Perspective);
+                let interpolation = if output.kind == ValueKind::Float {
+                    interpolation
+                } else {
+                    Interpolation::Flat
+                };
+                varyings.push(Varying { location, offset, size, interpolation });
+                offset += size;
+            }
+        }
+        Ok(CpuPipeline {
+            program: program.clone(),
+            vertex,
+            fragment,
+            attributes,
+            varyings,
+            budget,
+            float_image: options.float_image,
+        })
+    }
+
+    pub(super) fn render_all(
+        &self,
+        pipeline: &CpuPipeline,
+        inputs: &[RenderInput<'_>],
+    ) -> Result<Vec<Frame>, RenderError> {
+        inputs.iter().map(|input| pipeline.render(input)).collect()
+    }
+}
+
+/// One vertex as the rasterizer carries it: its GL clip position and varyings (f64).
+#[derive(Debug, Clone)]
+struct CpuVertex {
+    clip: DVec4,
+    values: [f64; MAX_VARYINGS],
+    /// How many of `values` are used.
+    len: usize,
+}
+
+impl Interpolated for CpuVertex {
+    fn clip(&self) -> DVec4 {
+        self.clip
+    }
+
+    fn blend(parts: &[(f64, &Self)]) -> Self {
+        let len = parts.first().map_or(0, |(_, vertex)| vertex.len);
+        let mut sum = CpuVertex { clip: DVec4::ZERO, values: [0.0; MAX_VARYINGS], len };
+        for &(weight, vertex) in parts {
+            sum.clip += vertex.clip * weight;
+            for (total, value) in sum.values[..len].iter_mut().zip(&vertex.values[..len]) {
+                *total += value * weight;
+            }
+        }
+        sum
+    }
+}
+
+impl CpuPipeline {
+    pub(super) fn program(&self) -> &Program {
+        &self.program
+    }
+
+    pub(super) fn attributes(&self) -> &[AttributeBinding] {
+        &self.attributes
+    }
+
+    fn run_error(stage: Stage) -> impl Fn(ExecError) -> RenderError {
+        move |error| match error {
+            ExecError::Budget { budget, span } => RenderError::Budget { stage, budget, span },
+            error => RenderError::Unsupported { stage, error },
+        }
+    }
+
+    fn render(&self, input: &RenderInput<'_>) -> Result<Frame, RenderError> {
+        let [width, height] = input.resolution;
+        if width == 0
+            || height == 0
+            || width > crate::scene::MAX_RESOLUTION
+            || height > crate::scene::MAX_RESOLUTION
+        {
+            return Err(RenderError::Resolution {
+                width,
+                height,
+                max: crate::scene::MAX_RESOLUTION,
+            });
+        }
+        super::check_mesh(input.mesh)?;
+        let packed = pack_uniforms(&self.program, input.uniforms)?;
+        let resources = Resources::from_uniform_buffers(&packed.buffers);
+        let options = RunOptions { budget: self.budget };
+        let vertices = self.shade_vertices(input, &resources, &options)?;
+        let triangles = input.mesh.triangles;
+
+        let pixels = width as usize * height as usize;
+        let background = input.background;
+        let clear8 = background.map(|value| unorm8(f64::from(value)));
+        let mut rgba8: Vec<u8> = clear8.iter().copied().cycle().take(pixels * 4).collect();
+        let mut color = vec![background; pixels];
+        let mut coverage = vec![false; pixels];
+        let mut non_finite = vec![false; pixels];
+        let mut depth = vec![1.0; pixels];
+
+        let mut fragment = self
+            .fragment
+            .invocation::<f32>(&resources, &options)
+            .map_err(Self::run_error(Stage::Fragment))?;
+        let fragment_inputs: Vec<Interface> = self.fragment.inputs().to_vec();
+        let mut arguments: Vec<Value> = fragment_inputs.iter().map(Value::zero).collect();
+        raster(&vertices, triangles, input.resolution, &mut depth, None, |vertex, site| {
+            self.fragment_arguments(
+                &fragment_inputs,
+                &mut arguments,
+                vertex,
+                site,
+                &vertices,
+                triangles,
+            );
+            let outputs: &Outputs =
+                fragment.run(&arguments).map_err(Self::run_error(Stage::Fragment))?;
+            if outputs.discarded {
+                return Ok(false);
+            }
+            let index = site.pixel[1] as usize * width as usize + site.pixel[0] as usize;
+            let shown = outputs.location(COLOR_LOCATION).map_or([0.0, 0.0, 0.0, 1.0], rgba);
+            let unclamped = outputs.location(FLOAT_COLOR_LOCATION).map_or(shown, rgba);
+            for (channel, value) in shown.iter().enumerate() {
+                rgba8[index * 4 + channel] = unorm8(*value);
+            }
+            color[index] = unclamped.map(|value| value as f32);
+            non_finite[index] = unclamped[..3].iter().any(|value| !value.is_finite());
+            coverage[index] = true;
+            Ok(true)
+        })?;
+        // The 8-bit window shows no NaN: the GPU stores it as 0, and so does unorm8.
+        let bounds = Bounds::of(&coverage, width);
+        if !self.float_image {
+            color = Vec::new();
+        }
+        Ok(Frame {
+            width,
+            height,
+            rgba8,
+            color,
+            coverage,
+            non_finite,
+            bounds,
+            unset_uniforms: packed.unset,
+            initialized_uniforms: packed.initialized,
+            unused_values: packed.unused,
+        })
+    }
+
+    /// Runs the vertex stage on every mesh vertex.
+    fn shade_vertices(
+        &self,
+        input: &RenderInput<'_>,
+        resources: &Resources<'_>,
+        options: &RunOptions,
+    ) -> Result<Vec<CpuVertex>, RenderError> {
+        let mut invocation = self
+            .vertex
+            .invocation::<f32>(resources, options)
+            .map_err(Self::run_error(Stage::Vertex))?;
+        let inputs: Vec<Interface> = self.vertex.inputs().to_vec();
+        let mut arguments: Vec<Value> = inputs.iter().map(Value::zero).collect();
+        let len = self.varyings.last().map_or(0, |varying| varying.offset + varying.size);
+        let mut vertices = Vec::with_capacity(input.mesh.positions.len());
+        for (index, (&position, &normal)) in
+            input.mesh.positions.iter().zip(input.mesh.normals).enumerate()
+        {
+            for (argument, interface) in arguments.iter_mut().zip(&inputs) {
+                *argument = match interface.binding {
+                    Binding::Location(location) => {
+                        match self.attributes.iter().find(|a| a.location == location) {
+                            Some(attribute) => {
+                                let value = attribute_value(attribute.source, position, normal);
+                                let components: Vec<f64> = value[..interface.size as usize]
+                                    .iter()
+                                    .map(|&component| f64::from(component))
+                                    .collect();
+                                match attribute.scalar {
+                                    AttributeScalar::Float => Value::vec(&components),
+                                    _ => Value::zero(interface),
+                                }
+                            }
+                            None => Value::zero(interface),
+                        }
+                    }
+                    Binding::BuiltIn(BuiltIn::VertexIndex) => Value::uint(index as u32),
+                    Binding::BuiltIn(_) => Value::zero(interface),
+                };
+                if interface.kind == ValueKind::Sint
+                    && matches!(interface.binding, Binding::BuiltIn(BuiltIn::VertexIndex))
+                {
+                    *argument = Value::int(index as i32);
+                }
+            }
+            let outputs = invocation.run(&arguments).map_err(Self::run_error(Stage::Vertex))?;
+            let clip = outputs.position().map_or(DVec4::ZERO, |value| {
+                let c = value.components();
+                let at = |i: usize| c.get(i).copied().unwrap_or(0.0);
+                // The rewrite maps GL's z in [-w, w] to wgpu's [0, w]; clipping is GL's.
+                DVec4::new(at(0), at(1), 2.0 * at(2) - at(3), at(3))
+            });
+            let mut vertex = CpuVertex { clip, values: [0.0; MAX_VARYINGS], len };
+            for varying in &self.varyings {
+                if let Some(value) = outputs.location(varying.location) {
+                    let components = value.components();
+                    vertex.values[varying.offset..varying.offset + varying.size]
+                        .copy_from_slice(&components[..varying.size]);
+                }
+            }
+            // `noperspective` varyings are blended as value * w, and divided by the
+            // fragment's w again, so that the perspective-correct blend leaves them linear in
+            // the window.
+            for varying in &self.varyings {
+                if varying.interpolation == Interpolation::Linear {
+                    for value in &mut vertex.values[varying.offset..varying.offset + varying.size] {
+                        *value *= clip.w;
+                    }
+                }
+            }
+            vertices.push(vertex);
+        }
+        Ok(vertices)
+    }
+
+    /// The fragment stage's inputs at one fragment.
+    fn fragment_arguments(
+        &self,
+        inputs: &[Interface],
+        arguments: &mut [Value],
+        vertex: &CpuVertex,
+        site: &FragmentSite,
+        vertices: &[CpuVertex],
+        triangles: &[[u32; 3]],
+    ) {
+        for (argument, interface) in arguments.iter_mut().zip(inputs) {
+            *argument = match interface.binding {
+                Binding::Location(location) => {
+                    let Some(varying) = self.varyings.iter().find(|v| v.location == location)
+                    else {
+                        *argument = Value::zero(interface);
+                        continue;
+                    };
+                    let range = varying.offset..varying.offset + varying.size;
+                    let mut components = [0.0; 4];
+                    let count = (interface.size as usize).min(varying.size);
+                    match varying.interpolation {
+                        Interpolation::Flat => {
+                            let provoking = triangles[site.triangle][2] as usize;
+                            components[..count]
+                                .copy_from_slice(&vertices[provoking].values[range][..count]);
+                        }
+                        Interpolation::Linear => {
+                            let w = 1.0 / site.inverse_w;
+                            for (out, value) in components.iter_mut().zip(&vertex.values[range]) {
+                                *out = value / w;
+                            }
+                        }
+                        Interpolation::Perspective => {
+                            components[..count].copy_from_slice(&vertex.values[range][..count]);
+                        }
+                    }
+                    let components = &components[..interface.size as usize];
+                    match interface.kind {
+                        ValueKind::Float => Value::vec(&f32_rounded(components)),
+                        ValueKind::Sint => Value::int(components[0] as i32),
+                        ValueKind::Uint => Value::uint(components[0] as u32),
+                        ValueKind::Bool => Value::bool(components[0] != 0.0),
+                    }
+                }
+                Binding::BuiltIn(BuiltIn::Position) => {
+                    let [x, y] = site.pixel.map(|value| f64::from(value) + 0.5);
+                    Value::vec(&f32_rounded(&[x, y, site.depth, site.inverse_w]))
+                }
+                Binding::BuiltIn(BuiltIn::FrontFacing) => Value::bool(site.front_facing),
+                Binding::BuiltIn(_) => Value::zero(interface),
+            };
+        }
+    }
+}
+
+/// One channel as the GPU's 8-bit UNORM target stores an f32 colour: clamped to [0, 1], times
+/// 255 in f32 (so 0.3f * 255 is exactly 76.5), rounded to nearest, ties to even (76), and NaN
+/// as 0. (The f64 reference's `phong::raster::unorm8` rounds the exact product instead.)
+fn unorm8(value: f64) -> u8 {
+    let value = value as f32;
+    if value.is_nan() {
+        return 0;
+    }
+    (value.clamp(0.0, 1.0) * 255.0).round_ties_even() as u8
+}
+
+/// f64 values rounded to f32, as the GPU's interpolators deliver them.
+fn f32_rounded(values: &[f64]) -> Vec<f64> {
+    values.iter().map(|&value| f64::from(value as f32)).collect()
+}
+
+/// An output's components as RGBA (a vec3 colour gets alpha 1).
+fn rgba(value: &Value) -> [f64; 4] {
+    let c = value.components();
+    [0, 1, 2, 3].map(|i| c.get(i).copied().unwrap_or(if i == 3 { 1.0 } else { 0.0 }))
+}
