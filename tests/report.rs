@@ -262,8 +262,10 @@ fn json_round_trips_and_has_the_design_fields() {
 
 // ---------------------------------------------------------------- grades.csv
 
-/// An RFC 4180 reader, to check what a spreadsheet would see: rows of fields.
+/// An RFC 4180 reader, to check what a spreadsheet would see: rows of fields, after the
+/// byte-order mark that makes Excel read the file as UTF-8.
 fn read_csv(text: &str) -> Vec<Vec<String>> {
+    let text = text.strip_prefix('\u{feff}').expect("grades.csv starts with a byte-order mark");
     let mut rows = Vec::new();
     let mut row = Vec::new();
     let mut field = String::new();
@@ -348,17 +350,30 @@ fn csv_has_one_row_per_student_and_a_column_per_check() {
 
 #[test]
 fn csv_fields_are_quoted_and_defended() {
-    assert_eq!(csv::field("plain"), "plain");
-    assert_eq!(csv::field("a,b"), "\"a,b\"");
-    assert_eq!(csv::field("say \"hi\""), "\"say \"\"hi\"\"\"");
-    assert_eq!(csv::field("two\nlines"), "\"two\nlines\"");
-    assert_eq!(csv::field("=SUM(A1:A9)"), "'=SUM(A1:A9)");
-    assert_eq!(csv::field("+1"), "'+1");
-    assert_eq!(csv::field("-1"), "'-1");
-    assert_eq!(csv::field("@cmd"), "'@cmd");
-    assert_eq!(csv::field("\t=1"), "'\t=1");
-    assert_eq!(csv::field("=1,2"), "\"'=1,2\"");
-    assert_eq!(csv::field("a=1"), "a=1");
+    assert_eq!(csv::defend("plain"), "plain");
+    assert_eq!(csv::defend("=SUM(A1:A9)"), "'=SUM(A1:A9)");
+    assert_eq!(csv::defend("+1"), "'+1");
+    assert_eq!(csv::defend("-1"), "'-1");
+    assert_eq!(csv::defend("@cmd"), "'@cmd");
+    assert_eq!(csv::defend("\t=1"), "'\t=1");
+    assert_eq!(csv::defend("\r=1"), "'\r=1");
+    assert_eq!(csv::defend("a=1"), "a=1");
+    // Quoted where RFC 4180 needs it, after the defence; the file's first field as written.
+    let first_field = |id: &str| {
+        let mut batch = class();
+        batch.submissions.truncate(1);
+        batch.submissions[0].id = id.into();
+        let text = csv::grades_csv(&batch);
+        assert_eq!(read_csv(&text)[1][0], csv::defend(id), "{text:?}");
+        let row = &text[text.find("\r\n").unwrap() + 2..];
+        row[..row.rfind(",graded,").unwrap()].to_owned()
+    };
+    assert_eq!(first_field("plain"), "plain");
+    assert_eq!(first_field("a,b"), "\"a,b\"");
+    assert_eq!(first_field("say \"hi\""), "\"say \"\"hi\"\"\"");
+    assert_eq!(first_field("two\nlines"), "\"two\nlines\"");
+    assert_eq!(first_field("=1,2"), "\"'=1,2\"");
+    assert_eq!(first_field("김민수"), "김민수", "UTF-8 as it is");
     let mut mistakes = class();
     mistakes.submissions[0].mistakes = vec![
         MistakeResult { id: MistakeId::MissingAmbient, message: String::new() },
@@ -366,6 +381,18 @@ fn csv_fields_are_quoted_and_defended() {
     ];
     let rows = read_csv(&csv::grades_csv(&mistakes));
     assert_eq!(rows[1][10], "missing_ambient;missing_diffuse");
+}
+
+#[test]
+fn csv_starts_with_a_utf8_byte_order_mark_for_excel() {
+    let mut batch = class();
+    batch.submissions[0].id = "2023123456_김민수".into();
+    let bytes = csv::grades_csv(&batch).into_bytes();
+    assert_eq!(bytes[..3], [0xEF, 0xBB, 0xBF], "the UTF-8 byte-order mark");
+    assert!(bytes[3..].starts_with(b"id,status,score,max_score,compile,"));
+    assert_eq!(bytes.windows(3).filter(|window| *window == [0xEF, 0xBB, 0xBF]).count(), 1);
+    let text = String::from_utf8(bytes).unwrap();
+    assert!(text.contains("\r\n2023123456_김민수,graded,20,"), "{text}");
 }
 
 // ---------------------------------------------------------------- Gradescope
