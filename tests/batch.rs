@@ -142,7 +142,7 @@ fn a_class_is_graded_in_input_order_and_the_same_with_one_or_two_workers() {
     let alice = submission(&two, "alice.c");
     assert_eq!(alice["status"], "graded");
     assert_eq!(alice["score"], 20.0, "{alice:#}");
-    assert_eq!(alice["path"], path_arg(&class.join("alice.c")));
+    assert_eq!(alice["path"], "class/alice.c", "the class folder's name, not the folders above");
     assert_eq!(submission(&two, "bora.c")["status"], "graded");
     for id in ["chul_garbage.c", "dana_empty"] {
         let broken = submission(&two, id);
@@ -724,8 +724,74 @@ fn folders_are_listed_by_name_without_hidden_entries_or_the_output_folder() {
     let args = [path_arg(&first), path_arg(&second), "--out", path_arg(&out)];
     let (_, json) = grade_json(&args);
     assert_eq!(ids(&json), ["another.c", "same.c", "same.c-2"]);
-    assert_eq!(submission(&json, "same.c-2")["path"], path_arg(&second.join("same.c")));
+    assert_eq!(submission(&json, "same.c")["path"], "monday/same.c");
+    assert_eq!(submission(&json, "same.c-2")["path"], "tuesday/same.c");
     assert!(out.join("same.c-2").join("resume.json").is_file());
+}
+
+/// Every file under `folder` that is text (not an image), with its path.
+fn text_files(folder: &Path) -> Vec<(PathBuf, String)> {
+    let mut found = Vec::new();
+    for entry in fs::read_dir(folder).unwrap().flatten() {
+        let path = entry.path();
+        if path.is_dir() {
+            found.extend(text_files(&path));
+        } else if let Ok(text) = fs::read_to_string(&path) {
+            found.push((path, text));
+        }
+    }
+    found
+}
+
+#[test]
+fn outputs_show_paths_from_the_class_folder_and_each_student_folder_only_that_student() {
+    let root = scratch("relative_paths");
+    let class = root.join("class");
+    let out = root.join("out");
+    fs::create_dir_all(class.join("dana_folder")).unwrap();
+    copy_example(&class, "kim_reference.c", "alice_good.c");
+    copy_example(&class, "lee_missing_semicolon.c", "bora_semicolon.c");
+    copy_example(&class.join("dana_folder"), "lee_missing_semicolon.c", "main.c");
+    // An absolute class folder, as an instructor's script gives it.
+    assert!(class.is_absolute());
+    let (code, json) = grade_json(&[path_arg(&class), "--out", path_arg(&out)]);
+    assert_eq!(code, 1, "{json:#}");
+
+    assert_eq!(submission(&json, "alice_good.c")["path"], "class/alice_good.c");
+    let bora = submission(&json, "bora_semicolon.c");
+    assert_eq!(bora["path"], "class/bora_semicolon.c");
+    assert_eq!(bora["status"], "compile_error");
+    assert_eq!(bora["diagnostics"][0]["file"], "class/bora_semicolon.c", "{bora:#}");
+    let rendered = bora["diagnostics"][0]["rendered"].as_str().unwrap();
+    assert!(rendered.contains("┌─ class/bora_semicolon.c:32:6"), "{rendered}");
+    let dana = submission(&json, "dana_folder");
+    assert_eq!(dana["path"], "class/dana_folder");
+    assert_eq!(dana["diagnostics"][0]["file"], "class/dana_folder/main.c", "{dana:#}");
+
+    // No output names the folders above the class, in any file.
+    let above = path_arg(&root);
+    let files = text_files(&out);
+    assert!(
+        files.len() >= 3 + 3 * 3,
+        "{:?}",
+        files.iter().map(|(path, _)| path).collect::<Vec<_>>()
+    );
+    for (path, text) in &files {
+        assert!(!text.contains(above), "{} names {above}:\n{text}", path.display());
+    }
+    // A student's own folder holds that student's data only.
+    let ids = ["alice_good", "bora_semicolon", "dana_folder"];
+    for id in ids {
+        let folder = out.join(if id == "dana_folder" { id.to_owned() } else { format!("{id}.c") });
+        let own = text_files(&folder);
+        assert!(own.len() >= 3, "feedback.txt, results.json, resume.json in {}", folder.display());
+        for (path, text) in own {
+            assert!(text.contains(id) || path.ends_with("results.json"), "{}", path.display());
+            for other in ids.iter().filter(|other| **other != id) {
+                assert!(!text.contains(other), "{} names {other}:\n{text}", path.display());
+            }
+        }
+    }
 }
 
 #[test]

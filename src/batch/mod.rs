@@ -131,6 +131,7 @@ pub fn run(
                 &rubric,
                 0.0,
             );
+            let result = shown_relative(result, entry);
             done += 1;
             progress(Progress { done, total, submission: &result, resumed: false });
             results[index] = Some(result);
@@ -148,6 +149,7 @@ pub fn run(
                 let mut result = stored.result;
                 result.id.clone_from(&entry.id);
                 result.path.clone_from(&entry.path);
+                let result = shown_relative(result, entry);
                 stored_renderer.get_or_insert(stored.renderer);
                 done += 1;
                 progress(Progress { done, total, submission: &result, resumed: true });
@@ -202,7 +204,7 @@ pub fn run(
                         failure.get_or_insert(error);
                     }
                     Event::Done { index, result, renderer: description } => {
-                        let result = *result;
+                        let result = shown_relative(*result, &entries[index]);
                         if let Some(out) = &options.out {
                             let stored = Stored {
                                 fingerprint: fingerprints[index].clone(),
@@ -235,6 +237,42 @@ pub fn run(
         renderers.join("; ")
     };
     Ok(BatchResult::new(&rubric.name, rubric.max_score(), renderer, submissions))
+}
+
+/// `result` as the outputs show it: its path from the class folder's name on
+/// ([`ClassEntry::shown`]), and so every file name and message that names a file of the
+/// submission (diagnostics, their rendered source lines, notes), so that no output carries the
+/// instructor's own folders. Text from the student's files is not changed: only the path the
+/// grader was given appears where it is replaced.
+fn shown_relative(mut result: SubmissionResult, entry: &ClassEntry) -> SubmissionResult {
+    let given = entry.path.to_string_lossy().into_owned();
+    let shown = entry.shown.to_string_lossy().into_owned();
+    result.path.clone_from(&entry.shown);
+    if given.is_empty() || given == shown {
+        return result;
+    }
+    let replace = |text: &mut String| {
+        if text.contains(&given) {
+            *text = text.replace(&given, &shown);
+        }
+    };
+    for check in &mut result.checks {
+        replace(&mut check.message);
+    }
+    for mistake in &mut result.mistakes {
+        replace(&mut mistake.message);
+    }
+    for diagnostic in &mut result.diagnostics {
+        replace(&mut diagnostic.file);
+        replace(&mut diagnostic.message);
+        replace(&mut diagnostic.rendered);
+    }
+    for binding in &mut result.bindings {
+        replace(&mut binding.evidence);
+    }
+    result.review.iter_mut().for_each(replace);
+    replace(&mut result.pair);
+    result
 }
 
 /// Ids are unique, and name one folder each when there is an output folder.

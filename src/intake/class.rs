@@ -5,6 +5,12 @@
 //! class folder (an unpacked archive can hold such links) is listed but refused: it is graded
 //! as `invalid_input` without being read.
 //!
+//! Each entry also has the path the outputs show for it: the class folder's own name and the
+//! entry's name in it (`submissions/alice.c`, `tuesday/same.c`), whatever path the folder was
+//! given by, so that no output carries the folders above the class (an instructor's home),
+//! two entries of the same name in two class folders stay apart, and the viewer finds the
+//! submissions of an output folder that lies beside its class.
+//!
 //! Tests: `tests/batch.rs` (listing) and `tests/containment.rs` (links).
 
 use std::path::{Path, PathBuf};
@@ -15,14 +21,24 @@ pub struct ClassEntry {
     /// The entry's name in the class folder (a student id, or a file name).
     pub id: String,
     pub path: PathBuf,
+    /// The path the outputs show instead of `path`: the class folder's name and the entry's.
+    pub shown: PathBuf,
     /// Why it is not read, when it is not.
     pub refused: Option<Refusal>,
 }
 
 impl ClassEntry {
-    /// An entry that is read, with this id.
+    /// An entry that is read, with this id, shown by its folder's name and its own.
     pub fn new(id: impl Into<String>, path: impl Into<PathBuf>) -> ClassEntry {
-        ClassEntry { id: id.into(), path: path.into(), refused: None }
+        let path = path.into();
+        let shown = match path.file_name() {
+            Some(name) => {
+                let folder = path.parent().and_then(Path::file_name).unwrap_or_default();
+                Path::new(folder).join(name)
+            }
+            None => path.clone(),
+        };
+        ClassEntry { id: id.into(), path, shown, refused: None }
     }
 }
 
@@ -65,6 +81,10 @@ pub fn class_entries(dirs: &[PathBuf], out: Option<&Path>) -> Result<Vec<ClassEn
     for dir in dirs {
         let unreadable = |source| ClassError::Unreadable { folder: dir.clone(), source };
         let folder = std::fs::canonicalize(dir).map_err(unreadable)?;
+        // Entries are shown under the folder's own name (`.` and `..` have none as written:
+        // the canonical folder's).
+        let shown_folder =
+            PathBuf::from(dir.file_name().or(folder.file_name()).unwrap_or_default());
         let mut names = Vec::new();
         for entry in std::fs::read_dir(dir).map_err(unreadable)? {
             names.push(entry.map_err(unreadable)?.file_name());
@@ -90,7 +110,8 @@ pub fn class_entries(dirs: &[PathBuf], out: Option<&Path>) -> Result<Vec<ClassEn
                 unique = format!("{id}-{suffix}");
                 suffix += 1;
             }
-            entries.push(ClassEntry { id: unique, path, refused });
+            let shown = shown_folder.join(&name);
+            entries.push(ClassEntry { id: unique, path, shown, refused });
         }
     }
     Ok(entries)
