@@ -233,6 +233,10 @@ pub struct CheckResult {
     pub passed: bool,
     /// One or two sentences a student understands.
     pub message: String,
+    /// The rubric scenes in which this check failed, in the rubric's order (empty when it
+    /// passed, or when what failed is not a scene: the student's own values, a law's probe).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub failed_scenes: Vec<String>,
 }
 
 /// A mistake from the catalogue that explains the student's images.

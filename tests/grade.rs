@@ -136,6 +136,15 @@ fn grading_is_deterministic_but_for_the_time_taken() {
     first.seconds = 0.0;
     second.seconds = 0.0;
     assert_eq!(serde_json::to_string(&first).unwrap(), serde_json::to_string(&second).unwrap());
+    // Each failed check names the rubric scenes it failed in (the report's hardest scenes);
+    // a passed check names none.
+    let diffuse = first.checks.iter().find(|check| check.id.as_str() == "diffuse").unwrap();
+    assert!(!diffuse.passed);
+    assert!(diffuse.failed_scenes.iter().any(|scene| scene == "diffuse_ambient_1"), "{diffuse:?}");
+    let mut unique = diffuse.failed_scenes.clone();
+    unique.dedup();
+    assert_eq!(unique, diffuse.failed_scenes, "each scene once");
+    assert!(first.checks.iter().filter(|check| check.passed).all(|c| c.failed_scenes.is_empty()));
 }
 
 #[test]

@@ -1,7 +1,8 @@
 //! The report writers on a hand-built class: `results.json` (the DESIGN.md contract),
-//! `grades.csv` (RFC 4180, formula defense), Gradescope's `results.json`, the student's
-//! `feedback.txt` and `report.html` (escaping, percent-encoded image paths), and the HTML
-//! page as headless Chromium renders it (screenshot and DOM).
+//! `grades.csv` (byte-order mark, RFC 4180, formula defense), Gradescope's `results.json`, the
+//! student's `feedback.txt` and `report.html` (escaping, percent-encoded image paths, the
+//! class summary's counts and links), and the HTML page as headless Chromium renders it
+//! (screenshot, DOM, and the table filtered and sorted by its script).
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -9,7 +10,7 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use shadegrade::diag::Severity;
-use shadegrade::report::{csv, feedback, files, gradescope, html, json};
+use shadegrade::report::{csv, feedback, files, gradescope, html, insights, json};
 use shadegrade::result::{
     BatchResult, CheckId, CheckResult, DiagnosticResult, DifferenceMetric, MistakeId,
     MistakeResult, SceneImages, Status, SubmissionResult,
@@ -45,6 +46,7 @@ fn checks(lost: &[(&str, f64, &str)]) -> Vec<CheckResult> {
                 max_score,
                 passed: false,
                 message: message.into(),
+                failed_scenes: Vec::new(),
             },
             None => CheckResult {
                 id: CheckId::from_name(id).unwrap(),
@@ -52,6 +54,7 @@ fn checks(lost: &[(&str, f64, &str)]) -> Vec<CheckResult> {
                 max_score,
                 passed: true,
                 message: format!("The {id} term matches the reference."),
+                failed_scenes: Vec::new(),
             },
         })
         .collect()
@@ -120,6 +123,7 @@ fn class() -> BatchResult {
         id: MistakeId::FlatShading,
         message: "Normals are per face; use the vertex normals (aNormal).".into(),
     }];
+    erin.checks[5].failed_scenes = vec!["diffuse".into()];
     erin.images = scenes([0.01, 0.02, 0.03]);
     erin.images[1].student = ERIN_FILE.into();
     erin.images[1].difference_mean = 0.4;
@@ -130,6 +134,7 @@ fn class() -> BatchResult {
         0.0,
         "With a quadratic attenuation term the ambient part darkens too.",
     )]);
+    bob.checks[4].failed_scenes = vec!["quadratic".into(), "attenuation_1".into()];
     bob.mistakes = vec![MistakeResult {
         id: MistakeId::AttenuationOnAmbient,
         message: "The attenuation multiplies the ambient term; apply it to the diffuse term only."
@@ -160,6 +165,7 @@ fn class() -> BatchResult {
         max_score: 2.0,
         passed: false,
         message: "The fragment shader does not compile.".into(),
+        failed_scenes: Vec::new(),
     }];
     carol.diagnostics = vec![DiagnosticResult {
         severity: Severity::Error,
@@ -176,6 +182,7 @@ fn class() -> BatchResult {
     hostile.checks =
         checks(&[("diffuse", 0.0, "</td><script>alert(3)</script>"), ("attenuation", 4.0, "ok")]);
     hostile.checks[4].passed = false;
+    hostile.checks[3].failed_scenes = vec!["diffuse".into(), HOSTILE.into()];
     hostile.mistakes = vec![MistakeResult {
         id: MistakeId::NoDiffuseClamp,
         message: "<img src=x onerror=alert(2)>".into(),
@@ -532,7 +539,10 @@ fn html_escapes_every_student_string() {
 
     let batch = class();
     let page = html::report_html(&batch);
-    assert!(!page.to_lowercase().contains("<script"), "unescaped script");
+    // One script, the tool's own; nothing a student wrote becomes one.
+    assert_eq!(page.to_lowercase().matches("<script").count(), 1, "unescaped script");
+    assert!(page.contains(&format!("<script>{}</script>", html::SCRIPT)));
+    assert!(!html::SCRIPT.to_lowercase().contains("</script"));
     assert!(!page.contains("<img src=x"), "unescaped markup from a mistake");
     assert!(page.contains(HOSTILE_ESCAPED), "the hostile id as text");
     assert!(page.contains("&lt;img src=x onerror=alert(2)&gt;"));
@@ -619,6 +629,162 @@ fn html_has_a_header_and_one_row_per_student() {
         page.contains("<tfoot><tr><th colspan=\"3\">Passed by</th><td class=\"tally\">4 / 5</td>"),
         "{page}"
     );
+}
+
+// ---------------------------------------------------------------- the class summary
+
+#[test]
+fn insights_count_scores_checks_mistakes_scenes_and_review_flags() {
+    let batch = class();
+    let summary = insights::insights(&batch);
+    // Scores 20, 18, 16, 12 graded; carol, dave and the formula not graded (0).
+    let bars: Vec<(f64, usize, usize)> =
+        summary.histogram.iter().map(|bin| (bin.low, bin.graded, bin.not_graded)).collect();
+    assert_eq!(bars.len(), insights::BINS + 1);
+    assert_eq!(bars[0], (0.0, 0, 3));
+    assert_eq!(bars[6], (12.0, 1, 0));
+    assert_eq!(bars[8], (16.0, 1, 0));
+    assert_eq!(bars[9], (18.0, 1, 0));
+    assert_eq!(bars[10], (20.0, 1, 0));
+    assert!(summary.histogram[10].full_marks && !summary.histogram[9].full_marks);
+    let total: usize = summary.histogram.iter().map(|bin| bin.graded + bin.not_graded).sum();
+    assert_eq!(total, batch.submissions.len());
+
+    let check = |id: CheckId| summary.checks.iter().find(|tally| tally.id == id).unwrap();
+    let compile = check(CheckId::Compile);
+    assert_eq!((compile.passed, compile.run, compile.failed.clone()), (4, 5, vec![3]));
+    let attenuation = check(CheckId::Attenuation);
+    assert_eq!(
+        (attenuation.passed, attenuation.run, attenuation.failed.clone()),
+        (2, 4, vec![2, 5])
+    );
+    assert_eq!(check(CheckId::Naturalness).failed, [1]);
+    assert_eq!(summary.checks.len(), 6, "one per column");
+
+    let mistakes: Vec<(MistakeId, Vec<usize>)> =
+        summary.mistakes.iter().map(|tally| (tally.id, tally.students.clone())).collect();
+    assert_eq!(
+        mistakes,
+        [
+            (MistakeId::NoDiffuseClamp, vec![5]),
+            (MistakeId::AttenuationOnAmbient, vec![2]),
+            (MistakeId::FlatShading, vec![1]),
+        ],
+        "ties in catalogue order"
+    );
+    let scenes: Vec<(&str, Vec<usize>)> =
+        summary.scenes.iter().map(|tally| (tally.scene.as_str(), tally.students.clone())).collect();
+    assert_eq!(
+        scenes,
+        [
+            ("diffuse", vec![1, 5]),
+            ("quadratic", vec![2]),
+            ("attenuation_1", vec![2]),
+            (HOSTILE, vec![5]),
+        ],
+        "most failed first"
+    );
+    assert_eq!(summary.review, [2]);
+
+    // A mistake named for more students comes first.
+    let mut more = class();
+    more.submissions[0].mistakes = erin_mistakes(&more);
+    more.submissions[3].mistakes = erin_mistakes(&more);
+    let summary = insights::insights(&more);
+    assert_eq!(summary.mistakes[0].id, MistakeId::FlatShading);
+    assert_eq!(summary.mistakes[0].students, [0, 1, 3]);
+}
+
+fn erin_mistakes(batch: &BatchResult) -> Vec<MistakeResult> {
+    by_id(batch, ERIN).mistakes.clone()
+}
+
+/// Every `href="#..."` of `page` names an element's id in it.
+fn assert_anchors_resolve(page: &str) {
+    let targets: Vec<&str> =
+        page.split("href=\"#").skip(1).map(|rest| &rest[..rest.find('"').unwrap()]).collect();
+    for target in targets {
+        assert!(page.contains(&format!(" id=\"{target}\"")), "#{target} leads nowhere");
+    }
+}
+
+#[test]
+fn html_summary_links_each_count_to_the_students_behind_it() {
+    let batch = class();
+    let page = html::report_html(&batch);
+    let summary = &page[page.find("<section class=\"summary\"").expect("a summary")..];
+    let summary = &summary[..summary.find("</section>").unwrap()];
+    assert!(page.find("<section class=\"summary\"").unwrap() < page.find("<table").unwrap());
+
+    // Rows are anchors in batch order, with what the filters read.
+    assert!(
+        page.contains(
+            "<tr class=\"student status-graded\" id=\"s2\" data-id=\"erin o&#39;neil\" \
+         data-status=\"graded\" data-score=\"18\" data-check=\"naturalness\" \
+         data-mistake=\"flat_shading\" data-scene=\"diffuse\">"
+        ),
+        "{page}"
+    );
+    assert!(page.contains("id=\"s4\" data-id=\"carol\" data-status=\"compile_error\""));
+    assert_eq!(page.matches("href=\"#s").count(), 4, "the students behind the counts");
+    // Without scripts the page is what was written: every row shown, in batch order, and the
+    // controls (which need the script) hidden.
+    let rows: Vec<&str> = page.split("<tr class=\"student").skip(1).collect();
+    assert_eq!(rows.len(), batch.submissions.len());
+    for (index, row) in rows.iter().enumerate() {
+        let tag = &row[..row.find('>').unwrap()];
+        assert!(tag.contains(&format!(" id=\"s{}\"", index + 1)) && !tag.contains("hidden"));
+    }
+    assert_anchors_resolve(&page);
+
+    // Each mistake: its count links to the filtered table, then each student's row.
+    assert!(summary.contains(
+        "<li><code>flat_shading</code> <a class=\"count\" href=\"?mistake=flat_shading#students\" \
+         data-filter=\"mistake\" data-value=\"flat_shading\" title=\"show only these students in \
+         the table\">1 student</a> <span class=\"who\"><a href=\"#s2\">erin o&#39;neil</a></span></li>"
+    ), "{summary}");
+    assert!(summary.contains("<code>attenuation_on_ambient</code>"));
+    assert!(summary.contains("<a href=\"#s3\">bob</a>"));
+    assert!(summary.contains(&format!("<a href=\"#s6\">{HOSTILE_ESCAPED}</a>")), "{summary}");
+    // Checks: passed of run, and the failed ones one click away.
+    assert!(summary.contains("<th title=\"shaders found, compile and link\">compile</th>"));
+    assert!(summary.contains("4 / 5 <small>(80%)</small>"), "{summary}");
+    assert!(summary.contains(
+        "href=\"?check=compile#students\" data-filter=\"check\" \
+         data-value=\"compile\" title=\"show only these students in the table\">1 failed</a>"
+    ));
+    assert!(summary.contains("2 / 4 <small>(50%)</small>"), "attenuation: {summary}");
+    // Scenes, most failed first; a hostile scene name is text and an encoded query.
+    let diffuse = summary.find("<tr><th>diffuse</th>").expect("the diffuse scene");
+    let quadratic = summary.find("<tr><th>quadratic</th>").expect("the quadratic scene");
+    assert!(diffuse < quadratic);
+    assert!(summary.contains(
+        "data-value=\"diffuse\" title=\"show only these students in the table\">2 students</a>"
+    ));
+    assert!(summary.contains(&format!("href=\"?scene={HOSTILE_ENCODED}#students\"")), "{summary}");
+    // Review flags, with the reasons.
+    assert!(summary.contains(
+        "<li><a href=\"#s3\">bob</a>: no uniform of the program could be read as the ambient light</li>"
+    ));
+    // The histogram: a bar per range, full marks on their own, the not graded in grey.
+    assert!(summary.contains("<svg class=\"histogram\""));
+    assert!(summary.contains("<title>0 to 2: 3 not graded</title>"), "{summary}");
+    assert!(summary.contains("<title>20 (full marks): 1</title>"));
+    assert!(summary.contains("<title>12 to 14: 1</title>"));
+    assert_eq!(summary.matches("<rect ").count(), 5, "five non-empty bars");
+    assert!(summary.contains("not graded (3, scored 0)"));
+    // The controls exist for the script, hidden without it; their options are the class's.
+    assert!(page.contains("<form class=\"filters\" id=\"filters\" hidden>"));
+    assert!(page.contains("<option value=\"flat_shading\">flat_shading</option>"));
+    assert!(page.contains("<option value=\"compile_error\">compile error</option>"));
+    assert!(!page.contains("<option value=\"crashed\">"), "only statuses the class has");
+
+    // A class with no mistakes, scenes or flags says so.
+    let mut good = class();
+    good.submissions.truncate(1);
+    let page = html::report_html(&good);
+    assert_eq!(page.matches("<p class=\"muted\">none").count(), 3, "{page}");
+    assert_anchors_resolve(&page);
 }
 
 // ---------------------------------------------------------------- files
@@ -762,6 +928,76 @@ fn write_placeholders(out: &Path, batch: &BatchResult) {
     }
 }
 
+/// The student rows of a DOM Chromium dumped, in order: (id attribute, hidden).
+fn dom_rows(dom: &str) -> Vec<(String, bool)> {
+    dom.split("<tr class=\"student")
+        .skip(1)
+        .map(|rest| {
+            let tag = &rest[..rest.find('>').unwrap()];
+            let id = tag.split("id=\"").nth(1).unwrap();
+            (id[..id.find('"').unwrap()].to_owned(), tag.contains(" hidden"))
+        })
+        .collect()
+}
+
+#[test]
+fn chromium_filters_and_sorts_the_table_from_the_url() {
+    let out = scratch("chromium_filters");
+    let batch = class();
+    let report = out.join("report.html");
+    files::write_atomic(&report, html::report_html(&batch).as_bytes()).unwrap();
+    let url = file_url(&report);
+    let dump = |name: &str, query: &str, extra: &[&str]| {
+        let mut arguments = vec!["--dump-dom".to_string()];
+        arguments.extend(extra.iter().map(|argument| argument.to_string()));
+        chromium(&out, name, &arguments, &format!("{url}{query}"))
+    };
+    let all: Vec<String> = (1..=batch.submissions.len()).map(|n| format!("s{n}")).collect();
+
+    // A mistake's link: only its students show, and the count says so.
+    let dom = dump("mistake", "?mistake=attenuation_on_ambient", &[]);
+    let rows = dom_rows(&dom);
+    assert_eq!(rows.iter().map(|(id, _)| id.clone()).collect::<Vec<_>>(), all);
+    let shown: Vec<&str> =
+        rows.iter().filter(|(_, hidden)| !hidden).map(|(id, _)| id.as_str()).collect();
+    assert_eq!(shown, ["s3"], "bob only: {dom}");
+    assert!(dom.contains("<b id=\"shown\">1</b>"), "{dom}");
+    assert!(!dom.contains("<form class=\"filters\" id=\"filters\" hidden"), "controls shown");
+
+    // A failed check and a status at once; an unknown value filters nothing.
+    let dom = dump("check", "?check=attenuation&status=graded&scene=nowhere", &[]);
+    let shown: Vec<String> =
+        dom_rows(&dom).into_iter().filter(|(_, hidden)| !hidden).map(|(id, _)| id).collect();
+    assert_eq!(shown, ["s3", "s6"], "bob and the hostile id");
+
+    // Sorted by score, highest first; ties keep the batch order.
+    let dom = dump("sort", "?sort=-score", &[]);
+    let order: Vec<String> = dom_rows(&dom).into_iter().map(|(id, _)| id).collect();
+    assert_eq!(order, ["s1", "s2", "s3", "s6", "s4", "s5", "s7"]);
+    assert!(dom.contains("aria-sort=\"descending\""), "{dom}");
+    let dom = dump("sort_check", "?sort=attenuation", &[]);
+    let order: Vec<String> = dom_rows(&dom).into_iter().map(|(id, _)| id).collect();
+    // Not run (carol, dave, formula) below 0 points (bob), then the 4 points of the others.
+    assert_eq!(order, ["s4", "s5", "s7", "s3", "s1", "s2", "s6"]);
+
+    // As rendered: erin's row, filtered out, does not show her green image (the screenshot
+    // test below finds it in the unfiltered page).
+    write_placeholders(&out, &batch);
+    let screenshot = out.join("filtered.png");
+    chromium(
+        &out,
+        "filtered",
+        &[format!("--screenshot={}", screenshot.display()), "--window-size=1400,1400".to_string()],
+        &format!("{url}?mistake=attenuation_on_ambient"),
+    );
+    let image = image::open(&screenshot).expect("a PNG screenshot").to_rgb8();
+    let green = image
+        .pixels()
+        .filter(|pixel| pixel.0[1] > 240 && pixel.0[0] < 20 && pixel.0[2] < 20)
+        .count();
+    assert_eq!(green, 0, "erin's row is filtered out: see {}", screenshot.display());
+}
+
 #[test]
 fn chromium_renders_the_report_and_runs_no_student_script() {
     let out = scratch("chromium");
@@ -773,7 +1009,11 @@ fn chromium_renders_the_report_and_runs_no_student_script() {
 
     let dom = chromium(&out, "dom", &["--dump-dom".to_string()], &url);
     assert_eq!(dom.matches("<tr class=\"student").count(), batch.submissions.len(), "{dom}");
-    assert!(!dom.to_lowercase().contains("<script"), "a student's script became an element: {dom}");
+    assert_eq!(
+        dom.to_lowercase().matches("<script").count(),
+        1,
+        "a student's script became an element: {dom}"
+    );
     // The hostile id is text in the page (a DOM serializer escapes < and > in text).
     assert!(dom.contains("\"&gt;&lt;script&gt;alert(1)&lt;/script&gt;"), "{dom}");
     assert!(dom.contains("&lt;img src=x onerror=alert(2)&gt;"));

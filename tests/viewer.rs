@@ -610,6 +610,7 @@ fn fixed_result() -> SubmissionResult {
         max_score: max,
         passed: score >= max,
         message: message.to_owned(),
+        failed_scenes: Vec::new(),
     };
     SubmissionResult {
         checks: vec![

@@ -81,6 +81,23 @@ pub enum Finding {
 }
 
 impl Finding {
+    /// The rubric scene this finding is about, when it is about one (the student's own values
+    /// and the attenuation law's probes are not rubric scenes).
+    pub fn scene(&self) -> Option<&str> {
+        match self {
+            Finding::NothingDrawn { scene }
+            | Finding::Clipped { scene }
+            | Finding::Misplaced { scene, .. }
+            | Finding::NotCovered { scene }
+            | Finding::Colours { scene, .. }
+            | Finding::NonFinite { scene, .. }
+            | Finding::Faceted { scene, .. }
+            | Finding::LitSideAway { scene, .. }
+            | Finding::NotGraded(NotGraded::SceneCannotBeDrawn { scene, .. }) => Some(scene),
+            _ => None,
+        }
+    }
+
     /// Whether this finding is about the student's own values rather than the formula.
     pub fn is_about_own_values(&self) -> bool {
         matches!(

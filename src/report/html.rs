@@ -1,15 +1,25 @@
-//! `report.html`: the page an instructor opens (offline, no scripts) to look at a whole class:
-//! a header with the rubric, renderer, class size and mean score, a legend, and a table with
-//! one row per student: status, score, a cell per check (its message as a tooltip), the named
-//! mistakes, and thumbnails of reference | student | difference for the scenes that differ
-//! most (all scenes one click away).
+//! `report.html`: the page an instructor opens (offline) to look at a whole class: a header
+//! with the rubric, renderer, class size and mean score; the class summary (a score histogram
+//! in inline SVG, the pass rate of each check, each mistake named with its count, the scenes
+//! most students fail, the students flagged for review; [`super::insights`] counts them); and
+//! a table with one row per student: status, score, a cell per check (its message as a
+//! tooltip), the named mistakes, and thumbnails of reference | student | difference for the
+//! scenes that differ most (all scenes one click away).
+//!
+//! The page has one script, [`SCRIPT`], the tool's own and inline (no network): it sorts the
+//! table by a column and filters it by status, failed check, mistake and scene, from the
+//! controls or from the URL's query (`report.html?mistake=flat_shading#students`, which is
+//! where every count of the summary links). Without scripts the controls stay hidden, every
+//! row shows, and the page reads top to bottom; each count is followed by links to the
+//! students' rows (`#s1`, in batch order).
 //!
 //! The report is written at `OUT/report.html` and images are linked relative to it, as
 //! `<id>/<file>`. Everything from a submission (ids, paths, file names, messages,
 //! diagnostics) is escaped with [`escape_html`], in text and in attributes, and every URL is
 //! built with [`relative_url`], which percent-encodes each path segment.
 //!
-//! Tests: `tests/report.rs` (including a headless Chromium screenshot).
+//! Tests: `tests/report.rs` (including headless Chromium: a screenshot, the DOM, filtering
+//! and sorting by the URL).
 
 use std::fmt::Write as _;
 
@@ -18,6 +28,7 @@ use crate::result::{
     BatchResult, CheckId, CheckResult, DifferenceMetric, SceneImages, Status, SubmissionResult,
 };
 
+use super::insights::{self, Insights};
 use super::{csv, labels};
 
 /// Scenes shown as thumbnails in a row before "all scenes": the ones that differ most.
@@ -75,9 +86,22 @@ pub fn relative_url(id: &str, file: &str) -> String {
     url
 }
 
+/// The id of a student's row: `s1`, `s2`, ... in batch order, whatever the student's id holds.
+pub fn row_anchor(index: usize) -> String {
+    format!("s{}", index + 1)
+}
+
+/// The link that shows the table filtered to `key=value` (`mistake`, `check`, `scene`,
+/// `status`): a query the script reads, and the table's anchor, where a page without scripts
+/// goes too.
+pub fn filter_url(key: &str, value: &str) -> String {
+    format!("?{key}={}#students", encode_path_segment(value))
+}
+
 /// The whole page.
 pub fn report_html(batch: &BatchResult) -> String {
     let columns = csv::check_columns(batch);
+    let insights = insights::insights(batch);
     let mut page = String::new();
     let title = format!(
         "shadegrade: {} ({} submission{})",
@@ -93,8 +117,15 @@ pub fn report_html(batch: &BatchResult) -> String {
         escape_html(&title)
     );
     header(&mut page, batch);
-    page.push_str("<main>\n<table class=\"class\">\n<thead>\n<tr><th>Student</th><th>Status</th>");
-    page.push_str("<th>Score</th>");
+    summary(&mut page, batch, &insights);
+    page.push_str("<main>\n");
+    filters(&mut page, batch, &insights, &columns);
+    legend(&mut page);
+    page.push_str(
+        "<table class=\"class\" id=\"students\">\n<thead>\n<tr>\
+         <th data-key=\"student\">Student</th><th data-key=\"status\">Status</th>",
+    );
+    page.push_str("<th data-key=\"score\">Score</th>");
     for id in &columns {
         let max = batch
             .submissions
@@ -105,18 +136,19 @@ pub fn report_html(batch: &BatchResult) -> String {
             .unwrap_or(0.0);
         let _ = write!(
             page,
-            "<th class=\"check-head\" title=\"{}\">{}<small>{} pt</small></th>",
-            escape_html(labels::check_title(*id)),
+            "<th class=\"check-head\" data-key=\"{0}\" title=\"{1}\">{0}<small>{2} pt</small></th>",
             escape_html(id.as_str()),
+            escape_html(labels::check_title(*id)),
             labels::points(max),
         );
     }
     page.push_str(
-        "<th>Mistakes</th><th class=\"scenes-head\">Scenes: reference | student | difference \
-         <small>(the most different; all on a click)</small></th></tr>\n</thead>\n<tbody>\n",
+        "<th data-key=\"mistakes\">Mistakes</th><th class=\"scenes-head\">Scenes: reference | \
+         student | difference <small>(the most different; all on a click)</small></th></tr>\n\
+         </thead>\n<tbody>\n",
     );
-    for submission in &batch.submissions {
-        row(&mut page, submission, &columns);
+    for (index, submission) in batch.submissions.iter().enumerate() {
+        row(&mut page, index, submission, &columns);
     }
     page.push_str("</tbody>\n");
     footer_row(&mut page, batch, &columns);
@@ -125,7 +157,8 @@ pub fn report_html(batch: &BatchResult) -> String {
         page,
         "<footer>Written by {} {}. Images are linked relative to this file: keep it beside the \
          submission folders. Each student's folder also holds <code>feedback.txt</code> and \
-         Gradescope's <code>results.json</code>.</footer>\n</body>\n</html>\n",
+         Gradescope's <code>results.json</code>.</footer>\n<script>{SCRIPT}</script>\n\
+         </body>\n</html>\n",
         escape_html(&batch.tool),
         escape_html(&batch.version),
     );
@@ -171,27 +204,37 @@ fn header(page: &mut String, batch: &BatchResult) {
          <div><dt>Mean score</dt><dd>{mean}</dd></div>\n\
          <div><dt>Full marks</dt><dd>{full}</dd></div>\n\
          <div><dt>Not graded</dt><dd>{not_graded}</dd></div>\n\
-         </dl>\n\
-         <div class=\"legend\">\
-         <span class=\"chip pass\">&#10003; passed</span>\
-         <span class=\"chip partial\">&#189; partial</span>\
-         <span class=\"chip fail\">&#10007; failed</span>\
-         <span class=\"chip none\">&#8212; not run</span>\
-         <span class=\"hint\">Hover a check for its message.</span>\
-         <span class=\"heat\" title=\"a scene that matches the reference gets a plain grey \
-         difference image instead (black: identical)\"><span class=\"heat-label\">difference \
-         (FLIP)</span>\
-         <span class=\"heat-end\">0</span><span class=\"heat-bar\"></span>\
-         <span class=\"heat-end\">1</span></span>\
-         </div>\n</header>\n",
+         </dl>\n</header>\n",
         rubric = escape_html(&batch.rubric),
         renderer = escape_html(&batch.renderer),
     );
 }
 
-fn row(page: &mut String, submission: &SubmissionResult, columns: &[CheckId]) {
+/// `values` as one attribute value the script splits at `|`.
+fn joined<'a>(values: impl IntoIterator<Item = &'a str>) -> String {
+    escape_html(&values.into_iter().collect::<Vec<_>>().join("|"))
+}
+
+fn row(page: &mut String, index: usize, submission: &SubmissionResult, columns: &[CheckId]) {
     let status = labels::status_id(submission.status);
-    let _ = write!(page, "<tr class=\"student status-{status}\">");
+    let failed = submission.checks.iter().filter(|check| !check.passed);
+    let mut scenes: Vec<&str> = Vec::new();
+    for scene in submission.checks.iter().flat_map(|check| &check.failed_scenes) {
+        if !scenes.contains(&scene.as_str()) {
+            scenes.push(scene);
+        }
+    }
+    let _ = write!(
+        page,
+        "<tr class=\"student status-{status}\" id=\"{}\" data-id=\"{}\" data-status=\"{status}\" \
+         data-score=\"{}\" data-check=\"{}\" data-mistake=\"{}\" data-scene=\"{}\">",
+        row_anchor(index),
+        escape_html(&submission.id),
+        if submission.score.is_finite() { submission.score } else { 0.0 },
+        joined(failed.map(|check| check.id.as_str())),
+        joined(submission.mistakes.iter().map(|mistake| mistake.id.as_str())),
+        joined(scenes),
+    );
 
     // Student: the id links to the feedback the student gets.
     let _ = write!(
@@ -375,6 +418,286 @@ fn scene_figure(page: &mut String, id: &str, scene: &SceneImages) {
     );
 }
 
+/// The class summary, between the header and the table.
+fn summary(page: &mut String, batch: &BatchResult, insights: &Insights) {
+    if batch.submissions.is_empty() {
+        return;
+    }
+    let students = |page: &mut String, indices: &[usize]| {
+        page.push_str("<span class=\"who\">");
+        for (n, &index) in indices.iter().enumerate() {
+            if n > 0 {
+                page.push_str(", ");
+            }
+            let _ = write!(
+                page,
+                "<a href=\"#{}\">{}</a>",
+                row_anchor(index),
+                escape_html(&batch.submissions[index].id)
+            );
+        }
+        page.push_str("</span>");
+    };
+    let count_link = |page: &mut String, key: &str, value: &str, n: usize, what: &str| {
+        let _ = write!(
+            page,
+            "<a class=\"count\" href=\"{}\" data-filter=\"{key}\" data-value=\"{}\" \
+             title=\"show only these students in the table\">{n} {what}</a>",
+            escape_html(&filter_url(key, value)),
+            escape_html(value),
+        );
+    };
+    page.push_str("<section class=\"summary\" aria-label=\"class summary\">\n");
+
+    // Scores.
+    page.push_str("<div class=\"panel\"><h2>Scores</h2>");
+    histogram(page, batch, insights);
+    page.push_str("</div>\n");
+
+    // Checks.
+    page.push_str("<div class=\"panel\"><h2>Checks passed</h2><table class=\"tallies\">");
+    for tally in &insights.checks {
+        let percent =
+            if tally.run > 0 { 100.0 * tally.passed as f64 / tally.run as f64 } else { 0.0 };
+        let _ = write!(
+            page,
+            "<tr><th title=\"{}\">{}</th><td><div class=\"meter\"><span style=\"width:{percent:.1}%\">\
+             </span></div></td><td class=\"rate\">{} / {} <small>({percent:.0}%)</small></td><td>",
+            escape_html(labels::check_title(tally.id)),
+            escape_html(tally.id.as_str()),
+            tally.passed,
+            tally.run,
+        );
+        if !tally.failed.is_empty() {
+            count_link(page, "check", tally.id.as_str(), tally.failed.len(), "failed");
+        }
+        page.push_str("</td></tr>");
+    }
+    page.push_str("</table></div>\n");
+
+    // Scenes, hardest first.
+    page.push_str("<div class=\"panel\"><h2>Scenes failed</h2>");
+    if insights.scenes.is_empty() {
+        page.push_str("<p class=\"muted\">none</p>");
+    } else {
+        let most = insights.scenes[0].students.len().max(1) as f64;
+        page.push_str("<table class=\"tallies\">");
+        for tally in &insights.scenes {
+            let n = tally.students.len();
+            let _ = write!(
+                page,
+                "<tr><th>{}</th><td><div class=\"meter fail\"><span style=\"width:{:.1}%\"></span></div></td><td>",
+                escape_html(&tally.scene),
+                100.0 * n as f64 / most,
+            );
+            count_link(page, "scene", &tally.scene, n, if n == 1 { "student" } else { "students" });
+            page.push_str("</td></tr>");
+        }
+        page.push_str("</table>");
+    }
+    page.push_str("</div>\n");
+
+    // Review flags.
+    page.push_str("<div class=\"panel\"><h2>For review</h2>");
+    if insights.review.is_empty() {
+        page.push_str("<p class=\"muted\">none flagged</p>");
+    } else {
+        page.push_str("<ul class=\"tallies\">");
+        for &index in &insights.review {
+            let submission = &batch.submissions[index];
+            let _ = write!(
+                page,
+                "<li><a href=\"#{}\">{}</a>: {}</li>",
+                row_anchor(index),
+                escape_html(&submission.id),
+                escape_html(&submission.review.join("; ")),
+            );
+        }
+        page.push_str("</ul>");
+    }
+    page.push_str("</div>\n");
+
+    // Mistakes.
+    page.push_str("<div class=\"panel wide\"><h2>Mistakes named</h2>");
+    if insights.mistakes.is_empty() {
+        page.push_str("<p class=\"muted\">none</p>");
+    } else {
+        page.push_str("<ul class=\"tallies columns\">");
+        for tally in &insights.mistakes {
+            let _ = write!(page, "<li><code>{}</code> ", escape_html(tally.id.as_str()));
+            let what = if tally.students.len() == 1 { "student" } else { "students" };
+            count_link(page, "mistake", tally.id.as_str(), tally.students.len(), what);
+            page.push(' ');
+            students(page, &tally.students);
+            page.push_str("</li>");
+        }
+        page.push_str("</ul>");
+    }
+    page.push_str("</div>\n</section>\n");
+}
+
+/// The score histogram as inline SVG: one bar per range of scores and one for full marks,
+/// the submissions not graded to the end stacked in grey on the first.
+fn histogram(page: &mut String, batch: &BatchResult, insights: &Insights) {
+    const WIDTH: f64 = 330.0;
+    const HEIGHT: f64 = 150.0;
+    const TOP: f64 = 14.0;
+    const BOTTOM: f64 = 20.0;
+    let bins = &insights.histogram;
+    let most = bins.iter().map(|bin| bin.graded + bin.not_graded).max().unwrap_or(0).max(1);
+    let slot = WIDTH / bins.len() as f64;
+    let scale = (HEIGHT - TOP - BOTTOM) / most as f64;
+    let graded = batch.submissions.iter().filter(|s| s.status == Status::Graded).count();
+    let _ = write!(
+        page,
+        "<svg class=\"histogram\" viewBox=\"0 0 {WIDTH} {HEIGHT}\" width=\"{WIDTH}\" \
+         height=\"{HEIGHT}\" role=\"img\" aria-label=\"score histogram: {graded} graded, {} \
+         not graded\">",
+        batch.submissions.len() - graded,
+    );
+    let base = HEIGHT - BOTTOM;
+    let _ =
+        write!(page, "<line x1=\"0\" y1=\"{base}\" x2=\"{WIDTH}\" y2=\"{base}\" class=\"axis\"/>");
+    for (index, bin) in bins.iter().enumerate() {
+        let x = index as f64 * slot + 2.0;
+        let range = if bin.full_marks {
+            format!("{} (full marks)", labels::points(bin.low))
+        } else {
+            format!("{} to {}", labels::points(bin.low), labels::points(bin.high))
+        };
+        let total = bin.graded + bin.not_graded;
+        let mut y = base;
+        for (n, class) in [
+            (bin.not_graded, "not-graded"),
+            (bin.graded, if bin.full_marks { "full" } else { "graded" }),
+        ] {
+            if n == 0 {
+                continue;
+            }
+            let height = n as f64 * scale;
+            y -= height;
+            let what = if class == "not-graded" { " not graded" } else { "" };
+            let _ = write!(
+                page,
+                "<rect class=\"{class}\" x=\"{x:.1}\" y=\"{y:.1}\" width=\"{:.1}\" height=\"{height:.1}\">\
+                 <title>{range}: {n}{what}</title></rect>",
+                slot - 4.0,
+            );
+        }
+        if total > 0 {
+            let _ = write!(
+                page,
+                "<text class=\"n\" x=\"{:.1}\" y=\"{:.1}\">{total}</text>",
+                x + (slot - 4.0) / 2.0,
+                y - 3.0,
+            );
+        }
+        let _ = write!(
+            page,
+            "<text class=\"tick\" x=\"{:.1}\" y=\"{:.1}\">{}</text>",
+            x + (slot - 4.0) / 2.0,
+            HEIGHT - 6.0,
+            labels::points(bin.low),
+        );
+    }
+    page.push_str("</svg>");
+    let not_graded = batch.submissions.len() - graded;
+    let _ = write!(
+        page,
+        "<p class=\"caption\"><span class=\"key graded\"></span>graded \
+         <span class=\"key full\"></span>full marks"
+    );
+    if not_graded > 0 {
+        let _ = write!(
+            page,
+            " <span class=\"key not-graded\"></span>not graded ({not_graded}, scored 0)"
+        );
+    }
+    page.push_str("</p>");
+}
+
+/// The controls of the table, shown by the script (hidden without it, where they do nothing).
+fn filters(page: &mut String, batch: &BatchResult, insights: &Insights, columns: &[CheckId]) {
+    let select = |page: &mut String, key: &str, label: &str, options: Vec<(String, String)>| {
+        let _ =
+            write!(page, "<label>{label} <select name=\"{key}\"><option value=\"\">any</option>");
+        for (value, text) in options {
+            let _ = write!(
+                page,
+                "<option value=\"{}\">{}</option>",
+                escape_html(&value),
+                escape_html(&text)
+            );
+        }
+        page.push_str("</select></label>");
+    };
+    page.push_str("<form class=\"filters\" id=\"filters\" hidden>");
+    let mut statuses: Vec<Status> = Vec::new();
+    for submission in &batch.submissions {
+        if !statuses.contains(&submission.status) {
+            statuses.push(submission.status);
+        }
+    }
+    select(
+        page,
+        "status",
+        "Status",
+        statuses
+            .into_iter()
+            .map(|status| {
+                (labels::status_id(status).to_owned(), labels::status_label(status).to_owned())
+            })
+            .collect(),
+    );
+    select(
+        page,
+        "check",
+        "Failed check",
+        columns.iter().map(|id| (id.as_str().to_owned(), id.as_str().to_owned())).collect(),
+    );
+    select(
+        page,
+        "mistake",
+        "Mistake",
+        insights
+            .mistakes
+            .iter()
+            .map(|tally| (tally.id.as_str().to_owned(), tally.id.as_str().to_owned()))
+            .collect(),
+    );
+    select(
+        page,
+        "scene",
+        "Failed scene",
+        insights.scenes.iter().map(|tally| (tally.scene.clone(), tally.scene.clone())).collect(),
+    );
+    let _ = writeln!(
+        page,
+        "<button type=\"reset\">show all</button><span class=\"shown\">showing \
+         <b id=\"shown\">{0}</b> of {0}</span><span class=\"hint\">Click a column's head to \
+         sort by it.</span></form>",
+        batch.submissions.len()
+    );
+}
+
+/// What the table's colours mean.
+fn legend(page: &mut String) {
+    page.push_str(
+        "<div class=\"legend\">\
+         <span class=\"chip pass\">&#10003; passed</span>\
+         <span class=\"chip partial\">&#189; partial</span>\
+         <span class=\"chip fail\">&#10007; failed</span>\
+         <span class=\"chip none\">&#8212; not run</span>\
+         <span class=\"hint\">Hover a check for its message.</span>\
+         <span class=\"heat\" title=\"a scene that matches the reference gets a plain grey \
+         difference image instead (black: identical)\"><span class=\"heat-label\">difference \
+         (FLIP)</span>\
+         <span class=\"heat-end\">0</span><span class=\"heat-bar\"></span>\
+         <span class=\"heat-end\">1</span></span>\
+         </div>\n",
+    );
+}
+
 fn footer_row(page: &mut String, batch: &BatchResult, columns: &[CheckId]) {
     if batch.submissions.is_empty() {
         return;
@@ -391,6 +714,133 @@ fn footer_row(page: &mut String, batch: &BatchResult, columns: &[CheckId]) {
     }
     page.push_str("<td></td><td></td></tr></tfoot>\n");
 }
+
+/// The page's one script: sorting and filtering the student table, offline. It reads the
+/// filters and the sort from the URL's query (`?mistake=ID`, `?check=ID`, `?scene=NAME`,
+/// `?status=ID`, `?sort=KEY` or `?sort=-KEY` for descending) and keeps the query in step with
+/// the controls where the browser allows it. Without it the page is whole and in batch order.
+pub const SCRIPT: &str = r#"
+(function () {
+  "use strict";
+  var table = document.getElementById("students");
+  var form = document.getElementById("filters");
+  if (!table || !form) { return; }
+  var body = table.tBodies[0];
+  var rows = Array.prototype.slice.call(body.rows);
+  var heads = Array.prototype.slice.call(table.tHead.rows[0].cells);
+  var keys = ["status", "check", "mistake", "scene"];
+  var sort = { column: -1, descending: false };
+  form.hidden = false;
+
+  function listed(row, key, value) {
+    var list = row.getAttribute("data-" + key) || "";
+    return list.split("|").indexOf(value) >= 0;
+  }
+  function apply() {
+    var shown = 0;
+    rows.forEach(function (row) {
+      var keep = keys.every(function (key) {
+        var value = form.elements[key].value;
+        return value === "" || listed(row, key, value);
+      });
+      row.hidden = !keep;
+      if (keep) { shown += 1; }
+    });
+    document.getElementById("shown").textContent = String(shown);
+  }
+  function value(row, column) {
+    var key = heads[column].getAttribute("data-key");
+    if (key === "student") { return (row.getAttribute("data-id") || "").toLowerCase(); }
+    if (key === "status") { return row.getAttribute("data-status") || ""; }
+    if (key === "mistakes") { return row.getAttribute("data-mistake") || "~"; }
+    if (key === "score") { return parseFloat(row.getAttribute("data-score")) || 0; }
+    // A check's column: its points, and a check not run below every score.
+    var number = /-?\d+(\.\d+)?/.exec(row.cells[column].textContent);
+    return number ? parseFloat(number[0]) : -1;
+  }
+  function order() {
+    var sorted = rows.slice();
+    if (sort.column >= 0) {
+      sorted.sort(function (a, b) {
+        var x = value(a, sort.column), y = value(b, sort.column);
+        var by = typeof x === "number" ? x - y : String(x).localeCompare(String(y));
+        if (sort.descending) { by = -by; }
+        return by || rows.indexOf(a) - rows.indexOf(b);
+      });
+    }
+    sorted.forEach(function (row) { body.appendChild(row); });
+    heads.forEach(function (head, column) {
+      if (!head.getAttribute("data-key")) { return; }
+      head.setAttribute("aria-sort", column !== sort.column ? "none"
+        : sort.descending ? "descending" : "ascending");
+    });
+  }
+  function sortKey() {
+    return (sort.descending ? "-" : "") + heads[sort.column].getAttribute("data-key");
+  }
+  function remember() {
+    var query = [];
+    keys.forEach(function (key) {
+      var value = form.elements[key].value;
+      if (value !== "") { query.push(key + "=" + encodeURIComponent(value)); }
+    });
+    if (sort.column >= 0) { query.push("sort=" + encodeURIComponent(sortKey())); }
+    try {
+      history.replaceState(null, "", (query.length ? "?" + query.join("&") : "?") + location.hash);
+    } catch (error) { /* some browsers refuse it on file: pages; the view still changes */ }
+  }
+  function sortBy(key) {
+    var descending = key.charAt(0) === "-";
+    if (descending) { key = key.slice(1); }
+    heads.forEach(function (head, column) {
+      if (head.getAttribute("data-key") === key) {
+        sort = { column: column, descending: descending };
+      }
+    });
+  }
+
+  heads.forEach(function (head, column) {
+    if (!head.getAttribute("data-key")) { return; }
+    var button = document.createElement("button");
+    button.type = "button";
+    button.className = "sort";
+    button.title = "sort by this column";
+    while (head.firstChild) { button.appendChild(head.firstChild); }
+    head.appendChild(button);
+    button.addEventListener("click", function () {
+      sort = { column: column, descending: sort.column === column && !sort.descending };
+      order();
+      remember();
+    });
+  });
+  form.addEventListener("change", function () { apply(); remember(); });
+  form.addEventListener("reset", function () {
+    setTimeout(function () { apply(); remember(); }, 0);
+  });
+  document.addEventListener("click", function (event) {
+    var link = event.target.closest ? event.target.closest("a[data-filter]") : null;
+    if (!link) { return; }
+    event.preventDefault();
+    keys.forEach(function (key) { form.elements[key].value = ""; });
+    form.elements[link.getAttribute("data-filter")].value = link.getAttribute("data-value");
+    apply();
+    remember();
+    table.scrollIntoView();
+  });
+
+  var query = new URLSearchParams(location.search);
+  keys.forEach(function (key) {
+    var wanted = query.get(key);
+    if (wanted === null) { return; }
+    var select = form.elements[key];
+    select.value = wanted;
+    if (select.value !== wanted) { select.value = ""; }
+  });
+  if (query.get("sort")) { sortBy(query.get("sort")); }
+  apply();
+  order();
+})();
+"#;
 
 /// The page's style sheet: system fonts, sticky table header, pass/fail colors, and the
 /// magma color scale of FLIP's heat maps for the legend.
@@ -496,4 +946,60 @@ figcaption { font-size: 11px; color: var(--muted); margin-top: 2px; }
 .all-scenes .strip { margin-top: 6px; }
 .muted { color: var(--muted); font-size: 12px; }
 footer { padding: 0 24px 24px; color: var(--muted); font-size: 12px; }
+.summary {
+  display: flex; flex-wrap: wrap; align-items: flex-start; gap: 12px; padding: 14px 24px 0;
+}
+.panel {
+  flex: 1 1 auto; background: #fff; border: 1px solid var(--line); border-radius: 6px;
+  padding: 10px 12px;
+}
+.panel.wide { flex-basis: 100%; }
+ul.tallies.columns { columns: 340px; column-gap: 28px; }
+ul.tallies.columns li { break-inside: avoid; margin: 0 0 4px; }
+.panel h2 {
+  margin: 0 0 6px; font-size: 11px; letter-spacing: .04em; text-transform: uppercase;
+  color: var(--muted); font-weight: 600;
+}
+.panel p { margin: 0; }
+.histogram { display: block; max-width: 100%; height: auto; }
+.histogram .axis { stroke: #9ca3af; stroke-width: 1; }
+.histogram rect.graded { fill: #2563eb; }
+.histogram rect.full { fill: var(--pass-ink); }
+.histogram rect.not-graded { fill: #b6bcc6; }
+.histogram text { font-size: 10px; text-anchor: middle; fill: #374151; }
+.histogram text.n { font-weight: 600; }
+.histogram text.tick { fill: var(--muted); }
+.caption { font-size: 11px; color: var(--muted); margin-top: 2px; }
+.key { display: inline-block; width: 9px; height: 9px; margin: 0 3px 0 8px; border-radius: 2px; }
+.key:first-child { margin-left: 0; }
+.key.graded { background: #2563eb; }
+.key.full { background: var(--pass-ink); }
+.key.not-graded { background: #b6bcc6; }
+table.tallies { border-collapse: collapse; font-size: 12px; }
+table.tallies th, table.tallies td { padding: 2px 4px; border: 0; }
+table.tallies th { font-weight: 600; white-space: nowrap; overflow-wrap: anywhere; }
+.meter { width: 70px; height: 7px; border-radius: 3px; background: #e5e7eb; }
+.meter span { display: block; height: 100%; border-radius: 3px; background: var(--pass-ink); }
+.meter.fail span { background: var(--fail-ink); }
+td.rate { white-space: nowrap; font-variant-numeric: tabular-nums; }
+td.rate small { color: var(--muted); }
+ul.tallies { margin: 0; padding: 0; list-style: none; font-size: 12px; }
+ul.tallies li + li { margin-top: 4px; }
+a.count { font-weight: 600; white-space: nowrap; }
+.who { color: var(--muted); }
+.who a { color: inherit; }
+.filters {
+  display: flex; flex-wrap: wrap; align-items: center; gap: 6px 14px; margin: 0 0 10px;
+  font-size: 12px;
+}
+.filters[hidden] { display: none; }
+.filters select { font: inherit; }
+.filters .shown { color: var(--muted); }
+main > .legend { margin: 0 0 10px; }
+th button.sort {
+  all: unset; cursor: pointer; display: block;
+}
+th[aria-sort="ascending"] button.sort::after { content: " \25B2"; font-size: 9px; }
+th[aria-sort="descending"] button.sort::after { content: " \25BC"; font-size: 9px; }
+tr.student:target td { box-shadow: inset 0 2px 0 #2563eb, inset 0 -2px 0 #2563eb; }
 "#;

@@ -9,6 +9,7 @@ pub mod files;
 pub mod gradescope;
 pub mod html;
 pub mod images;
+pub mod insights;
 pub mod json;
 pub mod labels;
 pub mod summary;

@@ -205,6 +205,15 @@ pub fn check_result(outcome: &CheckOutcome, rubric: &Rubric) -> CheckResult {
         max_score: outcome.max_score,
         passed: outcome.passed,
         message: check_message(outcome, rubric),
+        failed_scenes: outcome.findings.iter().filter_map(Finding::scene).fold(
+            Vec::new(),
+            |mut scenes, scene| {
+                if !scenes.iter().any(|known| known == scene) {
+                    scenes.push(scene.to_owned());
+                }
+                scenes
+            },
+        ),
     }
 }
 
