@@ -34,6 +34,10 @@ enum Command {
     /// Grade a class: every entry (file or folder) of each DIR is one student's submission,
     /// graded in worker processes, each with a time limit.
     Grade(GradeArgs),
+    /// Show what your shaders compute at one pixel of a scene: the triangle there, your
+    /// vertex shader's values on each of your lines at its three vertices, your fragment
+    /// shader's at the pixel, the first NaN or Inf, and the lecture's formula at that pixel.
+    Debug(DebugArgs),
     /// Open the viewer: reference, student and difference side by side, with a pixel probe,
     /// live light and material sliders, and live reload when a submission changes on disk.
     View(ViewArgs),
@@ -149,6 +153,40 @@ struct CheckArgs {
     /// (cpu for every program it can run, gpu for the others).
     #[arg(long, value_enum, default_value_t)]
     backend: shadegrade::render::BackendChoice,
+}
+
+#[derive(Args)]
+struct DebugArgs {
+    /// A submission: a .c/.cpp/.h file, a shader file, or a folder.
+    path: PathBuf,
+    /// A scene of the rubric, by name (as `render` takes it), or a scene file.
+    #[arg(long, value_name = "NAME|FILE")]
+    scene: String,
+    /// The pixel: column and row from the top left, as the images show it (`250,180`).
+    #[arg(long, value_name = "X,Y", value_parser = parse_pixel)]
+    pixel: [u32; 2],
+    /// Also show the lecture's formula at that pixel (l.n, d, attenuation, ambient, diffuse).
+    #[arg(long)]
+    reference: bool,
+    /// The rubric whose scenes --scene names (default: the built-in HW#22 rubric).
+    #[arg(long, value_name = "FILE")]
+    rubric: Option<PathBuf>,
+    #[command(flatten)]
+    pair: PairArgs,
+    /// Print one JSON document instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+/// `X,Y` of `--pixel`.
+fn parse_pixel(text: &str) -> Result<[u32; 2], String> {
+    let parse = |part: &str| part.trim().parse::<u32>().ok();
+    match text.split_once(',') {
+        Some((x, y)) if parse(x).is_some() && parse(y).is_some() => {
+            Ok([parse(x).unwrap_or(0), parse(y).unwrap_or(0)])
+        }
+        _ => Err(format!("`{text}` is not X,Y (for example 250,180)")),
+    }
 }
 
 #[derive(Args)]
@@ -318,6 +356,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Grade(args) => grade(args),
+        Command::Debug(args) => debug(args),
         Command::Worker(args) => worker(args),
         Command::Extract(args) => {
             let submission = shadegrade::intake::load(&args.path)?;
@@ -345,6 +384,80 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             })
         }
     }
+}
+
+/// A scene by rubric name, or a scene file.
+fn resolve_scene(
+    scene: &str,
+    rubric: &shadegrade::scene::rubric::Rubric,
+) -> anyhow::Result<shadegrade::scene::Scene> {
+    use anyhow::Context;
+    let path = PathBuf::from(scene);
+    if path.extension().is_some_and(|extension| extension == "toml") || path.is_file() {
+        return Ok(shadegrade::scene::load(&path)?);
+    }
+    let names: Vec<&str> = rubric.scenes.iter().map(|scene| scene.name.as_str()).collect();
+    rubric.scene(scene).cloned().with_context(|| {
+        format!(
+            "rubric {} has no scene `{scene}`; its scenes are: {}",
+            rubric.name,
+            names.join(", ")
+        )
+    })
+}
+
+fn debug(args: DebugArgs) -> anyhow::Result<ExitCode> {
+    use anyhow::Context;
+    let rubric = match &args.rubric {
+        Some(path) => shadegrade::scene::rubric::load(path)?,
+        None => shadegrade::scene::rubric::Rubric::builtin(),
+    };
+    let submission = shadegrade::intake::load(&args.path)?;
+    let pair = shadegrade::intake::pick_pair(
+        &submission,
+        args.pair.vertex.as_deref(),
+        args.pair.fragment.as_deref(),
+    )?;
+    let program = shadegrade::glsl::compile_program(&submission, pair.vertex, pair.fragment);
+    if !program.linked() {
+        eprint!(
+            "{}",
+            shadegrade::diag::render(&program.diagnostics, &submission.files, use_color())
+        );
+        eprintln!("shadegrade: the shaders do not compile and link, so there is nothing to debug");
+        return Ok(ExitCode::from(1));
+    }
+    let scene = resolve_scene(&args.scene, &rubric)?;
+    let [width, height] = scene.resolution;
+    if args.pixel[0] >= width || args.pixel[1] >= height {
+        anyhow::bail!(
+            "pixel ({}, {}) is outside scene {}'s {width} x {height} image",
+            args.pixel[0],
+            args.pixel[1],
+            scene.name
+        );
+    }
+    let prepared = shadegrade::grade::scenes::prepare(&scene, None)
+        .with_context(|| format!("scene {} cannot be rendered", scene.name))?;
+    let binds = checked_binds(&args.pair.bind, &rubric)?;
+    let bindings = shadegrade::bind::bind(&rubric, &binds, &program, &submission);
+    let mut debug = shadegrade::grade::debug::debug_pixel(
+        &submission,
+        &program,
+        &bindings,
+        &prepared,
+        args.pixel,
+    )?;
+    if !args.reference {
+        debug.reference = None;
+    }
+    let text = if args.json {
+        serde_json::to_string_pretty(&debug)? + "\n"
+    } else {
+        shadegrade::report::debug::to_text(&debug, &args.path.display().to_string())
+    };
+    write_stdout(&text)?;
+    Ok(ExitCode::SUCCESS)
 }
 
 fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {

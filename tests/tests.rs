@@ -38,6 +38,9 @@ mod bind;
 /// The CPU backend against the GPU backend: parity table, verdicts without drivers, budget.
 mod backends;
 
+/// `shadegrade debug`: a student's lines with their values at one pixel.
+mod debug;
+
 /// The binary as a user runs it.
 mod cli;
 

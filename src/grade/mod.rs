@@ -7,6 +7,7 @@
 //!
 //! Tests: `tests/grade.rs`.
 
+pub mod debug;
 mod grader;
 mod options;
 pub mod scenes;

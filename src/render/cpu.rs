@@ -409,3 +409,144 @@ fn rgba(value: &Value) -> [f64; 4] {
     let c = value.components();
     [0, 1, 2, 3].map(|i| c.get(i).copied().unwrap_or(if i == 3 { 1.0 } else { 0.0 }))
 }
+
+/// A CPU vertex with the weights of its triangle's corners (one-hot at the corners), for
+/// finding which triangle and where in it a pixel's fragment comes from.
+#[derive(Debug, Clone)]
+struct WeightedVertex {
+    vertex: CpuVertex,
+    weights: [f64; 3],
+}
+
+impl Interpolated for WeightedVertex {
+    fn clip(&self) -> DVec4 {
+        self.vertex.clip
+    }
+
+    fn blend(parts: &[(f64, &Self)]) -> Self {
+        let inner: Vec<(f64, &CpuVertex)> =
+            parts.iter().map(|&(weight, vertex)| (weight, &vertex.vertex)).collect();
+        let mut weights = [0.0; 3];
+        for &(weight, vertex) in parts {
+            for (total, corner) in weights.iter_mut().zip(vertex.weights) {
+                *total += weight * corner;
+            }
+        }
+        WeightedVertex { vertex: CpuVertex::blend(&inner), weights }
+    }
+}
+
+impl CpuPipeline {
+    /// The fragment that wins pixel `pixel` (`[column, row from the top]`) of this scene, as
+    /// [`super::PixelTrace`] describes it; `Err(nearest)` when no fragment is written there,
+    /// with the nearest pixel the model covers (ignoring `discard` elsewhere), if any.
+    pub(super) fn locate(
+        &self,
+        input: &RenderInput<'_>,
+        pixel: [u32; 2],
+    ) -> Result<Result<super::PixelHit, Option<[u32; 2]>>, RenderError> {
+        let [width, height] = input.resolution;
+        super::check_mesh(input.mesh)?;
+        let packed = pack_uniforms(&self.program, input.uniforms)?;
+        let resources = Resources::from_uniform_buffers(&packed.buffers);
+        let options = RunOptions { budget: self.budget };
+        let shared = self.shade_vertices(input, &resources, &options)?;
+        let triangles = input.mesh.triangles;
+        // Each triangle its own three corners, so the blended weights say where in it a
+        // fragment lies (the drawing is the same: the same positions in the same order).
+        let mut corners = Vec::with_capacity(triangles.len() * 3);
+        for triangle in triangles {
+            for (corner, &index) in triangle.iter().enumerate() {
+                let mut weights = [0.0; 3];
+                weights[corner] = 1.0;
+                corners.push(WeightedVertex { vertex: shared[index as usize].clone(), weights });
+            }
+        }
+        let unshared: Vec<[u32; 3]> =
+            (0..triangles.len() as u32).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
+        let pixels = width as usize * height as usize;
+        let mut depth = vec![1.0; pixels];
+        let mut covered = vec![false; pixels];
+        let mut fragment = self
+            .fragment
+            .invocation::<f32>(&resources, &options)
+            .map_err(Self::run_error(Stage::Fragment))?;
+        let inputs: Vec<Interface> = self.fragment.inputs().to_vec();
+        let mut arguments: Vec<Value> = inputs.iter().map(Value::zero).collect();
+        let mut hit: Option<super::PixelHit> = None;
+        raster(&corners, &unshared, input.resolution, &mut depth, None, |vertex, site| {
+            let index = site.pixel[1] as usize * width as usize + site.pixel[0] as usize;
+            covered[index] = true;
+            if site.pixel != pixel {
+                return Ok(true);
+            }
+            self.fragment_arguments(
+                &inputs,
+                &mut arguments,
+                &vertex.vertex,
+                site,
+                &shared,
+                triangles,
+            );
+            let outputs = fragment.run(&arguments).map_err(Self::run_error(Stage::Fragment))?;
+            if outputs.discarded {
+                return Ok(false);
+            }
+            hit = Some(super::PixelHit {
+                triangle: site.triangle,
+                vertices: triangles[site.triangle],
+                weights: vertex.weights,
+                fragment_inputs: arguments.clone(),
+                depth: site.depth,
+            });
+            Ok(true)
+        })?;
+        if let Some(hit) = hit {
+            return Ok(Ok(hit));
+        }
+        let nearest = (0..pixels)
+            .filter(|&index| covered[index])
+            .map(|index| [(index % width as usize) as u32, (index / width as usize) as u32])
+            .min_by_key(|[x, y]| {
+                let (dx, dy) =
+                    (i64::from(*x) - i64::from(pixel[0]), i64::from(*y) - i64::from(pixel[1]));
+                dx * dx + dy * dy
+            });
+        let _ = height;
+        Ok(Err(nearest))
+    }
+
+    /// The vertex stage's inputs for mesh vertex `index`, as the pipeline feeds them.
+    pub(super) fn vertex_inputs(&self, input: &RenderInput<'_>, index: usize) -> Vec<Value> {
+        let position = input.mesh.positions[index];
+        let normal = input.mesh.normals[index];
+        self.vertex
+            .inputs()
+            .iter()
+            .map(|interface| match interface.binding {
+                Binding::Location(location) => {
+                    match self.attributes.iter().find(|a| a.location == location) {
+                        Some(attribute) if attribute.scalar == AttributeScalar::Float => {
+                            let value = attribute_value(attribute.source, position, normal);
+                            let components: Vec<f64> = value[..interface.size as usize]
+                                .iter()
+                                .map(|&component| f64::from(component))
+                                .collect();
+                            Value::vec(&components)
+                        }
+                        _ => Value::zero(interface),
+                    }
+                }
+                Binding::BuiltIn(BuiltIn::VertexIndex) if interface.kind == ValueKind::Sint => {
+                    Value::int(index as i32)
+                }
+                Binding::BuiltIn(BuiltIn::VertexIndex) => Value::uint(index as u32),
+                Binding::BuiltIn(_) => Value::zero(interface),
+            })
+            .collect()
+    }
+
+    pub(super) fn entry_points(&self) -> (&EntryPoint, &EntryPoint) {
+        (&self.vertex, &self.fragment)
+    }
+}

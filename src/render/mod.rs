@@ -758,6 +758,56 @@ pub fn pack_uniforms(
     Ok(packed)
 }
 
+/// Where one pixel's fragment comes from, on the CPU backend (the debugger's start).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PixelHit {
+    /// The index of the triangle in the mesh, and its three vertices.
+    pub triangle: usize,
+    pub vertices: [u32; 3],
+    /// The perspective-correct weights of those vertices at the pixel's center.
+    pub weights: [f64; 3],
+    /// The fragment stage's inputs there, one per `exec::EntryPoint::inputs` (interpolated
+    /// varyings, `gl_FragCoord`, `gl_FrontFacing`).
+    pub fragment_inputs: Vec<crate::exec::Value>,
+    /// The window depth.
+    pub depth: f64,
+}
+
+/// What the debugger needs to trace one pixel: the two entry points, the uniform buffers of
+/// the scene, each of the triangle's vertices' inputs, and the fragment's.
+#[derive(Debug, Clone)]
+pub struct PixelTrace {
+    pub vertex: crate::exec::EntryPoint,
+    pub fragment: crate::exec::EntryPoint,
+    pub buffers: Vec<(u32, Vec<u8>)>,
+    /// `Ok`: the fragment written there (and its vertices' inputs); `Err`: none is, with the
+    /// nearest pixel the model covers.
+    pub hit: Result<(PixelHit, VertexInputs), Option<[u32; 2]>>,
+}
+
+/// The vertex stage's inputs at a triangle's three vertices.
+pub type VertexInputs = [Vec<crate::exec::Value>; 3];
+
+/// Finds which fragment the CPU backend writes at `pixel` of this scene, with what the
+/// debugger needs to trace its vertices and itself (`exec`'s trace mode).
+pub fn trace_pixel(
+    program: &Program,
+    options: &PipelineOptions,
+    input: &RenderInput<'_>,
+    pixel: [u32; 2],
+) -> Result<PixelTrace, RenderError> {
+    let options = PipelineOptions { samples: 1, ..options.clone() };
+    let pipeline = cpu::CpuRenderer.pipeline(program, &options, crate::exec::DEFAULT_BUDGET)?;
+    let located = pipeline.locate(input, pixel)?;
+    let (vertex, fragment) = pipeline.entry_points();
+    let buffers = pack_uniforms(program, input.uniforms)?.buffers;
+    let hit = located.map(|hit| {
+        let inputs = hit.vertices.map(|index| pipeline.vertex_inputs(input, index as usize));
+        (hit, inputs)
+    });
+    Ok(PixelTrace { vertex: vertex.clone(), fragment: fragment.clone(), buffers, hit })
+}
+
 /// Refuses a mesh the renderers cannot draw: a normal count that differs from the positions',
 /// or a triangle past the last vertex.
 pub(crate) fn check_mesh(mesh: MeshRef<'_>) -> Result<(), RenderError> {

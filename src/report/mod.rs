@@ -3,6 +3,7 @@
 //! Tests: `tests/report.rs` (every writer, and the HTML in headless Chromium) and `tests/cli.rs`.
 
 pub mod csv;
+pub mod debug;
 pub mod extract;
 pub mod feedback;
 pub mod files;

@@ -1,0 +1,319 @@
+//! The debugger's data (`shadegrade debug`): at one pixel of one scene, which triangle's
+//! fragment the CPU backend writes there, the vertex stage traced at that triangle's three
+//! vertices and the fragment stage at the pixel, each as the student's own source lines with
+//! the values computed on them, the first NaN or Inf named, and the lecture's formula (the f64
+//! reference) at the same pixel. `report::debug` says it in words; this only computes.
+//!
+//! Tests: `tests/debug.rs`.
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use super::scenes::PreparedScene;
+use crate::bind::Bindings;
+use crate::exec::{self, Resources, RunOptions, Trace};
+use crate::glsl::{CompiledStage, Program};
+use crate::intake::{Stage, Submission};
+use crate::phong::{self, Interpolation, Lighting, Transform};
+use crate::render::{self, PipelineOptions, RenderError, RenderInput};
+
+/// One expression of a line and its value in each traced invocation (the three vertices, or
+/// the one fragment); `None` where an invocation did not evaluate it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ExpressionValues {
+    /// The expression as the student wrote it (whitespace collapsed).
+    pub expression: String,
+    /// Its GLSL type.
+    #[serde(rename = "type")]
+    pub glsl_type: String,
+    pub values: Vec<Option<Vec<f64>>>,
+    /// Some value is NaN or infinite.
+    pub non_finite: bool,
+}
+
+/// One source line that computed something.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LineValues {
+    pub file: String,
+    pub line: u32,
+    /// The line as the student wrote it.
+    pub text: String,
+    /// Its outermost expressions (a sub-expression's value is inside its parent's), in order.
+    pub expressions: Vec<ExpressionValues>,
+}
+
+/// Where the first NaN or infinity came from.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FirstNonFinite {
+    pub file: String,
+    pub line: u32,
+    /// "normalize of a zero vector", "division by zero".
+    pub operation: String,
+    /// Which invocation: the vertex (0 to 2) or 0 for the fragment.
+    pub invocation: usize,
+}
+
+/// One stage's traces.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StageTrace {
+    pub stage: Stage,
+    pub lines: Vec<LineValues>,
+    pub first_non_finite: Option<FirstNonFinite>,
+    /// An invocation that did not finish (its budget), in words.
+    pub error: Option<String>,
+}
+
+/// The lecture's formula at the pixel, in f64 (per-vertex shading, as the lecture's program).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ReferenceAtPixel {
+    pub n_dot_l: f64,
+    pub distance: f64,
+    pub attenuation: f64,
+    pub ambient: [f64; 4],
+    pub diffuse: [f64; 4],
+    pub color: [f64; 4],
+}
+
+/// Everything the debugger found at one pixel.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PixelDebug {
+    pub scene: String,
+    /// `[column, row from the top]`.
+    pub pixel: [u32; 2],
+    pub covered: bool,
+    /// When not covered: the nearest pixel the model covers.
+    pub nearest: Option<[u32; 2]>,
+    pub triangle: Option<usize>,
+    pub vertices: Option<[u32; 3]>,
+    /// The vertices' perspective-correct weights at the pixel.
+    pub weights: Option<[f64; 3]>,
+    pub vertex: Option<StageTrace>,
+    pub fragment: Option<StageTrace>,
+    /// The fragment's unclamped colour.
+    pub color: Option<[f64; 4]>,
+    /// The lecture's formula at the pixel, when the reference covers it.
+    pub reference: Option<ReferenceAtPixel>,
+}
+
+/// Traces `program` at `pixel` of `prepared`, its inputs bound by `bindings`.
+pub fn debug_pixel(
+    submission: &Submission,
+    program: &Program,
+    bindings: &Bindings,
+    prepared: &PreparedScene,
+    pixel: [u32; 2],
+) -> Result<PixelDebug, RenderError> {
+    let values = bindings.apply(&prepared.uniforms);
+    let (uniforms, _) = render::fit_uniforms(program, &values);
+    let input = RenderInput {
+        mesh: (&prepared.mesh).into(),
+        uniforms: &uniforms,
+        resolution: prepared.scene.resolution,
+        background: prepared.scene.background.map(|value| value as f32),
+    };
+    let options = PipelineOptions {
+        attributes: bindings.attributes.clone(),
+        float_image: true,
+        ..PipelineOptions::default()
+    };
+    let traced = render::trace_pixel(program, &options, &input, pixel)?;
+    let mut debug = PixelDebug {
+        scene: prepared.scene.name.clone(),
+        pixel,
+        covered: false,
+        nearest: None,
+        triangle: None,
+        vertices: None,
+        weights: None,
+        vertex: None,
+        fragment: None,
+        color: None,
+        reference: reference_at(prepared, pixel),
+    };
+    let (hit, vertex_inputs) = match traced.hit {
+        Ok(hit) => hit,
+        Err(nearest) => {
+            debug.nearest = nearest;
+            return Ok(debug);
+        }
+    };
+    let resources = Resources::from_uniform_buffers(&traced.buffers);
+    let options = RunOptions::default();
+    let vertex_traces: Vec<Trace> = vertex_inputs
+        .iter()
+        .map(|inputs| traced.vertex.trace::<f32>(inputs, &resources, &options))
+        .collect::<Result<_, _>>()
+        .map_err(|error| RenderError::Unsupported { stage: Stage::Vertex, error })?;
+    let fragment_trace =
+        traced
+            .fragment
+            .trace::<f32>(&hit.fragment_inputs, &resources, &options)
+            .map_err(|error| RenderError::Unsupported { stage: Stage::Fragment, error })?;
+    debug.color = fragment_trace.result.as_ref().ok().and_then(|outputs| {
+        let value = outputs.location(crate::glsl::adapt::FLOAT_COLOR_LOCATION)?;
+        let c = value.components();
+        Some([0, 1, 2, 3].map(|i| c.get(i).copied().unwrap_or(1.0)))
+    });
+    debug.covered = true;
+    debug.triangle = Some(hit.triangle);
+    debug.vertices = Some(hit.vertices);
+    debug.weights = Some(hit.weights);
+    debug.vertex = Some(stage_trace(submission, &program.vertex, &vertex_traces));
+    debug.fragment =
+        Some(stage_trace(submission, &program.fragment, std::slice::from_ref(&fragment_trace)));
+    Ok(debug)
+}
+
+/// The traces of one stage as source lines with values.
+fn stage_trace(submission: &Submission, stage: &CompiledStage, traces: &[Trace]) -> StageTrace {
+    // (file, line) -> (file byte range -> (type, is a call, one value per invocation)).
+    type Expressions = BTreeMap<(usize, usize), (String, bool, Vec<Option<Vec<f64>>>)>;
+    let mut lines: BTreeMap<(String, u32), Expressions> = BTreeMap::new();
+    let mut texts: BTreeMap<(String, u32), String> = BTreeMap::new();
+    let mut first_non_finite = None;
+    let mut error = None;
+    for (invocation, trace) in traces.iter().enumerate() {
+        for step in &trace.steps {
+            let Some(place) = exec::locate(submission, stage, step.span) else { continue };
+            let Some(file) = submission.files.iter().find(|file| file.path == place.file) else {
+                continue;
+            };
+            let name = display_name(&place.file);
+            let key = (name.clone(), place.line);
+            let line_range = file.line_range(place.line);
+            let line_text = file.text.get(line_range.clone()).unwrap_or("").trim_end().to_owned();
+            texts.entry(key.clone()).or_insert(line_text);
+            let values: Vec<f64> = step
+                .value
+                .iter()
+                .map(|scalar| match *scalar {
+                    exec::Scalar::Float(value) => value,
+                    exec::Scalar::Sint(value) => f64::from(value),
+                    exec::Scalar::Uint(value) => f64::from(value),
+                    exec::Scalar::Bool(value) => f64::from(u8::from(value)),
+                })
+                .collect();
+            let entry = lines
+                .entry(key)
+                .or_default()
+                .entry((place.range.start, place.range.end))
+                .or_insert_with(|| {
+                    let call = CALLS.contains(&step.operation);
+                    (step.glsl_type.to_string(), call, vec![None; traces.len()])
+                });
+            entry.2[invocation] = Some(values);
+        }
+        if first_non_finite.is_none()
+            && let Some(found) = &trace.first_non_finite
+            && let Some(place) = exec::locate(submission, stage, found.span)
+        {
+            first_non_finite = Some(FirstNonFinite {
+                file: display_name(&place.file),
+                line: place.line,
+                operation: found.operation.clone(),
+                invocation,
+            });
+        }
+        if error.is_none()
+            && let Err(failed) = &trace.result
+        {
+            error = Some(failed.to_string());
+        }
+    }
+    let mut out = Vec::new();
+    for ((file_name, line), expressions) in lines {
+        let text = texts.remove(&(file_name.clone(), line)).unwrap_or_default();
+        let file = submission.files.iter().find(|file| display_name(&file.path) == file_name);
+        // The outermost expressions (one inside another is part of its value), and the
+        // built-in calls inside them (`dot(L, N)` inside `max(dot(L, N), 0.0) * ...`).
+        let ranges: Vec<(usize, usize)> = expressions.keys().copied().collect();
+        let outermost = |range: &(usize, usize)| {
+            !ranges.iter().any(|other| other != range && other.0 <= range.0 && range.1 <= other.1)
+        };
+        // In the order they are computed: the inner ones first.
+        let mut shown: Vec<_> =
+            expressions.iter().filter(|(range, (_, call, _))| *call || outermost(range)).collect();
+        shown.sort_by_key(|((start, end), _)| (*end, std::cmp::Reverse(*start)));
+        let expressions = shown
+            .into_iter()
+            .map(|(&(start, end), (glsl_type, _, values))| {
+                let expression = file
+                    .and_then(|file| file.text.get(start..end))
+                    .unwrap_or("")
+                    .split_whitespace()
+                    .collect::<Vec<_>>()
+                    .join(" ");
+                let non_finite = values.iter().flatten().flatten().any(|value| !value.is_finite());
+                ExpressionValues {
+                    expression,
+                    glsl_type: glsl_type.clone(),
+                    values: values.clone(),
+                    non_finite,
+                }
+            })
+            .collect();
+        out.push(LineValues { file: file_name, line, text, expressions });
+    }
+    StageTrace { stage: stage.stage, lines: out, first_non_finite, error }
+}
+
+/// The built-in functions whose value the debugger shows even inside a larger expression.
+const CALLS: [&str; 22] = [
+    "dot",
+    "cross",
+    "normalize",
+    "length",
+    "distance",
+    "max",
+    "min",
+    "clamp",
+    "pow",
+    "sqrt",
+    "inversesqrt",
+    "reflect",
+    "mix",
+    "inverse",
+    "transpose",
+    "abs",
+    "exp",
+    "log",
+    "step",
+    "smoothstep",
+    "faceforward",
+    "refract",
+];
+
+fn display_name(path: &std::path::Path) -> String {
+    path.file_name()
+        .map_or_else(|| path.display().to_string(), |name| name.to_string_lossy().into_owned())
+}
+
+/// The lecture's formula at the pixel, from the f64 reference's per-vertex drawing.
+fn reference_at(prepared: &PreparedScene, pixel: [u32; 2]) -> Option<ReferenceAtPixel> {
+    let uniforms = prepared.scene.uniforms_for(&prepared.mesh);
+    let image = phong::render_reference(
+        &prepared.mesh.positions,
+        &prepared.mesh.normals,
+        &prepared.mesh.triangles,
+        &Lighting::from_uniforms(&uniforms),
+        &Transform::from_uniforms(&uniforms),
+        prepared.scene.resolution,
+        prepared.scene.background,
+        Interpolation::PerVertex,
+    )
+    .ok()?;
+    if pixel[0] >= image.width || pixel[1] >= image.height {
+        return None;
+    }
+    let index = image.index(pixel[0], pixel[1]);
+    let probe = image.probe[index]?;
+    Some(ReferenceAtPixel {
+        n_dot_l: probe.n_dot_l,
+        distance: probe.distance,
+        attenuation: probe.attenuation,
+        ambient: probe.ambient.to_array(),
+        diffuse: probe.diffuse.to_array(),
+        color: image.color[index].to_array(),
+    })
+}

@@ -1,0 +1,132 @@
+//! `shadegrade debug` in words: the student's lines with the values computed on them, at the
+//! triangle's three vertices and at the pixel, the first NaN or Inf, and the lecture's formula
+//! at the same pixel. The data is `grade::debug`'s.
+//!
+//! Tests: `tests/debug.rs`.
+
+use std::fmt::Write;
+
+use crate::grade::debug::{PixelDebug, StageTrace};
+
+/// A number as a person reads it: four significant digits, NaN and Inf by name.
+fn number(value: f64) -> String {
+    if value.is_nan() {
+        return "NaN".to_owned();
+    }
+    if value.is_infinite() {
+        return if value > 0.0 { "Inf".to_owned() } else { "-Inf".to_owned() };
+    }
+    if value == value.round() && value.abs() < 1e6 {
+        return format!("{value:.0}");
+    }
+    let text = format!("{value:.4}");
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    if text == "-0" || text == "0" { format!("{value:.2e}") } else { text.to_owned() }
+}
+
+fn vector(values: &[f64]) -> String {
+    match values {
+        [single] => number(*single),
+        _ => format!(
+            "({})",
+            values.iter().map(|&value| number(value)).collect::<Vec<_>>().join(", ")
+        ),
+    }
+}
+
+fn stage_text(out: &mut String, trace: &StageTrace, invocations: &str) {
+    let _ = writeln!(out, "\n{} shader, {invocations}:", trace.stage);
+    let width = trace.lines.iter().map(|line| line.line.to_string().len()).max().unwrap_or(1);
+    let mut file = "";
+    for line in &trace.lines {
+        if line.file != file {
+            file = &line.file;
+            let _ = writeln!(out, "  {file}");
+        }
+        let _ = writeln!(out, "  {:>width$} | {}", line.line, line.text.trim_end());
+        for expression in &line.expressions {
+            let values: Vec<String> = expression
+                .values
+                .iter()
+                .map(|value| value.as_deref().map_or_else(|| "-".to_owned(), vector))
+                .collect();
+            let mark = if expression.non_finite { "  <- NaN/Inf" } else { "" };
+            let shown: String = expression.expression.chars().take(60).collect();
+            let _ = writeln!(out, "  {:>width$} |     {shown} = {}{mark}", "", values.join(" | "));
+        }
+    }
+    if let Some(first) = &trace.first_non_finite {
+        let _ = writeln!(
+            out,
+            "  the first NaN or Inf: {}:{}: {}",
+            first.file, first.line, first.operation
+        );
+    }
+    if let Some(error) = &trace.error {
+        let _ = writeln!(out, "  did not finish: {error}");
+    }
+}
+
+/// The debugger's output for a terminal.
+pub fn to_text(debug: &PixelDebug, path: &str) -> String {
+    let mut out = String::new();
+    let [x, y] = debug.pixel;
+    let _ = writeln!(out, "shadegrade debug: {path}, scene {}, pixel ({x}, {y})", debug.scene);
+    if !debug.covered {
+        match debug.nearest {
+            Some([nx, ny]) => {
+                let _ = writeln!(
+                    out,
+                    "your program draws nothing at this pixel; the nearest pixel it draws is ({nx}, {ny})"
+                );
+            }
+            None => {
+                let _ = writeln!(out, "your program draws nothing at all in this scene");
+            }
+        }
+    }
+    if let (Some(triangle), Some([a, b, c]), Some([wa, wb, wc])) =
+        (debug.triangle, debug.vertices, debug.weights)
+    {
+        let _ = writeln!(
+            out,
+            "triangle {triangle} (vertices {a}, {b}, {c}), weights {} {} {} at the pixel",
+            number(wa),
+            number(wb),
+            number(wc)
+        );
+    }
+    if let Some(vertex) = &debug.vertex {
+        let [a, b, c] = debug.vertices.unwrap_or([0; 3]);
+        stage_text(&mut out, vertex, &format!("at vertices {a} | {b} | {c}"));
+    }
+    if let Some(fragment) = &debug.fragment {
+        stage_text(&mut out, fragment, "at the pixel");
+    }
+    if let Some(color) = debug.color {
+        let eight: Vec<String> = color[..3]
+            .iter()
+            .map(|value| ((value.clamp(0.0, 1.0) * 255.0).round() as u8).to_string())
+            .collect();
+        let _ = writeln!(out, "\nyour colour: {} (8-bit {})", vector(&color), eight.join(", "));
+    }
+    if let Some(reference) = &debug.reference {
+        let eight: Vec<String> = reference.color[..3]
+            .iter()
+            .map(|value| ((value.clamp(0.0, 1.0) * 255.0).round() as u8).to_string())
+            .collect();
+        let _ = writeln!(
+            out,
+            "the lecture's formula here (f64, per vertex): l.n = {}, d = {}, 1/(a + b d + c d^2) = {},\n  \
+             ambient = {}, diffuse = {}, colour = {} (8-bit {})",
+            number(reference.n_dot_l),
+            number(reference.distance),
+            number(reference.attenuation),
+            vector(&reference.ambient),
+            vector(&reference.diffuse),
+            vector(&reference.color),
+            eight.join(", ")
+        );
+    }
+    out
+}

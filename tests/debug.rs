@@ -1,0 +1,157 @@
+//! `shadegrade debug`: the values of a student's lines at one pixel (the triangle's three
+//! vertices and the fragment), against the f64 reference's quantities there; the first NaN on
+//! its line; a pixel the model does not cover.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use shadegrade::grade::debug::{PixelDebug, debug_pixel};
+use shadegrade::scene::rubric::Rubric;
+
+fn debug_at(path: &Path, scene: &str, pixel: [u32; 2]) -> PixelDebug {
+    let rubric = Rubric::builtin();
+    let submission = shadegrade::intake::load(path).unwrap();
+    let pair = shadegrade::intake::pick_pair(&submission, None, None).unwrap();
+    let program = shadegrade::glsl::compile_program(&submission, pair.vertex, pair.fragment);
+    assert!(program.linked());
+    let bindings = shadegrade::bind::bind(&rubric, &BTreeMap::new(), &program, &submission);
+    let prepared = shadegrade::grade::scenes::prepare(rubric.scene(scene).unwrap(), None).unwrap();
+    debug_pixel(&submission, &program, &bindings, &prepared, pixel).unwrap()
+}
+
+fn shaders(name: &str, vertex: &str) -> PathBuf {
+    let folder = Path::new(env!("CARGO_TARGET_TMPDIR")).join("debug").join(name);
+    std::fs::create_dir_all(&folder).unwrap();
+    std::fs::write(folder.join("shader.vert"), vertex).unwrap();
+    std::fs::write(folder.join("shader.frag"), shadegrade::reference::FRAGMENT_SHADER).unwrap();
+    folder
+}
+
+#[test]
+fn the_lecture_s_lines_at_a_pixel_carry_the_reference_s_values() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let debug =
+        debug_at(&root.join("submissions/kim_reference.c"), "diffuse_ambient_2", [250, 250]);
+    assert!(debug.covered, "the teapot covers the image's center");
+    let weights = debug.weights.unwrap();
+    assert!((weights.iter().sum::<f64>() - 1.0).abs() < 1e-9, "{weights:?}");
+    let reference = debug.reference.as_ref().expect("the reference covers it too");
+    let vertex = debug.vertex.as_ref().unwrap();
+    // `float d = length(...)` at the three vertices, weighted as the pixel's fragment is, is
+    // the reference's d there (f32 against f64).
+    let line = vertex.lines.iter().find(|line| line.text.contains("float d = length(")).unwrap();
+    assert_eq!(line.file, "kim_reference.c");
+    let text = std::fs::read_to_string(root.join("submissions/kim_reference.c")).unwrap();
+    assert!(text.lines().nth(line.line as usize - 1).unwrap().contains("float d = length("));
+    let d = &line.expressions[0];
+    assert!(d.expression.starts_with("length("), "{}", d.expression);
+    let at_pixel: f64 = d
+        .values
+        .iter()
+        .zip(weights)
+        .map(|(value, weight)| value.as_ref().unwrap()[0] * weight)
+        .sum();
+    assert!((at_pixel - reference.distance).abs() < 1e-4, "{at_pixel} vs {}", reference.distance);
+    // The colour the fragment writes is the reference's.
+    let color = debug.color.unwrap();
+    for channel in 0..3 {
+        assert!(
+            (color[channel] - reference.color[channel]).abs() < 1e-4,
+            "{color:?} {reference:?}"
+        );
+    }
+    assert!(
+        vertex.first_non_finite.is_none()
+            && debug.fragment.as_ref().unwrap().first_non_finite.is_none()
+    );
+    // The text shows the line with its three values.
+    let shown = shadegrade::report::debug::to_text(&debug, "kim_reference.c");
+    assert!(shown.contains(&format!("{} |", line.line)) && shown.contains("length("), "{shown}");
+}
+
+#[test]
+fn a_per_fragment_program_is_traced_at_the_pixel() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let debug = debug_at(&root.join("submissions/park_per_fragment.c"), "diffuse", [250, 250]);
+    let fragment = debug.fragment.as_ref().unwrap();
+    let normalize = fragment
+        .lines
+        .iter()
+        .flat_map(|line| &line.expressions)
+        .find(|expression| expression.expression.starts_with("normalize("))
+        .expect("the fragment stage normalizes N or L");
+    let value = normalize.values[0].as_ref().unwrap();
+    let length: f64 = value.iter().map(|x| x * x).sum::<f64>().sqrt();
+    assert!((length - 1.0).abs() < 1e-5, "a normalized vector: {value:?}");
+    let reference = debug.reference.as_ref().unwrap();
+    let color = debug.color.unwrap();
+    // Per-fragment shading against the per-vertex reference: close, not equal.
+    assert!((color[0] - reference.color[0]).abs() < 0.05, "{color:?} {reference:?}");
+}
+
+#[test]
+fn the_first_nan_is_named_at_its_line() {
+    let vertex = shadegrade::reference::VERTEX_SHADER.replace(
+        "vec3 L = normalize(light_position.xyz - vPosition.xyz);",
+        "vec3 L = normalize(light_position.xyz - light_position.xyz);",
+    );
+    assert_ne!(vertex, shadegrade::reference::VERTEX_SHADER);
+    let debug = debug_at(&shaders("nan", &vertex), "diffuse", [250, 250]);
+    let trace = debug.vertex.as_ref().unwrap();
+    let first = trace.first_non_finite.as_ref().expect("a NaN");
+    let line = vertex.lines().position(|line| line.contains("vec3 L = normalize")).unwrap() + 1;
+    assert_eq!((first.file.as_str(), first.line), ("shader.vert", line as u32));
+    assert!(first.operation.contains("normalize"), "{}", first.operation);
+    let marked = trace.lines.iter().find(|l| l.line == line as u32).unwrap();
+    assert!(marked.expressions.iter().any(|expression| expression.non_finite));
+}
+
+#[test]
+fn a_pixel_the_model_does_not_cover_names_the_nearest_one() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let debug = debug_at(&root.join("submissions/kim_reference.c"), "diffuse", [0, 0]);
+    assert!(!debug.covered && debug.vertex.is_none());
+    let [x, y] = debug.nearest.expect("the teapot is somewhere");
+    let near = debug_at(&root.join("submissions/kim_reference.c"), "diffuse", [x, y]);
+    assert!(near.covered, "({x}, {y}) is covered");
+    let shown = shadegrade::report::debug::to_text(&debug, "kim_reference.c");
+    assert!(shown.contains(&format!("the nearest pixel it draws is ({x}, {y})")), "{shown}");
+}
+
+#[test]
+fn the_command_prints_a_real_mistake_beside_the_lecture_s_formula() {
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_shadegrade"))
+        .args([
+            "debug",
+            "submissions/seo_light_reversed.c",
+            "--scene",
+            "diffuse",
+            "--pixel",
+            "250,250",
+            "--reference",
+        ])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("NO_COLOR", "1")
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert_eq!(output.status.code(), Some(0), "{}", String::from_utf8_lossy(&output.stderr));
+    assert!(stdout.contains("vertex shader, at vertices"), "{stdout}");
+    assert!(stdout.contains("the lecture's formula here"), "{stdout}");
+    let json = std::process::Command::new(env!("CARGO_BIN_EXE_shadegrade"))
+        .args([
+            "debug",
+            "submissions/seo_light_reversed.c",
+            "--scene",
+            "diffuse",
+            "--pixel",
+            "250,250",
+            "--json",
+        ])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let value: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    assert_eq!(value["covered"], true);
+    assert!(value["vertex"]["lines"].as_array().is_some_and(|lines| !lines.is_empty()));
+}
