@@ -51,7 +51,7 @@ fn stage_text(out: &mut String, trace: &StageTrace, invocations: &str) {
                 .map(|value| value.as_deref().map_or_else(|| "-".to_owned(), vector))
                 .collect();
             let mark = if expression.non_finite { "  <- NaN/Inf" } else { "" };
-            let shown: String = expression.expression.chars().take(60).collect();
+            let shown: String = expression.expression.chars().take(80).collect();
             let _ = writeln!(out, "  {:>width$} |     {shown} = {}{mark}", "", values.join(" | "));
         }
     }

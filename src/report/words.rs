@@ -95,14 +95,12 @@ pub fn binding_message(binding: &Binding) -> String {
 /// A review reason in words, for the instructor (and the student's feedback).
 pub fn review_message(review: &Review) -> String {
     match review {
-        Review::Unbound { meaning, attribute: false, .. } => format!(
-            "no uniform of the program could be read as {meaning}, so the rubric's scenes \
-             cannot set it (--bind NAME=ROLE names it)"
-        ),
-        Review::Unbound { meaning, attribute: true, .. } => format!(
-            "no attribute of the program could be read as {meaning}, so the model cannot feed \
-             it (--bind NAME=ROLE names it)"
-        ),
+        Review::Unbound { role, meaning, attribute: false } => {
+            format!("no uniform reads as {meaning} (--bind NAME={role} names one)")
+        }
+        Review::Unbound { role, meaning, attribute: true } => {
+            format!("no attribute reads as {meaning} (--bind NAME={role} names one)")
+        }
         Review::Ambiguous { meaning, chosen, other, other_meaning } if meaning == other_meaning => {
             format!(
                 "`{chosen}` and `{other}` could both be {meaning}; `{chosen}` was read as it \
