@@ -386,6 +386,27 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     }
 }
 
+/// The pair `pair` names (or the one grading would pick), compiled; `None`, with the
+/// diagnostics printed, when it does not link, so there is nothing to `verb`.
+fn linked_program(
+    submission: &shadegrade::Submission,
+    pair: &PairArgs,
+    verb: &str,
+) -> anyhow::Result<Option<shadegrade::Program>> {
+    let chosen = shadegrade::intake::pick_pair(
+        submission,
+        pair.vertex.as_deref(),
+        pair.fragment.as_deref(),
+    )?;
+    let program = shadegrade::glsl::compile_program(submission, chosen.vertex, chosen.fragment);
+    if program.linked() {
+        return Ok(Some(program));
+    }
+    eprint!("{}", shadegrade::diag::render(&program.diagnostics, &submission.files, use_color()));
+    eprintln!("shadegrade: the shaders do not compile and link, so there is nothing to {verb}");
+    Ok(None)
+}
+
 /// A scene by rubric name, or a scene file.
 fn resolve_scene(
     scene: &str,
@@ -413,20 +434,9 @@ fn debug(args: DebugArgs) -> anyhow::Result<ExitCode> {
         None => shadegrade::scene::rubric::Rubric::builtin(),
     };
     let submission = shadegrade::intake::load(&args.path)?;
-    let pair = shadegrade::intake::pick_pair(
-        &submission,
-        args.pair.vertex.as_deref(),
-        args.pair.fragment.as_deref(),
-    )?;
-    let program = shadegrade::glsl::compile_program(&submission, pair.vertex, pair.fragment);
-    if !program.linked() {
-        eprint!(
-            "{}",
-            shadegrade::diag::render(&program.diagnostics, &submission.files, use_color())
-        );
-        eprintln!("shadegrade: the shaders do not compile and link, so there is nothing to debug");
+    let Some(program) = linked_program(&submission, &args.pair, "debug")? else {
         return Ok(ExitCode::from(1));
-    }
+    };
     let scene = resolve_scene(&args.scene, &rubric)?;
     let [width, height] = scene.resolution;
     if args.pixel[0] >= width || args.pixel[1] >= height {
@@ -462,47 +472,21 @@ fn debug(args: DebugArgs) -> anyhow::Result<ExitCode> {
 
 fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     use anyhow::Context;
-    use shadegrade::scene::{self, rubric};
+    use shadegrade::scene::rubric;
 
     let submission = match &args.submission {
         Some(path) => shadegrade::intake::load(path)?,
         None => shadegrade::reference::submission(),
     };
-    let pair = shadegrade::intake::pick_pair(
-        &submission,
-        args.pair.vertex.as_deref(),
-        args.pair.fragment.as_deref(),
-    )?;
-    let program = shadegrade::glsl::compile_program(&submission, pair.vertex, pair.fragment);
-    if !program.linked() {
-        eprint!(
-            "{}",
-            shadegrade::diag::render(&program.diagnostics, &submission.files, use_color())
-        );
-        eprintln!("shadegrade: the shaders do not compile and link, so there is nothing to render");
+    let Some(program) = linked_program(&submission, &args.pair, "render")? else {
         return Ok(ExitCode::from(1));
-    }
+    };
 
     let rubric = match &args.rubric {
         Some(path) => rubric::load(path)?,
         None => rubric::Rubric::builtin(),
     };
-    let scene_path = PathBuf::from(&args.scene);
-    let scene = if scene_path.extension().is_some_and(|extension| extension == "toml")
-        || scene_path.is_file()
-    {
-        scene::load(&scene_path)?
-    } else {
-        let names: Vec<&str> = rubric.scenes.iter().map(|scene| scene.name.as_str()).collect();
-        rubric.scene(&args.scene).cloned().with_context(|| {
-            format!(
-                "rubric {} has no scene `{}`; its scenes are: {}",
-                rubric.name,
-                args.scene,
-                names.join(", ")
-            )
-        })?
-    };
+    let scene = resolve_scene(&args.scene, &rubric)?;
     let mesh = args.model.as_deref().map(shadegrade::model::load).transpose()?;
     let prepared = shadegrade::grade::scenes::prepare(&scene, mesh)
         .with_context(|| format!("scene {} cannot be rendered", scene.name))?;

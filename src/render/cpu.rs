@@ -268,40 +268,10 @@ impl CpuPipeline {
             .vertex
             .invocation::<f32>(resources, options)
             .map_err(Self::run_error(Stage::Vertex))?;
-        let inputs: Vec<Interface> = self.vertex.inputs().to_vec();
-        let mut arguments: Vec<Value> = inputs.iter().map(Value::zero).collect();
         let len = self.varyings.last().map_or(0, |varying| varying.offset + varying.size);
         let mut vertices = Vec::with_capacity(input.mesh.positions.len());
-        for (index, (&position, &normal)) in
-            input.mesh.positions.iter().zip(input.mesh.normals).enumerate()
-        {
-            for (argument, interface) in arguments.iter_mut().zip(&inputs) {
-                *argument = match interface.binding {
-                    Binding::Location(location) => {
-                        match self.attributes.iter().find(|a| a.location == location) {
-                            Some(attribute) => {
-                                let value = attribute_value(attribute.source, position, normal);
-                                let components: Vec<f64> = value[..interface.size as usize]
-                                    .iter()
-                                    .map(|&component| f64::from(component))
-                                    .collect();
-                                match attribute.scalar {
-                                    AttributeScalar::Float => Value::vec(&components),
-                                    _ => Value::zero(interface),
-                                }
-                            }
-                            None => Value::zero(interface),
-                        }
-                    }
-                    Binding::BuiltIn(BuiltIn::VertexIndex) => Value::uint(index as u32),
-                    Binding::BuiltIn(_) => Value::zero(interface),
-                };
-                if interface.kind == ValueKind::Sint
-                    && matches!(interface.binding, Binding::BuiltIn(BuiltIn::VertexIndex))
-                {
-                    *argument = Value::int(index as i32);
-                }
-            }
+        for index in 0..input.mesh.positions.len() {
+            let arguments = self.vertex_inputs(input, index);
             let outputs = invocation.run(&arguments).map_err(Self::run_error(Stage::Vertex))?;
             let clip = outputs.position().map_or(DVec4::ZERO, |value| {
                 let c = value.components();
