@@ -492,8 +492,7 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
         .with_context(|| format!("scene {} cannot be rendered", scene.name))?;
     let binds = checked_binds(&args.pair.bind, &rubric)?;
     let bindings = shadegrade::bind::bind(&rubric, &binds, &program, &submission);
-    let values = bindings.apply(&prepared.uniforms);
-    let (uniforms, truncations) = shadegrade::render::fit_uniforms(&program, &values);
+    let (uniforms, truncations) = bindings.fitted(&program, &prepared.uniforms);
 
     let renderer = shadegrade::render::Renderer::with_backend(args.backend)?;
     let options = shadegrade::render::PipelineOptions {

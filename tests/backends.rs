@@ -87,8 +87,7 @@ fn program_parity(path: &Path, cpu: &Renderer, gpu: &Renderer) -> Option<Parity>
     let mut parity = Parity::default();
     for scene in &rubric.scenes {
         let prepared = scenes::prepare(scene, None).unwrap();
-        let values = bindings.apply(&prepared.uniforms);
-        let (uniforms, _) = shadegrade::render::fit_uniforms(&program, &values);
+        let (uniforms, _) = bindings.fitted(&program, &prepared.uniforms);
         let input = RenderInput {
             mesh: (&prepared.mesh).into(),
             uniforms: &uniforms,

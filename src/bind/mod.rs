@@ -469,7 +469,7 @@ fn bind_attributes(
                 let ty = &attributes[target].glsl_type;
                 !chosen.iter().any(|(_, bound, _)| *bound == target)
                     && (ty == "vec3" || ty == "vec4")
-                    && !bindings_explicit(rubric, command_line, &attributes[target].name)
+                    && explicit(rubric, command_line, &attributes[target].name).is_none()
                     && attribute_source(&attributes[target].name) == AttributeSource::Unfed
             })
             .collect();
@@ -494,10 +494,6 @@ fn bind_attributes(
             evidence,
         });
     }
-}
-
-fn bindings_explicit(rubric: &Rubric, command_line: &BTreeMap<String, String>, name: &str) -> bool {
-    explicit(rubric, command_line, name).is_some()
 }
 
 impl Bindings {
@@ -547,6 +543,16 @@ impl Bindings {
             out.insert(name.clone(), value.clone());
         }
         out
+    }
+
+    /// A scene's values by role as `program` takes them ([`Bindings::apply`], then
+    /// [`render::fit_uniforms`]), with the cuts made to fit its declarations.
+    pub fn fitted(
+        &self,
+        program: &Program,
+        values: &BTreeMap<String, Vec<f32>>,
+    ) -> (BTreeMap<String, Vec<f32>>, Vec<crate::render::Truncation>) {
+        crate::render::fit_uniforms(program, &self.apply(values))
     }
 
     /// The student's own values (by their names) keyed by role where the name is bound to a

@@ -233,9 +233,6 @@ pub fn words(name: &str, matrix: bool) -> Vec<String> {
             "m" if matrix => out.push("model".to_owned()),
             "v" if matrix => out.push("view".to_owned()),
             "p" if matrix => out.push("projection".to_owned()),
-            "ka" | "kd" | "ks" | "la" | "ld" | "ls" | "ia" | "kc" | "kl" | "kq" => {
-                read_piece(piece, matrix, &mut out);
-            }
             one if one.len() == 1 && !one.chars().all(|c| c.is_ascii_digit()) => {}
             _ => read_piece(piece, matrix, &mut out),
         }

@@ -104,8 +104,7 @@ pub fn debug_pixel(
     prepared: &PreparedScene,
     pixel: [u32; 2],
 ) -> Result<PixelDebug, RenderError> {
-    let values = bindings.apply(&prepared.uniforms);
-    let (uniforms, _) = render::fit_uniforms(program, &values);
+    let (uniforms, _) = bindings.fitted(program, &prepared.uniforms);
     let input = RenderInput {
         mesh: (&prepared.mesh).into(),
         uniforms: &uniforms,

@@ -299,8 +299,8 @@ impl Grader {
         compiled: &Compiled,
         prepared: &PreparedScene,
     ) -> Result<(Frame, Vec<render::Truncation>), RenderError> {
-        let values = compiled.bindings.apply(&prepared.uniforms);
-        let (uniforms, truncations) = render::fit_uniforms(compiled.pipeline.program(), &values);
+        let (uniforms, truncations) =
+            compiled.bindings.fitted(compiled.pipeline.program(), &prepared.uniforms);
         let frame = self.renderer.render(&compiled.pipeline, &self.input(prepared, &uniforms))?;
         Ok((frame, truncations))
     }
@@ -317,8 +317,8 @@ impl Grader {
             .scenes
             .iter()
             .map(|prepared| {
-                let values = compiled.bindings.apply(&prepared.uniforms);
-                let (uniforms, cuts) = render::fit_uniforms(compiled.pipeline.program(), &values);
+                let (uniforms, cuts) =
+                    compiled.bindings.fitted(compiled.pipeline.program(), &prepared.uniforms);
                 for cut in cuts {
                     if !truncations.contains(&cut) {
                         truncations.push(cut);

@@ -104,6 +104,24 @@ pub(crate) fn split_arguments(
     Some((arguments, close))
 }
 
+/// The string literal that is the last argument of a call to one of `functions` starting at
+/// `start` (`glGetUniformLocation(program, "NAME")`): NAME.
+pub(crate) fn last_literal_of_call(
+    tokens: &[Token],
+    start: usize,
+    functions: &[&str],
+) -> Option<String> {
+    let call = tokens.get(start)?;
+    if !functions.iter().any(|function| call.is_identifier(function)) {
+        return None;
+    }
+    let (arguments, _) = split_arguments(tokens, start + 1)?;
+    match &tokens[arguments.last()?.clone()] {
+        [literal] => literal.string.as_ref().map(|value| value.text.clone()),
+        _ => None,
+    }
+}
+
 /// The spelling of some tokens run together (`my.loc`, `locs[2]`, `p->loc`): how intake
 /// compares the variable a location is stored in with the one a `glUniform*` call reads.
 pub(crate) fn spelling(tokens: &[Token]) -> String {

@@ -111,15 +111,7 @@ pub(crate) fn read_feeds(
 
 /// `glGetAttribLocation(program, "NAME")` starting at `start`: the attribute name.
 fn attribute_location_at(tokens: &[Token], start: usize) -> Option<String> {
-    let call = tokens.get(start)?;
-    if !call.is_identifier("glGetAttribLocation") && !call.is_identifier("glGetAttribLocationARB") {
-        return None;
-    }
-    let (arguments, _) = split_arguments(tokens, start + 1)?;
-    match &tokens[arguments.last()?.clone()] {
-        [literal] => literal.string.as_ref().map(|value| value.text.clone()),
-        _ => None,
-    }
+    code::last_literal_of_call(tokens, start, &["glGetAttribLocation", "glGetAttribLocationARB"])
 }
 
 /// The array an upload reads: `normals`, `&normals[0]`, `normals.data()`, `(void*)normals`.

@@ -205,17 +205,7 @@ impl UniformCall {
 
 /// `glGetUniformLocation(program, "NAME")` starting at `start`: the uniform name.
 fn uniform_location_at(tokens: &[Token], start: usize) -> Option<String> {
-    let call = tokens.get(start)?;
-    if !call.is_identifier("glGetUniformLocation") && !call.is_identifier("glGetUniformLocationARB")
-    {
-        return None;
-    }
-    let (arguments, _) = split_arguments(tokens, start + 1)?;
-    let name = arguments.last()?;
-    match &tokens[name.clone()] {
-        [literal] => literal.string.as_ref().map(|value| value.text.clone()),
-        _ => None,
-    }
+    code::last_literal_of_call(tokens, start, &["glGetUniformLocation", "glGetUniformLocationARB"])
 }
 
 /// `obj.setVec3("lightPos", 1.2f, 1.0f, 2.0f)`, `setUniform("light_ambient", light_amb)`: a

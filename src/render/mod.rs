@@ -438,21 +438,9 @@ fn slots(
 /// The scalars of one reflected uniform, found in its stage's naga module by binding and offset.
 fn uniform_slots(stage: &CompiledStage, uniform: &Uniform) -> Vec<Slot> {
     let mut out = Vec::new();
-    let Some((module, _)) = &stage.module else { return out };
-    for (_, global) in module.global_variables.iter() {
-        if global.space != naga::AddressSpace::Uniform
-            || global.binding.as_ref().map_or(0, |binding| binding.binding) != uniform.binding
-        {
-            continue;
-        }
-        let naga::TypeInner::Struct { members, .. } = &module.types[global.ty].inner else {
-            continue;
-        };
-        if let Some(member) = members.iter().find(|member| member.offset == uniform.offset) {
-            let is_bool = uniform.glsl_type.starts_with("bool");
-            slots(module, member.ty, uniform.offset, is_bool, &mut out);
-            return out;
-        }
+    if let (Some((module, _)), Some(ty)) = (&stage.module, uniform_type(stage, uniform)) {
+        let is_bool = uniform.glsl_type.starts_with("bool");
+        slots(module, ty, uniform.offset, is_bool, &mut out);
     }
     out
 }

@@ -34,6 +34,13 @@ fn vector(values: &[f64]) -> String {
     }
 }
 
+/// A colour's RGB as the 8-bit window shows it.
+fn eight_bit(color: &[f64; 4]) -> String {
+    let channels: Vec<String> =
+        color[..3].iter().map(|&value| crate::phong::raster::unorm8(value).to_string()).collect();
+    channels.join(", ")
+}
+
 fn stage_text(out: &mut String, trace: &StageTrace, invocations: &str) {
     let _ = writeln!(out, "\n{} shader, {invocations}:", trace.stage);
     let width = trace.lines.iter().map(|line| line.line.to_string().len()).max().unwrap_or(1);
@@ -104,17 +111,9 @@ pub fn to_text(debug: &PixelDebug, path: &str) -> String {
         stage_text(&mut out, fragment, "at the pixel");
     }
     if let Some(color) = debug.color {
-        let eight: Vec<String> = color[..3]
-            .iter()
-            .map(|value| ((value.clamp(0.0, 1.0) * 255.0).round() as u8).to_string())
-            .collect();
-        let _ = writeln!(out, "\nyour colour: {} (8-bit {})", vector(&color), eight.join(", "));
+        let _ = writeln!(out, "\nyour colour: {} (8-bit {})", vector(&color), eight_bit(&color));
     }
     if let Some(reference) = &debug.reference {
-        let eight: Vec<String> = reference.color[..3]
-            .iter()
-            .map(|value| ((value.clamp(0.0, 1.0) * 255.0).round() as u8).to_string())
-            .collect();
         let _ = writeln!(
             out,
             "the lecture's formula here (f64, per vertex): l.n = {}, d = {}, 1/(a + b d + c d^2) = {},\n  \
@@ -125,7 +124,7 @@ pub fn to_text(debug: &PixelDebug, path: &str) -> String {
             vector(&reference.ambient),
             vector(&reference.diffuse),
             vector(&reference.color),
-            eight.join(", ")
+            eight_bit(&reference.color)
         );
     }
     out
