@@ -52,6 +52,7 @@ pub mod grade;
 pub mod intake;
 pub mod model;
 pub mod phong;
+pub mod probe;
 pub mod reference;
 pub mod render;
 pub mod report;

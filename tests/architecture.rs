@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 /// The modules in the order data flows through them (ARCHITECTURE.md); each may use only those
 /// before it. `main.rs` sits on top of all.
-const ORDER: [&str; 19] = [
+const ORDER: [&str; 20] = [
     "source",
     "diag",
     "result",
@@ -19,6 +19,7 @@ const ORDER: [&str; 19] = [
     "scene",
     "render",
     "bind",
+    "probe",
     "compare",
     "checks",
     "grade",

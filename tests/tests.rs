@@ -35,6 +35,10 @@ mod render;
 /// Binding by role: renamed programs, the C program's evidence, --bind and [bind], review.
 mod bind;
 
+/// Probes of a student's pipeline: what it computes at chosen points, the mistake it
+/// establishes, the attenuation law, the line of a hidden NaN.
+mod probe;
+
 /// The CPU backend against the GPU backend: parity table, verdicts without drivers, budget.
 mod backends;
 

@@ -23,9 +23,10 @@ use glam::DVec4;
 
 use super::attributes::{AttributeBinding, AttributeScalar, attribute_value, vertex_attributes};
 use super::{Bounds, Frame, PipelineOptions, RenderError, RenderInput, pack_uniforms};
+use super::{PointRun, Precision};
 use crate::exec::{
-    Binding, BuiltIn, EntryPoint, ExecError, Interface, Interpolation, Outputs, Resources,
-    RunOptions, Value, ValueKind,
+    Binding, BuiltIn, EntryPoint, ExecError, Float, Interface, Interpolation, Outputs, Resources,
+    RunOptions, Trace, Value, ValueKind,
 };
 use crate::glsl::Program;
 use crate::glsl::adapt::{COLOR_LOCATION, FLOAT_COLOR_LOCATION};
@@ -195,7 +196,7 @@ impl CpuPipeline {
         let packed = pack_uniforms(&self.program, input.uniforms)?;
         let resources = Resources::from_uniform_buffers(&packed.buffers);
         let options = RunOptions { budget: self.budget };
-        let vertices = self.shade_vertices(input, &resources, &options)?;
+        let vertices = self.shade_vertices::<f32>(input, &resources, &options)?;
         let triangles = input.mesh.triangles;
 
         let pixels = width as usize * height as usize;
@@ -219,8 +220,8 @@ impl CpuPipeline {
                 &mut arguments,
                 vertex,
                 site,
-                &vertices,
-                triangles,
+                &vertices[triangles[site.triangle][2] as usize],
+                Precision::F32,
             );
             let outputs: &Outputs =
                 fragment.run(&arguments).map_err(Self::run_error(Stage::Fragment))?;
@@ -258,7 +259,7 @@ impl CpuPipeline {
     }
 
     /// Runs the vertex stage on every mesh vertex.
-    fn shade_vertices(
+    fn shade_vertices<F: Float>(
         &self,
         input: &RenderInput<'_>,
         resources: &Resources<'_>,
@@ -266,52 +267,62 @@ impl CpuPipeline {
     ) -> Result<Vec<CpuVertex>, RenderError> {
         let mut invocation = self
             .vertex
-            .invocation::<f32>(resources, options)
+            .invocation::<F>(resources, options)
             .map_err(Self::run_error(Stage::Vertex))?;
-        let len = self.varyings.last().map_or(0, |varying| varying.offset + varying.size);
         let mut vertices = Vec::with_capacity(input.mesh.positions.len());
         for index in 0..input.mesh.positions.len() {
             let arguments = self.vertex_inputs(input, index);
             let outputs = invocation.run(&arguments).map_err(Self::run_error(Stage::Vertex))?;
-            let clip = outputs.position().map_or(DVec4::ZERO, |value| {
-                let c = value.components();
-                let at = |i: usize| c.get(i).copied().unwrap_or(0.0);
-                // The rewrite maps GL's z in [-w, w] to wgpu's [0, w]; clipping is GL's.
-                DVec4::new(at(0), at(1), 2.0 * at(2) - at(3), at(3))
-            });
-            let mut vertex = CpuVertex { clip, values: [0.0; MAX_VARYINGS], len };
-            for varying in &self.varyings {
-                if let Some(value) = outputs.location(varying.location) {
-                    let components = value.components();
-                    vertex.values[varying.offset..varying.offset + varying.size]
-                        .copy_from_slice(&components[..varying.size]);
-                }
-            }
-            // `noperspective` varyings are blended as value * w, and divided by the
-            // fragment's w again, so that the perspective-correct blend leaves them linear in
-            // the window.
-            for varying in &self.varyings {
-                if varying.interpolation == Interpolation::Linear {
-                    for value in &mut vertex.values[varying.offset..varying.offset + varying.size] {
-                        *value *= clip.w;
-                    }
-                }
-            }
-            vertices.push(vertex);
+            vertices.push(self.carried(outputs));
         }
         Ok(vertices)
     }
 
-    /// The fragment stage's inputs at one fragment.
+    /// A vertex stage's outputs as the rasterizer carries them.
+    fn carried(&self, outputs: &Outputs) -> CpuVertex {
+        let len = self.varyings.last().map_or(0, |varying| varying.offset + varying.size);
+        let clip = outputs.position().map_or(DVec4::ZERO, |value| {
+            let c = value.components();
+            let at = |i: usize| c.get(i).copied().unwrap_or(0.0);
+            // The rewrite maps GL's z in [-w, w] to wgpu's [0, w]; clipping is GL's.
+            DVec4::new(at(0), at(1), 2.0 * at(2) - at(3), at(3))
+        });
+        let mut vertex = CpuVertex { clip, values: [0.0; MAX_VARYINGS], len };
+        for varying in &self.varyings {
+            if let Some(value) = outputs.location(varying.location) {
+                let components = value.components();
+                vertex.values[varying.offset..varying.offset + varying.size]
+                    .copy_from_slice(&components[..varying.size]);
+            }
+        }
+        // `noperspective` varyings are blended as value * w, and divided by the
+        // fragment's w again, so that the perspective-correct blend leaves them linear in
+        // the window.
+        for varying in &self.varyings {
+            if varying.interpolation == Interpolation::Linear {
+                for value in &mut vertex.values[varying.offset..varying.offset + varying.size] {
+                    *value *= clip.w;
+                }
+            }
+        }
+        vertex
+    }
+
+    /// The fragment stage's inputs at one fragment (`provoking`: the vertex a `flat` varying
+    /// comes from), in `precision` (f32 rounds the interpolated values as a GPU delivers them).
     fn fragment_arguments(
         &self,
         inputs: &[Interface],
         arguments: &mut [Value],
         vertex: &CpuVertex,
         site: &FragmentSite,
-        vertices: &[CpuVertex],
-        triangles: &[[u32; 3]],
+        provoking: &CpuVertex,
+        precision: Precision,
     ) {
+        let delivered = |values: &[f64]| match precision {
+            Precision::F32 => f32_rounded(values),
+            Precision::F64 => values.to_vec(),
+        };
         for (argument, interface) in arguments.iter_mut().zip(inputs) {
             *argument = match interface.binding {
                 Binding::Location(location) => {
@@ -325,9 +336,7 @@ impl CpuPipeline {
                     let count = (interface.size as usize).min(varying.size);
                     match varying.interpolation {
                         Interpolation::Flat => {
-                            let provoking = triangles[site.triangle][2] as usize;
-                            components[..count]
-                                .copy_from_slice(&vertices[provoking].values[range][..count]);
+                            components[..count].copy_from_slice(&provoking.values[range][..count]);
                         }
                         Interpolation::Linear => {
                             let w = 1.0 / site.inverse_w;
@@ -341,7 +350,7 @@ impl CpuPipeline {
                     }
                     let components = &components[..interface.size as usize];
                     match interface.kind {
-                        ValueKind::Float => Value::vec(&f32_rounded(components)),
+                        ValueKind::Float => Value::vec(&delivered(components)),
                         ValueKind::Sint => Value::int(components[0] as i32),
                         ValueKind::Uint => Value::uint(components[0] as u32),
                         ValueKind::Bool => Value::bool(components[0] != 0.0),
@@ -349,7 +358,7 @@ impl CpuPipeline {
                 }
                 Binding::BuiltIn(BuiltIn::Position) => {
                     let [x, y] = site.pixel.map(|value| f64::from(value) + 0.5);
-                    Value::vec(&f32_rounded(&[x, y, site.depth, site.inverse_w]))
+                    Value::vec(&delivered(&[x, y, site.depth, site.inverse_w]))
                 }
                 Binding::BuiltIn(BuiltIn::FrontFacing) => Value::bool(site.front_facing),
                 Binding::BuiltIn(_) => Value::zero(interface),
@@ -420,7 +429,7 @@ impl CpuPipeline {
         let packed = pack_uniforms(&self.program, input.uniforms)?;
         let resources = Resources::from_uniform_buffers(&packed.buffers);
         let options = RunOptions { budget: self.budget };
-        let shared = self.shade_vertices(input, &resources, &options)?;
+        let shared = self.shade_vertices::<f32>(input, &resources, &options)?;
         let triangles = input.mesh.triangles;
         // Each triangle its own three corners, so the blended weights say where in it a
         // fragment lies (the drawing is the same: the same positions in the same order).
@@ -455,8 +464,8 @@ impl CpuPipeline {
                 &mut arguments,
                 &vertex.vertex,
                 site,
-                &shared,
-                triangles,
+                &shared[triangles[site.triangle][2] as usize],
+                Precision::F32,
             );
             let outputs = fragment.run(&arguments).map_err(Self::run_error(Stage::Fragment))?;
             if outputs.discarded {
@@ -514,6 +523,80 @@ impl CpuPipeline {
                 Binding::BuiltIn(_) => Value::zero(interface),
             })
             .collect()
+    }
+
+    /// Runs the whole pipeline at one point: the vertex stage on mesh vertex 0 of `input`, then
+    /// the fragment stage fed with that vertex's own outputs, as a fragment exactly at the
+    /// vertex would get them (at its window position, front-facing), in `F`. With `trace`,
+    /// both invocations are traced.
+    pub(super) fn point<F: Float>(
+        &self,
+        input: &RenderInput<'_>,
+        trace: bool,
+    ) -> Result<PointRun, RenderError> {
+        let packed = pack_uniforms(&self.program, input.uniforms)?;
+        let resources = Resources::from_uniform_buffers(&packed.buffers);
+        let options = RunOptions { budget: self.budget };
+        let precision = if F::NAME == "f64" { Precision::F64 } else { Precision::F32 };
+        let arguments = self.vertex_inputs(input, 0);
+        let mut traces = Vec::new();
+        let vertex = if trace {
+            let traced = self
+                .vertex
+                .trace::<F>(&arguments, &resources, &options)
+                .map_err(Self::run_error(Stage::Vertex))?;
+            let outputs = traced.result.clone().map_err(Self::run_error(Stage::Vertex));
+            traces.push(traced);
+            self.carried(&outputs?)
+        } else {
+            let mut invocation = self
+                .vertex
+                .invocation::<F>(&resources, &options)
+                .map_err(Self::run_error(Stage::Vertex))?;
+            self.carried(invocation.run(&arguments).map_err(Self::run_error(Stage::Vertex))?)
+        };
+        let clip = vertex.clip;
+        let [width, height] = input.resolution.map(f64::from);
+        let ndc = clip.truncate() / clip.w;
+        let window = [(ndc.x + 1.0) * width / 2.0, (1.0 - ndc.y) * height / 2.0];
+        let site = FragmentSite {
+            pixel: window.map(|value| value.floor().clamp(0.0, f64::from(u32::MAX)) as u32),
+            depth: (ndc.z + 1.0) / 2.0,
+            inverse_w: 1.0 / clip.w,
+            front_facing: true,
+            triangle: 0,
+        };
+        let inputs: Vec<Interface> = self.fragment.inputs().to_vec();
+        let mut fragment_arguments: Vec<Value> = inputs.iter().map(Value::zero).collect();
+        self.fragment_arguments(
+            &inputs,
+            &mut fragment_arguments,
+            &vertex,
+            &site,
+            &vertex,
+            precision,
+        );
+        let outputs = if trace {
+            let traced = self
+                .fragment
+                .trace::<F>(&fragment_arguments, &resources, &options)
+                .map_err(Self::run_error(Stage::Fragment))?;
+            let outputs = traced.result.clone().map_err(Self::run_error(Stage::Fragment));
+            traces.push(traced);
+            outputs?
+        } else {
+            let mut invocation = self
+                .fragment
+                .invocation::<F>(&resources, &options)
+                .map_err(Self::run_error(Stage::Fragment))?;
+            invocation.run(&fragment_arguments).map_err(Self::run_error(Stage::Fragment))?.clone()
+        };
+        let color = (!outputs.discarded).then(|| {
+            let shown = outputs.location(COLOR_LOCATION).map_or([0.0, 0.0, 0.0, 1.0], rgba);
+            outputs.location(FLOAT_COLOR_LOCATION).map_or(shown, rgba)
+        });
+        let traces = <[Trace; 2]>::try_from(traces).ok();
+        Ok(PointRun { clip: clip.to_array(), color, traces })
     }
 
     pub(super) fn entry_points(&self) -> (&EntryPoint, &EntryPoint) {

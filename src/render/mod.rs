@@ -796,6 +796,69 @@ pub fn trace_pixel(
     Ok(PixelTrace { vertex: vertex.clone(), fragment: fragment.clone(), buffers, hit })
 }
 
+/// The arithmetic a point probe runs in: `F32` as the GPU computes, `F64` with every float
+/// widened (the interpreter's stability mode).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Precision {
+    F32,
+    F64,
+}
+
+/// What a program computed at one point ([`PointPipeline::run`]).
+#[derive(Debug, Clone)]
+pub struct PointRun {
+    /// `gl_Position` in GL's clip space (z in [-w, w]).
+    pub clip: [f64; 4],
+    /// The colour written at location 0, unclamped (RGBA; a `vec3` output gets alpha 1);
+    /// `None` when the fragment was discarded.
+    pub color: Option<[f64; 4]>,
+    /// The vertex and the fragment invocation traced, when asked for.
+    pub traces: Option<[crate::exec::Trace; 2]>,
+}
+
+/// A program ready to be run at single points, on the CPU interpreter: the probes of a
+/// student's lighting function (`probe`).
+#[derive(Debug)]
+pub struct PointPipeline {
+    cpu: cpu::CpuPipeline,
+}
+
+impl PointPipeline {
+    pub fn new(program: &Program, options: &PipelineOptions) -> Result<PointPipeline, RenderError> {
+        let options = PipelineOptions { samples: 1, ..options.clone() };
+        let cpu = cpu::CpuRenderer.pipeline(program, &options, crate::exec::DEFAULT_BUDGET)?;
+        Ok(PointPipeline { cpu })
+    }
+
+    /// Runs the whole pipeline at one model-space point with normal `normal`: the vertex stage
+    /// there, then the fragment stage fed with that vertex's outputs, as a fragment exactly at
+    /// the vertex (its window position in a `resolution` window, front-facing) gets them; a
+    /// per-vertex and a per-fragment program are probed alike.
+    pub fn run(
+        &self,
+        uniforms: &BTreeMap<String, Vec<f32>>,
+        position: [f32; 3],
+        normal: [f32; 3],
+        resolution: [u32; 2],
+        precision: Precision,
+        trace: bool,
+    ) -> Result<PointRun, RenderError> {
+        let positions = [position];
+        let normals = [normal];
+        let input = RenderInput {
+            mesh: MeshRef { positions: &positions, normals: &normals, triangles: &[] },
+            uniforms,
+            resolution,
+            background: [0.0; 4],
+        };
+        match precision {
+            Precision::F32 => self.cpu.point::<f32>(&input, trace),
+            Precision::F64 => self.cpu.point::<f64>(&input, trace),
+        }
+    }
+}
+
 /// Refuses a mesh the renderers cannot draw: a normal count that differs from the positions',
 /// or a triangle past the last vertex.
 pub(crate) fn check_mesh(mesh: MeshRef<'_>) -> Result<(), RenderError> {

@@ -1,0 +1,410 @@
+//! Probes: the student's whole pipeline run at chosen points, the way a TA tries a formula on
+//! a few numbers. A probe is a synthetic vertex (model-space position and normal) with the
+//! rubric's roles set to chosen values; the vertex stage runs there and the fragment stage on
+//! that vertex's own outputs (`render::PointPipeline`), in f32 as the GPU computes and again in
+//! f64, and the colour the window would show is compared with the lecture's formula at the same
+//! inputs. Per-vertex and per-fragment programs are probed alike.
+//!
+//! From the samples, [`judge`] says which quantity is computed wrongly (each probe measures
+//! one: ambient alone, the change diffuse light makes, the ratio attenuation makes), names a
+//! mistake only when one formula of the catalogue (`formula`) gives the student's colour at
+//! every probe or the attenuation law fits a simple law other than the lecture's (`law`), and
+//! finds the student's line of the first NaN or infinity in the traced invocations, even when
+//! a later `max()` hides it from the picture.
+//!
+//! Cost: the HW#22 set (`hw22`) is 43 probes, each two traced invocations and two plain ones,
+//! a few milliseconds per submission (`shadegrade bench`).
+//!
+//! Tests: `tests/probe.rs`.
+
+pub mod formula;
+pub mod hw22;
+mod law;
+
+use std::collections::BTreeMap;
+
+use glam::{DMat4, DVec3};
+use serde::Serialize;
+
+pub use law::{Law, Term};
+
+use crate::bind::Bindings;
+use crate::exec;
+use crate::glsl::Program;
+use crate::intake::Submission;
+use crate::phong::Lighting;
+use crate::render::{PipelineOptions, PointPipeline, Precision, RenderError};
+use crate::result::{CheckId, MistakeId};
+
+/// How far, in colour units, a student's value may be from the lecture's and still count as
+/// the same: two 8-bit steps, less than anyone sees side by side (a correct program, however
+/// written, is within f32 rounding, about 1e-6).
+pub const TOLERANCE: f64 = 2.0 / 255.0;
+
+/// The window the probes' `gl_FragCoord` is taken in.
+const WINDOW: [u32; 2] = [500, 500];
+
+/// How a probe's quantity is read from the samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Measure {
+    /// The colour itself.
+    Direct,
+    /// The change from another probe's colour (the same setting with one light off).
+    Difference(usize),
+    /// The ratio to another probe's colour (the same point with one factor neutral).
+    Ratio(usize),
+}
+
+/// One probe: a point on the model and the roles' values there.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Probe {
+    /// `diffuse.-0.5`, `attenuation.d2.0,0,1`.
+    pub id: String,
+    /// The check whose quantity this probe measures.
+    pub check: CheckId,
+    pub measure: Measure,
+    pub lighting: Lighting,
+    pub uscale: [f64; 16],
+    pub utranslate: [f64; 16],
+    /// Model space, as `aPosition.xyz` and `aNormal.xyz`.
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
+    /// l·n and d in the lecture's space, as designed (the lecture's formula computes them
+    /// again from the f32 inputs).
+    pub n_dot_l: f64,
+    pub distance: f64,
+}
+
+impl Probe {
+    fn matrices(&self) -> (DMat4, DMat4) {
+        formula::matrices(&self.uscale, &self.utranslate)
+    }
+
+    fn position(&self) -> DVec3 {
+        DVec3::from_array(self.position.map(f64::from))
+    }
+
+    fn normal(&self) -> DVec3 {
+        DVec3::from_array(self.normal.map(f64::from))
+    }
+
+    /// The roles' values, by role, as a scene gives uniforms.
+    pub fn values(&self) -> BTreeMap<String, Vec<f32>> {
+        let mut values: BTreeMap<String, Vec<f32>> = self
+            .lighting
+            .named_values()
+            .into_iter()
+            .map(|(name, value)| (name.to_owned(), value.map(|v| v as f32).to_vec()))
+            .collect();
+        values.insert("uscale".to_owned(), self.uscale.map(|v| v as f32).to_vec());
+        values.insert("utranslate".to_owned(), self.utranslate.map(|v| v as f32).to_vec());
+        values
+    }
+
+    /// What evidence shows of the inputs: the lighting roles and the point.
+    pub fn inputs(&self) -> BTreeMap<String, Vec<f64>> {
+        let mut inputs: BTreeMap<String, Vec<f64>> = self
+            .lighting
+            .named_values()
+            .into_iter()
+            .map(|(name, value)| (name.to_owned(), value.to_vec()))
+            .collect();
+        let scale = DMat4::from_cols_array(&self.uscale);
+        if scale != DMat4::IDENTITY {
+            inputs.insert("uscale".to_owned(), self.uscale.to_vec());
+        }
+        if DMat4::from_cols_array(&self.utranslate) != DMat4::IDENTITY {
+            inputs.insert("utranslate".to_owned(), self.utranslate.to_vec());
+        }
+        inputs.insert("position".to_owned(), self.position.map(f64::from).to_vec());
+        inputs.insert("normal".to_owned(), self.normal.map(f64::from).to_vec());
+        inputs
+    }
+}
+
+/// Where the first NaN or infinity of a probe was computed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct NonFiniteAt {
+    pub file: String,
+    pub line: u32,
+    /// "normalize of a zero vector", "division by zero".
+    pub operation: String,
+}
+
+/// What the student's program gave at one probe.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sample {
+    /// The lecture's colour (RGB, clamped as the window shows it).
+    pub expected: [f64; 3],
+    /// The student's, in f32; `None` when the fragment was discarded.
+    pub got: Option<[f64; 3]>,
+    /// The same in f64.
+    pub got_f64: Option<[f64; 3]>,
+    /// The student's `gl_Position`.
+    pub clip: [f64; 4],
+    pub non_finite: Option<NonFiniteAt>,
+}
+
+/// Every probe of a set and what the student's program gave there.
+#[derive(Debug, Clone)]
+pub struct Run {
+    pub probes: Vec<Probe>,
+    pub samples: Vec<Sample>,
+}
+
+/// Runs `probes` through the student's program, its inputs bound by `bindings`.
+pub fn run(
+    submission: &Submission,
+    program: &Program,
+    bindings: &Bindings,
+    probes: Vec<Probe>,
+) -> Result<Run, RenderError> {
+    let options =
+        PipelineOptions { attributes: bindings.attributes.clone(), ..PipelineOptions::default() };
+    let pipeline = PointPipeline::new(program, &options)?;
+    let lecture = formula::Formula::LECTURE;
+    let mut samples = Vec::with_capacity(probes.len());
+    for probe in &probes {
+        let (uniforms, _) = bindings.fitted(program, &probe.values());
+        let at = |precision, trace| {
+            pipeline.run(&uniforms, probe.position, probe.normal, WINDOW, precision, trace)
+        };
+        let traced = at(Precision::F32, true)?;
+        let wide = at(Precision::F64, false)?;
+        let rgb = |color: Option<[f64; 4]>| {
+            color.map(|[r, g, b, _]| [r, g, b].map(|value| value.clamp(0.0, 1.0)))
+        };
+        // clamp() keeps a NaN; the window shows it as 0, but the samples keep it as NaN so
+        // nothing matches it.
+        let non_finite = traced.traces.as_ref().and_then(|[vertex, fragment]| {
+            [(vertex, &program.vertex), (fragment, &program.fragment)].into_iter().find_map(
+                |(trace, stage)| {
+                    let found = trace.first_non_finite.as_ref()?;
+                    let place = exec::locate(submission, stage, found.span)?;
+                    let file = place.file.file_name().map_or_else(
+                        || place.file.display().to_string(),
+                        |name| name.to_string_lossy().into_owned(),
+                    );
+                    Some(NonFiniteAt { file, line: place.line, operation: found.operation.clone() })
+                },
+            )
+        });
+        samples.push(Sample {
+            expected: lecture.color(probe),
+            got: rgb(traced.color),
+            got_f64: rgb(wide.color),
+            clip: traced.clip,
+            non_finite,
+        });
+    }
+    Ok(Run { probes, samples })
+}
+
+/// A probe where the student's value and the lecture's differ, as evidence shows it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Evidence {
+    pub probe: String,
+    /// The roles' values and the point (`position`, `normal`, model space).
+    pub inputs: BTreeMap<String, Vec<f64>>,
+    /// l·n and d as the lecture computes them there.
+    pub n_dot_l: f64,
+    pub distance: f64,
+    /// The colour the lecture's formula gives, and the student's (RGB, as the window shows).
+    pub expected: [f64; 3],
+    pub got: Option<[f64; 3]>,
+    /// The student's file and line, when the trace singles it out.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub line: Option<u32>,
+}
+
+/// A check whose quantity the probes show computed wrongly.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Wrong {
+    pub check: CheckId,
+    /// The largest error of the quantity, in colour units (0 to 1).
+    pub error: f64,
+    pub evidence: Evidence,
+}
+
+/// What the probes established.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Judgement {
+    /// The checks whose quantity is wrong, each with its worst probe, in check order.
+    pub wrong: Vec<Wrong>,
+    /// `gl_Position` differs from the lecture's at some probe.
+    pub transform_wrong: bool,
+    /// The mistake the probes establish, with the probe that shows it best.
+    pub mistake: Option<(MistakeId, Evidence)>,
+    /// The catalogue formula that gives the student's colour at every probe, when one does.
+    pub formula: Option<formula::Formula>,
+    /// The attenuation law the student computes, when it fits a simple law.
+    pub law: Option<Law>,
+    /// The first NaN or infinity computed at a probe, with its line.
+    pub non_finite: Option<Evidence>,
+}
+
+impl Judgement {
+    /// The wrong quantity of `check`, if the probes found one.
+    pub fn wrong_of(&self, check: CheckId) -> Option<&Wrong> {
+        self.wrong.iter().find(|wrong| wrong.check == check)
+    }
+}
+
+/// The error of one probe's quantity, in colour units; `None` where it cannot be read (its base
+/// shows nothing).
+fn error(run: &Run, index: usize) -> Option<f64> {
+    let sample = &run.samples[index];
+    let got = sample.got.unwrap_or([0.0; 3]);
+    let expected = sample.expected;
+    let worst = |values: [f64; 3]| values.into_iter().fold(0.0f64, |a, b| a.max(b));
+    let diff = |a: f64, b: f64| if a.is_nan() || b.is_nan() { 1.0 } else { (a - b).abs() };
+    match run.probes[index].measure {
+        Measure::Direct => Some(worst([0, 1, 2].map(|c| diff(got[c], expected[c])))),
+        Measure::Difference(base) => {
+            let base_got = run.samples[base].got.unwrap_or([0.0; 3]);
+            let base_expected = run.samples[base].expected;
+            Some(worst(
+                [0, 1, 2].map(|c| diff(got[c] - base_got[c], expected[c] - base_expected[c])),
+            ))
+        }
+        Measure::Ratio(base) => {
+            let base_got = run.samples[base].got?;
+            let base_expected = run.samples[base].expected;
+            let mut errors = [0.0; 3];
+            let mut read = false;
+            for c in 0..3 {
+                if base_expected[c] > 1e-3 && base_got[c] > 1e-4 {
+                    let student = got[c] / base_got[c];
+                    let lecture = expected[c] / base_expected[c];
+                    errors[c] = diff(student, lecture) * base_expected[c];
+                    read = true;
+                }
+            }
+            read.then(|| worst(errors))
+        }
+    }
+}
+
+fn evidence(run: &Run, index: usize) -> Evidence {
+    let probe = &run.probes[index];
+    let sample = &run.samples[index];
+    Evidence {
+        probe: probe.id.clone(),
+        inputs: probe.inputs(),
+        n_dot_l: probe.n_dot_l,
+        distance: probe.distance,
+        expected: sample.expected,
+        got: sample.got,
+        file: None,
+        line: None,
+    }
+}
+
+/// Whether `clip` is the lecture's (or a formula's) `gl_Position`, to f32 rounding.
+fn same_clip(clip: [f64; 4], expected: glam::DVec4) -> bool {
+    let expected = expected.to_array();
+    clip.iter().zip(expected).all(|(a, b)| (a - b).abs() <= 1e-4 * (1.0 + b.abs()))
+}
+
+/// What the samples establish (see the module doc).
+pub fn judge(run: &Run) -> Judgement {
+    let mut judgement = Judgement::default();
+    for check in [CheckId::Ambient, CheckId::Diffuse, CheckId::Attenuation] {
+        let worst = (0..run.probes.len())
+            .filter(|&index| run.probes[index].check == check)
+            .filter_map(|index| Some((index, error(run, index)?)))
+            .max_by(|a, b| a.1.total_cmp(&b.1));
+        if let Some((index, error)) = worst
+            && error > TOLERANCE
+        {
+            judgement.wrong.push(Wrong { check, error, evidence: evidence(run, index) });
+        }
+    }
+    let lecture = formula::Formula::LECTURE;
+    judgement.transform_wrong = run
+        .probes
+        .iter()
+        .zip(&run.samples)
+        .any(|(probe, sample)| !same_clip(sample.clip, lecture.clip(probe)));
+
+    if let Some(index) = run.samples.iter().position(|sample| sample.non_finite.is_some()) {
+        let found = run.samples[index].non_finite.as_ref().expect("found above");
+        let mut shown = evidence(run, index);
+        shown.file = Some(found.file.clone());
+        shown.line = Some(found.line);
+        judgement.non_finite = Some(shown);
+    }
+    judgement.law = law::fit(run);
+    if judgement.wrong.is_empty() && !judgement.transform_wrong {
+        return judgement;
+    }
+
+    // A catalogue formula that gives the student's colour and position at every probe.
+    // Two mistakes that both fit establish neither.
+    let candidates = formula::candidates();
+    let mut fits: Vec<MistakeId> = Vec::new();
+    let mut best: Option<(usize, f64)> = None;
+    for (index, (_, formula)) in candidates.iter().enumerate() {
+        let mut worst = 0.0f64;
+        for (probe, sample) in run.probes.iter().zip(&run.samples) {
+            let Some(got) = sample.got else {
+                worst = f64::INFINITY;
+                break;
+            };
+            let predicted = formula.color(probe);
+            for c in 0..3 {
+                let difference = (got[c] - predicted[c]).abs();
+                worst = worst.max(if difference.is_nan() { f64::INFINITY } else { difference });
+            }
+            if !same_clip(sample.clip, formula.clip(probe)) {
+                worst = f64::INFINITY;
+            }
+            if worst > TOLERANCE {
+                break;
+            }
+        }
+        if worst <= TOLERANCE {
+            fits.push(candidates[index].0);
+            if best.is_none_or(|(_, error)| worst < error) {
+                best = Some((index, worst));
+            }
+        }
+    }
+    fits.dedup();
+    if fits.len() > 1 {
+        best = None;
+    }
+    // The same colour whatever the inputs.
+    let first = run.samples.first().and_then(|sample| sample.got);
+    let constant = first.is_some_and(|first| {
+        run.samples.iter().all(|sample| {
+            sample.got.is_some_and(|got| (0..3).all(|c| (got[c] - first[c]).abs() <= TOLERANCE))
+        })
+    });
+    let wrong_checks: Vec<CheckId> = judgement.wrong.iter().map(|wrong| wrong.check).collect();
+    judgement.formula = best.map(|(index, _)| candidates[index].1);
+    let named = match best {
+        Some((index, _)) => Some(candidates[index].0),
+        None if constant => Some(MistakeId::ConstantColor),
+        None if wrong_checks == [CheckId::Attenuation]
+            && !judgement.transform_wrong
+            && judgement.law.as_ref().is_some_and(|law| !law.is_lecture()) =>
+        {
+            Some(MistakeId::AttenuationWrongFormula)
+        }
+        None => None,
+    };
+    if let Some(id) = named {
+        // The probe that shows it best: the largest error of the quantity the mistake is about,
+        // else of any.
+        let shown = judgement
+            .wrong_of(id.check())
+            .or_else(|| judgement.wrong.first())
+            .map(|wrong| wrong.evidence.clone())
+            .unwrap_or_else(|| evidence(run, 0));
+        judgement.mistake = Some((id, shown));
+    }
+    judgement
+}

@@ -1,0 +1,248 @@
+//! Probes of a student's pipeline: correct programs, however written, compute the lecture's
+//! formula at every probe; each program of `tests/data/mistakes/` (and of the example class,
+//! and each catalogue variant) is named by what it computes, or not named when no formula
+//! establishes it; the attenuation law is fitted in the lecture's terms; a NaN that `max()`
+//! hides is found on the student's line.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use shadegrade::intake::Submission;
+use shadegrade::probe::{self, Judgement, Run};
+use shadegrade::result::{CheckId, MistakeId};
+use shadegrade::scene::rubric::Rubric;
+
+fn probe_submission(submission: &Submission) -> (Run, Judgement) {
+    let rubric = Rubric::builtin();
+    let pair = shadegrade::intake::pick_pair(submission, None, None).unwrap();
+    let program = shadegrade::glsl::compile_program(submission, pair.vertex, pair.fragment);
+    assert!(program.linked(), "{}", submission.path.display());
+    let bindings = shadegrade::bind::bind(&rubric, &BTreeMap::new(), &program, submission);
+    let run = probe::run(submission, &program, &bindings, probe::hw22::probes()).unwrap();
+    let judgement = probe::judge(&run);
+    (run, judgement)
+}
+
+fn probed(path: &Path) -> (Run, Judgement) {
+    probe_submission(&shadegrade::intake::load(path).unwrap())
+}
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn mistakes() -> PathBuf {
+    root().join("tests/data/mistakes")
+}
+
+#[test]
+fn correct_programs_compute_the_lecture_s_formula_at_every_probe() {
+    let correct = [
+        root().join("submissions/kim_reference.c"),
+        root().join("submissions/park_per_fragment.c"),
+        root().join("submissions/jung_core330.c"),
+        root().join("submissions/kang_rawstring.cpp"),
+        root().join("submissions/han_blown_out.c"),
+        mistakes().join("control_per_fragment.cpp"),
+        mistakes().join("control_clamp_vec3.c"),
+        mistakes().join("control_helper_files"),
+    ];
+    for path in correct {
+        let (run, judgement) = probed(&path);
+        for (probe, sample) in run.probes.iter().zip(&run.samples) {
+            for (got, name) in [(sample.got, "f32"), (sample.got_f64, "f64")] {
+                let got =
+                    got.unwrap_or_else(|| panic!("{}: {} discarded", path.display(), probe.id));
+                for c in 0..3 {
+                    assert!(
+                        (got[c] - sample.expected[c]).abs() < 1e-5,
+                        "{}: {} in {name}: {got:?}, the lecture's formula {:?}",
+                        path.display(),
+                        probe.id,
+                        sample.expected
+                    );
+                }
+            }
+        }
+        assert_eq!(judgement.wrong, Vec::new(), "{}", path.display());
+        assert!(!judgement.transform_wrong, "{}", path.display());
+        assert_eq!(judgement.mistake, None, "{}", path.display());
+        assert_eq!(judgement.non_finite, None, "{}", path.display());
+        assert!(judgement.law.is_some_and(|law| law.is_lecture()), "{}", path.display());
+    }
+}
+
+#[derive(serde::Deserialize)]
+struct Expected {
+    program: Vec<ExpectedProgram>,
+}
+
+#[derive(serde::Deserialize)]
+struct ExpectedProgram {
+    file: String,
+    quantity: String,
+    mistake: String,
+    line: u32,
+    line_file: String,
+    powers: Option<[f64; 2]>,
+    seen: Option<bool>,
+}
+
+/// The check whose quantity a program of the set gets wrong (`None`: a position, a NaN, or
+/// nothing).
+fn check_of(quantity: &str) -> Option<CheckId> {
+    match quantity {
+        "ambient" => Some(CheckId::Ambient),
+        "diffuse" | "light_vector" | "normal" | "color" => Some(CheckId::Diffuse),
+        "attenuation" | "distance" => Some(CheckId::Attenuation),
+        "transform" | "nan" | "none" => None,
+        other => panic!("unknown quantity {other}"),
+    }
+}
+
+#[test]
+fn every_program_of_the_mistake_set_is_named_by_what_it_computes_or_not_at_all() {
+    let text = std::fs::read_to_string(mistakes().join("expected.toml")).unwrap();
+    let expected: Expected = toml::from_str(&text).unwrap();
+    assert!(expected.program.len() >= 25, "{} programs", expected.program.len());
+    let (mut named, mut to_name, mut wrong_names, mut lines, mut wrong_lines) = (0, 0, 0, 0, 0);
+    let mut failures = Vec::new();
+    for program in &expected.program {
+        let (_, judgement) = probed(&mistakes().join(&program.file));
+        let found = judgement
+            .non_finite
+            .as_ref()
+            .map(|_| MistakeId::NanOutput)
+            .or(judgement.mistake.as_ref().map(|(id, _)| *id));
+        let want = MistakeId::from_name(&program.mistake);
+        if want.is_some() {
+            to_name += 1;
+        }
+        match (want, found) {
+            (Some(want), Some(found)) if want == found => named += 1,
+            (_, Some(found)) => {
+                wrong_names += 1;
+                failures
+                    .push(format!("{}: named {found}, expected {}", program.file, program.mistake));
+            }
+            (Some(want), None) => {
+                failures.push(format!("{}: not named, expected {want}", program.file))
+            }
+            (None, None) => {}
+        }
+        // The wrong quantity is found under its check, unless it is too small to see.
+        if let Some(check) = check_of(&program.quantity)
+            && program.seen != Some(false)
+            && judgement.wrong_of(check).is_none()
+        {
+            failures.push(format!("{}: no wrong {check} found", program.file));
+        }
+        if program.quantity == "transform" && !judgement.transform_wrong {
+            failures.push(format!("{}: the position is not found wrong", program.file));
+        }
+        if program.quantity == "none" && !judgement.wrong.is_empty() {
+            failures.push(format!("{}: a correct program found wrong", program.file));
+        }
+        if let Some([b, c]) = program.powers {
+            match judgement.law {
+                Some(law) if (law.b.power - b).abs() < 0.01 && (law.c.power - c).abs() < 0.01 => {}
+                law => failures
+                    .push(format!("{}: law {law:?}, expected powers {b}, {c}", program.file)),
+            }
+        }
+        // Lines are given only for the first NaN, and must be the student's.
+        if let Some(evidence) = &judgement.non_finite {
+            lines += 1;
+            if evidence.file.as_deref() != Some(&program.line_file)
+                || evidence.line != Some(program.line)
+            {
+                wrong_lines += 1;
+                failures.push(format!(
+                    "{}: NaN at {:?}:{:?}, expected {}:{}",
+                    program.file, evidence.file, evidence.line, program.line_file, program.line
+                ));
+            }
+        }
+    }
+    println!(
+        "probes: {named} of {to_name} named right, {wrong_names} named wrongly, {lines} lines \
+         given, {wrong_lines} wrong, over {} programs",
+        expected.program.len()
+    );
+    assert!(failures.is_empty(), "{failures:#?}");
+    assert_eq!((named, wrong_names, wrong_lines), (to_name, 0, 0));
+}
+
+#[test]
+fn the_example_class_s_mistakes_are_named_by_what_they_compute() {
+    for (file, want) in [
+        ("lim_no_diffuse_clamp.c", Some(MistakeId::NoDiffuseClamp)),
+        ("oh_attenuation_missing.c", Some(MistakeId::AttenuationMissing)),
+        ("shin_attenuation_on_ambient.c", Some(MistakeId::AttenuationOnAmbient)),
+        ("song_missing_ambient.c", Some(MistakeId::MissingAmbient)),
+        ("kwon_normal_not_normalized.c", Some(MistakeId::NormalNotNormalized)),
+        ("seo_light_reversed.c", Some(MistakeId::LightVectorReversed)),
+        ("baek_transform_order.c", Some(MistakeId::TransformOrder)),
+        ("choi_glsl120.c", Some(MistakeId::WrongNormalMatrix)),
+        // Flat shading computes the lecture's colour at every vertex: the probes see nothing
+        // (the pictures show it), and the too-dark and blown-out programs differ only in
+        // their own values.
+        ("jang_flat_shading.c", None),
+        ("yoon_too_dark.c", None),
+        ("han_blown_out.c", None),
+    ] {
+        let (_, judgement) = probed(&root().join("submissions").join(file));
+        assert_eq!(judgement.mistake.as_ref().map(|(id, _)| *id), want, "{file}");
+    }
+}
+
+#[test]
+fn each_catalogue_variant_is_named_its_own_mistake() {
+    for mistake in shadegrade::phong::mistakes::CATALOGUE {
+        let (vertex, fragment) = mistake.shaders();
+        let submission = shadegrade::reference::from_shaders(
+            &format!("mistake/{}", mistake.id),
+            &vertex,
+            &fragment,
+        );
+        let (_, judgement) = probe_submission(&submission);
+        let found = judgement.mistake.as_ref().map(|(id, _)| *id);
+        if mistake.id == MistakeId::FlatShading {
+            assert_eq!(found, None, "flat shading is right at every vertex");
+            assert!(judgement.wrong.is_empty());
+        } else {
+            assert_eq!(found, Some(mistake.id), "{:?}", judgement.wrong);
+        }
+    }
+}
+
+#[test]
+fn a_named_mistake_carries_the_probe_that_shows_it() {
+    let (run, judgement) = probed(&root().join("submissions/lim_no_diffuse_clamp.c"));
+    let (id, evidence) = judgement.mistake.clone().unwrap();
+    assert_eq!(id, MistakeId::NoDiffuseClamp);
+    // The worst probe is on the dark side, where the lecture clamps to the ambient alone.
+    assert!(evidence.n_dot_l < 0.0, "{evidence:?}");
+    let got = evidence.got.unwrap();
+    for (got, expected) in got.iter().zip(evidence.expected) {
+        assert!(*got < expected - probe::TOLERANCE, "{evidence:?}");
+    }
+    assert!(
+        evidence.inputs.contains_key("light_position") && evidence.inputs.contains_key("normal")
+    );
+    let index = run.probes.iter().position(|probe| probe.id == evidence.probe).unwrap();
+    assert_eq!(run.samples[index].expected, evidence.expected);
+    assert_eq!(evidence.file, None, "a line is given only where the trace singles it out");
+}
+
+#[test]
+fn the_attenuation_law_is_fitted_in_the_lecture_s_terms() {
+    let (_, judgement) = probed(&mistakes().join("att_linear_c.cpp"));
+    let law = judgement.law.unwrap();
+    assert!((law.b.power - 1.0).abs() < 1e-3 && (law.c.power - 1.0).abs() < 1e-3, "{law:?}");
+    assert!((law.b.factor - 1.0).abs() < 1e-3 && (law.c.factor - 1.0).abs() < 1e-3, "{law:?}");
+    assert!(!law.is_lecture());
+    // Missing attenuation fits no law of the form a + k d^p + k' d^q: the terms do not add up.
+    let (_, judgement) = probed(&root().join("submissions/oh_attenuation_missing.c"));
+    assert_eq!(judgement.law, None);
+}
