@@ -237,6 +237,26 @@ pub struct CheckResult {
     /// passed, or when what failed is not a scene: the student's own values, a law's probe).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub failed_scenes: Vec<String>,
+    /// Where the probes of the student's program show its quantity wrong (or its NaN).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub evidence: Option<EvidenceResult>,
+}
+
+/// One probe that shows a wrong quantity (DESIGN.md, Checks: evidence): the inputs (the roles'
+/// values and a point of the model, model space), the colour the lecture's formula gives and
+/// the student's (RGB, as the window shows them), and the student's file and line where the
+/// trace singles it out.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EvidenceResult {
+    pub probe: String,
+    pub inputs: std::collections::BTreeMap<String, Vec<f64>>,
+    pub expected: Vec<f64>,
+    /// `None`: the fragment was discarded.
+    pub got: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub line: Option<u32>,
 }
 
 /// A mistake from the catalogue that explains the student's images.
@@ -245,6 +265,8 @@ pub struct MistakeResult {
     pub id: MistakeId,
     /// What the mistake is and where in the lecture the right formula is.
     pub message: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub evidence: Option<EvidenceResult>,
 }
 
 /// A diagnostic as JSON shows it (DESIGN.md: severity, file, line, column, message).

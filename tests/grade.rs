@@ -20,6 +20,26 @@ pub fn grader() -> &'static Mutex<Grader> {
     })
 }
 
+/// A second shared grader that judges by the pictures alone (no probes): the image thresholds'
+/// calibration.
+pub fn pictures_grader() -> &'static Mutex<Grader> {
+    static GRADER: OnceLock<Mutex<Grader>> = OnceLock::new();
+    GRADER.get_or_init(|| {
+        let options = GradeOptions { probes: false, ..GradeOptions::new(Rubric::builtin()) };
+        Mutex::new(Grader::new(options).unwrap_or_else(|error| panic!("cannot grade: {error}")))
+    })
+}
+
+/// [`grade_with_frames`] by the pictures alone.
+pub fn grade_pictures_with_frames(
+    id: &str,
+    path: &Path,
+) -> (SubmissionResult, shadegrade::grade::Graded) {
+    let mut grader = pictures_grader().lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    let mut images = shadegrade::report::images::ImageWriter::new();
+    shadegrade::batch::grade_one(&mut grader, &mut images, id, path, None)
+}
+
 /// Grades one submission as `check` does, with the shared grader.
 pub fn grade(id: &str, path: &Path) -> SubmissionResult {
     grade_with_frames(id, path).0

@@ -47,6 +47,7 @@ fn checks(lost: &[(&str, f64, &str)]) -> Vec<CheckResult> {
                 passed: false,
                 message: message.into(),
                 failed_scenes: Vec::new(),
+                evidence: None,
             },
             None => CheckResult {
                 id: CheckId::from_name(id).unwrap(),
@@ -55,6 +56,7 @@ fn checks(lost: &[(&str, f64, &str)]) -> Vec<CheckResult> {
                 passed: true,
                 message: format!("The {id} term matches the reference."),
                 failed_scenes: Vec::new(),
+                evidence: None,
             },
         })
         .collect()
@@ -122,6 +124,7 @@ fn class() -> BatchResult {
     erin.mistakes = vec![MistakeResult {
         id: MistakeId::FlatShading,
         message: "Normals are per face; use the vertex normals (aNormal).".into(),
+        evidence: None,
     }];
     erin.checks[5].failed_scenes = vec!["diffuse".into()];
     erin.images = scenes([0.01, 0.02, 0.03]);
@@ -139,6 +142,7 @@ fn class() -> BatchResult {
         id: MistakeId::AttenuationOnAmbient,
         message: "The attenuation multiplies the ambient term; apply it to the diffuse term only."
             .into(),
+        evidence: None,
     }];
     bob.diagnostics = vec![DiagnosticResult {
         severity: Severity::Warning,
@@ -166,6 +170,7 @@ fn class() -> BatchResult {
         passed: false,
         message: "The fragment shader does not compile.".into(),
         failed_scenes: Vec::new(),
+        evidence: None,
     }];
     carol.diagnostics = vec![DiagnosticResult {
         severity: Severity::Error,
@@ -186,6 +191,7 @@ fn class() -> BatchResult {
     hostile.mistakes = vec![MistakeResult {
         id: MistakeId::NoDiffuseClamp,
         message: "<img src=x onerror=alert(2)>".into(),
+        evidence: None,
     }];
     hostile.diagnostics = vec![DiagnosticResult {
         severity: Severity::Error,
@@ -383,8 +389,8 @@ fn csv_fields_are_quoted_and_defended() {
     assert_eq!(first_field("김민수"), "김민수", "UTF-8 as it is");
     let mut mistakes = class();
     mistakes.submissions[0].mistakes = vec![
-        MistakeResult { id: MistakeId::MissingAmbient, message: String::new() },
-        MistakeResult { id: MistakeId::MissingDiffuse, message: String::new() },
+        MistakeResult { id: MistakeId::MissingAmbient, message: String::new(), evidence: None },
+        MistakeResult { id: MistakeId::MissingDiffuse, message: String::new(), evidence: None },
     ];
     let rows = read_csv(&csv::grades_csv(&mistakes));
     assert_eq!(rows[1][10], "missing_ambient;missing_diffuse");

@@ -19,16 +19,18 @@ fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/thresholds").join(name)
 }
 
-/// Grades one program of `tests/data/thresholds/` with the shared grader.
+/// Grades one program of `tests/data/thresholds/` by the pictures alone (these are the image
+/// checks' thresholds; the probes' are at the end of this file).
 fn grade(name: &str) -> (SubmissionResult, Graded) {
-    let (result, graded) = crate::grade::grade_with_frames(name, &data(name));
+    let (result, graded) = crate::grade::grade_pictures_with_frames(name, &data(name));
     assert_eq!(result.status, Status::Graded, "{name}: {:?}", result.checks);
     (result, graded)
 }
 
-/// Runs `f` with the shared grader (not while grading: that takes the same lock).
+/// Runs `f` with the pictures-only grader (not while grading: that takes the same lock).
 fn with_grader<T>(f: impl FnOnce(&mut Grader) -> T) -> T {
-    let mut grader = crate::grade::grader().lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    let mut grader =
+        crate::grade::pictures_grader().lock().unwrap_or_else(|poisoned| poisoned.into_inner());
     f(&mut grader)
 }
 
@@ -172,7 +174,7 @@ fn judge_ambient_1_changed(change: impl Fn(&mut Frame, &[usize])) -> (CheckOutco
         frames
     });
     let agreement = agreement(&frames, "ambient_1");
-    let judged = with_grader(|grader| grader.judge(&frames, None));
+    let judged = with_grader(|grader| grader.judge(&frames, None, None));
     (outcome(&judged.checks, CheckId::Ambient).clone(), agreement)
 }
 
@@ -348,6 +350,7 @@ fn a_step_of_two_is_smooth_and_a_step_of_three_is_an_edge() {
         let evidence = Evidence {
             scenes: vec![SceneEvidence::new(scene, &student, &reference, &reference)],
             own_values: None,
+            probes: None,
         };
         let outcomes = checks::run(&rubric.checks, &evidence);
         let naturalness = outcome(&outcomes, CheckId::Naturalness);
@@ -454,7 +457,7 @@ fn judge_own_values(count: usize, value: u8) -> (Option<Finding>, usize) {
         for &index in &covered[..count] {
             own.rgba8[index * 4..index * 4 + 3].fill(value);
         }
-        let judged = grader.judge(&frames, Some(&own));
+        let judged = grader.judge(&frames, Some(&own), None);
         let naturalness = outcome(&judged.checks, CheckId::Naturalness);
         let finding = naturalness.findings.iter().find(|f| f.is_about_own_values()).cloned();
         (finding, covered.len())
@@ -633,4 +636,39 @@ fn a_program_without_the_course_names_is_told_what_it_does_not_declare() {
         "{}",
         first_failing.message
     );
+}
+
+/// The probes' tolerance (four 8-bit steps at every probe) and the loss curve: the lecture's
+/// ambient dimmed by 3 % is within it at every probe (its largest error, 0.72 * 0.03 = 0.022,
+/// is over four steps, so it is found, and costs about 3 % of the check), by 0.5 % it is not found at
+/// all; a missing term costs the whole check.
+#[test]
+fn the_probes_find_an_error_over_four_steps_and_its_cost_grows_with_it() {
+    use shadegrade::checks::{FULL_LOSS_ERROR, loss};
+    assert_eq!(loss(shadegrade::probe::TOLERANCE), 0.0);
+    assert_eq!(loss(FULL_LOSS_ERROR), 1.0);
+    assert!((loss(0.1) - (0.1 - 4.0 / 255.0) / (0.2 - 4.0 / 255.0)).abs() < 1e-12);
+    let dimmed = |factor: &str| {
+        let text = shadegrade::reference::VERTEX_SHADER.replace(
+            "vec4 ambient = light_ambient * material_ambient;",
+            &format!("vec4 ambient = {factor} * light_ambient * material_ambient;"),
+        );
+        assert_ne!(text, shadegrade::reference::VERTEX_SHADER);
+        crate::grade::grade_shaders(
+            &format!("probe_dimmed_{factor}"),
+            &text,
+            shadegrade::reference::FRAGMENT_SHADER,
+        )
+    };
+    let ambient = |result: &SubmissionResult| {
+        result.checks.iter().find(|check| check.id == CheckId::Ambient).unwrap().clone()
+    };
+    let slightly = ambient(&dimmed("0.995"));
+    assert!(slightly.passed && slightly.score == 4.0, "{slightly:?}");
+    let dim = ambient(&dimmed("0.97"));
+    assert!(!dim.passed, "{dim:?}");
+    assert!(dim.evidence.is_some());
+    assert!((3.5..4.0).contains(&dim.score), "{dim:?}");
+    let gone = ambient(&dimmed("0.0"));
+    assert_eq!(gone.score, 0.0);
 }

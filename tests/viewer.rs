@@ -611,6 +611,7 @@ fn fixed_result() -> SubmissionResult {
         passed: score >= max,
         message: message.to_owned(),
         failed_scenes: Vec::new(),
+        evidence: None,
     };
     SubmissionResult {
         checks: vec![
@@ -624,6 +625,7 @@ fn fixed_result() -> SubmissionResult {
         mistakes: vec![MistakeResult {
             id: shadegrade::result::MistakeId::AttenuationOnAmbient,
             message: "the attenuation 1/(a + b d + c d^2) multiplies the ambient term too; the lecture applies it to the diffuse term only".to_owned(),
+            evidence: None,
         }],
         diagnostics: vec![DiagnosticResult {
             severity: Severity::Warning,

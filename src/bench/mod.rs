@@ -543,13 +543,20 @@ fn add_stages(total: &mut StageTimes, stages: &StageTimes) {
     total.compile += stages.compile;
     total.pipeline += stages.pipeline;
     total.render += stages.render;
+    total.probes += stages.probes;
     total.checks += stages.checks;
     total.images += stages.images;
 }
 
 /// The sum of a submission's stages.
 pub fn stage_total(stages: &StageTimes) -> f64 {
-    stages.intake + stages.compile + stages.pipeline + stages.render + stages.checks + stages.images
+    stages.intake
+        + stages.compile
+        + stages.pipeline
+        + stages.render
+        + stages.probes
+        + stages.checks
+        + stages.images
 }
 
 /// A submission's time without writing images: the verdict alone.

@@ -1,6 +1,6 @@
 //! `ambient`: the ambient term k_a L_a, per colour channel, in scenes lit by ambient light only.
 
-use super::{CheckOutcome, Evidence, Quantity, colour_outcome};
+use super::{CheckOutcome, Evidence, Quantity, colour_outcome, computed_outcome};
 use crate::scene::rubric::Check;
 
 pub fn check(check: &Check, evidence: &Evidence) -> CheckOutcome {
@@ -9,5 +9,5 @@ pub fn check(check: &Check, evidence: &Evidence) -> CheckOutcome {
         .into_iter()
         .map(|scene| colour_outcome(scene, Quantity::Ambient))
         .collect();
-    CheckOutcome::from_parts(check, parts)
+    computed_outcome(check, parts, evidence)
 }

@@ -3,7 +3,7 @@
 //! lecture's Diffuse + Ambient (1) and (2)), the student's change in brightness must be the
 //! reference's change. Missing attenuation changes nothing; attenuated ambient changes more.
 
-use super::{CheckOutcome, Evidence, Finding, Quantity, colour_outcome};
+use super::{CheckOutcome, Evidence, Finding, Quantity, colour_outcome, computed_outcome};
 use crate::render::Bounds;
 use crate::scene::rubric::Check;
 
@@ -53,5 +53,5 @@ pub fn check(check: &Check, evidence: &Evidence) -> CheckOutcome {
             Some(Finding::LawOff { ratio })
         });
     }
-    CheckOutcome::from_parts(check, parts)
+    computed_outcome(check, parts, evidence)
 }

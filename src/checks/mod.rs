@@ -42,6 +42,39 @@ pub const MAX_MEAN_STEP: f64 = 4.0;
 pub const BAD_STEP: u8 = 24;
 /// The largest fraction of bad pixels for a scene to match.
 pub const MAX_BAD_FRACTION: f64 = 0.02;
+/// A quantity the probes find wrong by this much (in colour units, 51 of 255 8-bit steps: a
+/// missing clamp on the back side, a missing term) or more costs its whole check; below, the loss falls in a straight line to nothing at
+/// [`crate::probe::TOLERANCE`] (two steps, which no one sees side by side).
+pub const FULL_LOSS_ERROR: f64 = 0.2;
+
+/// The fraction of a check's points a wrong quantity costs, from its error in colour units.
+pub fn loss(error: f64) -> f64 {
+    let tolerance = crate::probe::TOLERANCE;
+    ((error - tolerance) / (FULL_LOSS_ERROR - tolerance)).clamp(0.0, 1.0)
+}
+
+/// A check of a computed quantity (ambient, diffuse, attenuation) from its scenes' parts and
+/// the probes: with probes that find the quantity wrong, the check fails and its points fall
+/// with the error ([`loss`]), the probe's finding first; with probes that find it right, or
+/// without probes, the scenes decide as parts.
+fn computed_outcome(
+    check: &Check,
+    parts: Vec<Option<Finding>>,
+    evidence: &Evidence,
+) -> CheckOutcome {
+    let wrong = evidence.probes.and_then(|probes| probes.wrong_of(check.id));
+    let Some(wrong) = wrong else {
+        return CheckOutcome::from_parts(check, parts);
+    };
+    let mut outcome = CheckOutcome::from_parts(check, parts);
+    outcome.findings.insert(
+        0,
+        Finding::Computed { error: wrong.error, evidence: Box::new(wrong.evidence.clone()) },
+    );
+    outcome.passed = false;
+    outcome.score = round_points(check.points * (1.0 - loss(wrong.error)));
+    outcome
+}
 
 /// One scene's images.
 pub struct SceneEvidence<'a> {
@@ -71,6 +104,8 @@ pub struct Evidence<'a> {
     /// The student's shaders under the student's own light and material values, if the
     /// program sets them.
     pub own_values: Option<&'a Frame>,
+    /// What the probes of the student's pipeline established, when they could run.
+    pub probes: Option<&'a crate::probe::Judgement>,
 }
 
 impl<'a> Evidence<'a> {

@@ -1,6 +1,6 @@
 //! `naturalness`: what "if the shading doesn't look natural" means, as four tests worth a
 //! quarter of the points each: no NaN or Inf anywhere (from the float image, before the 8-bit
-//! target hides it); smooth, not faceted; the lit side faces the light; and the student's own
+//! target hides it, or at a probe, before a later `max()` hides it); smooth, not faceted; the lit side faces the light; and the student's own
 //! light and material values show the shading clearly (not nearly black, not blown out).
 
 use super::{CheckOutcome, Evidence, Finding};
@@ -26,7 +26,10 @@ pub const MAX_LOST_FRACTION: f64 = 0.6;
 pub const MIN_CONTRAST: f64 = 0.1;
 
 fn finite(evidence: &Evidence) -> Option<Finding> {
-    evidence.scenes.iter().find_map(|scene| {
+    let probed = evidence.probes.and_then(|probes| probes.non_finite.as_ref());
+    let probed =
+        probed.map(|found| Finding::ComputedNonFinite { evidence: Box::new(found.clone()) });
+    let seen = evidence.scenes.iter().find_map(|scene| {
         let frame = scene.student;
         let pixels = frame
             .coverage
@@ -35,7 +38,8 @@ fn finite(evidence: &Evidence) -> Option<Finding> {
             .filter(|&(&covered, &non_finite)| covered && non_finite)
             .count();
         (pixels > 0).then(|| Finding::NonFinite { scene: scene.scene.name.clone(), pixels })
-    })
+    });
+    seen.or(probed)
 }
 
 /// The fraction of neighbouring pixel pairs (covered in both images) where the student's image

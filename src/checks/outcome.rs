@@ -54,6 +54,9 @@ pub enum Finding {
     NotCovered { scene: String },
     /// The colours differ by more than a scene's match allows.
     Colours { scene: String, quantity: Quantity, agreement: Agreement },
+    /// The probes find the check's quantity computed wrongly: its largest error in colour
+    /// units, at the probe of `evidence`.
+    Computed { error: f64, evidence: Box<crate::probe::Evidence> },
     /// attenuation's law: adding b = 1 changes nothing.
     LawIgnored,
     /// attenuation's law: adding b = 1 darkens `ratio` times as much as the reference.
@@ -61,6 +64,9 @@ pub enum Finding {
     // naturalness
     /// Covered pixels whose colour is NaN or infinite.
     NonFinite { scene: String, pixels: usize },
+    /// A probe computed a NaN or an infinity (on the line `evidence` names) that the picture
+    /// does not show: a later `max()` hides it on this driver, not on every one.
+    ComputedNonFinite { evidence: Box<crate::probe::Evidence> },
     /// The fraction of neighbouring pixel pairs with edges the smooth reference lacks.
     Faceted { scene: String, fraction: f64 },
     /// The brightness correlates this little with the reference's.
@@ -157,6 +163,9 @@ pub enum Remark {
     Undeclared(Vec<String>),
     /// No single catalogue mistake explains the images.
     Unexplained,
+    /// This check's scenes or probes differ only because of the mistake named, which another
+    /// check counts: it passes (one wrong quantity costs one check).
+    CountedUnder(crate::result::MistakeId),
 }
 
 impl CheckOutcome {

@@ -28,7 +28,7 @@ use crate::intake::{self, PairChoice, Submission};
 use crate::phong::mistakes::{self, Mistake};
 use crate::render::{self, Frame, Pipeline, PipelineOptions, RenderError, RenderInput, Renderer};
 use crate::result::{CheckId, DiagnosticResult, MistakeId, Status};
-use crate::{glsl, reference, scene};
+use crate::{glsl, probe, reference, scene};
 
 /// Why grading cannot start at all (the tool cannot run, not a student's fault).
 #[derive(Debug, thiserror::Error)]
@@ -50,6 +50,8 @@ pub struct StageTimes {
     pub pipeline: f64,
     /// Drawing and reading back every scene (wgpu does both in one submission).
     pub render: f64,
+    /// Running the probes of the student's pipeline and judging them (`probe`).
+    pub probes: f64,
     /// The checks and diagnosis (image comparisons, and the variants' renders the first time).
     pub checks: f64,
     /// Writing PNGs and FLIP heat maps, when the caller writes them (the reports add it).
@@ -370,6 +372,7 @@ impl Grader {
         &'a self,
         frames: &'a [Frame],
         own_values: Option<&'a Frame>,
+        probes: Option<&'a probe::Judgement>,
     ) -> Option<Evidence<'a>> {
         (frames.len() == self.scenes.len() && !frames.is_empty()).then(|| Evidence {
             scenes: self
@@ -386,12 +389,31 @@ impl Grader {
                 })
                 .collect(),
             own_values,
+            probes,
         })
     }
 
-    /// Judges a compiled program's images: every check of the rubric, and the mistake that
-    /// explains them when a check of the formula fails.
-    pub fn judge(&mut self, frames: &[Frame], own_values: Option<&Frame>) -> Judged {
+    /// Probes the student's pipeline (`probe`), when the rubric is HW#22's and the CPU
+    /// interpreter runs the shaders; `None` otherwise, and grading judges by the pictures.
+    pub fn probe(&self, compiled: &Compiled) -> Option<probe::Judgement> {
+        if !self.options.probes || !probe::hw22::applies(&self.options.rubric) {
+            return None;
+        }
+        let probes = probe::hw22::probes();
+        let program = compiled.pipeline.program();
+        let run = probe::run(&compiled.submission, program, &compiled.bindings, probes).ok()?;
+        Some(probe::judge(&run))
+    }
+
+    /// Judges a compiled program's images and, when it was probed, what it computes: every
+    /// check of the rubric, and the mistake that explains them when a check of the formula
+    /// fails.
+    pub fn judge(
+        &mut self,
+        frames: &[Frame],
+        own_values: Option<&Frame>,
+        probes: Option<&probe::Judgement>,
+    ) -> Judged {
         let mut outcomes: Vec<CheckOutcome> = self
             .options
             .rubric
@@ -400,7 +422,13 @@ impl Grader {
             .filter(|check| check.id == CheckId::Compile)
             .map(CheckOutcome::passed)
             .collect();
-        let Some(evidence) = self.evidence(frames, own_values) else {
+        // A program that does not declare the course's uniforms (another course's homework,
+        // or renamed uniforms nothing binds) is judged by its pictures only, and not
+        // diagnosed: no catalogue mistake is about names.
+        let ignored: Vec<String> =
+            frames.first().map_or_else(Vec::new, |frame| frame.unused_values.clone());
+        let probes = probes.filter(|_| ignored.is_empty());
+        let Some(evidence) = self.evidence(frames, own_values, probes) else {
             return Judged { checks: outcomes, mistakes: Vec::new(), scenes_match: Vec::new() };
         };
         checks::prepare(&evidence);
@@ -415,41 +443,65 @@ impl Grader {
                 && (check.id != CheckId::Naturalness
                     || check.findings.iter().any(|finding| !finding.is_about_own_values()))
         });
-        // A program that does not declare the course's uniforms (another course's homework,
-        // or renamed uniforms) is not diagnosed: no catalogue mistake is about names.
-        let ignored: Vec<String> =
-            frames.first().map_or_else(Vec::new, |frame| frame.unused_values.clone());
-        let non_finite = judged
-            .iter()
-            .any(|check| check.findings.iter().any(|f| matches!(f, Finding::NonFinite { .. })));
+        let non_finite = judged.iter().any(|check| {
+            check
+                .findings
+                .iter()
+                .any(|f| matches!(f, Finding::NonFinite { .. } | Finding::ComputedNonFinite { .. }))
+        });
         let mut mistakes = Vec::new();
         if non_finite {
             mistakes.push(MistakeId::NanOutput);
-        } else if formula_failed && !ignored.is_empty() {
+        }
+        if formula_failed && !ignored.is_empty() {
             if let Some(check) = judged.iter_mut().find(|check| !check.passed) {
                 check.remark = Some(Remark::Undeclared(ignored));
             }
-        } else if formula_failed {
-            self.variants();
-            let student: Vec<&Frame> = frames.iter().collect();
-            let reference: Vec<&Frame> = self.reference_frames.iter().collect();
-            let variants: Vec<(&'static Mistake, Vec<&Frame>)> = self
-                .variants
-                .iter()
-                .flatten()
-                .map(|(mistake, frames)| (*mistake, frames.iter().collect()))
-                .collect();
-            match checks::diagnose(&student, &reference, &variants) {
-                Diagnosis::Mistake(mistake) => mistakes.push(mistake.id),
-                Diagnosis::Unexplained => {
-                    if let Some(check) = judged.iter_mut().find(|check| !check.passed) {
-                        check.remark = Some(Remark::Unexplained);
-                    }
+        } else if let Some(probes) = probes {
+            // What the program computes names the mistake; the pictures only name what the
+            // probes cannot see (flat shading shows between vertices, not at them).
+            if let Some((id, _)) = &probes.mistake {
+                if !mistakes.contains(id) {
+                    mistakes.push(*id);
                 }
+                counted_once(&mut judged, *id);
+            } else if formula_failed && probes.wrong.is_empty() && !probes.transform_wrong {
+                match self.diagnose(frames) {
+                    Diagnosis::Mistake(mistake)
+                        if matches!(
+                            mistake.id.check(),
+                            CheckId::Naturalness | CheckId::Visibility
+                        ) =>
+                    {
+                        mistakes.push(mistake.id)
+                    }
+                    _ => unexplained(&mut judged),
+                }
+            } else if formula_failed && mistakes.is_empty() {
+                unexplained(&mut judged);
+            }
+        } else if formula_failed && mistakes.is_empty() {
+            match self.diagnose(frames) {
+                Diagnosis::Mistake(mistake) => mistakes.push(mistake.id),
+                Diagnosis::Unexplained => unexplained(&mut judged),
             }
         }
         outcomes.extend(judged);
         Judged { checks: outcomes, mistakes, scenes_match }
+    }
+
+    /// Which catalogue variant's pictures the student's are closest to.
+    fn diagnose(&mut self, frames: &[Frame]) -> Diagnosis {
+        self.variants();
+        let student: Vec<&Frame> = frames.iter().collect();
+        let reference: Vec<&Frame> = self.reference_frames.iter().collect();
+        let variants: Vec<(&'static Mistake, Vec<&Frame>)> = self
+            .variants
+            .iter()
+            .flatten()
+            .map(|(mistake, frames)| (*mistake, frames.iter().collect()))
+            .collect();
+        checks::diagnose(&student, &reference, &variants)
     }
 
     /// Renders the catalogue's variants now rather than at the first diagnosis (a worker does
@@ -594,7 +646,10 @@ impl Grader {
             frame
         });
         times.render = lap();
-        let Judged { checks, mistakes, scenes_match } = self.judge(&frames, own_values.as_ref());
+        let probes = self.probe(&compiled);
+        times.probes = lap();
+        let Judged { checks, mistakes, scenes_match } =
+            self.judge(&frames, own_values.as_ref(), probes.as_ref());
         times.checks = lap();
         let verdict = Verdict {
             status: Status::Graded,
@@ -605,6 +660,7 @@ impl Grader {
             pair: compiled.pair.reason.clone(),
             bindings: compiled.bindings.reported().cloned().collect(),
             review: compiled.bindings.review.clone(),
+            probes,
         };
         let compiled = Some(compiled);
         Graded { verdict, compiled, submission: None, frames, own_values, scenes_match, times }
@@ -632,6 +688,47 @@ impl Grader {
             pair,
             bindings: Vec::new(),
             review: Vec::new(),
+            probes: None,
+        }
+    }
+}
+
+/// The first failing check says that no single mistake explains what failed.
+fn unexplained(judged: &mut [CheckOutcome]) {
+    if let Some(check) = judged.iter_mut().find(|check| !check.passed) {
+        check.remark = Some(Remark::Unexplained);
+    }
+}
+
+/// One wrong quantity costs one check (DESIGN.md, Scores): with `mistake` established by the
+/// probes, the checks of the other computed quantities, and naturalness' lit-side test, whose
+/// scenes or probes differ only as its consequence, pass again and say why.
+fn counted_once(judged: &mut [CheckOutcome], mistake: MistakeId) {
+    let own = mistake.check();
+    for check in judged.iter_mut().filter(|check| check.id != own) {
+        match check.id {
+            // A constant colour or a missing diffuse term leaves the other terms unseen: they
+            // are not shown right, so they are not restored.
+            _ if matches!(mistake, MistakeId::ConstantColor | MistakeId::MissingDiffuse) => {}
+            CheckId::Ambient | CheckId::Diffuse | CheckId::Attenuation if !check.passed => {
+                check.passed = true;
+                check.score = check.max_score;
+                check.findings.clear();
+                check.remark = Some(Remark::CountedUnder(mistake));
+            }
+            CheckId::Naturalness => {
+                let before = check.findings.len();
+                check.findings.retain(|finding| !matches!(finding, Finding::LitSideAway { .. }));
+                let restored = (before - check.findings.len()) as f64;
+                if restored > 0.0 {
+                    // Each of naturalness' four tests is a quarter of its points.
+                    check.score =
+                        checks::round_points(check.score + restored * check.max_score / 4.0);
+                    check.passed = check.findings.is_empty();
+                    check.remark = Some(Remark::CountedUnder(mistake));
+                }
+            }
+            _ => {}
         }
     }
 }

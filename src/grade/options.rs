@@ -24,6 +24,10 @@ pub struct GradeOptions {
     pub bind: std::collections::BTreeMap<String, String>,
     /// `--backend`: which renderer draws (DESIGN.md's Backends).
     pub backend: crate::render::BackendChoice,
+    /// Probe the student's pipeline (`probe`) and judge by what it computes as well as by the
+    /// pictures. On by default; off, grading is by the pictures alone (the calibration of the
+    /// image thresholds, `tests/thresholds.rs`, is measured so).
+    pub probes: bool,
 }
 
 impl GradeOptions {
@@ -36,6 +40,7 @@ impl GradeOptions {
             float_image: false,
             bind: std::collections::BTreeMap::new(),
             backend: crate::render::BackendChoice::default(),
+            probes: true,
         }
     }
 }

@@ -26,6 +26,9 @@ pub struct Verdict {
     pub bindings: Vec<crate::bind::Binding>,
     /// Why the instructor should look (a role nothing could be read as, a tie).
     pub review: Vec<crate::bind::Review>,
+    /// What the probes of the student's pipeline established (the named mistake's evidence,
+    /// the attenuation law), when they ran.
+    pub probes: Option<crate::probe::Judgement>,
 }
 
 impl Verdict {

@@ -100,6 +100,25 @@ impl Setting {
     }
 }
 
+/// The roles the probes set (the lecture's names); a rubric whose roles include them all is
+/// probed with this set.
+pub const ROLES: [&str; 8] = [
+    "uscale",
+    "utranslate",
+    "light_position",
+    "light_ambient",
+    "light_diffuse",
+    "light_att",
+    "material_ambient",
+    "material_diffuse",
+];
+
+/// Whether `rubric` is HW#22's kind: it has every role the probes set.
+pub fn applies(rubric: &crate::scene::rubric::Rubric) -> bool {
+    let names = crate::scene::rubric::role_names(&rubric.roles);
+    ROLES.iter().all(|role| names.contains(role))
+}
+
 /// The probes, in an order where every probe's base comes before it.
 pub fn probes() -> Vec<Probe> {
     let mut probes: Vec<Probe> = Vec::new();
@@ -195,10 +214,11 @@ pub fn probes() -> Vec<Probe> {
             DVec3::new(-15.0, 20.0, 5.0),
             DVec3::new(20.0, -30.0, 10.0),
         ),
+        // The rubric's `nonuniform_scale` scene's matrices.
         (
             "nonuniform",
-            DVec3::new(0.02, 0.01, 0.04),
-            DVec3::new(-15.0, 20.0, 5.0),
+            DVec3::new(0.009, 0.004, 0.007),
+            DVec3::new(-7.0, -5.0, 0.0),
             DVec3::new(20.0, -30.0, 10.0),
         ),
         ("half", DVec3::splat(0.5), DVec3::new(0.3, -0.2, 0.1), POINT),
@@ -209,7 +229,8 @@ pub fn probes() -> Vec<Probe> {
             uscale: DMat4::from_scale(scale),
             utranslate: DMat4::from_translation(translate),
             position,
-            normal: DVec3::new(0.6, 0.0, 0.8),
+            // Between x and y, whose scales differ most in the non-uniform placement.
+            normal: DVec3::new(0.6, 0.6, 0.2).normalize(),
             attenuation,
             cosine: 0.6,
             ..Setting::base()

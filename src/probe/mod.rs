@@ -36,10 +36,15 @@ use crate::phong::Lighting;
 use crate::render::{PipelineOptions, PointPipeline, Precision, RenderError};
 use crate::result::{CheckId, MistakeId};
 
-/// How far, in colour units, a student's value may be from the lecture's and still count as
-/// the same: two 8-bit steps, less than anyone sees side by side (a correct program, however
+/// How far, in colour units, a student's quantity may be from the lecture's at every probe and
+/// still count as right: four 8-bit steps, what the scenes allow on average
+/// (`checks::MAX_MEAN_STEP`) and less than anyone sees side by side (a correct program, however
 /// written, is within f32 rounding, about 1e-6).
-pub const TOLERANCE: f64 = 2.0 / 255.0;
+pub const TOLERANCE: f64 = 4.0 / 255.0;
+
+/// How closely a mistake's formula must give the student's colour at every probe to name it:
+/// two 8-bit steps (a student's own way of writing the mistake differs by f32 rounding).
+pub const MATCH: f64 = 2.0 / 255.0;
 
 /// The window the probes' `gl_FragCoord` is taken in.
 const WINDOW: [u32; 2] = [500, 500];
@@ -217,6 +222,9 @@ pub struct Evidence {
     pub file: Option<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub line: Option<u32>,
+    /// What made the first NaN or infinity there ("normalize of a zero vector").
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub operation: Option<String>,
 }
 
 /// A check whose quantity the probes show computed wrongly.
@@ -245,7 +253,24 @@ pub struct Judgement {
     pub non_finite: Option<Evidence>,
 }
 
+/// The attenuation law a student computes, as the probes establish it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StudentLaw {
+    /// `a + b_term + c_term`, fitted.
+    Fitted(Law),
+    /// The colour multiplied by `a + b d + c d^2` instead of divided.
+    Multiplied,
+}
+
 impl Judgement {
+    /// The student's attenuation law, when the probes established a wrong one.
+    pub fn student_law(&self) -> Option<StudentLaw> {
+        if self.formula.is_some_and(|formula| formula.multiplied) {
+            return Some(StudentLaw::Multiplied);
+        }
+        self.law.filter(|law| !law.is_lecture()).map(StudentLaw::Fitted)
+    }
+
     /// The wrong quantity of `check`, if the probes found one.
     pub fn wrong_of(&self, check: CheckId) -> Option<&Wrong> {
         self.wrong.iter().find(|wrong| wrong.check == check)
@@ -299,6 +324,7 @@ fn evidence(run: &Run, index: usize) -> Evidence {
         got: sample.got,
         file: None,
         line: None,
+        operation: None,
     }
 }
 
@@ -334,6 +360,7 @@ pub fn judge(run: &Run) -> Judgement {
         let mut shown = evidence(run, index);
         shown.file = Some(found.file.clone());
         shown.line = Some(found.line);
+        shown.operation = Some(found.operation.clone());
         judgement.non_finite = Some(shown);
     }
     judgement.law = law::fit(run);
@@ -361,11 +388,11 @@ pub fn judge(run: &Run) -> Judgement {
             if !same_clip(sample.clip, formula.clip(probe)) {
                 worst = f64::INFINITY;
             }
-            if worst > TOLERANCE {
+            if worst > MATCH {
                 break;
             }
         }
-        if worst <= TOLERANCE {
+        if worst <= MATCH {
             fits.push(candidates[index].0);
             if best.is_none_or(|(_, error)| worst < error) {
                 best = Some((index, worst));
@@ -380,7 +407,7 @@ pub fn judge(run: &Run) -> Judgement {
     let first = run.samples.first().and_then(|sample| sample.got);
     let constant = first.is_some_and(|first| {
         run.samples.iter().all(|sample| {
-            sample.got.is_some_and(|got| (0..3).all(|c| (got[c] - first[c]).abs() <= TOLERANCE))
+            sample.got.is_some_and(|got| (0..3).all(|c| (got[c] - first[c]).abs() <= MATCH))
         })
     });
     let wrong_checks: Vec<CheckId> = judgement.wrong.iter().map(|wrong| wrong.check).collect();

@@ -40,11 +40,7 @@ pub fn submission_result(
         score: verdict.score(),
         max_score: rubric.max_score(),
         checks: verdict.checks.iter().map(|check| check_result(check, rubric)).collect(),
-        mistakes: verdict
-            .mistakes
-            .iter()
-            .map(|&id| MistakeResult { id, message: mistake_message(id).to_owned() })
-            .collect(),
+        mistakes: verdict.mistakes.iter().map(|&id| mistake_result(id, verdict)).collect(),
         diagnostics,
         bindings: verdict
             .bindings
@@ -59,6 +55,102 @@ pub fn submission_result(
         images,
         pair: verdict.pair.clone(),
         seconds,
+    }
+}
+
+/// A named mistake with its message and, when the probes established it, the law found and
+/// the probe that shows it.
+fn mistake_result(id: MistakeId, verdict: &Verdict) -> MistakeResult {
+    let probes = verdict.probes.as_ref();
+    let mut message = mistake_message(id).to_owned();
+    if id == MistakeId::AttenuationWrongFormula
+        && let Some(law) = probes.and_then(|probes| probes.student_law())
+    {
+        message.push_str(&format!("; {}", law_words(law)));
+    }
+    let evidence = probes.and_then(|probes| match id {
+        MistakeId::NanOutput => probes.non_finite.as_ref(),
+        _ => probes.mistake.as_ref().filter(|(named, _)| *named == id).map(|(_, e)| e),
+    });
+    if let Some(evidence) = evidence {
+        message.push_str(&format!(". {}", evidence_sentence(evidence)));
+    }
+    MistakeResult { id, message, evidence: evidence.map(evidence_result) }
+}
+
+/// The law a student's attenuation follows, in the lecture's terms.
+pub fn law_words(law: crate::probe::StudentLaw) -> String {
+    match law {
+        crate::probe::StudentLaw::Multiplied => "your program multiplies by a + b d + c d^2                                                  where the lecture divides by it"
+            .to_owned(),
+        crate::probe::StudentLaw::Fitted(law) => format!(
+            "your program divides by {} where the lecture divides by a + b d + c d^2",
+            law_formula(&law)
+        ),
+    }
+}
+
+fn law_formula(law: &crate::probe::Law) -> String {
+    let term = |name: &str, term: crate::probe::Term| {
+        let factor = if (term.factor - 1.0).abs() < 0.01 {
+            String::new()
+        } else {
+            format!("{:.2} ", term.factor)
+        };
+        let power = term.power.round();
+        let d = if (term.power - power).abs() > 0.01 {
+            format!(" d^{:.2}", term.power)
+        } else if power == 0.0 {
+            String::new()
+        } else if power == 1.0 {
+            " d".to_owned()
+        } else {
+            format!(" d^{power}")
+        };
+        format!("{factor}{name}{d}")
+    };
+    format!("a + {} + {}", term("b", law.b), term("c", law.c))
+}
+
+/// Three colour components as a student reads them.
+fn rgb_words(rgb: &[f64; 3]) -> String {
+    format!("({:.2}, {:.2}, {:.2})", rgb[0], rgb[1], rgb[2])
+}
+
+/// A probe's numbers in one sentence: where, what the lecture's formula gives, what the
+/// student's program gives.
+pub fn evidence_sentence(evidence: &crate::probe::Evidence) -> String {
+    let att = evidence.inputs.get("light_att").map_or_else(String::new, |abc| {
+        format!(", (a, b, c) = ({}, {}, {})", abc[0], abc[1], abc[2])
+    });
+    let scaled = if evidence.inputs.contains_key("uscale") { ", scaled and moved" } else { "" };
+    let at = format!(
+        "At a test point with l.n = {:.2} and d = {:.2}{att}{scaled}",
+        evidence.n_dot_l, evidence.distance
+    );
+    if let (Some(file), Some(line)) = (&evidence.file, evidence.line) {
+        let operation = evidence.operation.as_deref().unwrap_or("a NaN or an infinity");
+        return format!("{at}, {file} line {line} computes {operation}");
+    }
+    let got = evidence.got.as_ref().map_or_else(
+        || "discards the fragment".to_owned(),
+        |got| format!("gives {}", rgb_words(got)),
+    );
+    format!(
+        "{at}, the lecture's formula gives the colour {} and your program {got}",
+        rgb_words(&evidence.expected)
+    )
+}
+
+/// A probe's evidence as DESIGN.md's JSON has it.
+pub fn evidence_result(evidence: &crate::probe::Evidence) -> crate::result::EvidenceResult {
+    crate::result::EvidenceResult {
+        probe: evidence.probe.clone(),
+        inputs: evidence.inputs.clone(),
+        expected: evidence.expected.to_vec(),
+        got: evidence.got.map(|got| got.to_vec()),
+        file: evidence.file.clone(),
+        line: evidence.line,
     }
 }
 
@@ -191,6 +283,7 @@ fn verdict_result(
         pair: String::new(),
         bindings: Vec::new(),
         review: Vec::new(),
+        probes: None,
     };
     submission_result(id, path, &verdict, rubric, Vec::new(), Vec::new(), seconds)
 }
@@ -212,6 +305,12 @@ pub fn check_result(outcome: &CheckOutcome, rubric: &Rubric) -> CheckResult {
                 scenes
             },
         ),
+        evidence: outcome.findings.iter().find_map(|finding| match finding {
+            Finding::Computed { evidence, .. } | Finding::ComputedNonFinite { evidence } => {
+                Some(evidence_result(evidence))
+            }
+            _ => None,
+        }),
     }
 }
 
@@ -236,6 +335,10 @@ pub fn check_message(outcome: &CheckOutcome, rubric: &Rubric) -> String {
         Some(Remark::Unexplained) => message.push_str(
             "; no single common mistake explains your images: compare them with the reference's",
         ),
+        Some(Remark::CountedUnder(mistake)) => message.push_str(&format!(
+            " (its scenes differ only because of `{mistake}`, which the {} check counts)",
+            mistake.check()
+        )),
         None => {}
     }
     message
@@ -332,6 +435,15 @@ pub fn finding_message(finding: &Finding, rubric: &Rubric) -> String {
                 colour_words(agreement)
             )
         }
+        Finding::Computed { evidence, .. } => {
+            format!("your program computes this term wrongly. {}", evidence_sentence(evidence))
+        }
+        Finding::ComputedNonFinite { evidence } => format!(
+            "your program computes a NaN or an infinity for inputs the course uses, which a \
+             later max() hides on this machine (GLSL leaves max() of a NaN undefined, so another \
+             GPU may show it). {}",
+            evidence_sentence(evidence)
+        ),
         Finding::LawIgnored => "adding b = 1 to the attenuation (lecture examples (1) and (2)) \
                                 does not change your image at all: the diffuse term is not \
                                 divided by a + b d + c d^2"
