@@ -59,3 +59,41 @@ fn check_manifest(root: &Path) {
         assert_eq!(on_disk, expected, "entries of corpus/{folder}");
     }
 }
+
+/// piglit's GLSL execution tests (`../shared/piglit`, other people's work kept only as test
+/// input, like the corpus): `None`, after a line saying that `test` skipped, when this checkout
+/// has none and [`REQUIRE_CORPUS`] is not `1`; a present folder must hold the 494 glsl-1.10 and
+/// 183 glsl-1.20 `.shader_test` files its README counts.
+pub fn piglit(test: &str) -> Option<PathBuf> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/piglit");
+    if !root.join("README.md").is_file() {
+        let required = std::env::var(REQUIRE_CORPUS).is_ok_and(|value| value == "1");
+        assert!(
+            !required,
+            "{test}: {REQUIRE_CORPUS}=1 but there are no piglit tests at {}",
+            root.display()
+        );
+        eprintln!(
+            "{test}: skipped, there are no piglit tests at {} (set {REQUIRE_CORPUS}=1 to require \
+             them)",
+            root.display()
+        );
+        return None;
+    }
+    for (folder, expected) in [("glsl-1.10", 494), ("glsl-1.20", 183)] {
+        let mut count = 0;
+        let mut folders = vec![root.join(folder)];
+        while let Some(folder) = folders.pop() {
+            for entry in std::fs::read_dir(&folder).unwrap() {
+                let path = entry.unwrap().path();
+                if path.is_dir() {
+                    folders.push(path);
+                } else if path.extension().is_some_and(|extension| extension == "shader_test") {
+                    count += 1;
+                }
+            }
+        }
+        assert_eq!(count, expected, "piglit/{folder}: .shader_test files");
+    }
+    Some(root)
+}

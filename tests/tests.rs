@@ -1,6 +1,6 @@
 //! The one integration-test binary; one module per area.
 
-/// Shared by the areas: the corpus of real student files, required in CI.
+/// Shared by the areas: the corpus of real student files and piglit's tests, required in CI.
 mod support;
 
 /// The architecture's rules on the source: one-way data flow, no decision on message text.
@@ -37,6 +37,9 @@ mod bind;
 
 /// The CPU backend against the GPU backend: parity table, verdicts without drivers, budget.
 mod backends;
+
+/// An outside oracle: piglit's GLSL execution tests through both backends (examples/piglit.rs).
+mod piglit;
 
 /// `shadegrade debug`: a student's lines with their values at one pixel.
 mod debug;

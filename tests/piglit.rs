@@ -1,0 +1,181 @@
+//! An outside oracle: piglit's GLSL execution tests (`../shared/piglit`, glsl-1.10 and 1.20)
+//! run by the piglit example's runner (`examples/piglit/runner.rs`, piglit's shader_runner
+//! subset) on the CPU backend, with the counts it reaches and each test it fails named with the
+//! cause, and on the GPU backend, which must agree with it on every test both run.
+//!
+//! Without `../shared/piglit` the tests say they skipped, and fail when
+//! `SHADEGRADE_REQUIRE_CORPUS=1`. The GPU test needs a wgpu adapter (lavapipe is enough).
+
+#[path = "../examples/piglit/runner.rs"]
+mod runner;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use runner::{Counts, Outcome, Verdict};
+use shadegrade::render::{BackendChoice, Renderer};
+
+/// What the CPU backend reaches over the folder.
+const CPU_COUNTS: Counts = Counts { run: 480, passed: 464, failed: 16, unsupported: 197 };
+
+/// What the GPU backend (lavapipe) reaches: it also runs the derivative tests the interpreter
+/// refuses.
+const GPU_COUNTS: Counts = Counts { run: 486, passed: 460, failed: 26, unsupported: 191 };
+
+/// Every test the CPU backend runs and fails, with the cause. Each fails on the GPU backend
+/// too: none is the interpreter's.
+const CPU_FAILURES: &[(&str, &str)] = &[
+    (
+        "glsl-1.10/execution/and-operator-short-circuit.shader_test",
+        "naga's GLSL front end evaluates both sides of `&&` (the `++x` on the right runs)",
+    ),
+    (
+        "glsl-1.10/execution/or-operator-short-circuit.shader_test",
+        "naga's GLSL front end evaluates both sides of `||`",
+    ),
+    (
+        "glsl-1.10/execution/global-vars-and-initializers-expression.shader_test",
+        "a global initialized from other globals (`vec4 c3 = c1 + c2;`) is zero",
+    ),
+    (
+        "glsl-1.10/execution/loops/glsl-fs-continue-inside-do-while.shader_test",
+        "naga's GLSL front end makes `continue` in a do-while skip the condition",
+    ),
+    (
+        "glsl-1.10/execution/loops/glsl-vs-continue-inside-do-while.shader_test",
+        "naga's GLSL front end makes `continue` in a do-while skip the condition",
+    ),
+    (
+        "glsl-1.20/execution/fs-nan-builtin-max.shader_test",
+        "a uniform array initializer with a macro (`FLT_MAX`) is zero",
+    ),
+    (
+        "glsl-1.20/execution/fs-nan-builtin-min.shader_test",
+        "a uniform array initializer with a macro (`FLT_MAX`) is zero",
+    ),
+    (
+        "glsl-1.20/execution/vs-nan-builtin-max.shader_test",
+        "a uniform array initializer with a macro (`FLT_MAX`) is zero",
+    ),
+    (
+        "glsl-1.20/execution/vs-nan-builtin-min.shader_test",
+        "a uniform array initializer with a macro (`FLT_MAX`) is zero",
+    ),
+    (
+        "glsl-1.20/execution/uniform-initializer/fs-structure-array.shader_test",
+        "a struct uniform's initializer is zero",
+    ),
+    (
+        "glsl-1.20/execution/uniform-initializer/fs-structure.shader_test",
+        "a struct uniform's initializer is zero",
+    ),
+    (
+        "glsl-1.20/execution/uniform-initializer/vs-structure-array.shader_test",
+        "a struct uniform's initializer is zero",
+    ),
+    (
+        "glsl-1.20/execution/uniform-initializer/vs-structure.shader_test",
+        "a struct uniform's initializer is zero",
+    ),
+    (
+        "glsl-1.20/execution/uniform-initializer/glsl-uniform-initializer-2.shader_test",
+        "an array uniform's initializer (`vec2[2](...)`) is zero",
+    ),
+    (
+        "glsl-1.20/execution/uniform-initializer/glsl-uniform-initializer-3.shader_test",
+        "a struct uniform's initializer is zero",
+    ),
+    (
+        "glsl-1.20/execution/uniform-initializer/glsl-uniform-initializer-5.shader_test",
+        "an array uniform's initializer is zero",
+    ),
+];
+
+/// The tests both backends run on which they disagree, and why: naga's SPIR-V writer (the GPU
+/// backend's path to Vulkan) panics on an `out`/`inout` argument that is an indexed element.
+const GPU_ONLY_FAILURES: &[&str] = &[
+    "glsl-1.20/execution/out-parameter-indexing/fs-inout-index-two-level.shader_test",
+    "glsl-1.20/execution/out-parameter-indexing/vs-inout-index-inout-mat2-col.shader_test",
+    "glsl-1.20/execution/out-parameter-indexing/vs-inout-index-inout-mat2-row.shader_test",
+    "glsl-1.20/execution/out-parameter-indexing/vs-inout-index-inout-vec4.shader_test",
+    "glsl-1.20/execution/out-parameter-indexing/vs-inout-vec4.shader_test",
+    "glsl-1.20/execution/out-parameter-indexing/vs-out-vec4.shader_test",
+];
+
+/// The folder and the CPU backend's outcomes over it, computed once for both tests.
+fn cpu_outcomes(test: &str) -> Option<(PathBuf, &'static [Outcome])> {
+    static OUTCOMES: OnceLock<Vec<Outcome>> = OnceLock::new();
+    let root = crate::support::piglit(test)?;
+    let outcomes = OUTCOMES.get_or_init(|| {
+        let renderer = Renderer::with_backend(BackendChoice::Cpu).expect("the CPU backend");
+        runner::run_folder(&root, &renderer).expect("the piglit folder reads")
+    });
+    Some((root, outcomes))
+}
+
+fn relative(root: &Path, outcome: &Outcome) -> String {
+    outcome.path.strip_prefix(root).unwrap_or(&outcome.path).to_string_lossy().into_owned()
+}
+
+/// The lines of the probes that failed (`line N`), or a failure without probes as it is.
+fn failed_probes(verdict: &Verdict) -> Vec<String> {
+    match verdict {
+        Verdict::Failed(failures) => failures
+            .iter()
+            .map(|failure| failure.split(':').next().unwrap_or(failure).to_owned())
+            .collect(),
+        _ => Vec::new(),
+    }
+}
+
+#[test]
+fn the_cpu_backend_passes_what_it_runs_but_the_named_failures() {
+    let Some((root, outcomes)) = cpu_outcomes("piglit::cpu") else { return };
+    let failed: Vec<String> = outcomes
+        .iter()
+        .filter(|outcome| matches!(outcome.verdict, Verdict::Failed(_)))
+        .map(|outcome| relative(&root, outcome))
+        .collect();
+    let mut expected: Vec<String> =
+        CPU_FAILURES.iter().map(|(path, _)| (*path).to_owned()).collect();
+    expected.sort();
+    let details: Vec<String> = outcomes
+        .iter()
+        .filter_map(|outcome| match &outcome.verdict {
+            Verdict::Failed(failures) => {
+                Some(format!("{}: {}", relative(&root, outcome), failures.join("; ")))
+            }
+            _ => None,
+        })
+        .collect();
+    assert_eq!(failed, expected, "the failing tests:\n{}", details.join("\n"));
+    let counts = Counts::of(outcomes);
+    println!("cpu {counts}");
+    assert_eq!(counts, CPU_COUNTS, "{counts}");
+}
+
+#[test]
+fn the_backends_agree_on_every_test_both_run() {
+    let Some((root, cpu)) = cpu_outcomes("piglit::backends") else { return };
+    let renderer = Renderer::with_backend(BackendChoice::Gpu).unwrap_or_else(|error| {
+        panic!("this test needs a wgpu adapter (lavapipe is enough): {error}")
+    });
+    let gpu = runner::run_folder(&root, &renderer).expect("the piglit folder reads");
+    let gpu_by_path: BTreeMap<&Path, &Verdict> =
+        gpu.iter().map(|outcome| (outcome.path.as_path(), &outcome.verdict)).collect();
+    let mut disagreements = Vec::new();
+    for outcome in cpu {
+        let gpu_verdict = gpu_by_path[outcome.path.as_path()];
+        let both_run = !matches!(outcome.verdict, Verdict::Unsupported(_))
+            && !matches!(gpu_verdict, Verdict::Unsupported(_));
+        if both_run && failed_probes(&outcome.verdict) != failed_probes(gpu_verdict) {
+            disagreements.push(relative(&root, outcome));
+        }
+    }
+    let expected: Vec<String> = GPU_ONLY_FAILURES.iter().map(|path| (*path).to_owned()).collect();
+    assert_eq!(disagreements, expected, "the tests the backends disagree on");
+    let counts = Counts::of(&gpu);
+    println!("gpu {counts}");
+    assert_eq!(counts, GPU_COUNTS, "{counts}");
+}
