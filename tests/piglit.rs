@@ -17,83 +17,44 @@ use runner::{Counts, Outcome, Verdict};
 use shadegrade::render::{BackendChoice, Renderer};
 
 /// What the CPU backend reaches over the folder.
-const CPU_COUNTS: Counts = Counts { run: 480, passed: 464, failed: 16, unsupported: 197 };
+const CPU_COUNTS: Counts = Counts { run: 480, passed: 475, failed: 5, unsupported: 197 };
 
 /// What the GPU backend (lavapipe) reaches: it also runs the derivative tests the interpreter
 /// refuses.
-const GPU_COUNTS: Counts = Counts { run: 486, passed: 460, failed: 26, unsupported: 191 };
+const GPU_COUNTS: Counts = Counts { run: 486, passed: 471, failed: 15, unsupported: 191 };
 
 /// Every test the CPU backend runs and fails, with the cause. Each fails on the GPU backend
 /// too: none is the interpreter's.
 const CPU_FAILURES: &[(&str, &str)] = &[
     (
         "glsl-1.10/execution/and-operator-short-circuit.shader_test",
-        "naga's GLSL front end evaluates both sides of `&&` (the `++x` on the right runs)",
+        "naga's GLSL front end evaluates both sides of `&&`: the `++x` on the right runs (1.0 \
+         where 0.75 is expected, on both backends)",
     ),
     (
         "glsl-1.10/execution/or-operator-short-circuit.shader_test",
-        "naga's GLSL front end evaluates both sides of `||`",
+        "naga's GLSL front end evaluates both sides of `||` (as for `&&`)",
     ),
     (
         "glsl-1.10/execution/global-vars-and-initializers-expression.shader_test",
-        "a global initialized from other globals (`vec4 c3 = c1 + c2;`) is zero",
+        "a global initialized from other globals (`vec4 c3 = c1 + c2;`) is zero on both \
+         backends: the IR naga's GLSL front end makes of it (not looked into further)",
     ),
     (
         "glsl-1.10/execution/loops/glsl-fs-continue-inside-do-while.shader_test",
-        "naga's GLSL front end makes `continue` in a do-while skip the condition",
+        "`continue` inside a do-while: both backends end the loop wrongly, so the IR naga's \
+         GLSL front end makes of it (not looked into further)",
     ),
     (
         "glsl-1.10/execution/loops/glsl-vs-continue-inside-do-while.shader_test",
-        "naga's GLSL front end makes `continue` in a do-while skip the condition",
-    ),
-    (
-        "glsl-1.20/execution/fs-nan-builtin-max.shader_test",
-        "a uniform array initializer with a macro (`FLT_MAX`) is zero",
-    ),
-    (
-        "glsl-1.20/execution/fs-nan-builtin-min.shader_test",
-        "a uniform array initializer with a macro (`FLT_MAX`) is zero",
-    ),
-    (
-        "glsl-1.20/execution/vs-nan-builtin-max.shader_test",
-        "a uniform array initializer with a macro (`FLT_MAX`) is zero",
-    ),
-    (
-        "glsl-1.20/execution/vs-nan-builtin-min.shader_test",
-        "a uniform array initializer with a macro (`FLT_MAX`) is zero",
-    ),
-    (
-        "glsl-1.20/execution/uniform-initializer/fs-structure-array.shader_test",
-        "a struct uniform's initializer is zero",
-    ),
-    (
-        "glsl-1.20/execution/uniform-initializer/fs-structure.shader_test",
-        "a struct uniform's initializer is zero",
-    ),
-    (
-        "glsl-1.20/execution/uniform-initializer/vs-structure-array.shader_test",
-        "a struct uniform's initializer is zero",
-    ),
-    (
-        "glsl-1.20/execution/uniform-initializer/vs-structure.shader_test",
-        "a struct uniform's initializer is zero",
-    ),
-    (
-        "glsl-1.20/execution/uniform-initializer/glsl-uniform-initializer-2.shader_test",
-        "an array uniform's initializer (`vec2[2](...)`) is zero",
-    ),
-    (
-        "glsl-1.20/execution/uniform-initializer/glsl-uniform-initializer-3.shader_test",
-        "a struct uniform's initializer is zero",
-    ),
-    (
-        "glsl-1.20/execution/uniform-initializer/glsl-uniform-initializer-5.shader_test",
-        "an array uniform's initializer is zero",
+        "`continue` inside a do-while: both backends end the loop wrongly, so the IR naga's \
+         GLSL front end makes of it (not looked into further)",
     ),
 ];
 
 /// The tests both backends run on which they disagree, and why: naga's SPIR-V writer (the GPU
-/// backend's path to Vulkan) panics on an `out`/`inout` argument that is an indexed element.
+/// backend's path to Vulkan) panics ("Expression [N] is not cached") on these tests of `out`
+/// and `inout` arguments; the CPU backend passes them.
 const GPU_ONLY_FAILURES: &[&str] = &[
     "glsl-1.20/execution/out-parameter-indexing/fs-inout-index-two-level.shader_test",
     "glsl-1.20/execution/out-parameter-indexing/vs-inout-index-inout-mat2-col.shader_test",

@@ -748,6 +748,46 @@ fn bool_int_and_initializers_are_packed_as_gl_has_them() {
 }
 
 #[test]
+fn struct_array_and_macro_initializers_are_packed_as_gl_has_them() {
+    // piglit's uniform-initializer tests: a struct, arrays and a `#define` in an initializer
+    // were zero (initializer text beyond one literal or one constructor of literals), and so
+    // was a uniform in the stage that declares it without the other stage's initializer.
+    let program = program("render/uniforms.vert", "render/initializers.frag");
+    let offset = |name: &str| {
+        program
+            .fragment
+            .uniforms
+            .iter()
+            .find(|uniform| uniform.name == name)
+            .map(|uniform| uniform.offset)
+            .unwrap() as usize
+    };
+    let packed = pack_uniforms(&program, &BTreeMap::new()).expect("packs");
+    assert_eq!(packed.initialized, ["strength", "tint", "basis", "s", "pair", "data"]);
+    let block = &packed.buffers.iter().find(|(binding, _)| *binding == 1).unwrap().1;
+    // S under std140: i at 0, f at 4, v[0] at 16, v[1] at 32.
+    let s = offset("s");
+    assert_eq!(i32::from_le_bytes(block[s..s + 4].try_into().unwrap()), 9);
+    assert_eq!(f32_at(block, s + 4), 33.3);
+    for (component, expected) in [1.0, 2.0, 3.0, 4.0, 9.0, 8.0, 7.0, 6.0].into_iter().enumerate() {
+        assert_eq!(f32_at(block, s + 16 + 4 * component), expected, "s.v component {component}");
+    }
+    let tint = offset("tint");
+    for component in 0..4 {
+        assert_eq!(f32_at(block, tint + 4 * component), 0.25, "tint, from the vertex stage");
+    }
+    // Arrays of vec2 and float: 16 bytes apart.
+    let pair = offset("pair");
+    assert_eq!([f32_at(block, pair + 16), f32_at(block, pair + 20)], [-2.0, 0.5]);
+    let data = offset("data");
+    let big = 3.402_823_5e38_f32;
+    assert_eq!(
+        [f32_at(block, data), f32_at(block, data + 16), f32_at(block, data + 32)],
+        [1.0, -big, big]
+    );
+}
+
+#[test]
 fn attribute_names_the_course_programs_use() {
     for name in [
         "aPosition",

@@ -11,7 +11,8 @@
 //!   0)`, and a shader that declares fewer components gets the first ones; any other attribute
 //!   is fed GL's default and listed by [`Pipeline::unbound_attributes`];
 //! - uniforms are set by name, in both stages at once (GL uniforms belong to the program); one
-//!   the scene does not set is zero, or its GLSL initializer as GL has it, and is listed in
+//!   the scene does not set is zero, or its GLSL initializer as GL has it (either stage's: GL
+//!   links the two declarations into one uniform), and is listed in
 //!   [`Frame::unset_uniforms`]; a scene value no stage declares is listed in
 //!   [`Frame::unused_values`];
 //! - clip-space z in [-1, 1] (the rewrite in `glsl::adapt` remaps it for wgpu), y up, no face
@@ -595,45 +596,207 @@ pub fn fit_uniforms(
     (fitted, truncations)
 }
 
-/// The numbers of a simple GLSL initializer (`1.0`, `vec4(1.0, 0.5, 0.2, 1.0)`, `vec3(0.5)`,
-/// `mat3(1.0)`) as a scene would give them for a value of `expected` numbers; `None` for an
-/// initializer that is not made of literals (it is then zero, and listed as unset).
-fn initializer_values(text: &str, glsl_type: &str, expected: usize) -> Option<Vec<f32>> {
-    let literal = |part: &str| -> Option<f32> {
-        let part = part.trim().trim_end_matches(['f', 'F', 'u', 'U']);
-        match part {
-            "true" => Some(1.0),
-            "false" => Some(0.0),
-            _ => part.parse::<f32>().ok(),
-        }
-    };
-    let text = text.trim();
-    let arguments: Vec<f32> = match text.split_once('(') {
-        Some((_, rest)) => {
-            let inner = rest.strip_suffix(')')?;
-            inner.split(',').map(literal).collect::<Option<_>>()?
-        }
-        None => vec![literal(text)?],
-    };
-    if arguments.len() == expected {
-        return Some(arguments);
-    }
-    // GLSL's constructors from one number: a vector of copies, a matrix with it on the diagonal.
-    if arguments.len() == 1 {
-        let value = arguments[0];
-        let columns =
-            glsl_type.strip_prefix("mat").and_then(|size| size.chars().next()?.to_digit(10));
-        return Some(match columns {
-            Some(size) if expected == (size * size) as usize => {
-                let size = size as usize;
-                (0..expected)
-                    .map(|index| if index / size == index % size { value } else { 0.0 })
-                    .collect()
+/// The numbers of a uniform's GLSL initializer made of literals and constructors, as a scene
+/// would give them for a value of `expected` numbers: `1.0`, `vec3(0.5)` (copies), `mat3(1.0)`
+/// (a diagonal), `vec4(vec2(0.0, 1.0), 0.5, 1.0)` (the arguments in order), arrays
+/// (`float[3](...)`, `vec2[](...)`), structs (`S(9, 33.3, vec4[2](...))`), and the stage's
+/// object-like macros (`#define FLT_MAX 3.4e38`). `None` for anything else (a name, an
+/// operator other than a sign): the uniform is then zero, and listed as unset.
+fn initializer_values(
+    text: &str,
+    defines: &BTreeMap<String, String>,
+    expected: usize,
+) -> Option<Vec<f32>> {
+    let mut parser = InitializerParser { tokens: Vec::new(), at: 0 };
+    parser.tokenize(text, defines, 0)?;
+    let values = parser.expression()?;
+    (parser.at == parser.tokens.len() && values.len() == expected).then_some(values)
+}
+
+/// The object-like `#define`s of a stage's text, by name (the initializers' macros).
+fn object_defines(text: &str) -> BTreeMap<String, String> {
+    text.lines()
+        .filter_map(|line| {
+            let rest = line.trim_start().strip_prefix('#')?.trim_start().strip_prefix("define")?;
+            let rest = rest.trim_start();
+            let end =
+                rest.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).unwrap_or(rest.len());
+            let (name, value) = rest.split_at(end);
+            (!name.is_empty() && !value.starts_with('(')).then(|| {
+                let value = value.split("//").next().unwrap_or("").trim();
+                (name.to_owned(), value.to_owned())
+            })
+        })
+        .collect()
+}
+
+/// A recursive-descent reader of initializer text (see [`initializer_values`]).
+struct InitializerParser {
+    tokens: Vec<String>,
+    at: usize,
+}
+
+impl InitializerParser {
+    /// Splits `text` into numbers, names and punctuation, with macros replaced by their text
+    /// (up to a depth that stops a macro naming itself).
+    fn tokenize(
+        &mut self,
+        text: &str,
+        defines: &BTreeMap<String, String>,
+        depth: usize,
+    ) -> Option<()> {
+        let bytes = text.as_bytes();
+        let mut index = 0;
+        while index < bytes.len() {
+            let byte = bytes[index];
+            if byte.is_ascii_whitespace() {
+                index += 1;
+            } else if byte.is_ascii_digit() || byte == b'.' {
+                let start = index;
+                while index < bytes.len()
+                    && (bytes[index].is_ascii_alphanumeric()
+                        || bytes[index] == b'.'
+                        || ((bytes[index] == b'-' || bytes[index] == b'+')
+                            && matches!(bytes[index - 1], b'e' | b'E')))
+                {
+                    index += 1;
+                }
+                self.tokens.push(text[start..index].to_owned());
+            } else if byte.is_ascii_alphabetic() || byte == b'_' {
+                let start = index;
+                while index < bytes.len()
+                    && (bytes[index].is_ascii_alphanumeric() || bytes[index] == b'_')
+                {
+                    index += 1;
+                }
+                let name = &text[start..index];
+                match defines.get(name) {
+                    Some(value) if depth < 8 => self.tokenize(value, defines, depth + 1)?,
+                    Some(_) => return None,
+                    None => self.tokens.push(name.to_owned()),
+                }
+            } else if b"()[],-+".contains(&byte) {
+                self.tokens.push((byte as char).to_string());
+                index += 1;
+            } else {
+                return None;
             }
-            _ => vec![value; expected],
-        });
+        }
+        Some(())
     }
-    None
+
+    fn peek(&self) -> Option<&str> {
+        self.tokens.get(self.at).map(String::as_str)
+    }
+
+    fn eat(&mut self, token: &str) -> bool {
+        let found = self.peek() == Some(token);
+        if found {
+            self.at += 1;
+        }
+        found
+    }
+
+    /// One expression: a literal, a signed one, a parenthesised one or a constructor call.
+    fn expression(&mut self) -> Option<Vec<f32>> {
+        if self.eat("-") {
+            return Some(self.expression()?.into_iter().map(|value| -value).collect());
+        }
+        if self.eat("+") {
+            return self.expression();
+        }
+        if self.eat("(") {
+            let values = self.expression()?;
+            return self.eat(")").then_some(values);
+        }
+        let token = self.peek()?.to_owned();
+        self.at += 1;
+        match token.as_str() {
+            "true" => return Some(vec![1.0]),
+            "false" => return Some(vec![0.0]),
+            _ => {}
+        }
+        if token.starts_with(|c: char| c.is_ascii_digit() || c == '.') {
+            let number = token.trim_end_matches(['f', 'F', 'u', 'U']);
+            return Some(vec![number.parse::<f32>().ok()?]);
+        }
+        // A constructor: `TYPE(...)`, `TYPE[N](...)` or `TYPE[](...)`.
+        let is_array = self.eat("[");
+        if is_array {
+            while !self.eat("]") {
+                self.at += 1;
+                if self.at > self.tokens.len() {
+                    return None;
+                }
+            }
+        }
+        if !self.eat("(") {
+            return None;
+        }
+        let mut arguments: Vec<f32> = Vec::new();
+        if !self.eat(")") {
+            loop {
+                arguments.extend(self.expression()?);
+                if self.eat(")") {
+                    break;
+                }
+                if !self.eat(",") {
+                    return None;
+                }
+            }
+        }
+        if is_array {
+            return Some(arguments);
+        }
+        constructed(&token, arguments)
+    }
+}
+
+/// What GLSL's constructor `name` makes of the flattened `arguments`: a vector or matrix from
+/// one number (copies, a diagonal), a scalar conversion, or, for any other name (a struct, a
+/// vector or matrix from several values), the values in order.
+fn constructed(name: &str, arguments: Vec<f32>) -> Option<Vec<f32>> {
+    let integer = name.starts_with('i') || name.starts_with('u');
+    let convert = |value: f32| match name {
+        _ if name.starts_with('b') => f32::from(u8::from(value != 0.0)),
+        _ if integer => value.trunc(),
+        _ => value,
+    };
+    let size = |text: &str| text.parse::<usize>().ok().filter(|size| (2..=4).contains(size));
+    let vector = name
+        .strip_prefix("vec")
+        .or_else(|| name.strip_prefix("ivec"))
+        .or_else(|| name.strip_prefix("uvec"))
+        .or_else(|| name.strip_prefix("bvec"))
+        .and_then(size);
+    let matrix = name.strip_prefix("mat").and_then(|rest| match rest.split_once('x') {
+        Some((columns, rows)) => Some((size(columns)?, size(rows)?)),
+        None => size(rest).map(|size| (size, size)),
+    });
+    if let Some(count) = vector {
+        return match arguments.len() {
+            1 => Some(vec![convert(arguments[0]); count]),
+            length if length >= count => {
+                Some(arguments[..count].iter().copied().map(convert).collect())
+            }
+            _ => None,
+        };
+    }
+    if let Some((columns, rows)) = matrix {
+        return match arguments.len() {
+            1 => Some(
+                (0..columns * rows)
+                    .map(|index| if index / rows == index % rows { arguments[0] } else { 0.0 })
+                    .collect(),
+            ),
+            length if length == columns * rows => Some(arguments),
+            _ => None,
+        };
+    }
+    match name {
+        "float" | "int" | "uint" | "bool" => Some(vec![convert(*arguments.first()?)]),
+        _ => Some(arguments),
+    }
 }
 
 /// GL's fixed-function matrices as a compatibility-profile shader sees them: the model-view and
@@ -709,10 +872,14 @@ pub fn pack_uniforms(
                     });
                 }
                 None => {
-                    let initial = uniform
-                        .initializer
-                        .as_deref()
-                        .and_then(|text| initializer_values(text, &uniform.glsl_type, slots.len()));
+                    // The program has one such uniform: a stage that declares it without an
+                    // initializer still sees the other stage's (GL links them into one).
+                    let initial = [&program.vertex, &program.fragment].iter().find_map(|other| {
+                        let declared =
+                            other.uniforms.iter().find(|declared| declared.name == uniform.name)?;
+                        let text = declared.initializer.as_deref()?;
+                        initializer_values(text, &object_defines(&other.adapted.text), slots.len())
+                    });
                     if first_time {
                         packed.unset.push(uniform.name.clone());
                         if initial.is_some() {
