@@ -55,7 +55,7 @@ pub fn loss(error: f64) -> f64 {
 
 /// A check of a computed quantity (ambient, diffuse, attenuation) from its scenes' parts and
 /// the probes: with probes that find the quantity wrong, the check fails and its points fall
-/// with the error ([`loss`]), the probe's finding first; with probes that find it right, or
+/// with the error ([`loss`]; never above what its scenes give), the probe's finding first; with probes that find it right, or
 /// without probes, the scenes decide as parts.
 fn computed_outcome(
     check: &Check,
@@ -72,7 +72,8 @@ fn computed_outcome(
         Finding::Computed { error: wrong.error, evidence: Box::new(wrong.evidence.clone()) },
     );
     outcome.passed = false;
-    outcome.score = round_points(check.points * (1.0 - loss(wrong.error)));
+    // The probes only lower a check: scenes that show nothing keep it at what they give.
+    outcome.score = outcome.score.min(round_points(check.points * (1.0 - loss(wrong.error))));
     outcome
 }
 

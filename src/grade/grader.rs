@@ -702,9 +702,15 @@ fn unexplained(judged: &mut [CheckOutcome]) {
 
 /// One wrong quantity costs one check (DESIGN.md, Scores): with `mistake` established by the
 /// probes, the checks of the other computed quantities, and naturalness' lit-side test, whose
-/// scenes or probes differ only as its consequence, pass again and say why.
+/// scenes or probes differ only as its consequence, pass again and say why. Not for a mistake
+/// of the model's placement (`transform_order`): where the model is not shown, its colours
+/// are not shown right either ("the entire model must be shown"), so those checks keep what
+/// their scenes say.
 fn counted_once(judged: &mut [CheckOutcome], mistake: MistakeId) {
     let own = mistake.check();
+    if own == CheckId::Visibility {
+        return;
+    }
     for check in judged.iter_mut().filter(|check| check.id != own) {
         match check.id {
             // A constant colour or a missing diffuse term leaves the other terms unseen: they
