@@ -440,8 +440,11 @@ fn grade_class(
     options.quality = preset;
     let scene_resolution =
         options.rubric.scenes.first().map_or(crate::scene::DEFAULT_RESOLUTION, |s| s.resolution);
+    // Start-up as a worker pays it: the grader and the catalogue variants diagnosis may need
+    // before the first student.
     let started = Instant::now();
     let mut grader = Grader::new(options)?;
+    grader.prepare_diagnosis();
     let startup_seconds = started.elapsed().as_secs_f64();
     let mut images = crate::report::images::ImageWriter::new();
     let out = scratch.join(preset_name(preset));

@@ -114,8 +114,10 @@ pub struct Grader {
     reference: Compiled,
     reference_frames: Vec<Frame>,
     reference_per_fragment: Vec<Frame>,
-    /// The catalogue variants' images per scene, rendered the first time diagnosis needs them.
-    variants: Option<Vec<(&'static Mistake, Vec<Frame>)>>,
+    /// The catalogue variants' images per scene, each rendered the first time diagnosis needs
+    /// it, in the catalogue's order; `rendered` says which were tried.
+    variants: Vec<(&'static Mistake, Vec<Frame>)>,
+    rendered: std::collections::BTreeSet<MistakeId>,
     /// Called by [`Grader::grade`] once a submission's shaders have compiled (see
     /// [`Grader::on_compiled`]).
     on_compiled: Option<Box<dyn FnMut() + Send>>,
@@ -152,7 +154,8 @@ impl Grader {
             reference,
             reference_frames: Vec::new(),
             reference_per_fragment: Vec::new(),
-            variants: None,
+            variants: Vec::new(),
+            rendered: std::collections::BTreeSet::new(),
             on_compiled: None,
         };
         grader.reference_frames = grader.render_reference(&grader.reference.pipeline)?;
@@ -466,22 +469,15 @@ impl Grader {
                 }
                 counted_once(&mut judged, *id);
             } else if formula_failed && probes.wrong.is_empty() && !probes.transform_wrong {
-                match self.diagnose(frames) {
-                    Diagnosis::Mistake(mistake)
-                        if matches!(
-                            mistake.id.check(),
-                            CheckId::Naturalness | CheckId::Visibility
-                        ) =>
-                    {
-                        mistakes.push(mistake.id)
-                    }
-                    _ => unexplained(&mut judged),
+                match self.diagnose(frames, unseen_by_probes) {
+                    Diagnosis::Mistake(mistake) => mistakes.push(mistake.id),
+                    Diagnosis::Unexplained => unexplained(&mut judged),
                 }
             } else if formula_failed && mistakes.is_empty() {
                 unexplained(&mut judged);
             }
         } else if formula_failed && mistakes.is_empty() {
-            match self.diagnose(frames) {
+            match self.diagnose(frames, |_| true) {
                 Diagnosis::Mistake(mistake) => mistakes.push(mistake.id),
                 Diagnosis::Unexplained => unexplained(&mut judged),
             }
@@ -490,45 +486,56 @@ impl Grader {
         Judged { checks: outcomes, mistakes, scenes_match }
     }
 
-    /// Which catalogue variant's pictures the student's are closest to.
-    fn diagnose(&mut self, frames: &[Frame]) -> Diagnosis {
-        self.variants();
+    /// Which catalogue variant's pictures the student's are closest to, among the variants of
+    /// the mistakes `named` allows.
+    fn diagnose(&mut self, frames: &[Frame], named: fn(MistakeId) -> bool) -> Diagnosis {
+        self.variants(named);
         let student: Vec<&Frame> = frames.iter().collect();
         let reference: Vec<&Frame> = self.reference_frames.iter().collect();
         let variants: Vec<(&'static Mistake, Vec<&Frame>)> = self
             .variants
             .iter()
-            .flatten()
+            .filter(|(mistake, _)| named(mistake.id))
             .map(|(mistake, frames)| (*mistake, frames.iter().collect()))
             .collect();
         checks::diagnose(&student, &reference, &variants)
     }
 
-    /// Renders the catalogue's variants now rather than at the first diagnosis (a worker does
-    /// this at start-up, so no student's time limit pays for it).
+    /// Renders the catalogue variants diagnosis can need now rather than at the first diagnosis
+    /// (a worker does this at start-up, so no student's time limit pays for it): with probes,
+    /// only those of what probes cannot see (flat shading, the model's placement); the others
+    /// wait for a program the probes cannot run.
     pub fn prepare_diagnosis(&mut self) {
-        self.variants();
+        if self.options.probes && probe::hw22::applies(&self.options.rubric) {
+            self.variants(unseen_by_probes);
+        } else {
+            self.variants(|_| true);
+        }
     }
 
-    /// Renders the catalogue's variants, once per process.
-    fn variants(&mut self) {
-        if self.variants.is_none() {
-            let mut variants = Vec::new();
-            let options = pipeline_options(&self.options);
-            for mistake in mistakes::CATALOGUE {
-                let (vertex, fragment) = mistake.shaders();
-                let name = format!("mistake/{}", mistake.id);
-                let submission = reference::from_shaders(&name, &vertex, &fragment);
-                // A variant that cannot render is left out of diagnosis rather than stopping it.
-                let frames =
-                    compile_reference(&self.renderer, &self.options.rubric, &submission, &options)
-                        .and_then(|compiled| self.render_reference(&compiled.pipeline));
-                if let Ok(frames) = frames {
-                    variants.push((mistake, frames));
-                }
+    /// Renders the catalogue's variants of the mistakes `named` allows, each once per process.
+    fn variants(&mut self, named: fn(MistakeId) -> bool) {
+        let options = pipeline_options(&self.options);
+        for mistake in mistakes::CATALOGUE {
+            if !named(mistake.id) || self.rendered.contains(&mistake.id) {
+                continue;
             }
-            self.variants = Some(variants);
+            self.rendered.insert(mistake.id);
+            let (vertex, fragment) = mistake.shaders();
+            let name = format!("mistake/{}", mistake.id);
+            let submission = reference::from_shaders(&name, &vertex, &fragment);
+            // A variant that cannot render is left out of diagnosis rather than stopping it.
+            let frames =
+                compile_reference(&self.renderer, &self.options.rubric, &submission, &options)
+                    .and_then(|compiled| self.render_reference(&compiled.pipeline));
+            if let Ok(frames) = frames {
+                self.variants.push((mistake, frames));
+            }
         }
+        // The catalogue's order, whatever order they were rendered in (diagnosis reports ties
+        // in it).
+        let order = |id: MistakeId| mistakes::CATALOGUE.iter().position(|m| m.id == id);
+        self.variants.sort_by_key(|(mistake, _)| order(mistake.id));
     }
 
     /// Grades one submission. Never panics on student input and never fails: a broken
@@ -691,6 +698,12 @@ impl Grader {
             probes: None,
         }
     }
+}
+
+/// The mistakes the pictures still name when the probes ran and found every computed quantity
+/// right: those of the model's placement and of shading between the vertices.
+fn unseen_by_probes(id: MistakeId) -> bool {
+    matches!(id.check(), CheckId::Naturalness | CheckId::Visibility)
 }
 
 /// The first failing check says that no single mistake explains what failed.
