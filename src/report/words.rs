@@ -320,6 +320,9 @@ pub fn check_message(outcome: &CheckOutcome, rubric: &Rubric) -> String {
     let mut message = match outcome.findings.as_slice() {
         [] => success(outcome).to_owned(),
         [only] => finding_message(only, rubric),
+        [first @ Finding::Computed { .. }, rest @ ..] => {
+            format!("{} ({} of its scenes show it too)", finding_message(first, rubric), rest.len())
+        }
         [first, rest @ ..] => {
             format!("{} (and {} more scene(s) like it)", finding_message(first, rubric), rest.len())
         }
