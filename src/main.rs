@@ -131,6 +131,14 @@ struct CheckArgs {
     /// Print the JSON document of DESIGN.md instead of text.
     #[arg(long)]
     json: bool,
+    /// What to print: text for a person, or github: GitHub Actions annotations (`::error`)
+    /// for each diagnostic and failed check, and a Markdown job summary appended to the file
+    /// that GITHUB_STEP_SUMMARY names.
+    #[arg(long, value_enum, default_value_t, conflicts_with = "json")]
+    format: CheckFormat,
+    /// Also write JUnit XML here, one test case per check (for GitLab and Jenkins).
+    #[arg(long, value_name = "FILE")]
+    junit: Option<PathBuf>,
     /// Also write Gradescope's results.json here (for a Gradescope autograder).
     #[arg(long, value_name = "FILE")]
     gradescope: Option<PathBuf>,
@@ -153,6 +161,16 @@ struct CheckArgs {
     /// (cpu for every program it can run, gpu for the others).
     #[arg(long, value_enum, default_value_t)]
     backend: shadegrade::render::BackendChoice,
+}
+
+/// What `check` prints.
+#[derive(Clone, Copy, Default, clap::ValueEnum)]
+enum CheckFormat {
+    /// The feedback a student reads.
+    #[default]
+    Text,
+    /// GitHub Actions workflow commands and a job summary.
+    Github,
 }
 
 #[derive(Args)]
@@ -562,6 +580,7 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
 }
 
 fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
+    use anyhow::Context;
     use shadegrade::checks::NotGraded;
     use shadegrade::grade::{GradeOptions, Grader, Status};
     use shadegrade::report::{self, words};
@@ -653,8 +672,15 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
         vec![result.clone()],
     );
     write_check_files(&args, &result, &report::json::to_json(&batch))?;
+    if let Some(path) = &args.junit {
+        report::files::write_atomic(path, report::ci::junit_xml(&rubric.name, &result).as_bytes())
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
     let text = if args.json {
         report::json::to_json(&batch)
+    } else if let CheckFormat::Github = args.format {
+        append_step_summary(&report::ci::github_summary(&result))?;
+        report::ci::github_annotations(&result)
     } else {
         let mut text = report::feedback::feedback_text(&result);
         if let Some(out) = &args.out {
@@ -698,6 +724,24 @@ fn write_check_files(
         )?;
     }
     Ok(())
+}
+
+/// Appends `markdown` to the job summary file GitHub Actions names in GITHUB_STEP_SUMMARY;
+/// nothing when it names none (outside Actions). Appended, not replaced: the file is the
+/// step's, and earlier commands of the step may have written to it.
+fn append_step_summary(markdown: &str) -> anyhow::Result<()> {
+    use anyhow::Context;
+    use std::io::Write;
+    let Some(path) = std::env::var_os("GITHUB_STEP_SUMMARY").filter(|path| !path.is_empty()) else {
+        return Ok(());
+    };
+    let path = PathBuf::from(path);
+    std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&path)
+        .and_then(|mut file| file.write_all(markdown.as_bytes()))
+        .with_context(|| format!("cannot append the job summary to {}", path.display()))
 }
 
 /// Green passes, red failures, for a terminal.

@@ -51,6 +51,10 @@ mod debug;
 /// The binary as a user runs it.
 mod cli;
 
+/// `check --format github` and `--junit`: annotations, the job summary and JUnit XML, against
+/// their documented shapes.
+mod ci;
+
 /// Image comparisons: edge masks within a region, FLIP over the models' bounds.
 mod compare;
 
