@@ -62,11 +62,10 @@ fn computed_outcome(
     parts: Vec<Option<Finding>>,
     evidence: &Evidence,
 ) -> CheckOutcome {
-    let wrong = evidence.probes.and_then(|probes| probes.wrong_of(check.id));
-    let Some(wrong) = wrong else {
-        return CheckOutcome::from_parts(check, parts);
-    };
     let mut outcome = CheckOutcome::from_parts(check, parts);
+    let Some(wrong) = evidence.probes.and_then(|probes| probes.wrong_of(check.id)) else {
+        return outcome;
+    };
     outcome.findings.insert(
         0,
         Finding::Computed { error: wrong.error, evidence: Box::new(wrong.evidence.clone()) },

@@ -14,6 +14,7 @@ use super::scenes::PreparedScene;
 use crate::bind::Bindings;
 use crate::exec::{self, Resources, RunOptions, Trace};
 use crate::glsl::{CompiledStage, Program};
+use crate::intake::files::file_name;
 use crate::intake::{Stage, Submission};
 use crate::phong::{self, Interpolation, Lighting, Transform};
 use crate::render::{self, PipelineOptions, RenderError, RenderInput};
@@ -178,7 +179,7 @@ fn stage_trace(submission: &Submission, stage: &CompiledStage, traces: &[Trace])
             let Some(file) = submission.files.iter().find(|file| file.path == place.file) else {
                 continue;
             };
-            let name = display_name(&place.file);
+            let name = file_name(&place.file);
             let key = (name.clone(), place.line);
             let line_range = file.line_range(place.line);
             let line_text = file.text.get(line_range.clone()).unwrap_or("").trim_end().to_owned();
@@ -208,7 +209,7 @@ fn stage_trace(submission: &Submission, stage: &CompiledStage, traces: &[Trace])
             && let Some(place) = exec::locate(submission, stage, found.span)
         {
             first_non_finite = Some(FirstNonFinite {
-                file: display_name(&place.file),
+                file: file_name(&place.file),
                 line: place.line,
                 operation: found.operation.clone(),
                 invocation,
@@ -221,9 +222,9 @@ fn stage_trace(submission: &Submission, stage: &CompiledStage, traces: &[Trace])
         }
     }
     let mut out = Vec::new();
-    for ((file_name, line), expressions) in lines {
-        let text = texts.remove(&(file_name.clone(), line)).unwrap_or_default();
-        let file = submission.files.iter().find(|file| display_name(&file.path) == file_name);
+    for ((name, line), expressions) in lines {
+        let text = texts.remove(&(name.clone(), line)).unwrap_or_default();
+        let file = submission.files.iter().find(|file| file_name(&file.path) == name);
         // The outermost expressions (one inside another is part of its value), and the
         // built-in calls inside them (`dot(L, N)` inside `max(dot(L, N), 0.0) * ...`).
         let ranges: Vec<(usize, usize)> = expressions.keys().copied().collect();
@@ -252,7 +253,7 @@ fn stage_trace(submission: &Submission, stage: &CompiledStage, traces: &[Trace])
                 }
             })
             .collect();
-        out.push(LineValues { file: file_name, line, text, expressions });
+        out.push(LineValues { file: name, line, text, expressions });
     }
     StageTrace { stage: stage.stage, lines: out, first_non_finite, error }
 }
@@ -282,11 +283,6 @@ const CALLS: [&str; 22] = [
     "faceforward",
     "refract",
 ];
-
-fn display_name(path: &std::path::Path) -> String {
-    path.file_name()
-        .map_or_else(|| path.display().to_string(), |name| name.to_string_lossy().into_owned())
-}
 
 /// The lecture's formula at the pixel, from the f64 reference's per-vertex drawing.
 fn reference_at(prepared: &PreparedScene, pixel: [u32; 2]) -> Option<ReferenceAtPixel> {

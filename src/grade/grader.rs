@@ -396,10 +396,15 @@ impl Grader {
         })
     }
 
+    /// Whether this grader probes: asked to, and the rubric is HW#22's kind.
+    fn probes_apply(&self) -> bool {
+        self.options.probes && probe::hw22::applies(&self.options.rubric)
+    }
+
     /// Probes the student's pipeline (`probe`), when the rubric is HW#22's and the CPU
     /// interpreter runs the shaders; `None` otherwise, and grading judges by the pictures.
     pub fn probe(&self, compiled: &Compiled) -> Option<probe::Judgement> {
-        if !self.options.probes || !probe::hw22::applies(&self.options.rubric) {
+        if !self.probes_apply() {
             return None;
         }
         let probes = probe::hw22::probes();
@@ -506,7 +511,7 @@ impl Grader {
     /// only those of what probes cannot see (flat shading, the model's placement); the others
     /// wait for a program the probes cannot run.
     pub fn prepare_diagnosis(&mut self) {
-        if self.options.probes && probe::hw22::applies(&self.options.rubric) {
+        if self.probes_apply() {
             self.variants(unseen_by_probes);
         } else {
             self.variants(|_| true);
@@ -609,11 +614,11 @@ impl Grader {
                             ));
                         }
                         let place = place.map(|place| {
-                            let name = place.file.file_name().map_or_else(
-                                || place.file.display().to_string(),
-                                |name| name.to_string_lossy().into_owned(),
-                            );
-                            format!("{name}:{}", place.line)
+                            format!(
+                                "{}:{}",
+                                crate::intake::files::file_name(&place.file),
+                                place.line
+                            )
                         });
                         let stage = stage.to_string();
                         (Status::Timeout, NotGraded::LoopDoesNotEnd { scene, stage, budget, place })

@@ -186,11 +186,11 @@ pub fn run(
                 |(trace, stage)| {
                     let found = trace.first_non_finite.as_ref()?;
                     let place = exec::locate(submission, stage, found.span)?;
-                    let file = place.file.file_name().map_or_else(
-                        || place.file.display().to_string(),
-                        |name| name.to_string_lossy().into_owned(),
-                    );
-                    Some(NonFiniteAt { file, line: place.line, operation: found.operation.clone() })
+                    Some(NonFiniteAt {
+                        file: crate::intake::files::file_name(&place.file),
+                        line: place.line,
+                        operation: found.operation.clone(),
+                    })
                 },
             )
         });

@@ -229,8 +229,7 @@ impl CpuPipeline {
                 return Ok(false);
             }
             let index = site.pixel[1] as usize * width as usize + site.pixel[0] as usize;
-            let shown = outputs.location(COLOR_LOCATION).map_or([0.0, 0.0, 0.0, 1.0], rgba);
-            let unclamped = outputs.location(FLOAT_COLOR_LOCATION).map_or(shown, rgba);
+            let (shown, unclamped) = colors(outputs);
             for (channel, value) in shown.iter().enumerate() {
                 rgba8[index * 4 + channel] = unorm8(*value);
             }
@@ -383,6 +382,13 @@ fn f32_rounded(values: &[f64]) -> Vec<f64> {
     values.iter().map(|&value| f64::from(value as f32)).collect()
 }
 
+/// The colour a fragment writes at location 0 (what the 8-bit window stores) and its unclamped
+/// copy (the float image), as RGBA; black where the program writes none.
+fn colors(outputs: &Outputs) -> ([f64; 4], [f64; 4]) {
+    let shown = outputs.location(COLOR_LOCATION).map_or([0.0, 0.0, 0.0, 1.0], rgba);
+    (shown, outputs.location(FLOAT_COLOR_LOCATION).map_or(shown, rgba))
+}
+
 /// An output's components as RGBA (a vec3 colour gets alpha 1).
 fn rgba(value: &Value) -> [f64; 4] {
     let c = value.components();
@@ -527,34 +533,28 @@ impl CpuPipeline {
 
     /// Runs the whole pipeline at one point: the vertex stage on mesh vertex 0 of `input`, then
     /// the fragment stage fed with that vertex's own outputs, as a fragment exactly at the
-    /// vertex would get them (at its window position, front-facing), in `F`. With `trace`,
-    /// both invocations are traced.
+    /// vertex would get them (at its window position, front-facing), in `F` (`precision` names
+    /// it, for how the varyings are delivered). With `trace`, both invocations are traced.
     pub(super) fn point<F: Float>(
         &self,
         input: &RenderInput<'_>,
+        precision: Precision,
         trace: bool,
     ) -> Result<PointRun, RenderError> {
         let packed = pack_uniforms(&self.program, input.uniforms)?;
         let resources = Resources::from_uniform_buffers(&packed.buffers);
         let options = RunOptions { budget: self.budget };
-        let precision = if F::NAME == "f64" { Precision::F64 } else { Precision::F32 };
+        let mut traces = trace.then(Vec::new);
         let arguments = self.vertex_inputs(input, 0);
-        let mut traces = Vec::new();
-        let vertex = if trace {
-            let traced = self
-                .vertex
-                .trace::<F>(&arguments, &resources, &options)
-                .map_err(Self::run_error(Stage::Vertex))?;
-            let outputs = traced.result.clone().map_err(Self::run_error(Stage::Vertex));
-            traces.push(traced);
-            self.carried(&outputs?)
-        } else {
-            let mut invocation = self
-                .vertex
-                .invocation::<F>(&resources, &options)
-                .map_err(Self::run_error(Stage::Vertex))?;
-            self.carried(invocation.run(&arguments).map_err(Self::run_error(Stage::Vertex))?)
-        };
+        let outputs = Self::invoke::<F>(
+            &self.vertex,
+            Stage::Vertex,
+            &arguments,
+            &resources,
+            &options,
+            traces.as_mut(),
+        )?;
+        let vertex = self.carried(&outputs);
         let clip = vertex.clip;
         let [width, height] = input.resolution.map(f64::from);
         let ndc = clip.truncate() / clip.w;
@@ -576,27 +576,43 @@ impl CpuPipeline {
             &vertex,
             precision,
         );
-        let outputs = if trace {
-            let traced = self
-                .fragment
-                .trace::<F>(&fragment_arguments, &resources, &options)
-                .map_err(Self::run_error(Stage::Fragment))?;
-            let outputs = traced.result.clone().map_err(Self::run_error(Stage::Fragment));
-            traces.push(traced);
-            outputs?
-        } else {
-            let mut invocation = self
-                .fragment
-                .invocation::<F>(&resources, &options)
-                .map_err(Self::run_error(Stage::Fragment))?;
-            invocation.run(&fragment_arguments).map_err(Self::run_error(Stage::Fragment))?.clone()
-        };
-        let color = (!outputs.discarded).then(|| {
-            let shown = outputs.location(COLOR_LOCATION).map_or([0.0, 0.0, 0.0, 1.0], rgba);
-            outputs.location(FLOAT_COLOR_LOCATION).map_or(shown, rgba)
-        });
-        let traces = <[Trace; 2]>::try_from(traces).ok();
+        let outputs = Self::invoke::<F>(
+            &self.fragment,
+            Stage::Fragment,
+            &fragment_arguments,
+            &resources,
+            &options,
+            traces.as_mut(),
+        )?;
+        let color = (!outputs.discarded).then(|| colors(&outputs).1);
+        let traces = traces.and_then(|traces| <[Trace; 2]>::try_from(traces).ok());
         Ok(PointRun { clip: clip.to_array(), color, traces })
+    }
+
+    /// One invocation of `entry` on `arguments`, traced into `traces` when given.
+    fn invoke<F: Float>(
+        entry: &EntryPoint,
+        stage: Stage,
+        arguments: &[Value],
+        resources: &Resources<'_>,
+        options: &RunOptions,
+        traces: Option<&mut Vec<Trace>>,
+    ) -> Result<Outputs, RenderError> {
+        match traces {
+            Some(traces) => {
+                let traced = entry
+                    .trace::<F>(arguments, resources, options)
+                    .map_err(Self::run_error(stage))?;
+                let outputs = traced.result.clone().map_err(Self::run_error(stage));
+                traces.push(traced);
+                outputs
+            }
+            None => {
+                let mut invocation =
+                    entry.invocation::<F>(resources, options).map_err(Self::run_error(stage))?;
+                Ok(invocation.run(arguments).map_err(Self::run_error(stage))?.clone())
+            }
+        }
     }
 
     pub(super) fn entry_points(&self) -> (&EntryPoint, &EntryPoint) {

@@ -1020,8 +1020,8 @@ impl PointPipeline {
             background: [0.0; 4],
         };
         match precision {
-            Precision::F32 => self.cpu.point::<f32>(&input, trace),
-            Precision::F64 => self.cpu.point::<f64>(&input, trace),
+            Precision::F32 => self.cpu.point::<f32>(&input, precision, trace),
+            Precision::F64 => self.cpu.point::<f64>(&input, precision, trace),
         }
     }
 }

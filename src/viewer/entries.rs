@@ -110,17 +110,12 @@ fn read_sorted(dir: &Path) -> Result<Vec<PathBuf>, EntriesError> {
     Ok(paths)
 }
 
-fn file_id(path: &Path) -> String {
-    path.file_name()
-        .map_or_else(|| path.display().to_string(), |name| name.to_string_lossy().into_owned())
-}
-
 /// The entries of one path (see the module's documentation).
 pub fn entries_of(path: &Path) -> Result<Vec<Entry>, EntriesError> {
     let metadata = std::fs::metadata(path)
         .map_err(|source| EntriesError::Unreadable { path: path.to_owned(), source })?;
     if !metadata.is_dir() {
-        return Ok(vec![Entry::new(file_id(path), path)]);
+        return Ok(vec![Entry::new(crate::intake::files::file_name(path), path)]);
     }
     let results = path.join("results.json");
     if results.is_file() {
@@ -128,12 +123,12 @@ pub fn entries_of(path: &Path) -> Result<Vec<Entry>, EntriesError> {
     }
     let children = read_sorted(path)?;
     if children.iter().any(|child| child.is_file() && extension_in(child, SHADER_EXTENSIONS)) {
-        return Ok(vec![Entry::new(file_id(path), path)]);
+        return Ok(vec![Entry::new(crate::intake::files::file_name(path), path)]);
     }
     Ok(children
         .into_iter()
         .filter(|child| child.is_dir() || is_source_file(child))
-        .map(|child| Entry::new(file_id(&child), child))
+        .map(|child| Entry::new(crate::intake::files::file_name(&child), child))
         .collect())
 }
 
