@@ -196,7 +196,51 @@ fn interpreter(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(hot, images, compile, render, interpreter);
+/// One scene at 512 x 512 on each backend, the lecture's per-vertex program and the
+/// per-fragment reference: the CPU backend against wgpu (lavapipe here, a GPU elsewhere), the
+/// first of the speed milestone's targets (per vertex no slower, per fragment within 3x).
+fn backends(c: &mut Criterion) {
+    use shadegrade::render::BackendChoice;
+    let (scene, mesh, uniforms) = scene();
+    let uniforms: BTreeMap<String, Vec<f32>> = uniforms
+        .into_iter()
+        .map(|(name, values)| (name, values.into_iter().map(|v| v as f32).collect()))
+        .collect();
+    let input = RenderInput {
+        mesh: (&mesh).into(),
+        uniforms: &uniforms,
+        resolution: [SIDE, SIDE],
+        background: scene.background.map(|value| value as f32),
+    };
+    let mut group = c.benchmark_group("backends 512x512");
+    group.sample_size(10);
+    for choice in [BackendChoice::Cpu, BackendChoice::Gpu] {
+        let renderer = match Renderer::with_backend(choice) {
+            Ok(renderer) => renderer,
+            Err(error) => {
+                println!("backends: {choice:?} skipped: {error}");
+                continue;
+            }
+        };
+        for (name, submission) in [
+            ("per vertex", reference::submission()),
+            ("per fragment", reference::per_fragment_submission()),
+        ] {
+            let pair = intake::pick_pair(&submission, None, None).expect("the reference pair");
+            let program = glsl::compile_program(&submission, pair.vertex, pair.fragment);
+            let pipeline = renderer
+                .pipeline(&program, &PipelineOptions::default())
+                .expect("the reference's pipeline");
+            renderer.render(&pipeline, &input).expect("the reference renders");
+            group.bench_function(format!("{choice:?}, {name}"), |bench| {
+                bench.iter(|| renderer.render(&pipeline, black_box(&input)).expect("renders"))
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(hot, images, compile, render, interpreter, backends);
 
 /// The whole bench in this (release) build, written to `dir`.
 fn full_report(dir: &std::path::Path) {

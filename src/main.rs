@@ -760,6 +760,7 @@ fn grade(args: GradeArgs) -> anyhow::Result<ExitCode> {
         quality: args.quality,
         bind: Default::default(),
         backend: args.backend,
+        threads: None,
     };
     // The rubric is checked here, before any worker starts, so that a broken one is one error.
     let rubric = grade.load_rubric()?;

@@ -2193,3 +2193,184 @@ fn coverage_of_the_example_class_and_the_corpus() {
         refused.iter().map(|r| (&r.shader, &r.outcome)).collect::<Vec<_>>()
     );
 }
+
+// ---- lanes and pass-through: the CPU backend's fast paths give run()'s results ----
+
+/// A fragment shader as students write one with branches: a lit and an unlit side, a loop
+/// whose trip count depends on the input, a switch, and a `discard` on part of the range.
+const BRANCHY_FRAGMENT: &str = "#version 330
+in vec3 vNormal;
+in float vDepth;
+uniform vec3 lightDir;
+out vec4 fragColor;
+void main() {
+    vec3 n = normalize(vNormal);
+    float lambert = dot(n, lightDir);
+    vec3 color;
+    if (lambert > 0.0) {
+        color = vec3(lambert);
+    } else {
+        color = vec3(0.1, 0.0, -lambert);
+    }
+    int steps = int(vDepth * 4.0);
+    for (int i = 0; i < steps; i++) {
+        color *= 0.9;
+        if (i == 2) continue;
+        color += 0.01;
+    }
+    switch (steps) {
+        case 0: color.g += 0.5; break;
+        case 3: color.r = 1.0; break;
+        default: break;
+    }
+    if (vDepth > 1.7) discard;
+    fragColor = vec4(color, 1.0);
+}
+";
+
+const VARYING_VERTEX: &str = "#version 330
+in vec4 aPosition;
+out vec3 vNormal;
+out float vDepth;
+void main() { vNormal = aPosition.xyz; vDepth = aPosition.w; gl_Position = aPosition; }
+";
+
+/// Inputs over the branches: normals on both sides of the light, depths 0 to 2 (0 to 8 loop
+/// rounds, past the discard), a zero normal (a NaN), in an order that mixes them.
+fn branchy_inputs() -> Vec<Vec<Value>> {
+    (0..75)
+        .map(|i| {
+            let t = f64::from(i);
+            let normal = if i == 40 {
+                [0.0, 0.0, 0.0]
+            } else {
+                [(t * 0.7).sin(), (t * 1.3).cos(), 0.5 - (t * 0.37) % 1.0]
+            };
+            vec![Value::vec(&normal), Value::float((t * 0.61) % 2.0)]
+        })
+        .collect()
+}
+
+fn branchy_entry() -> (Program, EntryPoint) {
+    let (_, program) = compile(VARYING_VERTEX, BRANCHY_FRAGMENT);
+    let entry = EntryPoint::for_stage(&program.fragment).expect("the interpreter takes it");
+    (program, entry)
+}
+
+fn light_uniforms() -> BTreeMap<String, Vec<f32>> {
+    BTreeMap::from([("lightDir".to_string(), vec![0.0, 0.6, 0.8])])
+}
+
+/// Every output of every lane of `inputs`, run in batches of `exec::LANES`, and the same by
+/// run(): equal bit for bit (NaN included) where the lane finished, discards in the same lanes.
+fn lanes_agree_with_run<F: Float>(budget: u64) -> Result<usize, (ExecError, ExecError)> {
+    let (program, entry) = branchy_entry();
+    let packed = pack_uniforms(&program, &light_uniforms()).expect("uniforms pack");
+    let resources = Resources::from_uniform_buffers(&packed.buffers);
+    let options = RunOptions { budget };
+    let mut single = entry.invocation::<F>(&resources, &options).expect("binds");
+    let mut lanes = single.lanes();
+    let inputs = branchy_inputs();
+    let mut discarded = 0;
+    for batch in inputs.chunks(exec::LANES) {
+        for (lane, values) in batch.iter().enumerate() {
+            for (index, value) in values.iter().enumerate() {
+                lanes.set_input(lane, index, value.components());
+            }
+        }
+        let together = lanes.run(batch.len());
+        let alone: Vec<Result<exec::Outputs, ExecError>> =
+            batch.iter().map(|values| single.run(values).cloned()).collect();
+        // A batch fails as the first of its lanes that fails alone fails.
+        if let Err(error) = together {
+            let first = alone.iter().find_map(|result| result.as_ref().err());
+            return Err((error, first.expect("a lane that fails alone").clone()));
+        }
+        for (lane, (values, alone)) in batch.iter().zip(alone).enumerate() {
+            let alone = alone.unwrap_or_else(|error| panic!("lanes ran, run() gave {error:?}"));
+            assert_eq!(lanes.finished(lane), !alone.discarded, "lane {lane}'s discard");
+            discarded += usize::from(alone.discarded);
+            if alone.discarded {
+                continue;
+            }
+            for (index, (_, value)) in alone.values.iter().enumerate() {
+                let expected: Vec<u64> = value.components().iter().map(|x| x.to_bits()).collect();
+                let got: Vec<u64> = lanes.output(lane, index)[..expected.len()]
+                    .iter()
+                    .map(|x| x.to_bits())
+                    .collect();
+                assert_eq!(got, expected, "lane {lane}, output {index}, {values:?}");
+            }
+        }
+    }
+    Ok(discarded)
+}
+
+#[test]
+fn lanes_give_what_one_invocation_at_a_time_gives() {
+    // Divergent branches, loops and discards, in f32 and f64; some lanes discard.
+    let discarded = lanes_agree_with_run::<f32>(exec::DEFAULT_BUDGET).expect("within budget");
+    assert!(discarded > 0 && discarded < 75, "{discarded} of 75 discarded: the test needs both");
+    lanes_agree_with_run::<f64>(exec::DEFAULT_BUDGET).expect("within budget");
+    // A budget too small for the longest loop stops the lanes as it stops run(), at the
+    // same place.
+    let (together, alone) =
+        lanes_agree_with_run::<f32>(40).expect_err("40 operations are too few for 8 rounds");
+    assert_eq!(format!("{together:?}"), format!("{alone:?}"));
+    assert!(matches!(together, ExecError::Budget { budget: 40, .. }), "{together:?}");
+}
+
+#[test]
+fn a_fragment_shader_that_only_moves_values_is_a_pass_through() {
+    let moves = "#version 330
+in vec3 vColor;
+in float vAlpha;
+out vec4 fragColor;
+void main() {
+    vec3 c = vColor;
+    vec4 result = vec4(c.x, c.y, c.z, vAlpha);
+    fragColor = result;
+}
+";
+    let vertex = "#version 330
+in vec4 aPosition;
+out vec3 vColor;
+out float vAlpha;
+void main() { vColor = aPosition.xyz; vAlpha = aPosition.w; gl_Position = aPosition; }
+";
+    let (_, program) = compile(vertex, moves);
+    let entry = EntryPoint::for_stage(&program.fragment).expect("the interpreter takes it");
+    let packed = pack_uniforms(&program, &BTreeMap::new()).expect("uniforms pack");
+    let resources = Resources::from_uniform_buffers(&packed.buffers);
+    let mut invocation = entry.invocation::<f32>(&resources, &RunOptions::default()).unwrap();
+    let pass_through = invocation.pass_through().expect("only copies: a pass-through");
+    // Values that f32 rounds, a NaN and an infinity come out as run() gives them.
+    for (color, alpha) in [([0.1, 0.7, 1.0 / 3.0], 0.9), ([NAN, INF, -0.0], 1e-40)] {
+        let inputs = [Value::vec(&color), Value::float(alpha)];
+        let outputs = invocation.run(&inputs).expect("runs").clone();
+        for (index, (_, value)) in outputs.values.iter().enumerate() {
+            let got = pass_through.output(index, |input| {
+                let mut components = [0.0; 4];
+                let given = inputs[input].components();
+                components[..given.len()].copy_from_slice(given);
+                components
+            });
+            let expected: Vec<u64> = value.components().iter().map(|x| x.to_bits()).collect();
+            let got: Vec<u64> = got[..expected.len()].iter().map(|x| x.to_bits()).collect();
+            assert_eq!(got, expected, "output {index} for {inputs:?}");
+        }
+    }
+    // Any arithmetic, a branch or a discard is not.
+    let (program, entry) = branchy_entry();
+    let packed = pack_uniforms(&program, &light_uniforms()).expect("uniforms pack");
+    let resources = Resources::from_uniform_buffers(&packed.buffers);
+    let invocation = entry.invocation::<f32>(&resources, &RunOptions::default()).unwrap();
+    assert!(invocation.pass_through().is_none());
+    let lit = expression_fragment("a * b, c, d, 1.0");
+    let (_, program) = compile(PASS_THROUGH_VERTEX, &lit);
+    let entry = EntryPoint::for_stage(&program.fragment).unwrap();
+    let packed = pack_uniforms(&program, &uniforms_abcd([1.0, 2.0, 3.0, 4.0])).unwrap();
+    let resources = Resources::from_uniform_buffers(&packed.buffers);
+    let invocation = entry.invocation::<f32>(&resources, &RunOptions::default()).unwrap();
+    assert!(invocation.pass_through().is_none(), "a * b is arithmetic");
+}

@@ -461,6 +461,40 @@ fn render_all_gives_the_frames_render_gives_one_by_one() {
     }
 }
 
+#[test]
+fn the_cpu_backend_draws_the_same_frames_on_any_number_of_threads() {
+    let program = program("glsl/seed_diffuse.vert", "glsl/seed_diffuse.frag");
+    let mesh = quad();
+    let lit = lecture_values();
+    let mut dim = lecture_values();
+    dim.insert("light_diffuse".to_owned(), vec![0.2, 0.1, 0.05, 1.0]);
+    let inputs = [
+        input(&mesh, &lit, 64),
+        input(&mesh, &dim, 64),
+        input(&mesh, &lit, 32),
+        input(&mesh, &dim, 48),
+        input(&mesh, &lit, 16),
+    ];
+    let mut renderer = Renderer::with_backend(shadegrade::render::BackendChoice::Cpu)
+        .expect("the CPU backend needs no driver");
+    let pipeline = renderer.pipeline(&program, &PipelineOptions::default()).expect("pipeline");
+    renderer.set_threads(1);
+    let alone = renderer.render_all(&pipeline, &inputs).expect("one thread draws");
+    for threads in [2, 3, 8] {
+        renderer.set_threads(threads);
+        let together = renderer.render_all(&pipeline, &inputs).expect("threads draw");
+        assert!(together == alone, "{threads} threads drew other frames than one");
+    }
+    assert_ne!(alone[0].rgba8, alone[1].rgba8, "each scene's uniforms reached its thread");
+    // The first scene that cannot be drawn is the error, however many threads draw.
+    let too_big = input(&mesh, &lit, shadegrade::scene::MAX_RESOLUTION + 1);
+    let with_error = [input(&mesh, &lit, 8), too_big, input(&mesh, &dim, 8)];
+    let error = renderer.render_all(&pipeline, &with_error).expect_err("a scene too big");
+    renderer.set_threads(1);
+    let alone_error = renderer.render_all(&pipeline, &with_error).expect_err("a scene too big");
+    assert_eq!(error.to_string(), alone_error.to_string());
+}
+
 /// The lecture's values with the quad moved out of the window: a draw without one fragment,
 /// as a program whose transforms are multiplied in the wrong order draws the teapot.
 fn moved_out_values() -> BTreeMap<String, Vec<f32>> {

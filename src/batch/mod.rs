@@ -167,6 +167,11 @@ pub fn run(
             None => std::env::current_exe().map_err(BatchError::Program)?,
         };
         let limits = WorkerLimits::for_batch(options.timeout, options.worker_memory_mib);
+        // Each worker draws on its share of the CPUs, so the workers together use them all
+        // once (the CPU backend; the GPU backend ignores it).
+        let workers = options.jobs.clamp(1, pending.len());
+        let mut grade = grade;
+        grade.threads.get_or_insert((default_jobs() / workers).max(1));
         let worker_config = WorkerConfig { grade, out_dir: options.out.clone(), limits };
         let launch = Launch {
             program,
@@ -186,7 +191,7 @@ pub fn run(
         let stop = &shared.stop;
         let (events, received) = mpsc::channel::<Event>();
         thread::scope(|scope| {
-            for _ in 0..options.jobs.clamp(1, pending.len()) {
+            for _ in 0..workers {
                 let events = events.clone();
                 let shared = &shared;
                 scope.spawn(move || shared.drive(&events));

@@ -85,6 +85,10 @@ pub struct GradeConfig {
     /// `--backend`.
     #[serde(default)]
     pub backend: crate::render::BackendChoice,
+    /// Threads per worker for the CPU backend (`None`: the CPUs); the batch gives each of its
+    /// workers its share of the CPUs.
+    #[serde(default)]
+    pub threads: Option<usize>,
 }
 
 impl GradeConfig {
@@ -104,6 +108,7 @@ impl GradeConfig {
         options.quality = self.quality;
         options.bind.clone_from(&self.bind);
         options.backend = self.backend;
+        options.threads = self.threads;
         Ok(options)
     }
 }

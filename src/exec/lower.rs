@@ -138,8 +138,8 @@ pub(crate) fn lower(
     let mut program = lowerer.program;
     program.prologue.push(Op::Finish);
     compact(&mut program);
-    program.inputs = inputs.iter().map(|(_, port)| port.clone()).collect();
-    program.outputs = outputs.iter().map(|(_, port)| port.clone()).collect();
+    program.inputs = inputs.iter().map(|(_, port)| *port).collect();
+    program.outputs = outputs.iter().map(|(_, port)| *port).collect();
     debug_assert_eq!(program.trace_ranges.len(), program.ops.len());
     Ok(Lowered {
         program,

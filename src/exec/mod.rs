@@ -443,6 +443,11 @@ impl EntryPoint {
         &self.outputs
     }
 
+    /// Whether the entry point can `discard` (a fragment shader that has a `discard`).
+    pub fn can_discard(&self) -> bool {
+        self.program.ops.iter().any(|op| matches!(op, program::Op::Discard))
+    }
+
     /// How many operations the translated program has (a size, not a cost).
     pub fn operation_count(&self) -> usize {
         self.program.ops.len()
@@ -554,41 +559,24 @@ impl<'e, F: Float> Invocation<'e, F> {
                 return Err(ExecError::Inputs {
                     message: format!(
                         "input {index} has {} components, not {}",
-                        port.size, value.size
+                        value.size, port.size
                     ),
                 });
             }
-            for (i, &component) in value.components().iter().enumerate() {
-                self.registers[port.slot as usize + i] = match port.kind {
-                    WordKind::Float => F::from_f64(component).to_word(),
-                    WordKind::Sint => u64::from(component as i32 as u32),
-                    WordKind::Uint => u64::from(component as u32),
-                    WordKind::Bool => u64::from(component != 0.0),
-                };
-            }
+        }
+        for (index, value) in inputs.iter().enumerate() {
+            self.set_input(index, value.components());
         }
         Ok(())
     }
 
     fn collect_outputs(&mut self, exit: Exit) {
-        let program = &self.entry.program;
         self.outputs.discarded = exit == Exit::Discarded;
-        for ((_, value), (port, interface)) in
-            self.outputs.values.iter_mut().zip(program.outputs.iter().zip(&self.entry.outputs))
-        {
-            let mut components = [0.0; 4];
-            if exit == Exit::Finished {
-                for (i, component) in components.iter_mut().enumerate().take(port.size as usize) {
-                    let word = self.registers[port.slot as usize + i];
-                    *component = match port.kind {
-                        WordKind::Float => F::from_word(word).to_f64(),
-                        WordKind::Sint => f64::from(word as u32 as i32),
-                        WordKind::Uint => f64::from(word as u32),
-                        WordKind::Bool => f64::from(u8::from(word != 0)),
-                    };
-                }
-            }
-            *value = Value { kind: interface.kind, size: port.size as u8, components };
+        for index in 0..self.outputs.values.len() {
+            let components = if exit == Exit::Finished { self.output(index) } else { [0.0; 4] };
+            let size = self.entry.program.outputs[index].size as u8;
+            let kind = self.entry.outputs[index].kind;
+            self.outputs.values[index].1 = Value { kind, size, components };
         }
     }
 
@@ -610,6 +598,100 @@ impl<'e, F: Float> Invocation<'e, F> {
         let exit = self.execute(&mut Silent)?;
         self.collect_outputs(exit);
         Ok(&self.outputs)
+    }
+
+    /// The fast path of a loop over many invocations (the CPU backend's fragments): sets input
+    /// `index` (of [`EntryPoint::inputs`]) from its first components, converted to the input's
+    /// kind, without the checks or the [`Value`]s of [`Invocation::run`]. Components past the
+    /// input's size are ignored; those not given keep the previous invocation's.
+    pub fn set_input(&mut self, index: usize, components: &[f64]) {
+        write_port::<F>(&mut self.registers, &self.entry.program.inputs[index], components);
+    }
+
+    /// Runs one invocation on the inputs [`Invocation::set_input`] set; `Ok(false)` when it
+    /// discarded the fragment. Read the results with [`Invocation::output`].
+    pub fn run_set(&mut self) -> Result<bool, ExecError> {
+        Ok(self.execute(&mut Silent)? == Exit::Finished)
+    }
+
+    /// Output `index` (of [`EntryPoint::outputs`]) of the last [`Invocation::run_set`] that
+    /// finished, as RGBA-like components: the output's own, then zeros.
+    pub fn output(&self, index: usize) -> [f64; 4] {
+        read_port::<F>(&self.registers, &self.entry.program.outputs[index])
+    }
+
+    /// When the main list only moves values (zeros, copies: a fragment shader that writes its
+    /// interpolated colour, as per-vertex shading's does), where each output component comes
+    /// from, so that a caller can skip the interpreter: the results are the same. `None` for
+    /// any other program.
+    pub fn pass_through(&self) -> Option<PassThrough<F>> {
+        let program = &self.entry.program;
+        let mut sources: Vec<Source> =
+            self.registers.iter().map(|&word| Source::Word(word)).collect();
+        for (input, port) in program.inputs.iter().enumerate() {
+            for component in 0..port.size as usize {
+                sources[port.slot as usize + component] = Source::Input { input, component };
+            }
+        }
+        let mut spent = 0u64;
+        for op in &program.ops {
+            match *op {
+                program::Op::Charge { cost, .. } => {
+                    spent += u64::from(cost);
+                    if spent > self.budget {
+                        return None;
+                    }
+                }
+                program::Op::Zero { dst, n } => {
+                    sources[dst as usize..(dst + n) as usize].fill(Source::Word(0))
+                }
+                // As `run::copy` moves words: one by one up to four, else as a memmove.
+                program::Op::Copy { dst, src, n } if n <= 4 => {
+                    for i in 0..n as usize {
+                        sources[dst as usize + i] = sources[src as usize + i];
+                    }
+                }
+                program::Op::Copy { dst, src, n } => {
+                    sources.copy_within(src as usize..(src + n) as usize, dst as usize)
+                }
+                program::Op::Finish => break,
+                _ => return None,
+            }
+        }
+        let mut outputs = Vec::with_capacity(program.outputs.len());
+        for port in &program.outputs {
+            let mut components = [Source::Word(0); 4];
+            for (component, source) in components.iter_mut().enumerate().take(port.size as usize) {
+                *source = sources[port.slot as usize + component];
+                // A word moved between kinds (never in a valid module) is left to the
+                // interpreter.
+                if let Source::Input { input, .. } = *source
+                    && program.inputs[input].kind != port.kind
+                {
+                    return None;
+                }
+            }
+            outputs.push((components, *port));
+        }
+        Some(PassThrough { outputs, precision: PhantomData })
+    }
+
+    /// [`LANES`] invocations side by side, each starting from this one's bound uniforms.
+    pub fn lanes(&self) -> Lanes<'e, F> {
+        let stride = self.registers.len();
+        let mut registers = Vec::with_capacity(stride * LANES);
+        for _ in 0..LANES {
+            registers.extend_from_slice(&self.registers);
+        }
+        Lanes {
+            entry: self.entry,
+            registers,
+            stride,
+            buffers: self.buffers.clone(),
+            budget: self.budget,
+            exits: [Exit::Finished; LANES],
+            precision: PhantomData,
+        }
     }
 
     /// Runs one invocation and records every expression's value and the first NaN or Inf.
@@ -675,4 +757,125 @@ pub fn locate(
         column: position.column,
         range: file_range,
     })
+}
+
+/// Writes an input's components into its slots, converted to the slots' kind.
+fn write_port<F: Float>(registers: &mut [u64], port: &program::Port, components: &[f64]) {
+    let slots = &mut registers[port.slot as usize..][..port.size as usize];
+    for (slot, &component) in slots.iter_mut().zip(components) {
+        *slot = match port.kind {
+            WordKind::Float => F::from_f64(component).to_word(),
+            WordKind::Sint => u64::from(component as i32 as u32),
+            WordKind::Uint => u64::from(component as u32),
+            WordKind::Bool => u64::from(component != 0.0),
+        };
+    }
+}
+
+/// An output's components (at most four), then zeros.
+fn read_port<F: Float>(registers: &[u64], port: &program::Port) -> [f64; 4] {
+    let mut components = [0.0; 4];
+    let slots = &registers[port.slot as usize..][..port.size as usize];
+    for (component, &word) in components.iter_mut().zip(slots) {
+        *component = match port.kind {
+            WordKind::Float => F::from_word(word).to_f64(),
+            WordKind::Sint => f64::from(word as u32 as i32),
+            WordKind::Uint => f64::from(word as u32),
+            WordKind::Bool => f64::from(u8::from(word != 0)),
+        };
+    }
+    components
+}
+
+/// How many invocations [`Lanes`] runs side by side.
+pub const LANES: usize = 32;
+
+/// Up to [`LANES`] invocations of one entry point run side by side, for the CPU backend's
+/// loops over vertices and fragments: set each lane's inputs, run them together, read each
+/// lane's outputs. The results are those of as many [`Invocation::run`]s, bit for bit, budget
+/// included; the time is far less, because each operation is dispatched once for all lanes
+/// while they take the same branches (`run::execute_lanes`).
+pub struct Lanes<'e, F: Float> {
+    entry: &'e EntryPoint,
+    /// Each lane's register file, `stride` slots each, one after another.
+    registers: Vec<u64>,
+    stride: usize,
+    buffers: Vec<Vec<u8>>,
+    budget: u64,
+    exits: [Exit; LANES],
+    precision: PhantomData<F>,
+}
+
+impl<F: Float> Lanes<'_, F> {
+    /// Sets input `index` of lane `lane`, as [`Invocation::set_input`] does.
+    pub fn set_input(&mut self, lane: usize, index: usize, components: &[f64]) {
+        let registers = &mut self.registers[lane * self.stride..][..self.stride];
+        write_port::<F>(registers, &self.entry.program.inputs[index], components);
+    }
+
+    /// Runs lanes `0..count` (at most [`LANES`]) on the inputs set.
+    pub fn run(&mut self, count: usize) -> Result<(), ExecError> {
+        assert!(count <= LANES, "at most {LANES} lanes, not {count}");
+        if count == 0 {
+            return Ok(());
+        }
+        let program = &self.entry.program;
+        run::execute_lanes::<F>(
+            program,
+            &program.ops,
+            &mut self.registers,
+            self.stride,
+            count,
+            &self.buffers,
+            self.budget,
+            &mut self.exits,
+        )
+    }
+
+    /// Whether lane `lane` of the last run finished (`false`: it discarded its fragment).
+    pub fn finished(&self, lane: usize) -> bool {
+        self.exits[lane] == Exit::Finished
+    }
+
+    /// Output `index` of lane `lane` of the last run, as [`Invocation::output`] gives it.
+    pub fn output(&self, lane: usize, index: usize) -> [f64; 4] {
+        let registers = &self.registers[lane * self.stride..][..self.stride];
+        read_port::<F>(registers, &self.entry.program.outputs[index])
+    }
+}
+
+/// Where an output word of a [`PassThrough`] comes from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Source {
+    Input { input: usize, component: usize },
+    Word(u64),
+}
+
+/// A program that only moves its inputs to its outputs ([`Invocation::pass_through`]).
+#[derive(Debug, Clone)]
+pub struct PassThrough<F: Float> {
+    outputs: Vec<([Source; 4], program::Port)>,
+    precision: PhantomData<F>,
+}
+
+impl<F: Float> PassThrough<F> {
+    /// Output `index` as [`Invocation::output`] gives it after a run on these inputs
+    /// (`input(i)`: input `i`'s components, as [`Invocation::set_input`] takes them).
+    pub fn output(&self, index: usize, input: impl Fn(usize) -> [f64; 4]) -> [f64; 4] {
+        let (sources, port) = &self.outputs[index];
+        let mut words = [0u64; 4];
+        for (word, source) in words.iter_mut().zip(sources).take(port.size as usize) {
+            *word = match *source {
+                Source::Word(word) => word,
+                Source::Input { input: index, component } => {
+                    let mut slot = [0u64];
+                    let single = program::Port { slot: 0, kind: port.kind, size: 1 };
+                    write_port::<F>(&mut slot, &single, &input(index)[component..]);
+                    slot[0]
+                }
+            };
+        }
+        let local = program::Port { slot: 0, kind: port.kind, size: port.size.min(4) };
+        read_port::<F>(&words, &local)
+    }
 }

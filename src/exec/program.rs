@@ -11,9 +11,8 @@
 //! known before the first invocation and an invocation allocates nothing.
 //!
 //! Control flow is jumps within the list, all of them from structured statements (if, switch,
-//! loop, break, continue, return). A later lane-parallel executor can keep one program counter
-//! per lane and always step the lanes with the smallest counter together, which reconverges
-//! exactly at the ends of those structured statements.
+//! loop, break, continue, return). `run::execute_lanes` runs several invocations side by side
+//! while they take the same branches and each alone from the first branch they do not.
 //!
 //! Tests: `tests/exec.rs`.
 
@@ -481,7 +480,7 @@ pub(crate) enum Literal {
 }
 
 /// One input or output of the entry point and the slots that hold it.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Copy)]
 pub(crate) struct Port {
     pub slot: Slot,
     pub kind: WordKind,

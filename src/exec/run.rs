@@ -47,8 +47,21 @@ pub(crate) fn execute<F: Float, O: Observer>(
     budget: u64,
     observer: &mut O,
 ) -> Result<Exit, ExecError> {
-    let mut spent: u64 = 0;
-    let mut pc = 0usize;
+    resume::<F, O>(program, ops, registers, buffers, budget, observer, 0, 0)
+}
+
+/// Runs `ops` from operation `pc`, `spent` of the budget already spent.
+#[allow(clippy::too_many_arguments)]
+fn resume<F: Float, O: Observer>(
+    program: &Program,
+    ops: &[Op],
+    registers: &mut [u64],
+    buffers: &[Vec<u8>],
+    budget: u64,
+    observer: &mut O,
+    mut pc: usize,
+    mut spent: u64,
+) -> Result<Exit, ExecError> {
     let r = registers;
     loop {
         let index = pc;
@@ -58,11 +71,7 @@ pub(crate) fn execute<F: Float, O: Observer>(
             Op::Charge { cost, loop_index } => {
                 spent += u64::from(cost);
                 if spent > budget {
-                    let span = match program.loops.get(loop_index as usize) {
-                        Some(info) if loop_index != NO_LOOP => info.span,
-                        _ => program.body_span,
-                    };
-                    return Err(ExecError::Budget { budget, span });
+                    return Err(over_budget(program, budget, loop_index));
                 }
             }
             Op::Jump { target } => pc = target as usize,
@@ -77,13 +86,7 @@ pub(crate) fn execute<F: Float, O: Observer>(
                 }
             }
             Op::Switch { selector, table } => {
-                let value = r[selector as usize] as u32;
-                let table = &program.switches[table as usize];
-                pc = table
-                    .cases
-                    .iter()
-                    .find(|(case, _)| *case == value)
-                    .map_or(table.default, |(_, target)| *target) as usize;
+                pc = switch_target(program, r[selector as usize], table)
             }
             Op::Discard => {
                 if O::ENABLED {
@@ -97,282 +100,429 @@ pub(crate) fn execute<F: Float, O: Observer>(
                 }
                 return Ok(Exit::Finished);
             }
-            Op::Zero { dst, n } => r[dst as usize..(dst + n) as usize].fill(0),
-            Op::Copy { dst, src, n } => copy(r, dst as usize, src as usize, n as usize),
-            Op::LoadDynamic { dst, base, offset, n } => {
-                let from = base as usize + r[offset as usize] as u32 as usize;
-                copy(r, dst as usize, from, n as usize);
-            }
-            Op::StoreDynamic { base, offset, src, n } => {
-                let to = base as usize + r[offset as usize] as u32 as usize;
-                copy(r, to, src as usize, n as usize);
-            }
-            Op::LoadUniform { dst, buffer, byte_offset, offset, layout } => {
-                let bytes = &buffers[buffer as usize];
-                let mut at = byte_offset;
-                if offset != NO_SLOT {
-                    at = at.wrapping_add(r[offset as usize] as u32);
-                }
-                for (i, &(relative, kind)) in program.layouts[layout as usize].iter().enumerate() {
-                    let start = at.wrapping_add(relative) as usize;
-                    // Robust buffer access: a read past the end of the buffer gives zero.
-                    let word = match bytes.get(start..start + 4) {
-                        Some(word) => u32::from_le_bytes(word.try_into().expect("four bytes")),
-                        None => 0,
-                    };
-                    r[dst as usize + i] = match kind {
-                        WordKind::Float => F::from_f32(f32::from_bits(word)).to_word(),
-                        WordKind::Sint | WordKind::Uint => u64::from(word),
-                        WordKind::Bool => u64::from(word != 0),
-                    };
-                }
-            }
-            Op::Offset { dst, base, index, length, stride, clamp } => {
-                let mut element = r[index as usize] as u32;
-                if clamp {
-                    element = element.min(length - 1);
-                }
-                let start = if base == NO_SLOT { 0 } else { r[base as usize] as u32 };
-                r[dst as usize] = u64::from(start.wrapping_add(element.wrapping_mul(stride)));
-            }
-            Op::Extract { dst, src, index, length, n } => {
-                let element = (r[index as usize] as u32).min(length - 1);
-                copy(r, dst as usize, (src + element * n) as usize, n as usize);
-            }
-            Op::Splat { dst, src, n } => {
-                let value = r[src as usize];
-                r[dst as usize..(dst + n) as usize].fill(value);
-            }
-            Op::Swizzle { dst, src, pattern, n } => {
-                let picked = pattern.map(|component| r[src as usize + component as usize]);
-                r[dst as usize..(dst + n) as usize].copy_from_slice(&picked[..n as usize]);
-            }
-            Op::Unary { op, dst, src, n } => {
-                for i in 0..n as usize {
-                    let x = r[src as usize + i];
-                    r[dst as usize + i] = match op {
-                        UnaryOp::FloatNegate => (-F::from_word(x)).to_word(),
-                        UnaryOp::IntNegate => u64::from((x as u32).wrapping_neg()),
-                        UnaryOp::LogicalNot => u64::from(x == 0),
-                        UnaryOp::BitwiseNot => u64::from(!(x as u32)),
-                    };
-                }
-            }
-            Op::Binary { op, dst, a, b, n, a_step, b_step } => {
-                binary::<F>(r, op, dst as usize, a as usize, b as usize, n as usize, a_step, b_step)
-            }
-            Op::Select { dst, condition, accept, reject, n, condition_step } => {
-                for i in 0..n as usize {
-                    let chosen = if r[condition as usize + i * condition_step as usize] != 0 {
-                        accept
-                    } else {
-                        reject
-                    };
-                    r[dst as usize + i] = r[chosen as usize + i];
-                }
-            }
-            Op::Convert { op, dst, src, n } => {
-                for i in 0..n as usize {
-                    let x = r[src as usize + i];
-                    r[dst as usize + i] = match op {
-                        ConvertOp::FloatToSint => {
-                            u64::from(float::to_i32(F::from_word(x).flush()) as u32)
-                        }
-                        ConvertOp::FloatToUint => u64::from(float::to_u32(F::from_word(x).flush())),
-                        ConvertOp::SintToFloat => F::from_i32(x as u32 as i32).to_word(),
-                        ConvertOp::UintToFloat => F::from_u32(x as u32).to_word(),
-                        ConvertOp::FloatToBool => u64::from(F::from_word(x).flush() != F::ZERO),
-                        ConvertOp::IntToBool => u64::from(x as u32 != 0),
-                        ConvertOp::BoolToFloat => {
-                            if x != 0 {
-                                F::ONE.to_word()
-                            } else {
-                                F::ZERO.to_word()
-                            }
-                        }
-                        ConvertOp::BoolToInt => u64::from(x != 0),
-                        ConvertOp::FloatBitsToInt => u64::from(F::from_word(x).to_f32().to_bits()),
-                        ConvertOp::IntBitsToFloat => {
-                            F::from_f32(f32::from_bits(x as u32)).to_word()
-                        }
-                    };
-                }
-            }
-            Op::Math { op, dst, args, steps, extra, n } => {
-                math::<F>(r, op, dst, args, steps, extra, n)
-            }
-            Op::Dot { dst, a, b, n, float } => {
-                r[dst as usize] = if float {
-                    dot::<F>(r, a as usize, b as usize, n as usize).to_word()
-                } else {
-                    let mut sum = 0u32;
-                    for i in 0..n as usize {
-                        sum = sum.wrapping_add(
-                            (r[a as usize + i] as u32).wrapping_mul(r[b as usize + i] as u32),
-                        );
-                    }
-                    u64::from(sum)
-                };
-            }
-            Op::Length { dst, src, n } => {
-                r[dst as usize] =
-                    dot::<F>(r, src as usize, src as usize, n as usize).sqrt().to_word();
-            }
-            Op::Distance { dst, a, b, n } => {
-                let mut difference = [F::ZERO; 4];
-                for (i, value) in difference.iter_mut().enumerate().take(n as usize) {
-                    *value = (f::<F>(r, a as usize + i) - f::<F>(r, b as usize + i)).flush();
-                }
-                let squared = sum_of_products(&difference[..n as usize], &difference[..n as usize]);
-                r[dst as usize] = squared.sqrt().to_word();
-            }
-            Op::Normalize { dst, src, n } => {
-                // llvmpipe divides by the length (rather than multiply by inversesqrt).
-                let length = dot::<F>(r, src as usize, src as usize, n as usize).sqrt();
-                for i in 0..n as usize {
-                    r[dst as usize + i] = (f::<F>(r, src as usize + i) / length).flush().to_word();
-                }
-            }
-            Op::Cross { dst, a, b } => {
-                let x = |slot: Slot, i: u32| f::<F>(r, (slot + i) as usize);
-                let product = |p: F, q: F| (p * q).flush();
-                let result = [
-                    (product(x(a, 1), x(b, 2)) - product(x(a, 2), x(b, 1))).flush(),
-                    (product(x(a, 2), x(b, 0)) - product(x(a, 0), x(b, 2))).flush(),
-                    (product(x(a, 0), x(b, 1)) - product(x(a, 1), x(b, 0))).flush(),
-                ];
-                for (i, value) in result.into_iter().enumerate() {
-                    r[dst as usize + i] = value.to_word();
-                }
-            }
-            Op::FaceForward { dst, normal, incident, reference, n } => {
-                let facing = dot::<F>(r, reference as usize, incident as usize, n as usize);
-                for i in 0..n as usize {
-                    // A select of N or -N: bit operations, no flush.
-                    let value = F::from_word(r[normal as usize + i]);
-                    r[dst as usize + i] = if facing < F::ZERO { value } else { -value }.to_word();
-                }
-            }
-            Op::Reflect { dst, incident, normal, n } => {
-                let twice = (dot::<F>(r, normal as usize, incident as usize, n as usize)
-                    * F::from_f32(2.0))
-                .flush();
-                for i in 0..n as usize {
-                    let value = (f::<F>(r, incident as usize + i)
-                        - (twice * f::<F>(r, normal as usize + i)).flush())
-                    .flush();
-                    r[dst as usize + i] = value.to_word();
-                }
-            }
-            Op::Refract { dst, incident, normal, eta, n } => {
-                let eta = f::<F>(r, eta as usize);
-                let d = dot::<F>(r, normal as usize, incident as usize, n as usize);
-                let k = (F::ONE
-                    - ((eta * eta).flush() * (F::ONE - (d * d).flush()).flush()).flush())
-                .flush();
-                for i in 0..n as usize {
-                    let value = if k < F::ZERO {
-                        F::ZERO
-                    } else {
-                        let scale = ((eta * d).flush() + k.sqrt()).flush();
-                        ((eta * f::<F>(r, incident as usize + i)).flush()
-                            - (scale * f::<F>(r, normal as usize + i)).flush())
-                        .flush()
-                    };
-                    r[dst as usize + i] = value.to_word();
-                }
-            }
-            // The destination is a fresh slot, never an operand: results go straight there.
-            Op::MatrixProduct { dst, a, b, rows, inner, columns } => {
-                let (dst, a, b) = (dst as usize, a as usize, b as usize);
-                let (rows, inner) = (rows as usize, inner as usize);
-                for column in 0..columns as usize {
-                    let right = b + column * inner;
-                    for row in 0..rows {
-                        let term = |k: usize| {
-                            (f::<F>(r, a + k * rows + row) * f::<F>(r, right + k)).flush()
-                        };
-                        r[dst + column * rows + row] = matrix_sum(inner, term).to_word();
-                    }
-                }
-            }
-            Op::VectorMatrixProduct { dst, vector, matrix, rows, columns } => {
-                let (dst, vector, matrix, rows) =
-                    (dst as usize, vector as usize, matrix as usize, rows as usize);
-                for column in 0..columns as usize {
-                    let left = matrix + column * rows;
-                    let term = |k: usize| (f::<F>(r, left + k) * f::<F>(r, vector + k)).flush();
-                    r[dst + column] = matrix_sum(rows, term).to_word();
-                }
-            }
-            Op::Outer { dst, a, b, rows, columns } => {
-                for column in 0..columns as usize {
-                    for row in 0..rows as usize {
-                        let value =
-                            (f::<F>(r, a as usize + row) * f::<F>(r, b as usize + column)).flush();
-                        r[dst as usize + column * rows as usize + row] = value.to_word();
-                    }
-                }
-            }
-            Op::Transpose { dst, src, columns, rows } => {
-                let mut result = [0u64; 16];
-                for column in 0..columns as usize {
-                    for row in 0..rows as usize {
-                        result[row * columns as usize + column] =
-                            r[src as usize + column * rows as usize + row];
-                    }
-                }
-                let count = (columns * rows) as usize;
-                r[dst as usize..dst as usize + count].copy_from_slice(&result[..count]);
-            }
-            Op::Determinant { dst, src, size } => {
-                let matrix = read_matrix::<F>(r, src as usize, size as usize);
-                r[dst as usize] = determinant(&matrix, size as usize).to_word();
-            }
-            Op::Inverse { dst, src, size } => {
-                let matrix = read_matrix::<F>(r, src as usize, size as usize);
-                let inverse = inverse(&matrix, size as usize);
-                for (i, value) in inverse.iter().take((size * size) as usize).enumerate() {
-                    r[dst as usize + i] = value.to_word();
-                }
-            }
-            Op::Modf { dst, src, n } => {
-                for i in 0..n as usize {
-                    let x = f::<F>(r, src as usize + i);
-                    let whole = x.trunc();
-                    r[dst as usize + i] = (x - whole).flush().to_word();
-                    r[dst as usize + n as usize + i] = whole.to_word();
-                }
-            }
-            Op::Frexp { dst, src, n } => {
-                for i in 0..n as usize {
-                    let (mantissa, exponent) = f::<F>(r, src as usize + i).frexp();
-                    r[dst as usize + i] = mantissa.to_word();
-                    r[dst as usize + n as usize + i] = u64::from(exponent as u32);
-                }
-            }
-            Op::Relational { op, dst, src, n } => {
-                let words = &r[src as usize..(src + n) as usize];
-                match op {
-                    RelationalOp::All => r[dst as usize] = u64::from(words.iter().all(|&w| w != 0)),
-                    RelationalOp::Any => r[dst as usize] = u64::from(words.iter().any(|&w| w != 0)),
-                    RelationalOp::IsNan | RelationalOp::IsInf => {
-                        for i in 0..n as usize {
-                            let x = f::<F>(r, src as usize + i);
-                            let test = if op == RelationalOp::IsNan {
-                                x.is_nan()
-                            } else {
-                                x.is_infinite()
-                            };
-                            r[dst as usize + i] = u64::from(test);
-                        }
-                    }
-                }
-            }
+            op => data::<F>(program, op, r, buffers),
         }
         if O::ENABLED {
             observer.after(program, index, r);
         }
+    }
+}
+
+/// Runs `ops` for `lanes` invocations side by side. `registers` holds each lane's register
+/// file, `stride` slots each, one after another. While the lanes agree on every branch, each
+/// operation runs for all of them in turn (one dispatch for all: the interpreter's cost is
+/// mostly its dispatch); from the first branch they disagree on, each lane goes on alone.
+/// `exits` gets each lane's exit. The budget is charged as each lane alone would charge it.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn execute_lanes<F: Float>(
+    program: &Program,
+    ops: &[Op],
+    registers: &mut [u64],
+    stride: usize,
+    lanes: usize,
+    buffers: &[Vec<u8>],
+    budget: u64,
+    exits: &mut [Exit],
+) -> Result<(), ExecError> {
+    let mut spent: u64 = 0;
+    let mut pc = 0usize;
+    loop {
+        let index = pc;
+        let op = ops[pc];
+        pc += 1;
+        // Where each lane goes next, for the branches; `None`: the op is no branch.
+        let branch = |registers: &[u64], lane: usize| -> Option<usize> {
+            let r = &registers[lane * stride..(lane + 1) * stride];
+            match op {
+                Op::JumpIfFalse { condition, target } => {
+                    Some(if r[condition as usize] == 0 { target as usize } else { pc })
+                }
+                Op::JumpIfTrue { condition, target } => {
+                    Some(if r[condition as usize] != 0 { target as usize } else { pc })
+                }
+                Op::Switch { selector, table } => {
+                    Some(switch_target(program, r[selector as usize], table))
+                }
+                _ => None,
+            }
+        };
+        match op {
+            Op::Charge { cost, loop_index } => {
+                spent += u64::from(cost);
+                if spent > budget {
+                    return Err(over_budget(program, budget, loop_index));
+                }
+            }
+            Op::Jump { target } => pc = target as usize,
+            Op::JumpIfFalse { .. } | Op::JumpIfTrue { .. } | Op::Switch { .. } => {
+                let first = branch(registers, 0).expect("a branch");
+                if (1..lanes).all(|lane| branch(registers, lane) == Some(first)) {
+                    pc = first;
+                } else {
+                    for (lane, exit) in exits.iter_mut().enumerate().take(lanes) {
+                        let r = &mut registers[lane * stride..(lane + 1) * stride];
+                        *exit = resume::<F, Silent>(
+                            program,
+                            ops,
+                            r,
+                            buffers,
+                            budget,
+                            &mut Silent,
+                            index,
+                            spent,
+                        )?;
+                    }
+                    return Ok(());
+                }
+            }
+            Op::Discard => {
+                exits[..lanes].fill(Exit::Discarded);
+                return Ok(());
+            }
+            Op::Finish => {
+                exits[..lanes].fill(Exit::Finished);
+                return Ok(());
+            }
+            // The commonest operations, each as one loop over the lanes.
+            Op::Zero { dst, n } => {
+                for lane in 0..lanes {
+                    let at = lane * stride + dst as usize;
+                    registers[at..at + n as usize].fill(0);
+                }
+            }
+            Op::Copy { dst, src, n } => {
+                for lane in 0..lanes {
+                    let r = &mut registers[lane * stride..(lane + 1) * stride];
+                    copy(r, dst as usize, src as usize, n as usize);
+                }
+            }
+            // A uniform at a static place is the same in every lane: read once.
+            Op::LoadUniform { dst, offset: NO_SLOT, layout, .. } => {
+                data::<F>(program, op, &mut registers[..stride], buffers);
+                let n = program.layouts[layout as usize].len();
+                let (first, rest) = registers.split_at_mut(stride);
+                for lane in 1..lanes {
+                    let at = (lane - 1) * stride + dst as usize;
+                    rest[at..at + n].copy_from_slice(&first[dst as usize..dst as usize + n]);
+                }
+            }
+            Op::Binary { op, dst, a, b, n, a_step, b_step } => {
+                for lane in 0..lanes {
+                    let r = &mut registers[lane * stride..(lane + 1) * stride];
+                    binary::<F>(
+                        r,
+                        op,
+                        dst as usize,
+                        a as usize,
+                        b as usize,
+                        n as usize,
+                        a_step,
+                        b_step,
+                    );
+                }
+            }
+            op => {
+                for lane in 0..lanes {
+                    data::<F>(
+                        program,
+                        op,
+                        &mut registers[lane * stride..(lane + 1) * stride],
+                        buffers,
+                    );
+                }
+            }
+        }
+    }
+}
+
+fn over_budget(program: &Program, budget: u64, loop_index: u32) -> ExecError {
+    let span = match program.loops.get(loop_index as usize) {
+        Some(info) if loop_index != NO_LOOP => info.span,
+        _ => program.body_span,
+    };
+    ExecError::Budget { budget, span }
+}
+
+fn switch_target(program: &Program, selector: u64, table: u32) -> usize {
+    let value = selector as u32;
+    let table = &program.switches[table as usize];
+    table.cases.iter().find(|(case, _)| *case == value).map_or(table.default, |(_, target)| *target)
+        as usize
+}
+
+/// Runs one operation that is not control flow.
+#[inline(always)]
+fn data<F: Float>(program: &Program, op: Op, r: &mut [u64], buffers: &[Vec<u8>]) {
+    match op {
+        Op::Zero { dst, n } => r[dst as usize..(dst + n) as usize].fill(0),
+        Op::Copy { dst, src, n } => copy(r, dst as usize, src as usize, n as usize),
+        Op::LoadDynamic { dst, base, offset, n } => {
+            let from = base as usize + r[offset as usize] as u32 as usize;
+            copy(r, dst as usize, from, n as usize);
+        }
+        Op::StoreDynamic { base, offset, src, n } => {
+            let to = base as usize + r[offset as usize] as u32 as usize;
+            copy(r, to, src as usize, n as usize);
+        }
+        Op::LoadUniform { dst, buffer, byte_offset, offset, layout } => {
+            let bytes = &buffers[buffer as usize];
+            let mut at = byte_offset;
+            if offset != NO_SLOT {
+                at = at.wrapping_add(r[offset as usize] as u32);
+            }
+            for (i, &(relative, kind)) in program.layouts[layout as usize].iter().enumerate() {
+                let start = at.wrapping_add(relative) as usize;
+                // Robust buffer access: a read past the end of the buffer gives zero.
+                let word = match bytes.get(start..start + 4) {
+                    Some(word) => u32::from_le_bytes(word.try_into().expect("four bytes")),
+                    None => 0,
+                };
+                r[dst as usize + i] = match kind {
+                    WordKind::Float => F::from_f32(f32::from_bits(word)).to_word(),
+                    WordKind::Sint | WordKind::Uint => u64::from(word),
+                    WordKind::Bool => u64::from(word != 0),
+                };
+            }
+        }
+        Op::Offset { dst, base, index, length, stride, clamp } => {
+            let mut element = r[index as usize] as u32;
+            if clamp {
+                element = element.min(length - 1);
+            }
+            let start = if base == NO_SLOT { 0 } else { r[base as usize] as u32 };
+            r[dst as usize] = u64::from(start.wrapping_add(element.wrapping_mul(stride)));
+        }
+        Op::Extract { dst, src, index, length, n } => {
+            let element = (r[index as usize] as u32).min(length - 1);
+            copy(r, dst as usize, (src + element * n) as usize, n as usize);
+        }
+        Op::Splat { dst, src, n } => {
+            let value = r[src as usize];
+            r[dst as usize..(dst + n) as usize].fill(value);
+        }
+        Op::Swizzle { dst, src, pattern, n } => {
+            let picked = pattern.map(|component| r[src as usize + component as usize]);
+            r[dst as usize..(dst + n) as usize].copy_from_slice(&picked[..n as usize]);
+        }
+        Op::Unary { op, dst, src, n } => {
+            for i in 0..n as usize {
+                let x = r[src as usize + i];
+                r[dst as usize + i] = match op {
+                    UnaryOp::FloatNegate => (-F::from_word(x)).to_word(),
+                    UnaryOp::IntNegate => u64::from((x as u32).wrapping_neg()),
+                    UnaryOp::LogicalNot => u64::from(x == 0),
+                    UnaryOp::BitwiseNot => u64::from(!(x as u32)),
+                };
+            }
+        }
+        Op::Binary { op, dst, a, b, n, a_step, b_step } => {
+            binary::<F>(r, op, dst as usize, a as usize, b as usize, n as usize, a_step, b_step)
+        }
+        Op::Select { dst, condition, accept, reject, n, condition_step } => {
+            for i in 0..n as usize {
+                let chosen = if r[condition as usize + i * condition_step as usize] != 0 {
+                    accept
+                } else {
+                    reject
+                };
+                r[dst as usize + i] = r[chosen as usize + i];
+            }
+        }
+        Op::Convert { op, dst, src, n } => {
+            for i in 0..n as usize {
+                let x = r[src as usize + i];
+                r[dst as usize + i] = match op {
+                    ConvertOp::FloatToSint => {
+                        u64::from(float::to_i32(F::from_word(x).flush()) as u32)
+                    }
+                    ConvertOp::FloatToUint => u64::from(float::to_u32(F::from_word(x).flush())),
+                    ConvertOp::SintToFloat => F::from_i32(x as u32 as i32).to_word(),
+                    ConvertOp::UintToFloat => F::from_u32(x as u32).to_word(),
+                    ConvertOp::FloatToBool => u64::from(F::from_word(x).flush() != F::ZERO),
+                    ConvertOp::IntToBool => u64::from(x as u32 != 0),
+                    ConvertOp::BoolToFloat => {
+                        if x != 0 {
+                            F::ONE.to_word()
+                        } else {
+                            F::ZERO.to_word()
+                        }
+                    }
+                    ConvertOp::BoolToInt => u64::from(x != 0),
+                    ConvertOp::FloatBitsToInt => u64::from(F::from_word(x).to_f32().to_bits()),
+                    ConvertOp::IntBitsToFloat => F::from_f32(f32::from_bits(x as u32)).to_word(),
+                };
+            }
+        }
+        Op::Math { op, dst, args, steps, extra, n } => math::<F>(r, op, dst, args, steps, extra, n),
+        Op::Dot { dst, a, b, n, float } => {
+            r[dst as usize] = if float {
+                dot::<F>(r, a as usize, b as usize, n as usize).to_word()
+            } else {
+                let mut sum = 0u32;
+                for i in 0..n as usize {
+                    sum = sum.wrapping_add(
+                        (r[a as usize + i] as u32).wrapping_mul(r[b as usize + i] as u32),
+                    );
+                }
+                u64::from(sum)
+            };
+        }
+        Op::Length { dst, src, n } => {
+            r[dst as usize] = dot::<F>(r, src as usize, src as usize, n as usize).sqrt().to_word();
+        }
+        Op::Distance { dst, a, b, n } => {
+            let mut difference = [F::ZERO; 4];
+            for (i, value) in difference.iter_mut().enumerate().take(n as usize) {
+                *value = (f::<F>(r, a as usize + i) - f::<F>(r, b as usize + i)).flush();
+            }
+            let squared = sum_of_products(&difference[..n as usize], &difference[..n as usize]);
+            r[dst as usize] = squared.sqrt().to_word();
+        }
+        Op::Normalize { dst, src, n } => {
+            // llvmpipe divides by the length (rather than multiply by inversesqrt).
+            let length = dot::<F>(r, src as usize, src as usize, n as usize).sqrt();
+            for i in 0..n as usize {
+                r[dst as usize + i] = (f::<F>(r, src as usize + i) / length).flush().to_word();
+            }
+        }
+        Op::Cross { dst, a, b } => {
+            let x = |slot: Slot, i: u32| f::<F>(r, (slot + i) as usize);
+            let product = |p: F, q: F| (p * q).flush();
+            let result = [
+                (product(x(a, 1), x(b, 2)) - product(x(a, 2), x(b, 1))).flush(),
+                (product(x(a, 2), x(b, 0)) - product(x(a, 0), x(b, 2))).flush(),
+                (product(x(a, 0), x(b, 1)) - product(x(a, 1), x(b, 0))).flush(),
+            ];
+            for (i, value) in result.into_iter().enumerate() {
+                r[dst as usize + i] = value.to_word();
+            }
+        }
+        Op::FaceForward { dst, normal, incident, reference, n } => {
+            let facing = dot::<F>(r, reference as usize, incident as usize, n as usize);
+            for i in 0..n as usize {
+                // A select of N or -N: bit operations, no flush.
+                let value = F::from_word(r[normal as usize + i]);
+                r[dst as usize + i] = if facing < F::ZERO { value } else { -value }.to_word();
+            }
+        }
+        Op::Reflect { dst, incident, normal, n } => {
+            let twice = (dot::<F>(r, normal as usize, incident as usize, n as usize)
+                * F::from_f32(2.0))
+            .flush();
+            for i in 0..n as usize {
+                let value = (f::<F>(r, incident as usize + i)
+                    - (twice * f::<F>(r, normal as usize + i)).flush())
+                .flush();
+                r[dst as usize + i] = value.to_word();
+            }
+        }
+        Op::Refract { dst, incident, normal, eta, n } => {
+            let eta = f::<F>(r, eta as usize);
+            let d = dot::<F>(r, normal as usize, incident as usize, n as usize);
+            let k = (F::ONE - ((eta * eta).flush() * (F::ONE - (d * d).flush()).flush()).flush())
+                .flush();
+            for i in 0..n as usize {
+                let value = if k < F::ZERO {
+                    F::ZERO
+                } else {
+                    let scale = ((eta * d).flush() + k.sqrt()).flush();
+                    ((eta * f::<F>(r, incident as usize + i)).flush()
+                        - (scale * f::<F>(r, normal as usize + i)).flush())
+                    .flush()
+                };
+                r[dst as usize + i] = value.to_word();
+            }
+        }
+        // The destination is a fresh slot, never an operand: results go straight there.
+        Op::MatrixProduct { dst, a, b, rows, inner, columns } => {
+            let (dst, a, b) = (dst as usize, a as usize, b as usize);
+            let (rows, inner) = (rows as usize, inner as usize);
+            for column in 0..columns as usize {
+                let right = b + column * inner;
+                for row in 0..rows {
+                    let term =
+                        |k: usize| (f::<F>(r, a + k * rows + row) * f::<F>(r, right + k)).flush();
+                    r[dst + column * rows + row] = matrix_sum(inner, term).to_word();
+                }
+            }
+        }
+        Op::VectorMatrixProduct { dst, vector, matrix, rows, columns } => {
+            let (dst, vector, matrix, rows) =
+                (dst as usize, vector as usize, matrix as usize, rows as usize);
+            for column in 0..columns as usize {
+                let left = matrix + column * rows;
+                let term = |k: usize| (f::<F>(r, left + k) * f::<F>(r, vector + k)).flush();
+                r[dst + column] = matrix_sum(rows, term).to_word();
+            }
+        }
+        Op::Outer { dst, a, b, rows, columns } => {
+            for column in 0..columns as usize {
+                for row in 0..rows as usize {
+                    let value =
+                        (f::<F>(r, a as usize + row) * f::<F>(r, b as usize + column)).flush();
+                    r[dst as usize + column * rows as usize + row] = value.to_word();
+                }
+            }
+        }
+        Op::Transpose { dst, src, columns, rows } => {
+            let mut result = [0u64; 16];
+            for column in 0..columns as usize {
+                for row in 0..rows as usize {
+                    result[row * columns as usize + column] =
+                        r[src as usize + column * rows as usize + row];
+                }
+            }
+            let count = (columns * rows) as usize;
+            r[dst as usize..dst as usize + count].copy_from_slice(&result[..count]);
+        }
+        Op::Determinant { dst, src, size } => {
+            let matrix = read_matrix::<F>(r, src as usize, size as usize);
+            r[dst as usize] = determinant(&matrix, size as usize).to_word();
+        }
+        Op::Inverse { dst, src, size } => {
+            let matrix = read_matrix::<F>(r, src as usize, size as usize);
+            let inverse = inverse(&matrix, size as usize);
+            for (i, value) in inverse.iter().take((size * size) as usize).enumerate() {
+                r[dst as usize + i] = value.to_word();
+            }
+        }
+        Op::Modf { dst, src, n } => {
+            for i in 0..n as usize {
+                let x = f::<F>(r, src as usize + i);
+                let whole = x.trunc();
+                r[dst as usize + i] = (x - whole).flush().to_word();
+                r[dst as usize + n as usize + i] = whole.to_word();
+            }
+        }
+        Op::Frexp { dst, src, n } => {
+            for i in 0..n as usize {
+                let (mantissa, exponent) = f::<F>(r, src as usize + i).frexp();
+                r[dst as usize + i] = mantissa.to_word();
+                r[dst as usize + n as usize + i] = u64::from(exponent as u32);
+            }
+        }
+        Op::Relational { op, dst, src, n } => {
+            let words = &r[src as usize..(src + n) as usize];
+            match op {
+                RelationalOp::All => r[dst as usize] = u64::from(words.iter().all(|&w| w != 0)),
+                RelationalOp::Any => r[dst as usize] = u64::from(words.iter().any(|&w| w != 0)),
+                RelationalOp::IsNan | RelationalOp::IsInf => {
+                    for i in 0..n as usize {
+                        let x = f::<F>(r, src as usize + i);
+                        let test =
+                            if op == RelationalOp::IsNan { x.is_nan() } else { x.is_infinite() };
+                        r[dst as usize + i] = u64::from(test);
+                    }
+                }
+            }
+        }
+        Op::Charge { .. }
+        | Op::Jump { .. }
+        | Op::JumpIfFalse { .. }
+        | Op::JumpIfTrue { .. }
+        | Op::Switch { .. }
+        | Op::Discard
+        | Op::Finish => unreachable!("control flow is the interpreter loop's"),
     }
 }
 

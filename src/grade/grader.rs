@@ -127,7 +127,10 @@ impl Grader {
     /// Creates the renderer, prepares the rubric's scenes, compiles the reference and renders
     /// it under each scene, in both its forms.
     pub fn new(options: GradeOptions) -> Result<Grader, GradeError> {
-        let renderer = Renderer::with_backend(options.backend)?;
+        let mut renderer = Renderer::with_backend(options.backend)?;
+        if let Some(threads) = options.threads {
+            renderer.set_threads(threads);
+        }
         let scenes = options
             .rubric
             .scenes

@@ -28,6 +28,8 @@ pub struct GradeOptions {
     /// pictures. On by default; off, grading is by the pictures alone (the calibration of the
     /// image thresholds, `tests/thresholds.rs`, is measured so).
     pub probes: bool,
+    /// How many threads the CPU backend draws a submission's scenes on (`None`: the CPUs).
+    pub threads: Option<usize>,
 }
 
 impl GradeOptions {
@@ -41,6 +43,7 @@ impl GradeOptions {
             bind: std::collections::BTreeMap::new(),
             backend: crate::render::BackendChoice::default(),
             probes: true,
+            threads: None,
         }
     }
 }

@@ -43,8 +43,8 @@ use glam::{DMat3, DMat4, DVec3, DVec4};
 
 pub use check::{Site, UndefinedScene, check_defined};
 pub use raster::{
-    FragmentSite, Interpolated, ProbeSample, RasterVertex, ReferenceImage, raster, rasterize,
-    rasterize_with,
+    Corners, FragmentSite, Interpolated, ProbeSample, RasterVertex, ReferenceImage, raster,
+    rasterize, rasterize_with,
 };
 
 /// The lecture's light and material uniforms, as `setLightAndMaterial` hands them to

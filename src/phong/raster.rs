@@ -112,6 +112,23 @@ impl Interpolated for RasterVertex {
     }
 }
 
+/// A fragment as the rasterizer finds it: the corners of its (clipped) triangle and their
+/// perspective-correct weights at the pixel. [`Corners::blend`] gives the interpolated vertex;
+/// a caller that needs only some of its values can weigh those alone.
+pub struct Corners<'a, V> {
+    pub vertices: [&'a V; 3],
+    /// Sum to 1.
+    pub weights: [f64; 3],
+}
+
+impl<V: Interpolated> Corners<'_, V> {
+    pub fn blend(&self) -> V {
+        let [a, b, c] = self.vertices;
+        let [wa, wb, wc] = self.weights;
+        V::blend(&[(wa, a), (wb, b), (wc, c)])
+    }
+}
+
 /// Where a fragment is, as a fragment shader sees it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FragmentSite {
@@ -245,7 +262,7 @@ pub fn rasterize_with<E>(
         Some(&mut fragment_count),
         |fragment, site| {
             let index = site.pixel[1] as usize * width as usize + site.pixel[0] as usize;
-            let (shaded, sample) = shade(fragment, site.pixel)?;
+            let (shaded, sample) = shade(&fragment.blend(), site.pixel)?;
             color[index] = shaded;
             coverage[index] = true;
             probe[index] = Some(sample);
@@ -257,8 +274,8 @@ pub fn rasterize_with<E>(
 
 /// The rasterizer itself, for any [`Interpolated`] vertex: clips, snaps, covers by the
 /// top-left rule, tests depth (LESS, against `depth`, `width * height` values, row 0 at the
-/// top), and calls `shade` for each fragment that passes, with its interpolated vertex and
-/// where it is. `shade` returns whether the fragment was written (`false`: discarded, so the
+/// top), and calls `shade` for each fragment that passes, with its triangle's corners and their
+/// weights there, and where it is. `shade` returns whether the fragment was written (`false`: discarded, so the
 /// depth stays), or an error that stops the drawing. `counts`, when given, counts every
 /// fragment of each pixel before the depth test.
 ///
@@ -269,7 +286,7 @@ pub fn raster<V: Interpolated, E>(
     resolution: [u32; 2],
     depth: &mut [f64],
     mut counts: Option<&mut [u32]>,
-    mut shade: impl FnMut(&V, &FragmentSite) -> Result<bool, E>,
+    mut shade: impl FnMut(&Corners<'_, V>, &FragmentSite) -> Result<bool, E>,
 ) -> Result<(), E> {
     let [width, height] = resolution;
     if width == 0 || height == 0 {
@@ -386,29 +403,39 @@ impl ScreenVertex {
 struct Edge {
     start: (i64, i64),
     delta: (i64, i64),
-    sign: i128,
+    sign: i64,
     /// Whether samples exactly on the edge belong to this triangle (top-left rule).
     owns_samples_on_edge: bool,
 }
 
 impl Edge {
-    fn new(start: &ScreenVertex, end: &ScreenVertex, sign: i128) -> Edge {
+    fn new(start: &ScreenVertex, end: &ScreenVertex, sign: i64) -> Edge {
         let delta = (end.x - start.x, end.y - start.y);
         // The gradient of the oriented edge function is sign * (-dy, dx) and points inwards.
         // A left edge has the interior towards +x; a top edge is horizontal with the interior
         // towards +y (down in the image).
-        let is_left = sign * -i128::from(delta.1) > 0;
-        let is_top = delta.1 == 0 && sign * i128::from(delta.0) > 0;
+        let is_left = sign * -delta.1 > 0;
+        let is_top = delta.1 == 0 && sign * delta.0 > 0;
         Edge { start: (start.x, start.y), delta, sign, owns_samples_on_edge: is_left || is_top }
     }
 
-    fn value(&self, x: i64, y: i64) -> i128 {
+    /// The edge function at a sample. Computed in i128, it fits in an i64 for every sample in
+    /// a clipped triangle's bounds: the guard band keeps window coordinates within
+    /// (1 + GUARD_BAND) * MAX_RESOLUTION / 2 pixels, under 2^30 in 1/256 pixel, so both
+    /// products are under 2^62 and their difference under 2^63.
+    fn value(&self, x: i64, y: i64) -> i64 {
         let to_sample = (i128::from(x - self.start.0), i128::from(y - self.start.1));
-        self.sign
-            * (i128::from(self.delta.0) * to_sample.1 - i128::from(self.delta.1) * to_sample.0)
+        let value = i128::from(self.sign)
+            * (i128::from(self.delta.0) * to_sample.1 - i128::from(self.delta.1) * to_sample.0);
+        i64::try_from(value).expect("edge values fit in an i64 inside the guard band")
     }
 
-    fn covers(&self, value: i128) -> bool {
+    /// How much the value grows from one pixel's sample to the next one's to the right.
+    fn column_step(&self) -> i64 {
+        -self.sign * self.delta.1 * SUBPIXEL
+    }
+
+    fn covers(&self, value: i64) -> bool {
         value > 0 || (value == 0 && self.owns_samples_on_edge)
     }
 }
@@ -428,7 +455,7 @@ fn draw_triangle<V: Interpolated, E>(
     triangle: usize,
     screen: [&ScreenVertex; 3],
     vertices: [&V; 3],
-    shade: &mut impl FnMut(&V, &FragmentSite) -> Result<bool, E>,
+    shade: &mut impl FnMut(&Corners<'_, V>, &FragmentSite) -> Result<bool, E>,
 ) -> Result<(), E> {
     let Target { width, height, depth: depth_buffer, mut counts } = target;
     let [s0, s1, s2] = screen;
@@ -453,11 +480,20 @@ fn draw_triangle<V: Interpolated, E>(
     let rows = first_sample_at_or_after(min_y).max(0)
         ..=last_sample_at_or_before(max_y).min(i64::from(height) - 1);
 
+    // Each edge function steps by a constant per column: evaluated once per row, then added
+    // to (exact integers, so the same values as evaluating each sample).
+    let steps = edges.each_ref().map(|edge| edge.column_step());
+    let first_column = *columns.start();
     for row in rows {
         let sample_y = row * SUBPIXEL + SUBPIXEL / 2;
+        let mut next = edges
+            .each_ref()
+            .map(|edge| edge.value(first_column * SUBPIXEL + SUBPIXEL / 2, sample_y));
         for column in columns.clone() {
-            let sample_x = column * SUBPIXEL + SUBPIXEL / 2;
-            let values = edges.each_ref().map(|edge| edge.value(sample_x, sample_y));
+            let values = next;
+            for (value, step) in next.iter_mut().zip(steps) {
+                *value += step;
+            }
             if !edges.iter().zip(values).all(|(edge, value)| edge.covers(value)) {
                 continue;
             }
@@ -477,11 +513,7 @@ fn draw_triangle<V: Interpolated, E>(
             let perspective = [0, 1, 2].map(|i| barycentric[i] * screen[i].inverse_w);
             let total: f64 = perspective.iter().sum();
             let weights = perspective.map(|weight| weight / total);
-            let fragment = V::blend(&[
-                (weights[0], vertices[0]),
-                (weights[1], vertices[1]),
-                (weights[2], vertices[2]),
-            ]);
+            let fragment = Corners { vertices, weights };
             let site = FragmentSite { pixel, depth, inverse_w: total, front_facing, triangle };
             if shade(&fragment, &site)? {
                 depth_buffer[index] = depth;

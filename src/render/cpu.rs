@@ -14,6 +14,12 @@
 //! the NaN/Inf flags; a `discard` leaves the pixel and its depth alone. `gl_FragCoord` has
 //! its origin at the top left, as the GPU backend's Vulkan gives it.
 //!
+//! Speed: the vertex stage runs `exec::LANES` vertices side by side, and so does the fragment
+//! stage when it never discards (fragments wait in lanes after the depth test and are written
+//! in the order drawn); a fragment stage that only moves its inputs to its outputs (per-vertex
+//! shading's) is not interpreted at all ([`crate::exec::Invocation::pass_through`]). A call
+//! drawing several scenes draws them on several threads. None of it changes a bit of a frame.
+//!
 //! One sample per pixel: a pipeline asked for 4x multisampling is refused
 //! ([`RenderError::Samples`]), and `auto` draws it on the GPU.
 //!
@@ -25,13 +31,13 @@ use super::attributes::{AttributeBinding, AttributeScalar, attribute_value, vert
 use super::{Bounds, Frame, PipelineOptions, RenderError, RenderInput, pack_uniforms};
 use super::{PointRun, Precision};
 use crate::exec::{
-    Binding, BuiltIn, EntryPoint, ExecError, Float, Interface, Interpolation, Outputs, Resources,
-    RunOptions, Trace, Value, ValueKind,
+    Binding, BuiltIn, EntryPoint, ExecError, Float, Interface, Interpolation, LANES, Outputs,
+    Resources, RunOptions, Trace, Value, ValueKind,
 };
 use crate::glsl::Program;
 use crate::glsl::adapt::{COLOR_LOCATION, FLOAT_COLOR_LOCATION};
 use crate::intake::Stage;
-use crate::phong::raster::{FragmentSite, Interpolated, raster};
+use crate::phong::raster::{Corners, FragmentSite, Interpolated, raster};
 
 /// The most varying components a vertex carries (GL guarantees 60 at least; a homework shader
 /// uses a handful).
@@ -45,6 +51,11 @@ pub(super) struct CpuRenderer;
 #[derive(Debug)]
 pub(super) struct CpuPipeline {
     program: Program,
+    /// The vertex stage's output index of `gl_Position`.
+    position: Option<usize>,
+    /// Whether fragments are shaded side by side ([`crate::exec::Lanes`]): when the fragment
+    /// stage never discards, so that the depth a fragment writes is known before it runs.
+    lanes: bool,
     vertex: EntryPoint,
     fragment: EntryPoint,
     attributes: Vec<AttributeBinding>,
@@ -56,6 +67,8 @@ pub(super) struct CpuPipeline {
 
 #[derive(Debug, Clone, Copy)]
 struct Varying {
+    /// Its index in the vertex stage's outputs.
+    output: usize,
     location: u32,
     offset: usize,
     size: usize,
@@ -88,7 +101,7 @@ impl CpuRenderer {
         let attributes = vertex_attributes(program, module, options)?;
         let mut varyings = Vec::new();
         let mut offset = 0;
-        for output in vertex.outputs() {
+        for (output_index, output) in vertex.outputs().iter().enumerate() {
             if let Binding::Location(location) = output.binding {
                 let size = output.size as usize;
                 if offset + size > MAX_VARYINGS {
@@ -112,12 +125,25 @@ impl CpuRenderer {
                 } else {
                     Interpolation::Flat
                 };
-                varyings.push(Varying { location, offset, size, interpolation });
+                varyings.push(Varying {
+                    output: output_index,
+                    location,
+                    offset,
+                    size,
+                    interpolation,
+                });
                 offset += size;
             }
         }
+        let position = vertex
+            .outputs()
+            .iter()
+            .position(|output| output.binding == Binding::BuiltIn(BuiltIn::Position));
+        let lanes = !fragment.can_discard();
         Ok(CpuPipeline {
             program: program.clone(),
+            position,
+            lanes,
             vertex,
             fragment,
             attributes,
@@ -127,12 +153,43 @@ impl CpuRenderer {
         })
     }
 
+    /// Draws each input, on up to `threads` threads (each takes the next scene not yet taken);
+    /// the result is the one drawing them in order gives, its first error included.
     pub(super) fn render_all(
         &self,
         pipeline: &CpuPipeline,
         inputs: &[RenderInput<'_>],
+        threads: usize,
     ) -> Result<Vec<Frame>, RenderError> {
-        inputs.iter().map(|input| pipeline.render(input)).collect()
+        let threads = threads.min(inputs.len());
+        if threads <= 1 {
+            return inputs.iter().map(|input| pipeline.render(input)).collect();
+        }
+        let next = std::sync::atomic::AtomicUsize::new(0);
+        let mut results: Vec<Option<Result<Frame, RenderError>>> =
+            inputs.iter().map(|_| None).collect();
+        std::thread::scope(|scope| {
+            let drawers: Vec<_> = (0..threads)
+                .map(|_| {
+                    scope.spawn(|| {
+                        let mut drawn = Vec::new();
+                        loop {
+                            let index = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                            let Some(input) = inputs.get(index) else { break drawn };
+                            drawn.push((index, pipeline.render(input)));
+                        }
+                    })
+                })
+                .collect();
+            for drawer in drawers {
+                // A panic while drawing is the caller's, as it would be on one thread.
+                let drawn = drawer.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+                for (index, result) in drawn {
+                    results[index] = Some(result);
+                }
+            }
+        });
+        results.into_iter().map(|result| result.expect("every scene is drawn")).collect()
     }
 }
 
@@ -202,42 +259,93 @@ impl CpuPipeline {
         let pixels = width as usize * height as usize;
         let background = input.background;
         let clear8 = background.map(|value| unorm8(f64::from(value)));
-        let mut rgba8: Vec<u8> = clear8.iter().copied().cycle().take(pixels * 4).collect();
-        let mut color = vec![background; pixels];
-        let mut coverage = vec![false; pixels];
-        let mut non_finite = vec![false; pixels];
+        let rgba8: Vec<u8> = clear8.iter().copied().cycle().take(pixels * 4).collect();
+        let color = vec![background; pixels];
+        let coverage = vec![false; pixels];
+        let non_finite = vec![false; pixels];
         let mut depth = vec![1.0; pixels];
 
         let mut fragment = self
             .fragment
             .invocation::<f32>(&resources, &options)
             .map_err(Self::run_error(Stage::Fragment))?;
-        let fragment_inputs: Vec<Interface> = self.fragment.inputs().to_vec();
-        let mut arguments: Vec<Value> = fragment_inputs.iter().map(Value::zero).collect();
-        raster(&vertices, triangles, input.resolution, &mut depth, None, |vertex, site| {
-            self.fragment_arguments(
-                &fragment_inputs,
-                &mut arguments,
-                vertex,
-                site,
-                &vertices[triangles[site.triangle][2] as usize],
-                Precision::F32,
-            );
-            let outputs: &Outputs =
-                fragment.run(&arguments).map_err(Self::run_error(Stage::Fragment))?;
-            if outputs.discarded {
-                return Ok(false);
-            }
-            let index = site.pixel[1] as usize * width as usize + site.pixel[0] as usize;
-            let (shown, unclamped) = colors(outputs);
-            for (channel, value) in shown.iter().enumerate() {
-                rgba8[index * 4 + channel] = unorm8(*value);
-            }
-            color[index] = unclamped.map(|value| value as f32);
-            non_finite[index] = unclamped[..3].iter().any(|value| !value.is_finite());
-            coverage[index] = true;
-            Ok(true)
-        })?;
+        let feeds = self.feeds();
+        let outputs = self.fragment.outputs();
+        let at_location = |location: u32| {
+            outputs.iter().position(|output| output.binding == Binding::Location(location))
+        };
+        let (shown_at, float_at) = (at_location(COLOR_LOCATION), at_location(FLOAT_COLOR_LOCATION));
+        let mut target = Target { width, rgba8, color, coverage, non_finite };
+        let rgba = |index: Option<usize>, output: &dyn Fn(usize) -> [f64; 4]| {
+            index.map(|index| {
+                let mut value = output(index);
+                if outputs[index].size < 4 {
+                    value[3] = 1.0;
+                }
+                value
+            })
+        };
+        if let Some(pass_through) = fragment.pass_through() {
+            // A fragment stage that only moves its inputs to its outputs (per-vertex
+            // shading's): its outputs straight from the inputs, no interpreter.
+            let mut values = vec![[0.0; 4]; feeds.len()];
+            raster(&vertices, triangles, input.resolution, &mut depth, None, |corners, site| {
+                let provoking = &vertices[triangles[site.triangle][2] as usize];
+                for (value, feed) in values.iter_mut().zip(&feeds) {
+                    *value = feed.components(corners, site, provoking);
+                }
+                let output = |index: usize| pass_through.output(index, |input| values[input]);
+                let shown = rgba(shown_at, &output).unwrap_or([0.0, 0.0, 0.0, 1.0]);
+                target.write(site.pixel, shown, rgba(float_at, &output).unwrap_or(shown));
+                Ok(true)
+            })?;
+        } else if self.lanes {
+            // Fragments wait in lanes and are shaded LANES at a time, in the order drawn (a
+            // later fragment of a pixel overwrites an earlier one, as it would alone).
+            let mut lanes = fragment.lanes();
+            let mut waiting: Vec<[u32; 2]> = Vec::with_capacity(LANES);
+            let shade_waiting = |lanes: &mut crate::exec::Lanes<'_, f32>,
+                                 waiting: &mut Vec<[u32; 2]>,
+                                 target: &mut Target|
+             -> Result<(), RenderError> {
+                lanes.run(waiting.len()).map_err(Self::run_error(Stage::Fragment))?;
+                for (lane, &pixel) in waiting.iter().enumerate() {
+                    let output = |index: usize| lanes.output(lane, index);
+                    let shown = rgba(shown_at, &output).unwrap_or([0.0, 0.0, 0.0, 1.0]);
+                    target.write(pixel, shown, rgba(float_at, &output).unwrap_or(shown));
+                }
+                waiting.clear();
+                Ok(())
+            };
+            raster(&vertices, triangles, input.resolution, &mut depth, None, |corners, site| {
+                let provoking = &vertices[triangles[site.triangle][2] as usize];
+                let lane = waiting.len();
+                for (index, feed) in feeds.iter().enumerate() {
+                    lanes.set_input(lane, index, &feed.components(corners, site, provoking));
+                }
+                waiting.push(site.pixel);
+                if waiting.len() == LANES {
+                    shade_waiting(&mut lanes, &mut waiting, &mut target)?;
+                }
+                Ok(true)
+            })?;
+            shade_waiting(&mut lanes, &mut waiting, &mut target)?;
+        } else {
+            raster(&vertices, triangles, input.resolution, &mut depth, None, |corners, site| {
+                let provoking = &vertices[triangles[site.triangle][2] as usize];
+                for (index, feed) in feeds.iter().enumerate() {
+                    fragment.set_input(index, &feed.components(corners, site, provoking));
+                }
+                if !fragment.run_set().map_err(Self::run_error(Stage::Fragment))? {
+                    return Ok(false);
+                }
+                let output = |index: usize| fragment.output(index);
+                let shown = rgba(shown_at, &output).unwrap_or([0.0, 0.0, 0.0, 1.0]);
+                target.write(site.pixel, shown, rgba(float_at, &output).unwrap_or(shown));
+                Ok(true)
+            })?;
+        }
+        let Target { rgba8, mut color, coverage, non_finite, .. } = target;
         // The 8-bit window shows no NaN: the GPU stores it as 0, and so does unorm8.
         let bounds = Bounds::of(&coverage, width);
         if !self.float_image {
@@ -264,35 +372,42 @@ impl CpuPipeline {
         resources: &Resources<'_>,
         options: &RunOptions,
     ) -> Result<Vec<CpuVertex>, RenderError> {
-        let mut invocation = self
+        let invocation = self
             .vertex
             .invocation::<F>(resources, options)
             .map_err(Self::run_error(Stage::Vertex))?;
-        let mut vertices = Vec::with_capacity(input.mesh.positions.len());
-        for index in 0..input.mesh.positions.len() {
-            let arguments = self.vertex_inputs(input, index);
-            let outputs = invocation.run(&arguments).map_err(Self::run_error(Stage::Vertex))?;
-            vertices.push(self.carried(outputs));
+        let mut lanes = invocation.lanes();
+        let count = input.mesh.positions.len();
+        let mut vertices = Vec::with_capacity(count);
+        for first in (0..count).step_by(LANES) {
+            let batch = (count - first).min(LANES);
+            for lane in 0..batch {
+                for (index, value) in self.vertex_inputs(input, first + lane).iter().enumerate() {
+                    lanes.set_input(lane, index, value.components());
+                }
+            }
+            lanes.run(batch).map_err(Self::run_error(Stage::Vertex))?;
+            for lane in 0..batch {
+                vertices.push(self.carried(&|index| lanes.output(lane, index)));
+            }
         }
         Ok(vertices)
     }
 
-    /// A vertex stage's outputs as the rasterizer carries them.
-    fn carried(&self, outputs: &Outputs) -> CpuVertex {
+    /// A vertex stage's outputs (each by its index, as [`crate::exec::Invocation::output`]
+    /// gives it) as the rasterizer carries them.
+    fn carried(&self, output: &dyn Fn(usize) -> [f64; 4]) -> CpuVertex {
         let len = self.varyings.last().map_or(0, |varying| varying.offset + varying.size);
-        let clip = outputs.position().map_or(DVec4::ZERO, |value| {
-            let c = value.components();
-            let at = |i: usize| c.get(i).copied().unwrap_or(0.0);
+        let clip = self.position.map_or(DVec4::ZERO, |index| {
+            let [x, y, z, w] = output(index);
             // The rewrite maps GL's z in [-w, w] to wgpu's [0, w]; clipping is GL's.
-            DVec4::new(at(0), at(1), 2.0 * at(2) - at(3), at(3))
+            DVec4::new(x, y, 2.0 * z - w, w)
         });
         let mut vertex = CpuVertex { clip, values: [0.0; MAX_VARYINGS], len };
         for varying in &self.varyings {
-            if let Some(value) = outputs.location(varying.location) {
-                let components = value.components();
-                vertex.values[varying.offset..varying.offset + varying.size]
-                    .copy_from_slice(&components[..varying.size]);
-            }
+            let components = output(varying.output);
+            vertex.values[varying.offset..varying.offset + varying.size]
+                .copy_from_slice(&components[..varying.size]);
         }
         // `noperspective` varyings are blended as value * w, and divided by the
         // fragment's w again, so that the perspective-correct blend leaves them linear in
@@ -305,6 +420,30 @@ impl CpuPipeline {
             }
         }
         vertex
+    }
+
+    /// Where each fragment input comes from (the fast path of [`CpuPipeline::render`]; the
+    /// same values as [`CpuPipeline::fragment_arguments`] gives in f32).
+    fn feeds(&self) -> Vec<Feed> {
+        self.fragment
+            .inputs()
+            .iter()
+            .map(|interface| match interface.binding {
+                Binding::Location(location) => {
+                    match self.varyings.iter().find(|v| v.location == location) {
+                        Some(varying) => Feed::Varying {
+                            offset: varying.offset,
+                            size: varying.size.min(4),
+                            interpolation: varying.interpolation,
+                        },
+                        None => Feed::Zero,
+                    }
+                }
+                Binding::BuiltIn(BuiltIn::Position) => Feed::FragCoord,
+                Binding::BuiltIn(BuiltIn::FrontFacing) => Feed::FrontFacing,
+                Binding::BuiltIn(_) => Feed::Zero,
+            })
+            .collect()
     }
 
     /// The fragment stage's inputs at one fragment (`provoking`: the vertex a `flat` varying
@@ -363,6 +502,84 @@ impl CpuPipeline {
                 Binding::BuiltIn(_) => Value::zero(interface),
             };
         }
+    }
+}
+
+/// A value's components, then zeros.
+fn padded(value: &Value) -> [f64; 4] {
+    let mut components = [0.0; 4];
+    components[..value.components().len()].copy_from_slice(value.components());
+    components
+}
+
+/// The images a frame is drawn into.
+struct Target {
+    width: u32,
+    rgba8: Vec<u8>,
+    color: Vec<[f32; 4]>,
+    coverage: Vec<bool>,
+    non_finite: Vec<bool>,
+}
+
+impl Target {
+    /// Stores a fragment's colour (`shown` at location 0, `unclamped` for the float image).
+    fn write(&mut self, pixel: [u32; 2], shown: [f64; 4], unclamped: [f64; 4]) {
+        let index = pixel[1] as usize * self.width as usize + pixel[0] as usize;
+        for (channel, value) in shown.iter().enumerate() {
+            self.rgba8[index * 4 + channel] = unorm8(*value);
+        }
+        self.color[index] = unclamped.map(|value| value as f32);
+        self.non_finite[index] = unclamped[..3].iter().any(|value| !value.is_finite());
+        self.coverage[index] = true;
+    }
+}
+
+/// Where a fragment input comes from.
+#[derive(Debug, Clone, Copy)]
+enum Feed {
+    Varying { offset: usize, size: usize, interpolation: Interpolation },
+    FragCoord,
+    FrontFacing,
+    Zero,
+}
+
+impl Feed {
+    /// The input's components at a fragment (at most four; the rest zero), blended from the
+    /// triangle's corners in the order `CpuVertex::blend` adds them.
+    fn components(
+        &self,
+        corners: &Corners<'_, CpuVertex>,
+        site: &FragmentSite,
+        provoking: &CpuVertex,
+    ) -> [f64; 4] {
+        let mut components = [0.0; 4];
+        match *self {
+            Feed::Varying { offset, size, interpolation } => {
+                let range = offset..offset + size;
+                if interpolation == Interpolation::Flat {
+                    components[..size].copy_from_slice(&provoking.values[range]);
+                    return components;
+                }
+                for (vertex, weight) in corners.vertices.iter().zip(corners.weights) {
+                    for (total, value) in components.iter_mut().zip(&vertex.values[range.clone()]) {
+                        *total += value * weight;
+                    }
+                }
+                if interpolation == Interpolation::Linear {
+                    let w = 1.0 / site.inverse_w;
+                    for value in &mut components[..size] {
+                        *value /= w;
+                    }
+                }
+            }
+            Feed::FragCoord => {
+                let [x, y] = site.pixel.map(|value| f64::from(value) + 0.5);
+                components = [x, y, site.depth, site.inverse_w];
+            }
+            Feed::FrontFacing => components[0] = f64::from(u8::from(site.front_facing)),
+            Feed::Zero => {}
+        }
+        components
     }
 }
 
@@ -459,33 +676,41 @@ impl CpuPipeline {
         let inputs: Vec<Interface> = self.fragment.inputs().to_vec();
         let mut arguments: Vec<Value> = inputs.iter().map(Value::zero).collect();
         let mut hit: Option<super::PixelHit> = None;
-        raster(&corners, &unshared, input.resolution, &mut depth, None, |vertex, site| {
-            let index = site.pixel[1] as usize * width as usize + site.pixel[0] as usize;
-            covered[index] = true;
-            if site.pixel != pixel {
-                return Ok(true);
-            }
-            self.fragment_arguments(
-                &inputs,
-                &mut arguments,
-                &vertex.vertex,
-                site,
-                &shared[triangles[site.triangle][2] as usize],
-                Precision::F32,
-            );
-            let outputs = fragment.run(&arguments).map_err(Self::run_error(Stage::Fragment))?;
-            if outputs.discarded {
-                return Ok(false);
-            }
-            hit = Some(super::PixelHit {
-                triangle: site.triangle,
-                vertices: triangles[site.triangle],
-                weights: vertex.weights,
-                fragment_inputs: arguments.clone(),
-                depth: site.depth,
-            });
-            Ok(true)
-        })?;
+        raster(
+            &corners,
+            &unshared,
+            input.resolution,
+            &mut depth,
+            None,
+            |fragment_corners, site| {
+                let index = site.pixel[1] as usize * width as usize + site.pixel[0] as usize;
+                covered[index] = true;
+                if site.pixel != pixel {
+                    return Ok(true);
+                }
+                let vertex = &fragment_corners.blend();
+                self.fragment_arguments(
+                    &inputs,
+                    &mut arguments,
+                    &vertex.vertex,
+                    site,
+                    &shared[triangles[site.triangle][2] as usize],
+                    Precision::F32,
+                );
+                let outputs = fragment.run(&arguments).map_err(Self::run_error(Stage::Fragment))?;
+                if outputs.discarded {
+                    return Ok(false);
+                }
+                hit = Some(super::PixelHit {
+                    triangle: site.triangle,
+                    vertices: triangles[site.triangle],
+                    weights: vertex.weights,
+                    fragment_inputs: arguments.clone(),
+                    depth: site.depth,
+                });
+                Ok(true)
+            },
+        )?;
         if let Some(hit) = hit {
             return Ok(Ok(hit));
         }
@@ -554,7 +779,7 @@ impl CpuPipeline {
             &options,
             traces.as_mut(),
         )?;
-        let vertex = self.carried(&outputs);
+        let vertex = self.carried(&|index| padded(&outputs.values[index].1));
         let clip = vertex.clip;
         let [width, height] = input.resolution.map(f64::from);
         let ndc = clip.truncate() / clip.w;

@@ -1096,6 +1096,8 @@ pub struct Renderer {
     inner: RendererInner,
     /// The CPU backend's operation budget per invocation.
     budget: u64,
+    /// How many threads the CPU backend draws a [`Renderer::render_all`]'s scenes on.
+    threads: usize,
 }
 
 #[derive(Debug)]
@@ -1123,6 +1125,11 @@ enum PipelineInner {
     Cpu(Box<cpu::CpuPipeline>),
 }
 
+/// One thread per CPU.
+fn default_threads() -> usize {
+    std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
+}
+
 impl Renderer {
     /// The GPU renderer: the first adapter of Vulkan, else of GL, or of the backends
     /// `WGPU_BACKEND` names.
@@ -1139,7 +1146,7 @@ impl Renderer {
                 RendererInner::Auto { cpu: cpu::CpuRenderer, gpu: std::sync::OnceLock::new() }
             }
         };
-        Ok(Renderer { inner, budget: crate::exec::DEFAULT_BUDGET })
+        Ok(Renderer { inner, budget: crate::exec::DEFAULT_BUDGET, threads: default_threads() })
     }
 
     /// A GPU renderer on the first adapter of these wgpu backends, in order.
@@ -1147,7 +1154,15 @@ impl Renderer {
         Ok(Renderer {
             inner: RendererInner::Gpu(gpu::GpuRenderer::with_backends(order)?),
             budget: crate::exec::DEFAULT_BUDGET,
+            threads: default_threads(),
         })
+    }
+
+    /// How many threads the CPU backend draws the scenes of one [`Renderer::render_all`] on, at
+    /// least 1 (default: the CPUs; `grade` gives each worker its share). The images do not
+    /// depend on it.
+    pub fn set_threads(&mut self, threads: usize) {
+        self.threads = threads.max(1);
     }
 
     /// The CPU backend's operation budget per shader invocation (see `exec`).
@@ -1265,7 +1280,9 @@ impl Renderer {
     ) -> Result<Vec<Frame>, RenderError> {
         match &pipeline.inner {
             PipelineInner::Gpu(gpu_pipeline) => self.gpu()?.render_all(gpu_pipeline, inputs),
-            PipelineInner::Cpu(cpu_pipeline) => cpu::CpuRenderer.render_all(cpu_pipeline, inputs),
+            PipelineInner::Cpu(cpu_pipeline) => {
+                cpu::CpuRenderer.render_all(cpu_pipeline, inputs, self.threads)
+            }
         }
     }
 }
