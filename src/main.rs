@@ -665,12 +665,16 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
             (result, "unknown (grading stopped at its deadline)".to_owned())
         }
     };
-    let batch = shadegrade::grade::BatchResult::new(
+    let provenance = shadegrade::grade::Provenance::new(
         &rubric.name,
-        rubric.max_score(),
+        &shadegrade::batch::rubric_hash(&rubric),
+        shadegrade::batch::backend_name(args.backend),
         renderer,
-        vec![result.clone()],
     );
+    let mut result = result;
+    result.provenance = Some(provenance.clone());
+    let batch =
+        shadegrade::grade::BatchResult::new(provenance, rubric.max_score(), vec![result.clone()]);
     write_check_files(&args, &result, &report::json::to_json(&batch))?;
     if let Some(path) = &args.junit {
         report::files::write_atomic(path, report::ci::junit_xml(&rubric.name, &result).as_bytes())

@@ -346,6 +346,42 @@ pub struct SubmissionResult {
     /// two runs of the same submission).
     #[serde(default)]
     pub seconds: f64,
+    /// What graded it: the tool's version, the rubric and its hash, the backend and the
+    /// renderer (`None` in a document written before shadegrade recorded it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub provenance: Option<Provenance>,
+}
+
+/// Where a result comes from, so that two runs can be told apart and a grade traced to what
+/// made it.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Provenance {
+    /// shadegrade's version (Cargo's package version).
+    pub version: String,
+    /// The rubric's name (`hw22`).
+    pub rubric: String,
+    /// `fnv1a64:` and 16 hex digits: FNV-1a over the rubric's canonical text and the bytes of
+    /// the model files it names (`batch::rubric_hash`), so that the same rubric gives the same
+    /// hash wherever it is read from and however it is formatted, and any change of a value
+    /// gives another.
+    pub rubric_hash: String,
+    /// The backend asked for: `gpu`, `cpu` or `auto` (`--backend`).
+    pub backend: String,
+    /// The adapter or backend that rendered, as `renderer` at the top of the document.
+    pub renderer: String,
+}
+
+impl Provenance {
+    /// This version of shadegrade's provenance for a rubric, a backend and a renderer.
+    pub fn new(rubric: &str, rubric_hash: &str, backend: &str, renderer: String) -> Provenance {
+        Provenance {
+            version: env!("CARGO_PKG_VERSION").to_owned(),
+            rubric: rubric.to_owned(),
+            rubric_hash: rubric_hash.to_owned(),
+            backend: backend.to_owned(),
+            renderer,
+        }
+    }
 }
 
 /// The document `check --json` and `grade --json` print, and `results.json` holds.
@@ -358,24 +394,33 @@ pub struct BatchResult {
     /// The adapter or backend that rendered; in a batch whose workers did not all get the
     /// same, each of them, separated by `; `.
     pub renderer: String,
+    /// The rubric's hash, as [`Provenance::rubric_hash`] (empty in a document written before
+    /// shadegrade recorded it).
+    #[serde(default)]
+    pub rubric_hash: String,
+    /// The backend asked for, as [`Provenance::backend`].
+    #[serde(default)]
+    pub backend: String,
     pub submissions: Vec<SubmissionResult>,
 }
 
 impl BatchResult {
-    /// The document for `submissions` graded under a rubric named `rubric` worth `max_score`,
-    /// rendered by `renderer`: the one place that fills in the tool's name and version.
+    /// The document for `submissions` graded as `provenance` says (its renderer: every
+    /// renderer of the batch) under a rubric worth `max_score`: the one place that fills in the
+    /// tool's name.
     pub fn new(
-        rubric: &str,
+        provenance: Provenance,
         max_score: f64,
-        renderer: String,
         submissions: Vec<SubmissionResult>,
     ) -> BatchResult {
         BatchResult {
             tool: "shadegrade".to_owned(),
-            version: env!("CARGO_PKG_VERSION").to_owned(),
-            rubric: rubric.to_owned(),
+            version: provenance.version,
+            rubric: provenance.rubric,
             max_score,
-            renderer,
+            renderer: provenance.renderer,
+            rubric_hash: provenance.rubric_hash,
+            backend: provenance.backend,
             submissions,
         }
     }

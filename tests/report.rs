@@ -100,6 +100,7 @@ fn submission(id: &str, status: Status, score: f64) -> SubmissionResult {
         images: Vec::new(),
         pair: String::new(),
         seconds: 1.5,
+        provenance: None,
     }
 }
 
@@ -212,6 +213,8 @@ fn class() -> BatchResult {
         rubric: "hw22".into(),
         max_score: 20.0,
         renderer: "wgpu Vulkan: llvmpipe (LLVM 15.0.6, 256 bits)".into(),
+        rubric_hash: "fnv1a64:0123456789abcdef".into(),
+        backend: "gpu".into(),
         submissions: vec![alice, erin, bob, carol, dave, hostile, formula],
     }
 }

@@ -82,6 +82,9 @@ mod class;
 /// Batch grading in worker processes: order, timeouts, crashes, resume, the CLI.
 mod batch;
 
+/// Each result's provenance (version, rubric hash, backend, renderer).
+mod gradebook;
+
 /// `bench`: every preset timed and compared with exact, growth tables, the peer, text and SVG.
 mod bench;
 

@@ -337,6 +337,7 @@ fn result(id: &str, path: &Path, score: f64, status: Status) -> SubmissionResult
         images: Vec::new(),
         pair: String::new(),
         seconds: 0.0,
+        provenance: None,
     }
 }
 
@@ -390,6 +391,8 @@ fn a_graded_output_folder_shows_the_stored_scores() {
         rubric: "hw22".to_owned(),
         max_score: 20.0,
         renderer: "test".to_owned(),
+        rubric_hash: String::new(),
+        backend: "gpu".to_owned(),
         submissions: vec![
             result("kim", &submissions().join("kim_reference.c"), 20.0, Status::Graded),
             result("lee", Path::new("nowhere/lee.c"), 0.0, Status::CompileError),

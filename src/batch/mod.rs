@@ -29,9 +29,10 @@ mod worker;
 
 pub use one::grade_one;
 pub use options::{
-    BatchOptions, DEFAULT_TIMEOUT, GradeConfig, STARTUP_TIMEOUT, WorkerConfig, default_jobs,
+    BatchOptions, DEFAULT_TIMEOUT, GradeConfig, STARTUP_TIMEOUT, WorkerConfig, backend_name,
+    default_jobs,
 };
-pub use resume::{Fnv1a64, STORED_RESULT, fingerprint};
+pub use resume::{Fnv1a64, STORED_RESULT, fingerprint, rubric_hash};
 pub use worker::{FAULT_VARIABLE, serve, strike_test_fault};
 
 use std::collections::HashSet;
@@ -44,7 +45,7 @@ use std::thread;
 use crate::checks::NotGraded;
 use crate::grade::GradeError;
 use crate::intake::ClassEntry;
-use crate::result::{BatchResult, Status, SubmissionResult};
+use crate::result::{BatchResult, Provenance, Status, SubmissionResult};
 use crate::scene::SceneError;
 use limits::WorkerLimits;
 use resume::Stored;
@@ -109,6 +110,14 @@ pub fn run(
     // Workers run in this folder too, but an absolute path survives a later `cd` in a script.
     grade.rubric = grade.rubric.map(|path| std::path::absolute(&path).unwrap_or(path));
     let config_key = resume::config_key(&grade);
+    let hash = rubric_hash(&rubric);
+    let backend = backend_name(grade.backend);
+    // Every result says what graded it; a result not rendered at all says so.
+    let stamped = |mut result: SubmissionResult, renderer: &str| {
+        result.provenance =
+            Some(Provenance::new(&rubric.name, &hash, backend, renderer.to_owned()));
+        result
+    };
 
     let total = entries.len();
     let mut results: Vec<Option<SubmissionResult>> = vec![None; total];
@@ -131,7 +140,7 @@ pub fn run(
                 &rubric,
                 0.0,
             );
-            let result = shown_relative(result, entry);
+            let result = stamped(shown_relative(result, entry), "none (not rendered)");
             done += 1;
             progress(Progress { done, total, submission: &result, resumed: false });
             results[index] = Some(result);
@@ -149,7 +158,9 @@ pub fn run(
                 let mut result = stored.result;
                 result.id.clone_from(&entry.id);
                 result.path.clone_from(&entry.path);
-                let result = shown_relative(result, entry);
+                // The fingerprint covers the version, the configuration and the rubric, so
+                // only the renderer can differ from this run's, and the store keeps it.
+                let result = stamped(shown_relative(result, entry), &stored.renderer);
                 stored_renderer.get_or_insert(stored.renderer);
                 done += 1;
                 progress(Progress { done, total, submission: &result, resumed: true });
@@ -204,7 +215,8 @@ pub fn run(
                         failure.get_or_insert(error);
                     }
                     Event::Done { index, result, renderer: description } => {
-                        let result = shown_relative(*result, &entries[index]);
+                        let result =
+                            stamped(shown_relative(*result, &entries[index]), &description);
                         if let Some(out) = &options.out {
                             let stored = Stored {
                                 fingerprint: fingerprints[index].clone(),
@@ -236,7 +248,8 @@ pub fn run(
     } else {
         renderers.join("; ")
     };
-    Ok(BatchResult::new(&rubric.name, rubric.max_score(), renderer, submissions))
+    let provenance = Provenance::new(&rubric.name, &hash, backend, renderer);
+    Ok(BatchResult::new(provenance, rubric.max_score(), submissions))
 }
 
 /// `result` as the outputs show it: its path from the class folder's name on

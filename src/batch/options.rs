@@ -108,6 +108,16 @@ impl GradeConfig {
     }
 }
 
+/// The backend as the results name it (`Provenance::backend`): `gpu`, `cpu` or `auto`, as
+/// `--backend` spells it.
+pub fn backend_name(choice: crate::render::BackendChoice) -> &'static str {
+    match choice {
+        crate::render::BackendChoice::Gpu => "gpu",
+        crate::render::BackendChoice::Cpu => "cpu",
+        crate::render::BackendChoice::Auto => "auto",
+    }
+}
+
 /// What the `worker` subcommand is started with (`--config`, as JSON).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -106,6 +106,26 @@ fn hash_submission(hasher: &mut Fnv1a64, path: &Path) {
     }
 }
 
+/// The rubric's hash that every result records (`Provenance::rubric_hash`): FNV-1a (64 bits)
+/// over the rubric's canonical text ([`Rubric::canonical_text`](rubric::Rubric::canonical_text):
+/// its values once parsed, so comments and formatting do not count), then over the bytes of
+/// each model file its scenes draw, framed by their length (an unreadable one as `unread`),
+/// written `fnv1a64:` and 16 lowercase hex digits. It tells two rubrics apart; it is no
+/// protection against someone who makes two differ on purpose with the same hash.
+pub fn rubric_hash(rubric: &rubric::Rubric) -> String {
+    let mut hasher = Fnv1a64::new();
+    hasher.write_framed(rubric.canonical_text().as_bytes());
+    for scene in &rubric.scenes {
+        if let crate::scene::ModelSource::File(path) = &scene.model {
+            match fs::read(path) {
+                Ok(bytes) => hasher.write_framed(&bytes),
+                Err(_) => hasher.write(b"unread"),
+            }
+        }
+    }
+    format!("fnv1a64:{:016x}", hasher.finish())
+}
+
 /// The 64-bit FNV-1a hash (Fowler, Noll, Vo), written out because std's `DefaultHasher` may
 /// change between Rust releases and stored fingerprints must not.
 #[derive(Debug, Clone, Copy)]

@@ -204,9 +204,19 @@ fn header(page: &mut String, batch: &BatchResult) {
          <div><dt>Mean score</dt><dd>{mean}</dd></div>\n\
          <div><dt>Full marks</dt><dd>{full}</dd></div>\n\
          <div><dt>Not graded</dt><dd>{not_graded}</dd></div>\n\
+         <div><dt>Graded with</dt><dd class=\"provenance\">shadegrade {version}, backend \
+         {backend}, rubric hash <code>{hash}</code></dd></div>\n\
          </dl>\n</header>\n",
         rubric = escape_html(&batch.rubric),
         renderer = escape_html(&batch.renderer),
+        version = escape_html(&batch.version),
+        backend =
+            escape_html(if batch.backend.is_empty() { "not recorded" } else { &batch.backend }),
+        hash = escape_html(if batch.rubric_hash.is_empty() {
+            "not recorded"
+        } else {
+            &batch.rubric_hash
+        }),
     );
 }
 
@@ -1001,5 +1011,6 @@ th button.sort {
 }
 th[aria-sort="ascending"] button.sort::after { content: " \25B2"; font-size: 9px; }
 th[aria-sort="descending"] button.sort::after { content: " \25BC"; font-size: 9px; }
+.provenance code { font-size: 11px; }
 tr.student:target td { box-shadow: inset 0 2px 0 #2563eb, inset 0 -2px 0 #2563eb; }
 "#;

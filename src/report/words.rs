@@ -55,6 +55,7 @@ pub fn submission_result(
         images,
         pair: verdict.pair.clone(),
         seconds,
+        provenance: None,
     }
 }
 

@@ -166,6 +166,79 @@ impl Rubric {
     pub fn scene(&self, name: &str) -> Option<&Scene> {
         self.scenes.iter().find(|scene| scene.name == name)
     }
+
+    /// The rubric's canonical text: what it says once parsed and validated, one item a line
+    /// in a fixed order, so that comments, blank lines, key order, quoting and how a number is
+    /// written (`1.0`, `1.`, `1e0`) do not change it and every value does. Strings are
+    /// JSON-quoted and numbers are written as Rust writes an `f64` (the shortest text that
+    /// reads back as the same number); a scene's model is named by its file name only, since
+    /// its folder depends on where the rubric was read (`batch::rubric_hash` adds the model
+    /// file's bytes). Form 1: a new field of a rubric adds a line (and changes every hash).
+    pub fn canonical_text(&self) -> String {
+        fn quoted(text: &str) -> String {
+            serde_json::to_string(text).expect("a string serializes")
+        }
+        fn numbers(values: &[f64]) -> String {
+            let items: Vec<String> = values.iter().map(|value| format!("{value:?}")).collect();
+            format!("[{}]", items.join(","))
+        }
+        fn words(values: &[String]) -> String {
+            let items: Vec<String> = values.iter().map(|value| quoted(value)).collect();
+            format!("[{}]", items.join(","))
+        }
+        let mut text = String::from("shadegrade rubric, canonical form 1\n");
+        text.push_str(&format!("name {}\ntitle {}\n", quoted(&self.name), quoted(&self.title)));
+        for scene in &self.scenes {
+            let model = match &scene.model {
+                super::ModelSource::Builtin => "builtin".to_owned(),
+                super::ModelSource::File(path) => format!(
+                    "file {}",
+                    quoted(&path.file_name().unwrap_or_default().to_string_lossy())
+                ),
+            };
+            text.push_str(&format!(
+                "scene {} description {} model {model} resolution [{},{}] background {} fit {}\n",
+                quoted(&scene.name),
+                quoted(&scene.description),
+                scene.resolution[0],
+                scene.resolution[1],
+                numbers(&scene.background),
+                scene.fit.map_or_else(|| "none".to_owned(), |fit| format!("{fit:?}")),
+            ));
+            for (name, values) in &scene.uniforms {
+                text.push_str(&format!("  uniform {} {}\n", quoted(name), numbers(values)));
+            }
+        }
+        for check in &self.checks {
+            text.push_str(&format!(
+                "check {} title {} points {:?} scenes {}\n",
+                quoted(check.id.as_str()),
+                quoted(&check.title),
+                check.points,
+                words(&check.scenes),
+            ));
+        }
+        for role in &self.roles {
+            let kind = match role.kind {
+                RoleKind::Uniform => "uniform",
+                RoleKind::Attribute => "attribute",
+            };
+            text.push_str(&format!(
+                "role {} kind {kind} type {} meaning {} words {} default {} required {} source {}\n",
+                quoted(&role.name),
+                quoted(&role.glsl_type),
+                quoted(&role.meaning),
+                words(&role.words),
+                role.default.as_deref().map_or_else(|| "none".to_owned(), numbers),
+                role.required,
+                role.source.as_deref().map_or_else(|| "none".to_owned(), quoted),
+            ));
+        }
+        for (name, role) in &self.bind {
+            text.push_str(&format!("bind {} {}\n", quoted(name), quoted(role)));
+        }
+        text
+    }
 }
 
 /// Reads and validates a rubric file.
