@@ -31,6 +31,8 @@
 //!   files;
 //! - [`batch`] grades one submission into its result ([`batch::grade_one`]) and a class in
 //!   worker processes;
+//! - [`gradebook`] adds what an instructor's gradebook needs to a graded class: the roster,
+//!   overrides of scores, and the changes since an earlier run;
 //! - [`viewer`] (`shadegrade view`) and [`bench`](mod@bench) (`shadegrade bench`) sit on top.
 //!
 //! ```no_run
@@ -49,6 +51,7 @@ pub mod diag;
 pub mod exec;
 pub mod glsl;
 pub mod grade;
+pub mod gradebook;
 pub mod intake;
 pub mod model;
 pub mod phong;

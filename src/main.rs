@@ -296,6 +296,20 @@ struct GradeArgs {
     backend: shadegrade::render::BackendChoice,
     #[command(flatten)]
     pair: PairArgs,
+    /// After grading, list each student whose status, score, named mistakes or checks changed
+    /// since the run that wrote OLD_OUT (its results.json), and write OUT/changes.json. OLD_OUT
+    /// may be --out itself: it is read before anything is written.
+    #[arg(long, value_name = "OLD_OUT")]
+    compare: Option<PathBuf>,
+    /// The instructor's overrides of scores (TOML, or CSV for any other extension; README):
+    /// each names a student (submission id), `add` points or a `score`, a `reason` and `by`.
+    /// Applied after grading, on every run (pass the file again with --resume and regrades).
+    #[arg(long, value_name = "FILE")]
+    overrides: Option<PathBuf>,
+    /// A CSV of the class (columns submission, student_id, name): each submission's student
+    /// id and name in grades.csv and report.html; what does not match is listed.
+    #[arg(long, value_name = "FILE.csv")]
+    roster: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -775,6 +789,12 @@ fn grade(args: GradeArgs) -> anyhow::Result<ExitCode> {
             args.dirs.iter().map(|dir| dir.display().to_string()).collect::<Vec<_>>().join(", ")
         );
     }
+    // The gradebook's files are read before any grading, so that a broken one costs nothing,
+    // and the earlier run before this one can overwrite it (--compare OUT --out OUT).
+    let roster = args.roster.as_deref().map(shadegrade::gradebook::roster::load).transpose()?;
+    let overrides =
+        args.overrides.as_deref().map(shadegrade::gradebook::overrides::load).transpose()?;
+    let old = args.compare.as_deref().map(shadegrade::gradebook::load_old).transpose()?;
     // Held until the reports are written: a second run into the same folder is refused.
     let _lock =
         args.out.as_deref().map(shadegrade::report::files::OutputLock::acquire).transpose()?;
@@ -791,15 +811,61 @@ fn grade(args: GradeArgs) -> anyhow::Result<ExitCode> {
     let mut bar = ProgressBar::new();
     let result = batch::run(&entries, &options, |progress| bar.show(&progress));
     bar.finish();
-    let batch = result?;
+    let mut batch = result?;
+    if let Some(roster) = &roster {
+        shadegrade::gradebook::roster::apply(&mut batch, roster);
+        let unmatched = batch.roster.as_ref().expect("apply records the roster's view");
+        if !unmatched.unmatched_submissions.is_empty() {
+            eprintln!(
+                "shadegrade: roster {}: no row matches these submissions: {}",
+                unmatched.file,
+                unmatched.unmatched_submissions.join(", ")
+            );
+        }
+        if !unmatched.unmatched_rows.is_empty() {
+            let rows: Vec<String> = unmatched
+                .unmatched_rows
+                .iter()
+                .map(|row| format!("{} ({} {})", row.submission, row.student_id, row.name))
+                .collect();
+            eprintln!(
+                "shadegrade: roster {}: these rows match no submission: {}",
+                unmatched.file,
+                rows.join(", ")
+            );
+        }
+    }
+    if let Some(overrides) = &overrides {
+        let unknown = shadegrade::gradebook::overrides::apply(&mut batch, overrides);
+        if !unknown.is_empty() {
+            eprintln!(
+                "shadegrade: warning: {} names students not in the class (not applied): {}",
+                args.overrides.as_deref().unwrap_or(std::path::Path::new("")).display(),
+                unknown.join(", ")
+            );
+        }
+    }
+    let changes = match (&old, &args.compare) {
+        (Some(old), Some(folder)) => {
+            Some(shadegrade::gradebook::compare(old, &batch, &folder.display().to_string()))
+        }
+        _ => None,
+    };
     if let Some(out) = &args.out {
-        shadegrade::report::files::write_all(out, &batch)
+        shadegrade::report::files::write_all_with_changes(out, &batch, changes.as_ref())
             .with_context(|| format!("cannot write the reports in {}", out.display()))?;
     }
+    let changes_text = changes.as_ref().map(shadegrade::report::changes::changes_text);
     let text = if args.json {
+        // stdout is one JSON document: the changes go to stderr (and changes.json).
+        if let Some(changes_text) = &changes_text {
+            eprint!("{changes_text}");
+        }
         shadegrade::report::json::to_json(&batch)
     } else {
-        shadegrade::report::summary::summary_table(&batch)
+        let mut text = shadegrade::report::summary::summary_table(&batch);
+        text.push_str(changes_text.as_deref().unwrap_or_default());
+        text
     };
     write_stdout(&text)?;
     Ok(ExitCode::from(batch.exit_code()))

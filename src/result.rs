@@ -350,6 +350,20 @@ pub struct SubmissionResult {
     /// renderer (`None` in a document written before shadegrade recorded it).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub provenance: Option<Provenance>,
+    /// The student behind the submission, from `grade --roster`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub student: Option<StudentResult>,
+    /// The instructor's override of the score (`grade --overrides`): `score` above is then the
+    /// override's, and the score the checks add up to is its `computed_score`.
+    #[serde(default, rename = "override", skip_serializing_if = "Option::is_none")]
+    pub overridden: Option<OverrideResult>,
+}
+
+impl SubmissionResult {
+    /// The score the checks gave, before any override.
+    pub fn computed_score(&self) -> f64 {
+        self.overridden.as_ref().map_or(self.score, |overridden| overridden.computed_score)
+    }
 }
 
 /// Where a result comes from, so that two runs can be told apart and a grade traced to what
@@ -384,6 +398,139 @@ impl Provenance {
     }
 }
 
+/// A student of the roster (`grade --roster`): the row that matched a submission.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct StudentResult {
+    /// The roster's `submission` column (the submission id or its prefix before `_`).
+    pub submission: String,
+    pub student_id: String,
+    pub name: String,
+}
+
+/// An instructor's override of one submission's score (`grade --overrides`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OverrideResult {
+    /// The score the checks gave.
+    pub computed_score: f64,
+    /// The score given: the computed score plus `add`, or the score the override sets,
+    /// clamped to [0, max_score].
+    pub score: f64,
+    /// Why, in the instructor's words.
+    pub reason: String,
+    /// Who decided it, when the override says.
+    #[serde(default)]
+    pub by: Option<String>,
+    /// What the override file says: `add` points, or `score` set.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub add: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub set: Option<f64>,
+}
+
+/// The roster's view of a class (`grade --roster`): what did not match.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct RosterResult {
+    /// The roster file's name.
+    pub file: String,
+    /// Submissions no roster row matched, by id.
+    pub unmatched_submissions: Vec<String>,
+    /// Roster rows that matched no submission (students who handed in nothing).
+    pub unmatched_rows: Vec<StudentResult>,
+}
+
+/// How a class changed against an earlier run (`grade --compare OLD_OUT`, `OUT/changes.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ChangesResult {
+    pub tool: String,
+    pub version: String,
+    /// The earlier output folder, as given.
+    pub old: String,
+    /// What graded differently, said once: the rubric, the version, the backend, the renderer.
+    pub provenance: Vec<ProvenanceChange>,
+    /// The students whose status, score, named mistakes or checks changed, and those in one
+    /// run only, in this run's order (those only in the earlier run last).
+    pub students: Vec<StudentChange>,
+    /// Students in both runs with nothing changed.
+    pub unchanged: usize,
+}
+
+/// One part of the provenance that differs between the two runs.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ProvenanceChange {
+    pub what: ProvenanceField,
+    /// As the earlier run recorded it (empty: not recorded, an older shadegrade wrote it).
+    pub old: String,
+    pub new: String,
+}
+
+/// Which part of the provenance changed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ProvenanceField {
+    /// The rubric's name or hash.
+    Rubric,
+    Version,
+    Backend,
+    Renderer,
+}
+
+/// One student's change.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StudentChange {
+    pub id: String,
+    pub change: ChangeKind,
+    /// The student in the earlier run (`None`: new).
+    pub old: Option<Standing>,
+    /// The student in this run (`None`: missing).
+    pub new: Option<Standing>,
+    /// The checks whose verdict or points changed (for a student in both runs).
+    pub checks: Vec<CheckChange>,
+    pub mistakes_added: Vec<MistakeId>,
+    pub mistakes_removed: Vec<MistakeId>,
+}
+
+/// Whether a student changed, or is in one run only.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ChangeKind {
+    Changed,
+    /// Only in this run.
+    New,
+    /// Only in the earlier run.
+    Missing,
+}
+
+/// A student's result in one run, as a comparison needs it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Standing {
+    pub status: Status,
+    /// The final score (an override's, when there is one).
+    pub score: f64,
+    /// The score the checks gave.
+    pub computed_score: f64,
+    pub max_score: f64,
+    /// Whether an override set `score`.
+    pub overridden: bool,
+    pub mistakes: Vec<MistakeId>,
+}
+
+/// One check of a student that changed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CheckChange {
+    pub id: CheckId,
+    /// `None`: the check was not run in that run (a compile error runs fewer).
+    pub old: Option<CheckStanding>,
+    pub new: Option<CheckStanding>,
+}
+
+/// One check's verdict in one run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CheckStanding {
+    pub passed: bool,
+    pub score: f64,
+    pub max_score: f64,
+}
+
 /// The document `check --json` and `grade --json` print, and `results.json` holds.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BatchResult {
@@ -402,6 +549,9 @@ pub struct BatchResult {
     #[serde(default)]
     pub backend: String,
     pub submissions: Vec<SubmissionResult>,
+    /// What the roster did not match, when `grade --roster` gave one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roster: Option<RosterResult>,
 }
 
 impl BatchResult {
@@ -422,6 +572,7 @@ impl BatchResult {
             rubric_hash: provenance.rubric_hash,
             backend: provenance.backend,
             submissions,
+            roster: None,
         }
     }
 

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 /// The modules in the order data flows through them (ARCHITECTURE.md); each may use only those
 /// before it. `main.rs` sits on top of all.
-const ORDER: [&str; 20] = [
+const ORDER: [&str; 21] = [
     "source",
     "diag",
     "result",
@@ -25,6 +25,7 @@ const ORDER: [&str; 20] = [
     "grade",
     "report",
     "batch",
+    "gradebook",
     "viewer",
     "bench",
 ];

@@ -101,6 +101,8 @@ fn submission(id: &str, status: Status, score: f64) -> SubmissionResult {
         pair: String::new(),
         seconds: 1.5,
         provenance: None,
+        student: None,
+        overridden: None,
     }
 }
 
@@ -216,6 +218,7 @@ fn class() -> BatchResult {
         rubric_hash: "fnv1a64:0123456789abcdef".into(),
         backend: "gpu".into(),
         submissions: vec![alice, erin, bob, carol, dave, hostile, formula],
+        roster: None,
     }
 }
 

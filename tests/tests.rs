@@ -82,7 +82,7 @@ mod class;
 /// Batch grading in worker processes: order, timeouts, crashes, resume, the CLI.
 mod batch;
 
-/// Each result's provenance (version, rubric hash, backend, renderer).
+/// The gradebook: `grade --compare`, `--overrides`, `--roster`, and each result's provenance.
 mod gradebook;
 
 /// `bench`: every preset timed and compared with exact, growth tables, the peer, text and SVG.

@@ -338,6 +338,8 @@ fn result(id: &str, path: &Path, score: f64, status: Status) -> SubmissionResult
         pair: String::new(),
         seconds: 0.0,
         provenance: None,
+        student: None,
+        overridden: None,
     }
 }
 
@@ -393,6 +395,7 @@ fn a_graded_output_folder_shows_the_stored_scores() {
         renderer: "test".to_owned(),
         rubric_hash: String::new(),
         backend: "gpu".to_owned(),
+        roster: None,
         submissions: vec![
             result("kim", &submissions().join("kim_reference.c"), 20.0, Status::Graded),
             result("lee", Path::new("nowhere/lee.c"), 0.0, Status::CompileError),

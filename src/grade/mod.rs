@@ -19,6 +19,6 @@ pub use scenes::{PrepareError, PreparedScene};
 pub use verdict::{Note, Verdict};
 
 pub use crate::result::{
-    BatchResult, CheckId, CheckResult, DifferenceMetric, MistakeId, MistakeResult, Provenance,
-    SceneImages, Status, SubmissionResult,
+    BatchResult, CheckId, CheckResult, DifferenceMetric, MistakeId, MistakeResult, OverrideResult,
+    Provenance, RosterResult, SceneImages, Status, StudentResult, SubmissionResult,
 };

@@ -1,6 +1,9 @@
 //! `grades.csv`: one row per student for a gradebook, columns
 //! `id,status,score,max_score,<one per check id, in rubric order>,mistakes,review` (`review`:
-//! the reasons the instructor should look, `; `-separated, empty for none).
+//! the reasons the instructor should look, `; `-separated, empty for none). With a roster
+//! (`grade --roster`), `student_id,name` follow `id` (empty where no row matched); with an
+//! override (`grade --overrides`), `score` is the final score and
+//! `computed_score,override_reason,override_by` come last (empty for a student without one).
 //!
 //! UTF-8 with a byte-order mark, so that Excel on a Korean (or any non-UTF-8) Windows reads
 //! Korean names as written instead of as mojibake; RFC 4180 as the `csv` crate writes it (CRLF
@@ -53,17 +56,31 @@ pub fn grades_csv(batch: &BatchResult) -> String {
     let mut write = |cells: Vec<String>| {
         writer.write_record(cells.iter().map(|cell| defend(cell).into_owned())).expect("a row")
     };
-    let mut header = vec!["id".to_string(), "status".into(), "score".into(), "max_score".into()];
+    let roster = batch.roster.is_some();
+    let overrides = batch.submissions.iter().any(|submission| submission.overridden.is_some());
+    let mut header = vec!["id".to_string()];
+    if roster {
+        header.extend(["student_id".into(), "name".into()]);
+    }
+    header.extend(["status".into(), "score".into(), "max_score".into()]);
     header.extend(columns.iter().map(|id| id.as_str().to_owned()));
     header.extend(["mistakes".into(), "review".into()]);
+    if overrides {
+        header.extend(["computed_score".into(), "override_reason".into(), "override_by".into()]);
+    }
     write(header);
     for submission in &batch.submissions {
-        let mut cells = vec![
-            submission.id.clone(),
+        let mut cells = vec![submission.id.clone()];
+        if roster {
+            let student = submission.student.as_ref();
+            cells.push(student.map(|student| student.student_id.clone()).unwrap_or_default());
+            cells.push(student.map(|student| student.name.clone()).unwrap_or_default());
+        }
+        cells.extend([
             labels::status_id(submission.status).to_string(),
             labels::points(submission.score),
             labels::points(submission.max_score),
-        ];
+        ]);
         for id in &columns {
             let check = submission.checks.iter().find(|check| check.id == *id);
             cells.push(check.map(|check| labels::points(check.score)).unwrap_or_default());
@@ -72,6 +89,16 @@ pub fn grades_csv(batch: &BatchResult) -> String {
             submission.mistakes.iter().map(|mistake| mistake.id.as_str()).collect();
         cells.push(mistakes.join(";"));
         cells.push(submission.review.join("; "));
+        if overrides {
+            let overridden = submission.overridden.as_ref();
+            cells.push(
+                overridden
+                    .map(|overridden| labels::points(overridden.computed_score))
+                    .unwrap_or_default(),
+            );
+            cells.push(overridden.map(|overridden| overridden.reason.clone()).unwrap_or_default());
+            cells.push(overridden.and_then(|overridden| overridden.by.clone()).unwrap_or_default());
+        }
         write(cells);
     }
     let bytes = writer.into_inner().expect("writing into memory");

@@ -22,6 +22,9 @@ pub fn feedback_text(submission: &SubmissionResult) -> String {
         labels::points(submission.max_score),
         labels::status_label(submission.status),
     ));
+    if let Some(overridden) = &submission.overridden {
+        out.push_str(&labels::wrap(&labels::override_sentence(overridden), WIDTH, ""));
+    }
     if submission.status != Status::Graded {
         out.push_str(&labels::wrap(labels::status_explanation(submission.status), WIDTH, ""));
     } else if labels::full_marks(submission) {

@@ -1,5 +1,5 @@
-//! Writing the reports of a batch to disk: `results.json`, `grades.csv`, `report.html` in the
-//! output folder, and `feedback.txt` and the Gradescope `results.json` in each submission's
+//! Writing the reports of a batch to disk: `results.json`, `grades.csv`, `report.html` (and
+//! `changes.json` with `grade --compare`) in the output folder, and `feedback.txt` and the Gradescope `results.json` in each submission's
 //! own folder. Every file is written atomically (to `NAME.tmp`, then renamed), so a reader
 //! never sees half a report and an interrupted run leaves the previous one in place.
 //!
@@ -10,7 +10,7 @@ use std::fs;
 use std::io::{self, Write};
 use std::path::{Component, Path, PathBuf};
 
-use crate::result::BatchResult;
+use crate::result::{BatchResult, ChangesResult};
 
 use super::{csv, feedback, gradescope, html, json};
 
@@ -86,10 +86,33 @@ fn is_single_component(id: &str) -> bool {
 /// for each submission. A submission whose id is not a plain folder name gets no folder of
 /// its own; the error that says so comes after everything else was written.
 pub fn write_all(out: &Path, batch: &BatchResult) -> io::Result<()> {
+    write_all_with_changes(out, batch, None)
+}
+
+/// [`write_all`], and with `changes` (`grade --compare`) also `changes.json` and their section
+/// of `report.html`.
+pub fn write_all_with_changes(
+    out: &Path,
+    batch: &BatchResult,
+    changes: Option<&ChangesResult>,
+) -> io::Result<()> {
     fs::create_dir_all(out)?;
     write_atomic(&out.join("results.json"), json::to_json(batch).as_bytes())?;
     write_atomic(&out.join("grades.csv"), csv::grades_csv(batch).as_bytes())?;
-    write_atomic(&out.join("report.html"), html::report_html(batch).as_bytes())?;
+    match changes {
+        Some(changes) => {
+            write_atomic(&out.join("changes.json"), super::changes::to_json(changes).as_bytes())?
+        }
+        // A changes.json of an earlier run with --compare would describe another run.
+        None => match fs::remove_file(out.join("changes.json")) {
+            Err(error) if error.kind() != io::ErrorKind::NotFound => return Err(error),
+            _ => {}
+        },
+    }
+    write_atomic(
+        &out.join("report.html"),
+        html::report_html_with_changes(batch, changes).as_bytes(),
+    )?;
     let mut refused = Vec::new();
     for submission in &batch.submissions {
         if !is_single_component(&submission.id) {

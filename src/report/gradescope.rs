@@ -7,7 +7,9 @@
 //! outputs are plain text (`text`), so a student's `<` in a message shows as written.
 //! A submission that was not graded (compile error, timeout, ..) scores 0 (the top-level
 //! score, whatever its checks say), its diagnostics are in the top-level `output`, and the
-//! checks it has keep their own verdicts; with none, one failed test names the status.
+//! checks it has keep their own verdicts; with none, one failed test names the status. An
+//! instructor's override (`grade --overrides`) sets the top-level score, graded or not, and
+//! the output says so with its reason; the tests keep the checks' own points.
 //!
 //! Tests: `tests/report.rs`.
 
@@ -80,7 +82,7 @@ pub fn results(submission: &SubmissionResult) -> GradescopeResults {
         });
     }
     GradescopeResults {
-        score: if graded { submission.score } else { 0.0 },
+        score: final_score(submission),
         output: summary(submission),
         output_format: "text".to_string(),
         test_output_format: "text".to_string(),
@@ -98,17 +100,29 @@ pub fn to_json(submission: &SubmissionResult) -> String {
     text
 }
 
-/// The text above the tests: score, status, the named mistakes and every diagnostic.
+/// The score Gradescope records: the instructor's override when there is one, else the
+/// computed score of a graded submission and 0 for one not graded.
+fn final_score(submission: &SubmissionResult) -> f64 {
+    match (&submission.overridden, submission.status) {
+        (Some(overridden), _) => overridden.score,
+        (None, Status::Graded) => submission.score,
+        (None, _) => 0.0,
+    }
+}
+
+/// The text above the tests: score, status, the override, the named mistakes and every
+/// diagnostic.
 fn summary(submission: &SubmissionResult) -> String {
-    let graded = submission.status == Status::Graded;
-    let score = if graded { submission.score } else { 0.0 };
     let mut out = format!(
         "shadegrade: {} / {} points ({})\n{}\n",
-        labels::points(score),
+        labels::points(final_score(submission)),
         labels::points(submission.max_score),
         labels::status_label(submission.status),
         labels::status_explanation(submission.status),
     );
+    if let Some(overridden) = &submission.overridden {
+        out.push_str(&format!("\n{}\n", labels::override_sentence(overridden)));
+    }
     for mistake in &submission.mistakes {
         out.push_str(&format!("\nLikely mistake ({}): {}\n", mistake.id, mistake.message));
     }

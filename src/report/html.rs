@@ -25,11 +25,12 @@ use std::fmt::Write as _;
 
 use crate::diag::Severity;
 use crate::result::{
-    BatchResult, CheckId, CheckResult, DifferenceMetric, SceneImages, Status, SubmissionResult,
+    BatchResult, ChangesResult, CheckId, CheckResult, DifferenceMetric, SceneImages, Status,
+    SubmissionResult,
 };
 
 use super::insights::{self, Insights};
-use super::{csv, labels};
+use super::{changes, csv, labels};
 
 /// Scenes shown as thumbnails in a row before "all scenes": the ones that differ most.
 /// One keeps a row short enough to see a dozen students at once.
@@ -100,6 +101,11 @@ pub fn filter_url(key: &str, value: &str) -> String {
 
 /// The whole page.
 pub fn report_html(batch: &BatchResult) -> String {
+    report_html_with_changes(batch, None)
+}
+
+/// The whole page, with a section on the changes since an earlier run (`grade --compare`).
+pub fn report_html_with_changes(batch: &BatchResult, changes: Option<&ChangesResult>) -> String {
     let columns = csv::check_columns(batch);
     let insights = insights::insights(batch);
     let mut page = String::new();
@@ -117,6 +123,7 @@ pub fn report_html(batch: &BatchResult) -> String {
         escape_html(&title)
     );
     header(&mut page, batch);
+    gradebook(&mut page, batch, changes);
     summary(&mut page, batch, &insights);
     page.push_str("<main>\n");
     filters(&mut page, batch, &insights, &columns);
@@ -220,6 +227,115 @@ fn header(page: &mut String, batch: &BatchResult) {
     );
 }
 
+/// What the gradebook added: the changes since an earlier run, the overrides with their
+/// reasons, and what the roster did not match; nothing when none was asked for.
+fn gradebook(page: &mut String, batch: &BatchResult, changes: Option<&ChangesResult>) {
+    let anchor = |id: &str| {
+        batch
+            .submissions
+            .iter()
+            .position(|submission| submission.id == id)
+            .map(|index| format!("<a href=\"#{}\">{}</a>", row_anchor(index), escape_html(id)))
+            .unwrap_or_else(|| escape_html(id))
+    };
+    let overridden: Vec<(usize, &SubmissionResult)> = batch
+        .submissions
+        .iter()
+        .enumerate()
+        .filter(|(_, submission)| submission.overridden.is_some())
+        .collect();
+    if changes.is_none() && overridden.is_empty() && batch.roster.is_none() {
+        return;
+    }
+    page.push_str("<section class=\"summary gradebook\" aria-label=\"gradebook\">\n");
+    if let Some(changes) = changes {
+        let _ = write!(
+            page,
+            "<div class=\"panel wide\" id=\"changes\"><h2>Changes since {}</h2>",
+            escape_html(&changes.old)
+        );
+        for change in &changes.provenance {
+            let _ = write!(
+                page,
+                "<p class=\"provenance-change\">{}</p>",
+                escape_html(&changes::provenance_line(changes, change))
+            );
+        }
+        page.push_str("<ul class=\"tallies\">");
+        for student in &changes.students {
+            let _ = write!(
+                page,
+                "<li>{}: {}",
+                anchor(&student.id),
+                escape_html(&changes::student_summary(student))
+            );
+            let checks = changes::check_lines(student);
+            if !checks.is_empty() {
+                page.push_str("<ul class=\"checks-changed\">");
+                for check in checks {
+                    let _ = write!(page, "<li><code>{}</code></li>", escape_html(&check));
+                }
+                page.push_str("</ul>");
+            }
+            page.push_str("</li>");
+        }
+        let _ = write!(
+            page,
+            "</ul><p class=\"muted\">{}</p></div>\n",
+            escape_html(&changes::count_line(changes))
+        );
+    }
+    if !overridden.is_empty() {
+        page.push_str(
+            "<div class=\"panel wide\" id=\"overrides\"><h2>Overrides</h2><ul class=\"tallies\">",
+        );
+        for (_, submission) in &overridden {
+            if let Some(overridden) = &submission.overridden {
+                let _ = write!(
+                    page,
+                    "<li>{}: {}</li>",
+                    anchor(&submission.id),
+                    escape_html(&labels::override_sentence(overridden))
+                );
+            }
+        }
+        page.push_str("</ul></div>\n");
+    }
+    if let Some(roster) = &batch.roster {
+        let _ = write!(
+            page,
+            "<div class=\"panel wide\" id=\"roster\"><h2>Roster {}</h2>",
+            escape_html(&roster.file)
+        );
+        if roster.unmatched_submissions.is_empty() && roster.unmatched_rows.is_empty() {
+            page.push_str(
+                "<p>Every submission matched a roster row and every row a submission.</p>",
+            );
+        }
+        if !roster.unmatched_submissions.is_empty() {
+            let ids: Vec<String> =
+                roster.unmatched_submissions.iter().map(|id| anchor(id)).collect();
+            let _ = write!(page, "<p>Submissions no roster row matches: {}</p>", ids.join(", "));
+        }
+        if !roster.unmatched_rows.is_empty() {
+            let rows: Vec<String> = roster
+                .unmatched_rows
+                .iter()
+                .map(|row| {
+                    escape_html(&format!("{} ({} {})", row.submission, row.student_id, row.name))
+                })
+                .collect();
+            let _ = write!(
+                page,
+                "<p>Roster rows no submission matches (nothing handed in?): {}</p>",
+                rows.join(", ")
+            );
+        }
+        page.push_str("</div>\n");
+    }
+    page.push_str("</section>\n");
+}
+
 /// `values` as one attribute value the script splits at `|`.
 fn joined<'a>(values: impl IntoIterator<Item = &'a str>) -> String {
     escape_html(&values.into_iter().collect::<Vec<_>>().join("|"))
@@ -253,6 +369,14 @@ fn row(page: &mut String, index: usize, submission: &SubmissionResult, columns: 
         escape_html(&relative_url(&submission.id, "feedback.txt")),
         escape_html(&submission.id),
     );
+    if let Some(student) = &submission.student {
+        let _ = write!(
+            page,
+            "<div class=\"student-name\">{} <span class=\"student-id\">{}</span></div>",
+            escape_html(&student.name),
+            escape_html(&student.student_id),
+        );
+    }
     let path = submission.path.to_string_lossy();
     if !path.is_empty() {
         let _ = write!(page, "<div class=\"path\">{}</div>", escape_html(&path));
@@ -307,11 +431,21 @@ fn row(page: &mut String, index: usize, submission: &SubmissionResult, columns: 
     let _ = write!(
         page,
         "<td class=\"score\"><b>{}</b> / {}<div class=\"bar\"><span style=\"width:{:.1}%\">\
-         </span></div></td>",
+         </span></div>",
         labels::points(submission.score),
         labels::points(submission.max_score),
         100.0 * fraction,
     );
+    if let Some(overridden) = &submission.overridden {
+        let _ = write!(
+            page,
+            "<div class=\"override\" title=\"{}\">override (computed {})<div class=\"reason\">{}</div></div>",
+            escape_html(&labels::override_sentence(overridden)),
+            labels::points(overridden.computed_score),
+            escape_html(&overridden.reason),
+        );
+    }
+    page.push_str("</td>");
 
     for id in columns {
         match submission.checks.iter().find(|check| check.id == *id) {
@@ -1011,6 +1145,17 @@ th button.sort {
 }
 th[aria-sort="ascending"] button.sort::after { content: " \25B2"; font-size: 9px; }
 th[aria-sort="descending"] button.sort::after { content: " \25BC"; font-size: 9px; }
+.student-name { font-weight: 500; font-size: 12px; }
+.student-id { color: var(--muted); font-variant-numeric: tabular-nums; }
+td.score .override {
+  margin-top: 4px; font-size: 11px; font-weight: 600; color: #7a4c00; white-space: normal;
+  max-width: 160px;
+}
+td.score .override .reason { font-weight: 400; color: #374151; }
+.gradebook { padding-top: 0; }
+.gradebook .panel p + p, .gradebook .panel p + ul { margin-top: 4px; }
+ul.checks-changed { margin: 2px 0 0; padding-left: 18px; list-style: none; }
+.provenance-change { color: #7a4c00; font-weight: 600; }
 .provenance code { font-size: 11px; }
 tr.student:target td { box-shadow: inset 0 2px 0 #2563eb, inset 0 -2px 0 #2563eb; }
 "#;

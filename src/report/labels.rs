@@ -6,8 +6,8 @@
 
 use crate::diag::Severity;
 use crate::result::{
-    CheckId, CheckResult, DiagnosticResult, DifferenceMetric, MistakeResult, Status,
-    SubmissionResult,
+    CheckId, CheckResult, DiagnosticResult, DifferenceMetric, MistakeResult, OverrideResult,
+    Status, SubmissionResult,
 };
 
 /// A difference metric as a caption names it.
@@ -175,4 +175,20 @@ pub fn wrap(text: &str, width: usize, indent: &str) -> String {
         out.push('\n');
     }
     out
+}
+
+/// An override in one sentence: `The score was set to 18 by TA Kim (computed: 16): reason.`
+pub fn override_sentence(overridden: &OverrideResult) -> String {
+    let how = match (overridden.add, overridden.set) {
+        (Some(add), _) if add >= 0.0 => format!("raised by {} points", points(add)),
+        (Some(add), _) => format!("lowered by {} points", points(-add)),
+        _ => "set".to_owned(),
+    };
+    let by = overridden.by.as_deref().map(|by| format!(" by {by}")).unwrap_or_default();
+    format!(
+        "The score was {how}{by} to {} (computed: {}): {}",
+        points(overridden.score),
+        points(overridden.computed_score),
+        overridden.reason
+    )
 }

@@ -2,6 +2,7 @@
 //!
 //! Tests: `tests/report.rs` (every writer, and the HTML in headless Chromium) and `tests/cli.rs`.
 
+pub mod changes;
 pub mod ci;
 pub mod csv;
 pub mod debug;

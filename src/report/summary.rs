@@ -18,9 +18,10 @@ pub fn summary_table(batch: &BatchResult) -> String {
                 submission.id.clone(),
                 labels::status_label(submission.status).to_owned(),
                 format!(
-                    "{}/{}",
+                    "{}/{}{}",
                     labels::points(submission.score),
-                    labels::points(submission.max_score)
+                    labels::points(submission.max_score),
+                    if submission.overridden.is_some() { "*" } else { "" }
                 ),
                 mistakes.join(", "),
             ]
@@ -49,6 +50,9 @@ pub fn summary_table(batch: &BatchResult) -> String {
         text.push('\n');
     }
     let full = batch.submissions.iter().filter(|submission| labels::full_marks(submission)).count();
+    if batch.submissions.iter().any(|submission| submission.overridden.is_some()) {
+        text.push_str("* the score an override gives (grades.csv and report.html say why)\n");
+    }
     text.push_str(&format!(
         "{} submission(s): {full} with full marks, {} lost points; rubric {}, rendered with {}\n",
         batch.submissions.len(),

@@ -56,6 +56,8 @@ pub fn submission_result(
         pair: verdict.pair.clone(),
         seconds,
         provenance: None,
+        student: None,
+        overridden: None,
     }
 }
 
