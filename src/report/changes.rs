@@ -86,14 +86,18 @@ pub fn student_summary(change: &StudentChange) -> String {
         ));
     }
     let computed_changed = (old.computed_score - new.computed_score).abs() >= 1e-6;
+    // Without an override the computed score is the score, said once.
+    let any_override = old.overridden || new.overridden;
     if computed_changed {
         parts.push(format!(
-            "computed score {} -> {}",
+            "{} {} -> {}",
+            if any_override { "computed score" } else { "score" },
             labels::points(old.computed_score),
             labels::points(new.computed_score)
         ));
     }
-    if (old.score - new.score).abs() >= 1e-6 || old.overridden != new.overridden {
+    let final_changed = (old.score - new.score).abs() >= 1e-6 || old.overridden != new.overridden;
+    if any_override && final_changed {
         let mark = |standing: &Standing| if standing.overridden { " (override)" } else { "" };
         parts.push(format!(
             "final score {}{} -> {}{}",
@@ -102,7 +106,7 @@ pub fn student_summary(change: &StudentChange) -> String {
             labels::points(new.score),
             mark(new)
         ));
-    } else if computed_changed && new.overridden {
+    } else if any_override && computed_changed {
         parts.push(format!("final score {} kept by its override", labels::points(new.score)));
     }
     for (sign, ids) in [("+", &change.mistakes_added), ("-", &change.mistakes_removed)] {

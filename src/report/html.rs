@@ -1,10 +1,13 @@
 //! `report.html`: the page an instructor opens (offline) to look at a whole class: a header
-//! with the rubric, renderer, class size and mean score; the class summary (a score histogram
-//! in inline SVG, the pass rate of each check, each mistake named with its count, the scenes
-//! most students fail, the students flagged for review; [`super::insights`] counts them); and
-//! a table with one row per student: status, score, a cell per check (its message as a
-//! tooltip), the named mistakes, and thumbnails of reference | student | difference for the
-//! scenes that differ most (all scenes one click away).
+//! with the rubric, renderer, class size, mean score and provenance (version, backend, rubric
+//! hash); the gradebook's panels when `grade` was given them (the changes since an earlier
+//! run, the overrides with their reasons, what the roster did not match); the class summary (a
+//! score histogram in inline SVG, the pass rate of each check, each mistake named with its
+//! count, the scenes most students fail, the students flagged for review;
+//! [`super::insights`] counts them); and a table with one row per student (the roster's name
+//! and student id under the id): status, score (an override's, with its reason), a cell per
+//! check (its message as a tooltip), the named mistakes, and thumbnails of reference |
+//! student | difference for the scenes that differ most (all scenes one click away).
 //!
 //! The page has one script, [`SCRIPT`], the tool's own and inline (no network): it sorts the
 //! table by a column and filters it by status, failed check, mistake and scene, from the
@@ -279,9 +282,9 @@ fn gradebook(page: &mut String, batch: &BatchResult, changes: Option<&ChangesRes
             }
             page.push_str("</li>");
         }
-        let _ = write!(
+        let _ = writeln!(
             page,
-            "</ul><p class=\"muted\">{}</p></div>\n",
+            "</ul><p class=\"muted\">{}</p></div>",
             escape_html(&changes::count_line(changes))
         );
     }
@@ -304,7 +307,7 @@ fn gradebook(page: &mut String, batch: &BatchResult, changes: Option<&ChangesRes
     if let Some(roster) = &batch.roster {
         let _ = write!(
             page,
-            "<div class=\"panel wide\" id=\"roster\"><h2>Roster {}</h2>",
+            "<div class=\"panel wide\" id=\"roster\"><h2>Roster ({})</h2>",
             escape_html(&roster.file)
         );
         if roster.unmatched_submissions.is_empty() && roster.unmatched_rows.is_empty() {
