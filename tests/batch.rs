@@ -329,7 +329,8 @@ fn entries_of(class: &Path) -> Vec<ClassEntry> {
     shadegrade::intake::class_entries(&[class.to_owned()], None).unwrap()
 }
 
-/// Each submission's result as JSON without `seconds`, by id.
+/// Each submission's result as JSON without `seconds` and its provenance's renderer (the
+/// worker's adapter, which differs by design between the runs these compare), by id.
 fn results_by_id(batch: &shadegrade::grade::BatchResult) -> BTreeMap<String, Value> {
     batch
         .submissions
@@ -337,6 +338,7 @@ fn results_by_id(batch: &shadegrade::grade::BatchResult) -> BTreeMap<String, Val
         .map(|result| {
             let mut json = serde_json::to_value(result).unwrap();
             json["seconds"] = Value::from(0.0);
+            json["provenance"]["renderer"] = Value::from("");
             (result.id.clone(), json)
         })
         .collect()
@@ -506,6 +508,14 @@ fn a_worker_on_wgpu_s_gl_backend_grades_as_a_vulkan_worker_and_is_named() {
             "vulkan" => assert!(on_vulkan && !on_gl, "{renderer}"),
             "gl" => assert!(on_gl && !on_vulkan, "{renderer}"),
             _ => assert!(on_vulkan && on_gl && renderer.contains("; "), "both named: {renderer}"),
+        }
+        // Each result names the renderer of the worker that graded it, one of the batch's.
+        for result in &batch.submissions {
+            let own = &result.provenance.as_ref().expect("a batch records provenance").renderer;
+            assert!(renderer.split("; ").any(|one| one == own), "{own} in {renderer}");
+            if name == "gl" {
+                assert!(own.contains(" via GL"), "{own}");
+            }
         }
         match &vulkan {
             None => vulkan = Some(results),
