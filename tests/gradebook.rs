@@ -250,6 +250,24 @@ fn compare_lists_exactly_the_students_that_changed_with_their_checks() {
     assert_eq!(listing.matches("version changed since").count(), 1, "{listing}");
     let first = listing.lines().nth(1).unwrap();
     assert!(first.contains("the rubric changed since"), "stated first: {listing}");
+
+    // A results.json from before provenance was recorded: the rubric may have changed, and an
+    // unrecorded backend is not a change.
+    let mut older = old.clone();
+    older.as_object_mut().unwrap().remove("rubric_hash");
+    older.as_object_mut().unwrap().remove("backend");
+    for result in older["submissions"].as_array_mut().unwrap() {
+        result.as_object_mut().unwrap().remove("provenance");
+    }
+    let older = shadegrade::report::json::from_json(&older.to_string()).unwrap();
+    let new = shadegrade::report::json::from_json(&new.to_string()).unwrap();
+    let changes = shadegrade::gradebook::compare(&older, &new, "old");
+    assert_eq!(changes.provenance.len(), 1, "{:?}", changes.provenance);
+    assert_eq!(changes.provenance[0].what, shadegrade::result::ProvenanceField::Rubric);
+    assert_eq!(changes.provenance[0].old, "");
+    let line = shadegrade::report::changes::provenance_line(&changes, &changes.provenance[0]);
+    assert!(line.starts_with("the rubric may have changed since old"), "{line}");
+    assert_eq!(changes.students.len(), 3, "the same students changed");
 }
 
 #[test]
