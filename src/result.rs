@@ -346,6 +346,189 @@ pub struct SubmissionResult {
     /// two runs of the same submission).
     #[serde(default)]
     pub seconds: f64,
+    /// What graded it: the tool's version, the rubric and its hash, the backend and the
+    /// renderer (`None` in a document written before shadegrade recorded it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub provenance: Option<Provenance>,
+    /// The student behind the submission, from `grade --roster`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub student: Option<StudentResult>,
+    /// The instructor's override of the score (`grade --overrides`): `score` above is then the
+    /// override's, and the score the checks add up to is its `computed_score`.
+    #[serde(default, rename = "override", skip_serializing_if = "Option::is_none")]
+    pub overridden: Option<OverrideResult>,
+}
+
+impl SubmissionResult {
+    /// The score the checks gave, before any override.
+    pub fn computed_score(&self) -> f64 {
+        self.overridden.as_ref().map_or(self.score, |overridden| overridden.computed_score)
+    }
+}
+
+/// Where a result comes from, so that two runs can be told apart and a grade traced to what
+/// made it.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Provenance {
+    /// shadegrade's version (Cargo's package version).
+    pub version: String,
+    /// The rubric's name (`hw22`).
+    pub rubric: String,
+    /// `fnv1a64:` and 16 hex digits: FNV-1a over the rubric's canonical text and the bytes of
+    /// the model files it names (`batch::rubric_hash`), so that the same rubric gives the same
+    /// hash wherever it is read from and however it is formatted, and any change of a value
+    /// gives another.
+    pub rubric_hash: String,
+    /// The backend asked for: `gpu`, `cpu` or `auto` (`--backend`).
+    pub backend: String,
+    /// The adapter or backend that rendered, as `renderer` at the top of the document.
+    pub renderer: String,
+}
+
+impl Provenance {
+    /// This version of shadegrade's provenance for a rubric, a backend and a renderer.
+    pub fn new(rubric: &str, rubric_hash: &str, backend: &str, renderer: String) -> Provenance {
+        Provenance {
+            version: env!("CARGO_PKG_VERSION").to_owned(),
+            rubric: rubric.to_owned(),
+            rubric_hash: rubric_hash.to_owned(),
+            backend: backend.to_owned(),
+            renderer,
+        }
+    }
+}
+
+/// A student of the roster (`grade --roster`): the row that matched a submission.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct StudentResult {
+    /// The roster's `submission` column (the submission id or its prefix before `_`).
+    pub submission: String,
+    pub student_id: String,
+    pub name: String,
+}
+
+/// An instructor's override of one submission's score (`grade --overrides`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OverrideResult {
+    /// The score the checks gave.
+    pub computed_score: f64,
+    /// The score given: the computed score plus `add`, or the score the override sets,
+    /// clamped to [0, max_score].
+    pub score: f64,
+    /// Why, in the instructor's words.
+    pub reason: String,
+    /// Who decided it, when the override says.
+    #[serde(default)]
+    pub by: Option<String>,
+    /// What the override file says: `add` points, or `score` set.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub add: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub set: Option<f64>,
+}
+
+/// The roster's view of a class (`grade --roster`): what did not match.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct RosterResult {
+    /// The roster file's name.
+    pub file: String,
+    /// Submissions no roster row matched, by id.
+    pub unmatched_submissions: Vec<String>,
+    /// Roster rows that matched no submission (students who handed in nothing).
+    pub unmatched_rows: Vec<StudentResult>,
+}
+
+/// How a class changed against an earlier run (`grade --compare OLD_OUT`, `OUT/changes.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ChangesResult {
+    pub tool: String,
+    pub version: String,
+    /// The earlier output folder, as given.
+    pub old: String,
+    /// What graded differently, said once: the rubric, the version, the backend, the renderer.
+    pub provenance: Vec<ProvenanceChange>,
+    /// The students whose status, score, named mistakes or checks changed, and those in one
+    /// run only, in this run's order (those only in the earlier run last).
+    pub students: Vec<StudentChange>,
+    /// Students in both runs with nothing changed.
+    pub unchanged: usize,
+}
+
+/// One part of the provenance that differs between the two runs.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ProvenanceChange {
+    pub what: ProvenanceField,
+    /// As the earlier run recorded it (empty: not recorded, an older shadegrade wrote it).
+    pub old: String,
+    pub new: String,
+}
+
+/// Which part of the provenance changed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ProvenanceField {
+    /// The rubric's name or hash.
+    Rubric,
+    Version,
+    Backend,
+    Renderer,
+}
+
+/// One student's change.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StudentChange {
+    pub id: String,
+    pub change: ChangeKind,
+    /// The student in the earlier run (`None`: new).
+    pub old: Option<Standing>,
+    /// The student in this run (`None`: missing).
+    pub new: Option<Standing>,
+    /// The checks whose verdict or points changed (for a student in both runs).
+    pub checks: Vec<CheckChange>,
+    pub mistakes_added: Vec<MistakeId>,
+    pub mistakes_removed: Vec<MistakeId>,
+}
+
+/// Whether a student changed, or is in one run only.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ChangeKind {
+    Changed,
+    /// Only in this run.
+    New,
+    /// Only in the earlier run.
+    Missing,
+}
+
+/// A student's result in one run, as a comparison needs it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Standing {
+    pub status: Status,
+    /// The final score (an override's, when there is one).
+    pub score: f64,
+    /// The score the checks gave.
+    pub computed_score: f64,
+    pub max_score: f64,
+    /// Whether an override set `score`.
+    pub overridden: bool,
+    pub mistakes: Vec<MistakeId>,
+}
+
+/// One check of a student that changed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CheckChange {
+    pub id: CheckId,
+    /// `None`: the check was not run in that run (a compile error runs fewer).
+    pub old: Option<CheckStanding>,
+    pub new: Option<CheckStanding>,
+}
+
+/// One check's verdict in one run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CheckStanding {
+    pub passed: bool,
+    pub score: f64,
+    pub max_score: f64,
 }
 
 /// The document `check --json` and `grade --json` print, and `results.json` holds.
@@ -358,25 +541,38 @@ pub struct BatchResult {
     /// The adapter or backend that rendered; in a batch whose workers did not all get the
     /// same, each of them, separated by `; `.
     pub renderer: String,
+    /// The rubric's hash, as [`Provenance::rubric_hash`] (empty in a document written before
+    /// shadegrade recorded it).
+    #[serde(default)]
+    pub rubric_hash: String,
+    /// The backend asked for, as [`Provenance::backend`].
+    #[serde(default)]
+    pub backend: String,
     pub submissions: Vec<SubmissionResult>,
+    /// What the roster did not match, when `grade --roster` gave one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roster: Option<RosterResult>,
 }
 
 impl BatchResult {
-    /// The document for `submissions` graded under a rubric named `rubric` worth `max_score`,
-    /// rendered by `renderer`: the one place that fills in the tool's name and version.
+    /// The document for `submissions` graded as `provenance` says (its renderer: every
+    /// renderer of the batch) under a rubric worth `max_score`: the one place that fills in the
+    /// tool's name.
     pub fn new(
-        rubric: &str,
+        provenance: Provenance,
         max_score: f64,
-        renderer: String,
         submissions: Vec<SubmissionResult>,
     ) -> BatchResult {
         BatchResult {
             tool: "shadegrade".to_owned(),
-            version: env!("CARGO_PKG_VERSION").to_owned(),
-            rubric: rubric.to_owned(),
+            version: provenance.version,
+            rubric: provenance.rubric,
             max_score,
-            renderer,
+            renderer: provenance.renderer,
+            rubric_hash: provenance.rubric_hash,
+            backend: provenance.backend,
             submissions,
+            roster: None,
         }
     }
 

@@ -55,6 +55,9 @@ pub fn submission_result(
         images,
         pair: verdict.pair.clone(),
         seconds,
+        provenance: None,
+        student: None,
+        overridden: None,
     }
 }
 
