@@ -110,6 +110,10 @@ struct BenchArgs {
     /// Also write the plot of time against disagreement (SVG) here.
     #[arg(long, value_name = "FILE.svg")]
     plot: Option<PathBuf>,
+    /// Which renderer grades and draws: gpu, or cpu / auto (the CPU backend wherever it can
+    /// draw; `exact`'s 4x MSAA on the GPU backend, as auto grades it)
+    #[arg(long, value_enum, default_value_t)]
+    backend: shadegrade::render::BackendChoice,
 }
 
 #[derive(Args)]
@@ -363,6 +367,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 submissions: args.submissions,
                 small: args.small,
                 peer: !args.no_peer,
+                backend: args.backend,
                 ..Default::default()
             };
             let report = shadegrade::bench::run(&options)?;

@@ -49,6 +49,7 @@ fn the_small_bench_reports_every_preset_growth_and_the_peer() {
         small: true,
         peer: true,
         worker_program: Some(PathBuf::from(env!("CARGO_BIN_EXE_shadegrade"))),
+        backend: shadegrade::render::BackendChoice::Gpu,
     };
     let report = bench::run(&options).unwrap_or_else(|error| panic!("bench failed: {error}"));
     let _ = fs::remove_dir_all(&folder);

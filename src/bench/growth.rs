@@ -116,6 +116,7 @@ pub(super) fn mesh(
 pub(super) fn class(
     entries: &[(String, PathBuf)],
     program: Option<&Path>,
+    backend: crate::render::BackendChoice,
     scratch: &Path,
 ) -> ClassGrowth {
     let program = match program {
@@ -155,6 +156,7 @@ pub(super) fn class(
             out: Some(out.clone()),
             program: Some(program.clone()),
             worker_log: Some(scratch.join("worker.log")),
+            grade: crate::batch::GradeConfig { backend, ..Default::default() },
             ..BatchOptions::default()
         };
         let started = Instant::now();

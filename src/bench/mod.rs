@@ -26,7 +26,7 @@ use std::time::Instant;
 use serde::Serialize;
 
 use crate::grade::{GradeError, GradeOptions, Grader, Quality, StageTimes, SubmissionResult};
-use crate::render::{RenderError, Renderer};
+use crate::render::{BackendChoice, RenderError, Renderer};
 use crate::scene::rubric::Rubric;
 
 pub use plot::plot_svg;
@@ -46,6 +46,10 @@ pub struct BenchOptions {
     /// The shadegrade executable the batch's workers run (class size with jobs); `None` is
     /// this executable, which must then be shadegrade itself (a test names the binary here).
     pub worker_program: Option<PathBuf>,
+    /// Which renderer grades and draws (`--backend`). The CPU backend draws no 4x MSAA, so
+    /// `cpu` measures what `auto` does: `exact`'s multisampled images on the GPU backend,
+    /// everything else on the CPU.
+    pub backend: BackendChoice,
 }
 
 impl Default for BenchOptions {
@@ -56,6 +60,7 @@ impl Default for BenchOptions {
             small: false,
             peer: true,
             worker_program: None,
+            backend: BackendChoice::default(),
         }
     }
 }
@@ -276,6 +281,15 @@ pub struct PeerReport {
 }
 
 /// The three presets' names, as `--quality` spells them.
+/// The renderer a bench with `--backend choice` draws with: `cpu` as `auto` (see
+/// [`BenchOptions::backend`]).
+fn drawing_backend(choice: BackendChoice) -> BackendChoice {
+    match choice {
+        BackendChoice::Cpu => BackendChoice::Auto,
+        other => other,
+    }
+}
+
 pub fn preset_name(quality: Quality) -> &'static str {
     match quality {
         Quality::Fast => "fast",
@@ -305,7 +319,14 @@ pub fn run(options: &BenchOptions) -> Result<BenchReport, BenchError> {
 
     let mut runs = Vec::new();
     for &preset in &presets {
-        runs.push(grade_class(preset, &entries, &borderline, repetitions, &scratch.path)?);
+        runs.push(grade_class(
+            options.backend,
+            preset,
+            &entries,
+            &borderline,
+            repetitions,
+            &scratch.path,
+        )?);
     }
     let exact_run = runs
         .iter()
@@ -333,7 +354,7 @@ pub fn run(options: &BenchOptions) -> Result<BenchReport, BenchError> {
         preset_reports.push(report);
     }
 
-    let renderer = Renderer::new()?;
+    let renderer = Renderer::with_backend(drawing_backend(options.backend))?;
     let rubric = Rubric::builtin();
     let growth_repetitions = if options.small { 2 } else { 5 };
     let sides: &[u32] = if options.small { &[256, 512] } else { &[256, 512, 1024, 2048] };
@@ -341,7 +362,12 @@ pub fn run(options: &BenchOptions) -> Result<BenchReport, BenchError> {
     // Segments for about 1k, 10k, 100k and 1M triangles (32 patches x 2 x segments^2).
     let segments: &[u32] = if options.small { &[4, 13] } else { &[4, 13, 40, 125] };
     let mesh_growth = growth::mesh(&renderer, &rubric, segments, growth_repetitions)?;
-    let class_growth = growth::class(&entries, options.worker_program.as_deref(), &scratch.path);
+    let class_growth = growth::class(
+        &entries,
+        options.worker_program.as_deref(),
+        drawing_backend(options.backend),
+        &scratch.path,
+    );
 
     let peer = if options.peer {
         let standard = preset_reports.iter().find(|report| report.preset == Quality::Standard);
@@ -430,6 +456,7 @@ struct PresetRun {
 /// Grades the class `repetitions` times with one grader of this preset, then the borderline
 /// set once (untimed, verdicts only).
 fn grade_class(
+    backend: BackendChoice,
     preset: Quality,
     entries: &[(String, PathBuf)],
     borderline: &[(String, PathBuf)],
@@ -438,6 +465,7 @@ fn grade_class(
 ) -> Result<PresetRun, BenchError> {
     let mut options = GradeOptions::new(Rubric::builtin());
     options.quality = preset;
+    options.backend = drawing_backend(backend);
     let scene_resolution =
         options.rubric.scenes.first().map_or(crate::scene::DEFAULT_RESOLUTION, |s| s.resolution);
     // Start-up as a worker pays it: the grader and the catalogue variants diagnosis may need
