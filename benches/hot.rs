@@ -30,6 +30,14 @@ fn scene() -> (shadegrade::scene::Scene, shadegrade::model::Mesh, BTreeMap<Strin
     (scene, mesh, uniforms)
 }
 
+/// A scene's uniform values as the renderers take them.
+fn f32_uniforms(uniforms: BTreeMap<String, Vec<f64>>) -> BTreeMap<String, Vec<f32>> {
+    uniforms
+        .into_iter()
+        .map(|(name, values)| (name, values.into_iter().map(|v| v as f32).collect()))
+        .collect()
+}
+
 fn reference_image(interpolation: Interpolation) -> phong::ReferenceImage {
     let (scene, mesh, uniforms) = scene();
     phong::render_reference(
@@ -118,10 +126,7 @@ fn render(c: &mut Criterion) {
     let pair = intake::pick_pair(&submission, None, None).expect("the reference pair");
     let program = glsl::compile_program(&submission, pair.vertex, pair.fragment);
     let (scene, mesh, uniforms) = scene();
-    let uniforms: BTreeMap<String, Vec<f32>> = uniforms
-        .into_iter()
-        .map(|(name, values)| (name, values.into_iter().map(|v| v as f32).collect()))
-        .collect();
+    let uniforms = f32_uniforms(uniforms);
     let input = RenderInput {
         mesh: (&mesh).into(),
         uniforms: &uniforms,
@@ -151,10 +156,7 @@ fn interpreter(c: &mut Criterion) {
     let submission = reference::submission();
     let program = glsl::compile_program(&submission, 0, 1);
     let (_, mesh, uniforms) = scene();
-    let uniforms: BTreeMap<String, Vec<f32>> = uniforms
-        .into_iter()
-        .map(|(name, values)| (name, values.into_iter().map(|v| v as f32).collect()))
-        .collect();
+    let uniforms = f32_uniforms(uniforms);
     let packed = shadegrade::render::pack_uniforms(&program, &uniforms).expect("the scene packs");
     let resources = Resources::from_uniform_buffers(&packed.buffers);
     let vertex = EntryPoint::for_stage(&program.vertex).expect("the interpreter takes it");
@@ -202,10 +204,7 @@ fn interpreter(c: &mut Criterion) {
 fn backends(c: &mut Criterion) {
     use shadegrade::render::BackendChoice;
     let (scene, mesh, uniforms) = scene();
-    let uniforms: BTreeMap<String, Vec<f32>> = uniforms
-        .into_iter()
-        .map(|(name, values)| (name, values.into_iter().map(|v| v as f32).collect()))
-        .collect();
+    let uniforms = f32_uniforms(uniforms);
     let input = RenderInput {
         mesh: (&mesh).into(),
         uniforms: &uniforms,

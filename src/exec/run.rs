@@ -69,10 +69,7 @@ fn resume<F: Float, O: Observer>(
         pc += 1;
         match op {
             Op::Charge { cost, loop_index } => {
-                spent += u64::from(cost);
-                if spent > budget {
-                    return Err(over_budget(program, budget, loop_index));
-                }
+                charge(program, &mut spent, cost, loop_index, budget)?
             }
             Op::Jump { target } => pc = target as usize,
             Op::JumpIfFalse { condition, target } => {
@@ -148,10 +145,7 @@ pub(crate) fn execute_lanes<F: Float>(
         };
         match op {
             Op::Charge { cost, loop_index } => {
-                spent += u64::from(cost);
-                if spent > budget {
-                    return Err(over_budget(program, budget, loop_index));
-                }
+                charge(program, &mut spent, cost, loop_index, budget)?
             }
             Op::Jump { target } => pc = target as usize,
             Op::JumpIfFalse { .. } | Op::JumpIfTrue { .. } | Op::Switch { .. } => {
@@ -235,12 +229,24 @@ pub(crate) fn execute_lanes<F: Float>(
     }
 }
 
-fn over_budget(program: &Program, budget: u64, loop_index: u32) -> ExecError {
+/// Spends `cost` of the budget; past it, the error names the innermost loop running (or the
+/// body when none is).
+fn charge(
+    program: &Program,
+    spent: &mut u64,
+    cost: u32,
+    loop_index: u32,
+    budget: u64,
+) -> Result<(), ExecError> {
+    *spent += u64::from(cost);
+    if *spent <= budget {
+        return Ok(());
+    }
     let span = match program.loops.get(loop_index as usize) {
         Some(info) if loop_index != NO_LOOP => info.span,
         _ => program.body_span,
     };
-    ExecError::Budget { budget, span }
+    Err(ExecError::Budget { budget, span })
 }
 
 fn switch_target(program: &Program, selector: u64, table: u32) -> usize {
