@@ -124,6 +124,10 @@ struct ViewArgs {
     /// The rubric (default: the built-in HW#22 rubric).
     #[arg(long, value_name = "FILE")]
     rubric: Option<PathBuf>,
+    /// Which renderer draws live and grades: gpu, cpu (the same bits as `check --backend
+    /// cpu`, a little slower to follow the sliders) or auto
+    #[arg(long, value_enum, default_value_t)]
+    backend: shadegrade::render::BackendChoice,
 }
 
 #[derive(Args)]
@@ -389,6 +393,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             shadegrade::viewer::run(shadegrade::viewer::ViewOptions {
                 paths: args.paths,
                 rubric: args.rubric,
+                backend: args.backend,
             })?;
             Ok(ExitCode::SUCCESS)
         }

@@ -584,6 +584,42 @@ fn the_workbench_compiles_each_submission_once_per_grade_at_the_graders_quality(
 }
 
 #[test]
+fn a_cpu_workbench_shows_what_the_gpu_workbench_shows() {
+    use shadegrade::render::BackendChoice;
+    let fast = shadegrade::grade::Quality::Fast;
+    let mut cpu = Workbench::with_backend(Rubric::builtin(), fast, BackendChoice::Cpu)
+        .unwrap_or_else(|error| panic!("the CPU backend needs no driver: {error}"));
+    let mut gpu = Workbench::with_quality(Rubric::builtin(), fast)
+        .unwrap_or_else(|error| panic!("the workbench needs a wgpu adapter: {error}"));
+    assert!(cpu.renderer_description().contains("CPU"), "{}", cpu.renderer_description());
+    let path = submissions().join("seo_light_reversed.c");
+    let (cpu_graded, gpu_graded) = (cpu.grade("seo", &path), gpu.grade("seo", &path));
+    let (cpu_result, gpu_result) = (&cpu_graded.result, &gpu_graded.result);
+    assert_eq!(cpu_result.score, gpu_result.score, "the same score");
+    let ids = |result: &shadegrade::result::SubmissionResult| -> Vec<_> {
+        result.mistakes.iter().map(|mistake| mistake.id).collect()
+    };
+    assert_eq!(ids(cpu_result), ids(gpu_result), "the same mistakes");
+    assert!(cpu_result.score < 20.0, "seo's reversed light loses points");
+    let scenes = cpu.scenes();
+    let sliders = SliderValues::from_uniforms(&scenes[0].uniforms);
+    let (on_cpu, on_gpu) = (cpu.render(0, &sliders).unwrap(), gpu.render(0, &sliders).unwrap());
+    let (student_cpu, student_gpu) = (
+        on_cpu.student.as_ref().unwrap_or_else(|error| panic!("{error}")),
+        on_gpu.student.as_ref().unwrap_or_else(|error| panic!("{error}")),
+    );
+    assert!(student_cpu.n_covered() > 0, "the CPU backend draws the teapot live");
+    assert_eq!(student_cpu.coverage, student_gpu.coverage, "the same teapot on both");
+    let off_by_more_than_one = student_cpu
+        .rgba8
+        .iter()
+        .zip(&student_gpu.rgba8)
+        .filter(|(a, b)| a.abs_diff(**b) > 1)
+        .count();
+    assert_eq!(off_by_more_than_one, 0, "the backends' images agree within one step");
+}
+
+#[test]
 fn the_legend_runs_from_black_to_yellow() {
     let colours = workbench::legend_colours(16);
     assert_eq!(colours.len(), 16);
@@ -737,6 +773,7 @@ fn the_viewers_error_can_travel_through_anyhow() {
     let error = shadegrade::viewer::run(shadegrade::viewer::ViewOptions {
         paths: vec![PathBuf::from("/no/such/class")],
         rubric: None,
+        backend: shadegrade::render::BackendChoice::Gpu,
     })
     .unwrap_err();
     assert!(error.to_string().starts_with("cannot read /no/such/class"), "{error}");

@@ -23,6 +23,7 @@
 //! shadegrade::viewer::run(shadegrade::viewer::ViewOptions {
 //!     paths: vec!["submissions".into()],
 //!     rubric: None,
+//!     backend: shadegrade::render::BackendChoice::Gpu,
 //! })
 //! .unwrap();
 //! ```
@@ -53,7 +54,7 @@ pub use state::{
 };
 pub use workbench::{Workbench, Worker};
 
-use crate::grade::GradeError;
+use crate::grade::{GradeError, Quality};
 use crate::scene::SceneError;
 use crate::scene::rubric::{self, Rubric};
 
@@ -65,6 +66,9 @@ pub struct ViewOptions {
     pub paths: Vec<PathBuf>,
     /// The rubric file; `None` is the built-in HW#22 rubric.
     pub rubric: Option<PathBuf>,
+    /// Which renderer draws and grades (`view --backend`; the GPU by default, DESIGN.md's
+    /// Backends).
+    pub backend: crate::render::BackendChoice,
 }
 
 /// Why the viewer cannot open (the tool cannot run; a broken submission is shown, not an
@@ -95,7 +99,7 @@ pub fn run(options: ViewOptions) -> Result<(), ViewerError> {
         None => Rubric::builtin(),
     };
     let entries = entries::entries_of_all(&options.paths)?;
-    let workbench = Workbench::new(rubric)?;
+    let workbench = Workbench::with_backend(rubric, Quality::Standard, options.backend)?;
     let native_options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("shadegrade viewer")

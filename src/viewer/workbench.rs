@@ -66,11 +66,22 @@ impl Workbench {
 
     /// [`Workbench::new`] at another quality preset.
     pub fn with_quality(rubric: Rubric, quality: Quality) -> Result<Workbench, GradeError> {
+        // The viewer renders live, as the sliders move: on the GPU (DESIGN.md's Backends).
+        Workbench::with_backend(rubric, quality, crate::render::BackendChoice::Gpu)
+    }
+
+    /// [`Workbench::with_quality`] drawing (and grading) with another backend (`view
+    /// --backend`): `cpu` shows and grades exactly what `check --backend cpu` does, at about
+    /// 30 ms a scene for a per-vertex program and 180 ms for a per-fragment one here.
+    pub fn with_backend(
+        rubric: Rubric,
+        quality: Quality,
+        backend: crate::render::BackendChoice,
+    ) -> Result<Workbench, GradeError> {
         let mut options = GradeOptions::new(rubric);
         options.quality = quality;
         options.float_image = true;
-        // The viewer renders live, as the sliders move: on the GPU (DESIGN.md's Backends).
-        options.backend = crate::render::BackendChoice::Gpu;
+        options.backend = backend;
         let grader = Grader::new(options)?;
         Ok(Workbench { grader, images: ImageWriter::new(), student: None })
     }
