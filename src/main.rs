@@ -286,6 +286,10 @@ struct GradeArgs {
     /// Print one JSON document (every result) instead of the summary table.
     #[arg(long)]
     json: bool,
+    /// No progress on stderr (a bar with the rate and time left on a terminal, one line per
+    /// submission elsewhere)
+    #[arg(long, short)]
+    quiet: bool,
     /// Each worker's memory limit in MiB (its data size): a submission that needs more is
     /// `crashed`. A worker needs about 450 MiB for HW#22.
     #[arg(long, value_name = "MIB", default_value_t = shadegrade::batch::limits::DEFAULT_DATA_MIB,
@@ -819,7 +823,7 @@ fn grade(args: GradeArgs) -> anyhow::Result<ExitCode> {
         worker_log: args.out.as_ref().map(|out| out.join("worker.log")),
         worker_memory_mib: args.worker_memory,
     };
-    let mut bar = ProgressBar::new();
+    let mut bar = ProgressBar::new(args.quiet);
     let result = batch::run(&entries, &options, |progress| bar.show(&progress));
     bar.finish();
     let mut batch = result?;
@@ -882,47 +886,66 @@ fn grade(args: GradeArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::from(batch.exit_code()))
 }
 
-/// The progress of `grade` on stderr: one line redrawn with `\r` on a terminal
-/// (`[ 12/30]  40% graded alice (17.5/20)`), else one plain line per submission.
+/// The progress of `grade` on stderr: on a terminal, an indicatif bar with the rate and the
+/// time left and the last submission graded (`[ 12/30]  40% 1.8/s ETA 10s graded alice
+/// (17.5/20)`); elsewhere one plain line per submission; nothing with `--quiet`.
 struct ProgressBar {
+    quiet: bool,
     terminal: bool,
-    /// Characters of the line drawn last, to blank what a shorter line leaves.
-    drawn: usize,
+    /// The terminal's bar, made at the first submission (when the total is known).
+    bar: Option<indicatif::ProgressBar>,
 }
 
 impl ProgressBar {
-    fn new() -> ProgressBar {
-        ProgressBar { terminal: std::io::stderr().is_terminal(), drawn: 0 }
+    fn new(quiet: bool) -> ProgressBar {
+        ProgressBar { quiet, terminal: std::io::stderr().is_terminal(), bar: None }
     }
 
     fn show(&mut self, progress: &shadegrade::batch::Progress<'_>) {
         use shadegrade::report::labels;
 
+        if self.quiet {
+            return;
+        }
         let submission = progress.submission;
         let width = progress.total.to_string().len();
-        let line = format!(
-            "[{:>width$}/{}] {:>3}% {} {} ({}/{})",
-            progress.done,
-            progress.total,
-            progress.done * 100 / progress.total.max(1),
+        let what = format!(
+            "{} {} ({}/{})",
             if progress.resumed { "kept" } else { labels::status_label(submission.status) },
             submission.id,
             labels::points(submission.score),
             labels::points(submission.max_score)
         );
-        if self.terminal {
-            let length = line.chars().count();
-            eprint!("\r{line}{}", " ".repeat(self.drawn.saturating_sub(length)));
-            self.drawn = length;
-        } else {
-            eprintln!("{line}");
+        if !self.terminal {
+            eprintln!(
+                "[{:>width$}/{}] {:>3}% {what}",
+                progress.done,
+                progress.total,
+                progress.done * 100 / progress.total.max(1),
+            );
+            return;
         }
+        let bar = self.bar.get_or_insert_with(|| {
+            let bar = indicatif::ProgressBar::new(progress.total as u64);
+            let template =
+                format!("[{{pos:>{width}}}/{{len}}] {{percent:>3}}% {{rate}} ETA {{eta}} {{msg}}");
+            if let Ok(style) = indicatif::ProgressStyle::with_template(&template) {
+                let rate = |state: &indicatif::ProgressState, out: &mut dyn std::fmt::Write| {
+                    let _ = write!(out, "{:.1}/s", state.per_sec());
+                };
+                bar.set_style(style.with_key("rate", rate));
+            }
+            bar
+        });
+        bar.set_position(progress.done as u64);
+        bar.set_message(what);
     }
 
     fn finish(&mut self) {
-        if self.terminal && self.drawn > 0 {
+        if let Some(bar) = self.bar.take() {
+            // The last state stays on screen; what follows starts on the next line.
+            bar.finish();
             eprintln!();
-            self.drawn = 0;
         }
     }
 }

@@ -183,3 +183,29 @@ fn check_with_a_deadline_too_short_for_anything_fails_every_check_and_says_why()
         shadegrade(&["check", "submissions/kim_reference.c", "--deadline", "0"]);
     assert_eq!(code, 2, "a deadline of 0 is refused: {stderr}");
 }
+
+#[test]
+fn grade_shows_one_progress_line_per_submission_off_a_terminal_and_none_with_quiet() {
+    let class = std::env::temp_dir().join(format!("shadegrade-cli-quiet-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&class);
+    std::fs::create_dir_all(&class).unwrap();
+    for name in ["kim_reference.c", "lee_missing_semicolon.c"] {
+        std::fs::copy(Path::new("submissions").join(name), class.join(name)).unwrap();
+    }
+    let class_arg = class.to_str().expect("a UTF-8 temporary folder");
+    let (code, _, stderr) = shadegrade(&["grade", class_arg, "--jobs", "1"]);
+    assert_eq!(code, 1, "a compile error is a lost point: {stderr}");
+    let lines: Vec<&str> = stderr.lines().filter(|line| line.starts_with('[')).collect();
+    assert_eq!(
+        lines,
+        [
+            "[1/2]  50% graded kim_reference.c (20/20)",
+            "[2/2] 100% compile error lee_missing_semicolon.c (0/20)"
+        ],
+        "{stderr}"
+    );
+    let (code, _, stderr) = shadegrade(&["grade", class_arg, "--jobs", "1", "--quiet"]);
+    assert_eq!(code, 1);
+    assert!(!stderr.lines().any(|line| line.starts_with('[')), "{stderr}");
+    let _ = std::fs::remove_dir_all(&class);
+}
