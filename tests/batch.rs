@@ -10,7 +10,7 @@ use std::collections::BTreeMap;
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::Duration;
 
 use serde_json::Value;
@@ -18,22 +18,16 @@ use shadegrade::batch::{self, BatchOptions, Fnv1a64};
 use shadegrade::grade::{Status, SubmissionResult};
 use shadegrade::intake::ClassEntry;
 
-const BINARY: &str = env!("CARGO_BIN_EXE_shadegrade");
+use crate::support::{BINARY, path_arg, shadegrade, submission, text};
 
 /// A fresh folder for one test, under the target folder.
 fn scratch(name: &str) -> PathBuf {
-    let folder = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("batch-{}", std::process::id()))
-        .join(name);
-    let _ = fs::remove_dir_all(&folder);
-    fs::create_dir_all(&folder).unwrap();
-    folder
+    crate::support::scratch("batch", name)
 }
 
-/// Copies an example submission into a class folder under a student's id.
+/// The example class's `example` in `class`, named `id`.
 fn copy_example(class: &Path, example: &str, id: &str) {
-    let from = Path::new(env!("CARGO_MANIFEST_DIR")).join("submissions").join(example);
-    fs::copy(&from, class.join(id)).unwrap_or_else(|error| panic!("{}: {error}", from.display()));
+    crate::support::copy_example(example, &class.join(id));
 }
 
 /// Bytes that are no C program: the same every run (a fixed linear congruential generator).
@@ -64,19 +58,6 @@ fn small_class(name: &str) -> PathBuf {
     class
 }
 
-fn shadegrade(args: &[&str]) -> Output {
-    Command::new(BINARY)
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("the binary runs")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
-
 /// `grade ... --json`: the exit code and the document.
 fn grade_json(args: &[&str]) -> (i32, Value) {
     let mut all = vec!["grade", "--json"];
@@ -89,25 +70,12 @@ fn grade_json(args: &[&str]) -> (i32, Value) {
     (output.status.code().unwrap_or(-1), json)
 }
 
-fn path_arg(path: &Path) -> &str {
-    path.to_str().expect("test paths are UTF-8")
-}
-
 /// The document with every `seconds` zeroed: the only field that may differ between runs.
 fn without_seconds(mut json: Value) -> Value {
     for submission in json["submissions"].as_array_mut().unwrap() {
         submission["seconds"] = Value::from(0.0);
     }
     json
-}
-
-fn submission<'a>(json: &'a Value, id: &str) -> &'a Value {
-    json["submissions"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|submission| submission["id"] == id)
-        .unwrap_or_else(|| panic!("no submission {id} in {json:#}"))
 }
 
 fn ids(json: &Value) -> Vec<String> {

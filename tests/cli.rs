@@ -186,13 +186,11 @@ fn check_with_a_deadline_too_short_for_anything_fails_every_check_and_says_why()
 
 #[test]
 fn grade_shows_one_progress_line_per_submission_off_a_terminal_and_none_with_quiet() {
-    let class = std::env::temp_dir().join(format!("shadegrade-cli-quiet-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&class);
-    std::fs::create_dir_all(&class).unwrap();
+    let class = crate::support::scratch("cli", "quiet");
     for name in ["kim_reference.c", "lee_missing_semicolon.c"] {
-        std::fs::copy(Path::new("submissions").join(name), class.join(name)).unwrap();
+        crate::support::copy_example(name, &class.join(name));
     }
-    let class_arg = class.to_str().expect("a UTF-8 temporary folder");
+    let class_arg = crate::support::path_arg(&class);
     let (code, _, stderr) = shadegrade(&["grade", class_arg, "--jobs", "1"]);
     assert_eq!(code, 1, "a compile error is a lost point: {stderr}");
     let lines: Vec<&str> = stderr.lines().filter(|line| line.starts_with('[')).collect();
@@ -207,5 +205,4 @@ fn grade_shows_one_progress_line_per_submission_off_a_terminal_and_none_with_qui
     let (code, _, stderr) = shadegrade(&["grade", class_arg, "--jobs", "1", "--quiet"]);
     assert_eq!(code, 1);
     assert!(!stderr.lines().any(|line| line.starts_with('[')), "{stderr}");
-    let _ = std::fs::remove_dir_all(&class);
 }

@@ -3,50 +3,16 @@
 //! what is expected is read from the runs' own results.json, never written here.
 
 use std::fs;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
 
 use serde_json::Value;
 use shadegrade::gradebook::{overrides, roster};
 
-const BINARY: &str = env!("CARGO_BIN_EXE_shadegrade");
-
-/// A fresh folder for one test, under the target folder.
-fn scratch(name: &str) -> PathBuf {
-    let folder = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("gradebook-{}", std::process::id()))
-        .join(name);
-    let _ = fs::remove_dir_all(&folder);
-    fs::create_dir_all(&folder).unwrap();
-    folder
-}
-
-/// Copies an example submission to `to`.
-fn copy_example(example: &str, to: &Path) {
-    let from = Path::new(env!("CARGO_MANIFEST_DIR")).join("submissions").join(example);
-    fs::copy(&from, to).unwrap_or_else(|error| panic!("{}: {error}", from.display()));
-}
+use crate::support::{copy_example, path_arg as arg, shadegrade, submission, text};
 
 /// Bytes that are no program (quick to grade: no shaders).
 fn garbage(path: &Path) {
     fs::write(path, "this is not a C program, and it has no shaders in it\n").unwrap();
-}
-
-fn shadegrade(args: &[&str]) -> Output {
-    Command::new(BINARY)
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("the binary runs")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
-
-fn arg(path: &Path) -> &str {
-    path.to_str().expect("test paths are UTF-8")
 }
 
 /// `grade CLASS --out OUT --jobs 2 EXTRA...`: the exit code, stdout and stderr, after checking
@@ -65,15 +31,6 @@ fn read_json(path: &Path) -> Value {
     let text =
         fs::read_to_string(path).unwrap_or_else(|error| panic!("{}: {error}", path.display()));
     serde_json::from_str(&text).unwrap()
-}
-
-fn submission<'a>(json: &'a Value, id: &str) -> &'a Value {
-    json["submissions"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|submission| submission["id"] == id)
-        .unwrap_or_else(|| panic!("no submission {id} in {json:#}"))
 }
 
 /// The checks whose `passed` or `score` differ between two results, as changes.json lists
@@ -129,7 +86,7 @@ fn listed_checks(student: &Value) -> Vec<(String, Value, Value)> {
 
 #[test]
 fn every_result_records_version_rubric_hash_backend_and_renderer() {
-    let root = scratch("provenance");
+    let root = crate::support::scratch("gradebook", "provenance");
     let (class, out) = (root.join("class"), root.join("out"));
     fs::create_dir_all(&class).unwrap();
     copy_example("kim_reference.c", &class.join("alice.c"));
@@ -177,7 +134,7 @@ fn the_rubric_hash_follows_values_not_comments_or_formatting() {
 
 #[test]
 fn compare_lists_exactly_the_students_that_changed_with_their_checks() {
-    let root = scratch("compare");
+    let root = crate::support::scratch("gradebook", "compare");
     let (class, out1, out2) = (root.join("class"), root.join("out1"), root.join("out2"));
     fs::create_dir_all(&class).unwrap();
     copy_example("kim_reference.c", &class.join("alice.c"));
@@ -272,7 +229,7 @@ fn compare_lists_exactly_the_students_that_changed_with_their_checks() {
 
 #[test]
 fn compare_with_a_folder_without_results_json_is_an_error_naming_the_path() {
-    let root = scratch("compare_missing");
+    let root = crate::support::scratch("gradebook", "compare_missing");
     let class = root.join("class");
     fs::create_dir_all(&class).unwrap();
     garbage(&class.join("alice.c"));
@@ -287,7 +244,7 @@ fn compare_with_a_folder_without_results_json_is_an_error_naming_the_path() {
 
 #[test]
 fn overrides_show_in_every_output_keep_the_computed_score_and_survive_a_regrade() {
-    let root = scratch("overrides");
+    let root = crate::support::scratch("gradebook", "overrides");
     let (class, out) = (root.join("class"), root.join("out"));
     fs::create_dir_all(&class).unwrap();
     copy_example("kim_reference.c", &class.join("alice.c"));
@@ -392,7 +349,7 @@ fn overrides_show_in_every_output_keep_the_computed_score_and_survive_a_regrade(
 
 #[test]
 fn a_malformed_overrides_file_is_an_error_naming_the_file_and_line() {
-    let root = scratch("overrides_malformed");
+    let root = crate::support::scratch("gradebook", "overrides_malformed");
     let class = root.join("class");
     fs::create_dir_all(&class).unwrap();
     garbage(&class.join("alice.c"));
@@ -443,7 +400,7 @@ fn a_malformed_overrides_file_is_an_error_naming_the_file_and_line() {
 
 #[test]
 fn the_roster_names_students_by_id_or_folder_prefix_and_lists_what_did_not_match() {
-    let root = scratch("roster");
+    let root = crate::support::scratch("gradebook", "roster");
     let (class, out) = (root.join("class"), root.join("out"));
     fs::create_dir_all(class.join("2023123456_hong")).unwrap();
     copy_example("kim_reference.c", &class.join("2023123456_hong").join("main.c"));

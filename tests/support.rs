@@ -1,4 +1,5 @@
-//! What several test areas share: the corpus of real student files beside the project.
+//! What several test areas share: the corpus of real student files beside the project, and
+//! the binary run as a user runs it on classes copied from `submissions/`.
 //!
 //! `../shared/corpus` holds other people's work, kept only as test input: a newcomer's clone
 //! does not have it. Where it is missing, each test that uses it prints that it skipped and
@@ -96,4 +97,51 @@ pub fn piglit(test: &str) -> Option<PathBuf> {
         assert_eq!(count, expected, "piglit/{folder}: .shader_test files");
     }
     Some(root)
+}
+
+/// The shadegrade binary the tests run.
+pub const BINARY: &str = env!("CARGO_BIN_EXE_shadegrade");
+
+/// A fresh folder for one test of `area`, under the target folder.
+pub fn scratch(area: &str, name: &str) -> PathBuf {
+    let folder = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("{area}-{}", std::process::id()))
+        .join(name);
+    let _ = std::fs::remove_dir_all(&folder);
+    std::fs::create_dir_all(&folder).unwrap();
+    folder
+}
+
+/// Copies the example class's `example` to `to`.
+pub fn copy_example(example: &str, to: &Path) {
+    let from = Path::new(env!("CARGO_MANIFEST_DIR")).join("submissions").join(example);
+    std::fs::copy(&from, to).unwrap_or_else(|error| panic!("{}: {error}", from.display()));
+}
+
+/// The binary run with `args` in the project folder, without colour.
+pub fn shadegrade(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(BINARY)
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("the binary runs")
+}
+
+pub fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+pub fn path_arg(path: &Path) -> &str {
+    path.to_str().expect("test paths are UTF-8")
+}
+
+/// The submission `id` of a results.json document.
+pub fn submission<'a>(json: &'a serde_json::Value, id: &str) -> &'a serde_json::Value {
+    json["submissions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|submission| submission["id"] == id)
+        .unwrap_or_else(|| panic!("no submission {id} in {json:#}"))
 }
