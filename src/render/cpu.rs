@@ -292,7 +292,7 @@ impl CpuPipeline {
             raster(&vertices, triangles, input.resolution, &mut depth, None, |corners, site| {
                 let provoking = &vertices[triangles[site.triangle][2] as usize];
                 for (value, feed) in values.iter_mut().zip(&feeds) {
-                    *value = feed.components(corners, site, provoking);
+                    *value = feed.components(|range| blend_range(corners, range), site, provoking);
                 }
                 let output = |index: usize| pass_through.output(index, |input| values[input]);
                 let shown = rgba(shown_at, &output).unwrap_or([0.0, 0.0, 0.0, 1.0]);
@@ -321,7 +321,11 @@ impl CpuPipeline {
                 let provoking = &vertices[triangles[site.triangle][2] as usize];
                 let lane = waiting.len();
                 for (index, feed) in feeds.iter().enumerate() {
-                    lanes.set_input(lane, index, &feed.components(corners, site, provoking));
+                    lanes.set_input(
+                        lane,
+                        index,
+                        &feed.components(|range| blend_range(corners, range), site, provoking),
+                    );
                 }
                 waiting.push(site.pixel);
                 if waiting.len() == LANES {
@@ -334,7 +338,10 @@ impl CpuPipeline {
             raster(&vertices, triangles, input.resolution, &mut depth, None, |corners, site| {
                 let provoking = &vertices[triangles[site.triangle][2] as usize];
                 for (index, feed) in feeds.iter().enumerate() {
-                    fragment.set_input(index, &feed.components(corners, site, provoking));
+                    fragment.set_input(
+                        index,
+                        &feed.components(|range| blend_range(corners, range), site, provoking),
+                    );
                 }
                 if !fragment.run_set().map_err(Self::run_error(Stage::Fragment))? {
                     return Ok(false);
@@ -422,8 +429,8 @@ impl CpuPipeline {
         vertex
     }
 
-    /// Where each fragment input comes from (the fast path of [`CpuPipeline::render`]; the
-    /// same values as [`CpuPipeline::fragment_arguments`] gives in f32).
+    /// Where each fragment input comes from (for [`CpuPipeline::render`] and
+    /// [`CpuPipeline::fragment_arguments`]).
     fn feeds(&self) -> Vec<Feed> {
         self.fragment
             .inputs()
@@ -447,7 +454,8 @@ impl CpuPipeline {
     }
 
     /// The fragment stage's inputs at one fragment (`provoking`: the vertex a `flat` varying
-    /// comes from), in `precision` (f32 rounds the interpolated values as a GPU delivers them).
+    /// comes from), in `precision` (f32 rounds the interpolated values as a GPU delivers them):
+    /// what [`Feed::components`] gives at `vertex`, the fragment's blended vertex, as values.
     fn fragment_arguments(
         &self,
         inputs: &[Interface],
@@ -457,49 +465,26 @@ impl CpuPipeline {
         provoking: &CpuVertex,
         precision: Precision,
     ) {
-        let delivered = |values: &[f64]| match precision {
-            Precision::F32 => f32_rounded(values),
-            Precision::F64 => values.to_vec(),
+        let blended = |range: std::ops::Range<usize>| {
+            let mut components = [0.0; 4];
+            components[..range.len()].copy_from_slice(&vertex.values[range]);
+            components
         };
-        for (argument, interface) in arguments.iter_mut().zip(inputs) {
-            *argument = match interface.binding {
-                Binding::Location(location) => {
-                    let Some(varying) = self.varyings.iter().find(|v| v.location == location)
-                    else {
-                        *argument = Value::zero(interface);
-                        continue;
-                    };
-                    let range = varying.offset..varying.offset + varying.size;
-                    let mut components = [0.0; 4];
-                    let count = (interface.size as usize).min(varying.size);
-                    match varying.interpolation {
-                        Interpolation::Flat => {
-                            components[..count].copy_from_slice(&provoking.values[range][..count]);
-                        }
-                        Interpolation::Linear => {
-                            let w = 1.0 / site.inverse_w;
-                            for (out, value) in components.iter_mut().zip(&vertex.values[range]) {
-                                *out = value / w;
-                            }
-                        }
-                        Interpolation::Perspective => {
-                            components[..count].copy_from_slice(&vertex.values[range][..count]);
-                        }
-                    }
-                    let components = &components[..interface.size as usize];
-                    match interface.kind {
-                        ValueKind::Float => Value::vec(&delivered(components)),
-                        ValueKind::Sint => Value::int(components[0] as i32),
-                        ValueKind::Uint => Value::uint(components[0] as u32),
-                        ValueKind::Bool => Value::bool(components[0] != 0.0),
-                    }
-                }
-                Binding::BuiltIn(BuiltIn::Position) => {
-                    let [x, y] = site.pixel.map(|value| f64::from(value) + 0.5);
-                    Value::vec(&delivered(&[x, y, site.depth, site.inverse_w]))
-                }
-                Binding::BuiltIn(BuiltIn::FrontFacing) => Value::bool(site.front_facing),
-                Binding::BuiltIn(_) => Value::zero(interface),
+        for ((argument, interface), feed) in arguments.iter_mut().zip(inputs).zip(self.feeds()) {
+            if matches!(feed, Feed::Zero) {
+                *argument = Value::zero(interface);
+                continue;
+            }
+            let components = feed.components(blended, site, provoking);
+            let components = &components[..interface.size as usize];
+            *argument = match interface.kind {
+                ValueKind::Float => Value::vec(&match precision {
+                    Precision::F32 => f32_rounded(components),
+                    Precision::F64 => components.to_vec(),
+                }),
+                ValueKind::Sint => Value::int(components[0] as i32),
+                ValueKind::Uint => Value::uint(components[0] as u32),
+                ValueKind::Bool => Value::bool(components[0] != 0.0),
             };
         }
     }
@@ -543,12 +528,24 @@ enum Feed {
     Zero,
 }
 
+/// The values in `range` of a fragment's vertex, blended from its triangle's corners in the
+/// order `CpuVertex::blend` adds them.
+fn blend_range(corners: &Corners<'_, CpuVertex>, range: std::ops::Range<usize>) -> [f64; 4] {
+    let mut components = [0.0; 4];
+    for (vertex, weight) in corners.vertices.iter().zip(corners.weights) {
+        for (total, value) in components.iter_mut().zip(&vertex.values[range.clone()]) {
+            *total += value * weight;
+        }
+    }
+    components
+}
+
 impl Feed {
-    /// The input's components at a fragment (at most four; the rest zero), blended from the
-    /// triangle's corners in the order `CpuVertex::blend` adds them.
+    /// The input's components at a fragment (at most four; the rest zero). `blended(range)`:
+    /// those of the fragment's blended vertex in `range` of [`CpuVertex::values`].
     fn components(
         &self,
-        corners: &Corners<'_, CpuVertex>,
+        blended: impl Fn(std::ops::Range<usize>) -> [f64; 4],
         site: &FragmentSite,
         provoking: &CpuVertex,
     ) -> [f64; 4] {
@@ -560,11 +557,7 @@ impl Feed {
                     components[..size].copy_from_slice(&provoking.values[range]);
                     return components;
                 }
-                for (vertex, weight) in corners.vertices.iter().zip(corners.weights) {
-                    for (total, value) in components.iter_mut().zip(&vertex.values[range.clone()]) {
-                        *total += value * weight;
-                    }
-                }
+                components = blended(range);
                 if interpolation == Interpolation::Linear {
                     let w = 1.0 / site.inverse_w;
                     for value in &mut components[..size] {
