@@ -240,6 +240,39 @@ pub struct CheckResult {
     /// Where the probes of the student's program show its quantity wrong (or its NaN).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub evidence: Option<EvidenceResult>,
+    /// When a student sees this check on Gradescope (the rubric's `visibility`); written only
+    /// when it is not `visible`.
+    #[serde(default, skip_serializing_if = "Visibility::is_visible")]
+    pub visibility: Visibility,
+}
+
+/// When Gradescope shows a student a check (its test case `visibility`): `visible` at once,
+/// `after_due_date`, `after_published` (once the instructor publishes grades), or `hidden`
+/// (instructors only). A rubric's check sets it; every other output shows every check.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Visibility {
+    #[default]
+    Visible,
+    AfterDueDate,
+    AfterPublished,
+    Hidden,
+}
+
+impl Visibility {
+    pub fn is_visible(&self) -> bool {
+        *self == Visibility::Visible
+    }
+
+    /// Gradescope's word for it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Visibility::Visible => "visible",
+            Visibility::AfterDueDate => "after_due_date",
+            Visibility::AfterPublished => "after_published",
+            Visibility::Hidden => "hidden",
+        }
+    }
 }
 
 /// One probe that shows a wrong quantity (DESIGN.md, Checks: evidence): the inputs (the roles'

@@ -48,6 +48,7 @@ fn checks(lost: &[(&str, f64, &str)]) -> Vec<CheckResult> {
                 message: message.into(),
                 failed_scenes: Vec::new(),
                 evidence: None,
+                visibility: Default::default(),
             },
             None => CheckResult {
                 id: CheckId::from_name(id).unwrap(),
@@ -57,6 +58,7 @@ fn checks(lost: &[(&str, f64, &str)]) -> Vec<CheckResult> {
                 message: format!("The {id} term matches the reference."),
                 failed_scenes: Vec::new(),
                 evidence: None,
+                visibility: Default::default(),
             },
         })
         .collect()
@@ -174,6 +176,7 @@ fn class() -> BatchResult {
         message: "The fragment shader does not compile.".into(),
         failed_scenes: Vec::new(),
         evidence: None,
+        visibility: Default::default(),
     }];
     carol.diagnostics = vec![DiagnosticResult {
         severity: Severity::Error,
@@ -422,18 +425,45 @@ fn gradescope_has_the_specs_fields_and_one_test_per_check() {
     for submission in &batch.submissions {
         let document: serde_json::Value =
             serde_json::from_str(&gradescope::to_json(submission)).unwrap();
-        for field in ["score", "output", "output_format", "tests", "stdout_visibility"] {
-            assert!(document.get(field).is_some(), "{}: missing {field}", submission.id);
+        // Gradescope's documented top-level fields, and nothing it does not document.
+        let top = [
+            "score",
+            "output",
+            "output_format",
+            "test_output_format",
+            "tests",
+            "stdout_visibility",
+            "extra_data",
+        ];
+        let object = document.as_object().unwrap();
+        assert_eq!(object.len(), top.len(), "{}: {document:#}", submission.id);
+        for field in top {
+            assert!(object.contains_key(field), "{}: missing {field}", submission.id);
         }
-        assert_eq!(document["output_format"], "text");
-        assert_eq!(document["stdout_visibility"], "visible");
+        assert!(document["score"].is_number());
+        assert_eq!(document["output_format"], "md");
+        assert_eq!(document["test_output_format"], "md");
+        assert_eq!(document["stdout_visibility"], "hidden", "stdout repeats hidden checks");
+        assert!(document["extra_data"].is_object());
         for test in document["tests"].as_array().unwrap() {
-            for field in ["name", "score", "max_score", "status", "output"] {
+            let fields =
+                ["name", "score", "max_score", "status", "output", "output_format", "visibility"];
+            assert_eq!(test.as_object().unwrap().len(), fields.len(), "{test}");
+            for field in fields {
                 assert!(test.get(field).is_some(), "{}: missing test {field}", submission.id);
             }
             let status = test["status"].as_str().unwrap();
             assert!(status == "passed" || status == "failed", "{status}");
+            assert_eq!(test["output_format"], "md");
+            let visibility = test["visibility"].as_str().unwrap();
+            assert!(
+                ["visible", "hidden", "after_due_date", "after_published"].contains(&visibility),
+                "{visibility}"
+            );
+            // Nothing a student cannot open: no image of the autograder's results folder.
+            assert!(!test["output"].as_str().unwrap().contains(".png"), "{test}");
         }
+        assert!(!document["output"].as_str().unwrap().contains(".png"), "{document}");
     }
 
     let alice = gradescope::results(by_id(&batch, "alice"));
@@ -455,6 +485,60 @@ fn gradescope_has_the_specs_fields_and_one_test_per_check() {
     assert!(!diffuse.output.contains("attenuation_on_ambient"));
     assert!(bob.output.contains("16 / 20"), "{}", bob.output);
     assert!(bob.output.contains("inverse() needs #version 140"), "warnings are shown too");
+    assert!(bob.output.contains("```text\nwarning: submissions/bob.c:12:5"), "{}", bob.output);
+    assert_eq!(bob.extra_data.mistakes, ["attenuation_on_ambient"]);
+    assert_eq!(bob.extra_data.bindings[0].name, "uLightPos");
+    assert_eq!(bob.extra_data.status, "graded");
+}
+
+/// A check the rubric hides until after the due date keeps its verdict in its own test,
+/// marked so, and its mistake stays out of the output every student sees at once.
+#[test]
+fn gradescope_keeps_a_hidden_check_and_its_mistake_out_of_the_visible_output() {
+    let batch = class();
+    let mut bob = by_id(&batch, "bob").clone();
+    let attenuation = bob.checks.iter_mut().find(|check| check.id == CheckId::Attenuation).unwrap();
+    attenuation.visibility = shadegrade::result::Visibility::AfterDueDate;
+    let results = gradescope::results(&bob);
+    let test = results.tests.iter().find(|test| test.name.starts_with("attenuation: ")).unwrap();
+    assert_eq!(test.visibility, "after_due_date");
+    assert!(test.output.contains("attenuation_on_ambient"), "{}", test.output);
+    assert!(!results.output.contains("attenuation_on_ambient"), "{}", results.output);
+    let visible = gradescope::results(by_id(&batch, "bob"));
+    assert!(visible.output.contains("**Likely mistake** (`attenuation_on_ambient`)"));
+    assert!(visible.tests.iter().all(|test| test.visibility == "visible"));
+}
+
+/// Markdown output shows a student's text as written: a file name that looks like a link or
+/// HTML is escaped, and the probe's numbers come as a table with the student's line.
+#[test]
+fn gradescope_markdown_escapes_the_students_text_and_tabulates_the_evidence() {
+    let batch = class();
+    let mut bob = by_id(&batch, "bob").clone();
+    let attenuation = bob.checks.iter_mut().find(|check| check.id == CheckId::Attenuation).unwrap();
+    attenuation.message = "In [click](http://x) <img src=x> *here*: c*d".into();
+    attenuation.evidence = Some(shadegrade::result::EvidenceResult {
+        probe: "attenuation_c".into(),
+        inputs: [("light_att".to_owned(), vec![0.0, 0.0, 1.0, 0.0])].into(),
+        expected: vec![0.2, 0.2, 0.2],
+        got: None,
+        file: Some("my|shader.vert".into()),
+        line: Some(27),
+    });
+    let test = gradescope::results(&bob)
+        .tests
+        .into_iter()
+        .find(|test| test.name.starts_with("attenuation: "))
+        .unwrap();
+    assert!(
+        test.output.starts_with("In \\[click\\](http://x) \\<img src=x\\> \\*here\\*: c\\*d"),
+        "{}",
+        test.output
+    );
+    assert!(test.output.contains("| `light_att` | (0.000, 0.000, 1.000, 0.000) |"));
+    assert!(test.output.contains("| the lecture's colour | (0.200, 0.200, 0.200) |"));
+    assert!(test.output.contains("| your program's colour | discarded |"));
+    assert!(test.output.contains("| where | my\\|shader.vert line 27 |"), "{}", test.output);
 }
 
 #[test]

@@ -140,3 +140,34 @@ fn an_undefined_scene_is_an_error_not_a_nan_image() {
         scene.check_defined(&mesh).unwrap_or_else(|error| panic!("{}: {error}", scene.name));
     }
 }
+
+/// A check's Gradescope `visibility`: read from the rubric, `visible` when absent, a wrong
+/// word refused at its line, and part of the rubric's hash only when set.
+#[test]
+fn a_rubric_check_can_be_hidden_until_after_the_due_date() {
+    use shadegrade::result::{CheckId, Visibility};
+    use shadegrade::scene::rubric::{HW22, Rubric, parse};
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("rubric/hw22.toml");
+    let builtin = Rubric::builtin();
+    assert!(builtin.checks.iter().all(|check| check.visibility == Visibility::Visible));
+    let marker = "id = \"attenuation\"\n";
+    assert!(HW22.contains(marker));
+    let hidden = HW22.replacen(marker, &format!("{marker}visibility = \"after_due_date\"\n"), 1);
+    let rubric = parse(&path, &hidden).unwrap();
+    assert_eq!(rubric.check(CheckId::Attenuation).unwrap().visibility, Visibility::AfterDueDate);
+    assert_eq!(rubric.check(CheckId::Ambient).unwrap().visibility, Visibility::Visible);
+    assert_ne!(
+        shadegrade::batch::rubric_hash(&rubric),
+        shadegrade::batch::rubric_hash(&builtin),
+        "a hidden check is another rubric"
+    );
+    let wrong = HW22.replacen(marker, &format!("{marker}visibility = \"later\"\n"), 1);
+    let error = parse(&path, &wrong).unwrap_err();
+    let line = HW22[..HW22.find(marker).unwrap()].lines().count() + 2;
+    let text = error.to_string();
+    assert!(
+        text.contains(&format!(":{line}:")) || text.contains(&format!("line {line}")),
+        "{text}"
+    );
+    assert!(text.contains("after_due_date"), "names the words it takes: {text}");
+}

@@ -654,6 +654,7 @@ fn fixed_result() -> SubmissionResult {
         message: message.to_owned(),
         failed_scenes: Vec::new(),
         evidence: None,
+        visibility: Default::default(),
     };
     SubmissionResult {
         checks: vec![

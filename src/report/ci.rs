@@ -11,6 +11,7 @@ use crate::diag::Severity;
 use crate::result::SubmissionResult;
 
 use super::labels;
+use super::markdown::cell;
 
 /// A workflow command's message as GitHub's runner reads it (`@actions/core`'s
 /// `escapeData`): `%`, CR and LF percent-encoded, so a message never ends the command early.
@@ -68,11 +69,6 @@ pub fn github_annotations(submission: &SubmissionResult) -> String {
         out.push_str(&command("error", &properties, &check.message));
     }
     out
-}
-
-/// A table cell: one line, with `|` escaped so it stays one cell.
-fn cell(text: &str) -> String {
-    text.split_whitespace().collect::<Vec<_>>().join(" ").replace('|', "\\|")
 }
 
 /// The Markdown job summary GitHub shows on the run's page (`$GITHUB_STEP_SUMMARY`): the

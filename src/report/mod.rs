@@ -15,5 +15,6 @@ pub mod images;
 pub mod insights;
 pub mod json;
 pub mod labels;
+pub mod markdown;
 pub mod summary;
 pub mod words;

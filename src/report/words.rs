@@ -314,6 +314,9 @@ pub fn check_result(outcome: &CheckOutcome, rubric: &Rubric) -> CheckResult {
             }
             _ => None,
         }),
+        visibility: rubric
+            .check(outcome.id)
+            .map_or_else(Default::default, |check| check.visibility),
     }
 }
 

@@ -9,7 +9,7 @@ use std::path::Path;
 use serde::Deserialize;
 
 use super::{Scene, SceneError, SceneToml, toml_error, validate};
-use crate::result::CheckId;
+use crate::result::{CheckId, Visibility};
 use crate::source::SourceFile;
 
 /// The default rubric's text, as shipped in `rubric/hw22.toml`.
@@ -120,6 +120,8 @@ pub struct Check {
     pub points: f64,
     /// Names of the rubric's scenes this check looks at.
     pub scenes: Vec<String>,
+    /// When Gradescope shows it to a student (default `visible`).
+    pub visibility: Visibility,
 }
 
 /// A `[[check]]` table as written, before its id is known to be one shadegrade runs.
@@ -132,6 +134,8 @@ struct CheckToml {
     points: f64,
     #[serde(default)]
     scenes: Vec<String>,
+    #[serde(default)]
+    visibility: Visibility,
 }
 
 #[derive(Debug, Deserialize)]
@@ -160,6 +164,11 @@ impl Rubric {
     /// The total of the checks' points.
     pub fn max_score(&self) -> f64 {
         self.checks.iter().map(|check| check.points).sum()
+    }
+
+    /// A check by id (the first, should a rubric list one twice).
+    pub fn check(&self, id: CheckId) -> Option<&Check> {
+        self.checks.iter().find(|check| check.id == id)
     }
 
     /// A scene by name.
@@ -210,8 +219,13 @@ impl Rubric {
             }
         }
         for check in &self.checks {
+            // Written only when set, so that the hash of a rubric without it is unchanged.
+            let visibility = match check.visibility {
+                Visibility::Visible => String::new(),
+                other => format!(" visibility {}", other.as_str()),
+            };
             text.push_str(&format!(
-                "check {} title {} points {:?} scenes {}\n",
+                "check {} title {} points {:?} scenes {}{visibility}\n",
                 quoted(check.id.as_str()),
                 quoted(&check.title),
                 check.points,
@@ -292,8 +306,13 @@ fn parse_file(file: &SourceFile) -> Result<Rubric, SceneError> {
                 names.join(", ")
             )));
         };
-        let check =
-            Check { id, title: written.title, points: written.points, scenes: written.scenes };
+        let check = Check {
+            id,
+            title: written.title,
+            points: written.points,
+            scenes: written.scenes,
+            visibility: written.visibility,
+        };
         if !(check.points.is_finite() && check.points >= 0.0) {
             return Err(invalid(format!(
                 "check `{}`: points must be a number of 0 or more",
