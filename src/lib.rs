@@ -54,6 +54,7 @@ pub mod grade;
 pub mod gradebook;
 pub mod intake;
 pub mod model;
+pub mod package;
 pub mod phong;
 pub mod probe;
 pub mod reference;

@@ -45,6 +45,10 @@ enum Command {
     /// differ from `exact`, cost growth with resolution, mesh size and jobs, and the peer
     /// (real OpenGL, one process per image).
     Bench(BenchArgs),
+    /// Gradescope: `package` writes the autograder zip (setup.sh, run_autograder, the rubric
+    /// and this binary).
+    #[command(subcommand)]
+    Gradescope(GradescopeCommand),
     /// Serve grading requests from stdin (JSON lines) for `grade`; not for people.
     #[command(hide = true)]
     Worker(WorkerArgs),
@@ -324,6 +328,32 @@ struct GradeArgs {
     roster: Option<PathBuf>,
 }
 
+#[derive(Subcommand)]
+enum GradescopeCommand {
+    /// Write the Gradescope autograder zip: setup.sh, run_autograder, the rubric (and the
+    /// models it names) and this binary, at the zip's root. Upload it as the assignment's
+    /// autograder.
+    Package(PackageArgs),
+}
+
+#[derive(Args)]
+struct PackageArgs {
+    /// Where to write the zip.
+    #[arg(long, value_name = "FILE.zip")]
+    out: PathBuf,
+    /// The rubric (default: the built-in HW#22 rubric); its `visibility` settings say which
+    /// checks a student sees before the due date.
+    #[arg(long, value_name = "FILE")]
+    rubric: Option<PathBuf>,
+    /// `check --deadline` inside Gradescope: keep it well inside the assignment's time limit.
+    #[arg(long, value_name = "SECS", default_value_t = 240,
+          value_parser = clap::value_parser!(u32).range(1..))]
+    deadline: u32,
+    /// `check --backend` inside Gradescope.
+    #[arg(long, value_enum, default_value_t)]
+    backend: shadegrade::render::BackendChoice,
+}
+
 #[derive(Args)]
 struct WorkerArgs {
     /// The worker configuration: JSON text, or a file that holds it.
@@ -404,6 +434,24 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Grade(args) => grade(args),
         Command::Debug(args) => debug(args),
         Command::Worker(args) => worker(args),
+        Command::Gradescope(GradescopeCommand::Package(args)) => {
+            let options = shadegrade::package::PackageOptions {
+                rubric: args.rubric,
+                binary: std::env::current_exe()?,
+                deadline: args.deadline,
+                backend: args.backend,
+            };
+            let entries = shadegrade::package::write(&args.out, &options)?;
+            let mut text = format!("wrote {}:\n", args.out.display());
+            for (name, size) in entries {
+                text.push_str(&format!("  {name:<16} {size:>10} bytes\n"));
+            }
+            text.push_str(
+                "Upload it as the assignment's autograder (Ubuntu 22.04 or later; README).\n",
+            );
+            write_stdout(&text)?;
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Extract(args) => {
             let submission = shadegrade::intake::load(&args.path)?;
             let rubric = shadegrade::scene::rubric::Rubric::builtin();

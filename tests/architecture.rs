@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 /// The modules in the order data flows through them (ARCHITECTURE.md); each may use only those
 /// before it. `main.rs` sits on top of all.
-const ORDER: [&str; 21] = [
+const ORDER: [&str; 22] = [
     "source",
     "diag",
     "result",
@@ -26,6 +26,7 @@ const ORDER: [&str; 21] = [
     "report",
     "batch",
     "gradebook",
+    "package",
     "viewer",
     "bench",
 ];

@@ -19,6 +19,9 @@ mod intake;
 /// grader's own files, another student's file) reaches any output.
 mod containment;
 
+/// The Gradescope autograder package, run in Gradescope's layout.
+mod gradescope;
+
 /// Scene files: defaults, fit, and errors at the TOML line.
 mod scene;
 
