@@ -326,6 +326,11 @@ struct GradeArgs {
     /// id and name in grades.csv and report.html; what does not match is listed.
     #[arg(long, value_name = "FILE.csv")]
     roster: Option<PathBuf>,
+    /// Also write OUT/anonymized/: the reports with every id, path and name replaced by a
+    /// pseudonym made with the key in KEYFILE (made on first use; keep it, and
+    /// OUT/pseudonyms.csv, the table back, out of what you share).
+    #[arg(long, value_name = "KEYFILE", requires = "out")]
+    anonymize: Option<PathBuf>,
 }
 
 #[derive(Subcommand)]
@@ -858,6 +863,23 @@ fn grade(args: GradeArgs) -> anyhow::Result<ExitCode> {
     let overrides =
         args.overrides.as_deref().map(shadegrade::gradebook::overrides::load).transpose()?;
     let old = args.compare.as_deref().map(shadegrade::gradebook::load_old).transpose()?;
+    // The key before any grading: a key that cannot be read or made, or one inside what is
+    // shared, is refused at once.
+    let key = match (&args.anonymize, &args.out) {
+        (Some(key), Some(out)) => {
+            let shared =
+                std::path::absolute(out)?.join(shadegrade::gradebook::anonymize::SHARED_FOLDER);
+            if std::path::absolute(key)?.starts_with(&shared) {
+                anyhow::bail!(
+                    "the key {} is inside {}, which is for sharing; keep it elsewhere",
+                    key.display(),
+                    shared.display()
+                );
+            }
+            Some(shadegrade::gradebook::anonymize::load_or_create(key)?)
+        }
+        _ => None,
+    };
     // Held until the reports are written: a second run into the same folder is refused.
     let _lock =
         args.out.as_deref().map(shadegrade::report::files::OutputLock::acquire).transpose()?;
@@ -917,6 +939,10 @@ fn grade(args: GradeArgs) -> anyhow::Result<ExitCode> {
     if let Some(out) = &args.out {
         shadegrade::report::files::write_all_with_changes(out, &batch, changes.as_ref())
             .with_context(|| format!("cannot write the reports in {}", out.display()))?;
+        if let Some(key) = &key {
+            let shared = shadegrade::gradebook::anonymize::write_shared(out, &batch, key)?;
+            eprintln!("shadegrade: the reports to share, with pseudonyms: {}", shared.display());
+        }
     }
     let changes_text = changes.as_ref().map(shadegrade::report::changes::changes_text);
     let text = if args.json {

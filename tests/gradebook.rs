@@ -470,3 +470,93 @@ fn the_roster_names_students_by_id_or_folder_prefix_and_lists_what_did_not_match
         other => panic!("a repeated submission is an error at its line: {other:?}"),
     }
 }
+
+/// Every file under `folder`, its path relative to it and its bytes.
+fn files_under(folder: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut found = Vec::new();
+    let mut pending = vec![folder.to_path_buf()];
+    while let Some(next) = pending.pop() {
+        for entry in fs::read_dir(&next).unwrap().flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                pending.push(path);
+            } else {
+                let relative = path.strip_prefix(folder).unwrap().to_string_lossy().into_owned();
+                found.push((relative, fs::read(&path).unwrap()));
+            }
+        }
+    }
+    found.sort();
+    found
+}
+
+/// `grade --anonymize KEY`: the shared copy names no student anywhere (file names, JSON, CSV,
+/// HTML, feedback, the diagnostics that quote a file name), keeps every score, and gives the
+/// same pseudonyms with the same key and others with another; the table back is beside it.
+#[test]
+fn anonymized_reports_name_no_student_and_keep_the_same_pseudonyms() {
+    let root = crate::support::scratch("gradebook", "anonymize");
+    let class = root.join("class");
+    fs::create_dir_all(&class).unwrap();
+    copy_example("lee_missing_semicolon.c", &class.join("2023123456_hong.c"));
+    copy_example("oh_attenuation_missing.c", &class.join("2023111111_kim.c"));
+    let roster = root.join("roster.csv");
+    fs::write(
+        &roster,
+        "submission,student_id,name\n2023123456,2023123456,홍길동\n2023111111,2023111111,Minsu Kim\n",
+    )
+    .unwrap();
+    let (key, out) = (root.join("course.key"), root.join("out"));
+    let (_, _, stderr) = grade(&class, &out, &["--roster", arg(&roster), "--anonymize", arg(&key)]);
+    assert!(stderr.contains("the reports to share"), "{stderr}");
+    let shared = out.join("anonymized");
+    let files = files_under(&shared);
+    assert!(files.len() > 10, "reports, feedback and images: {:?}", files.len());
+    for secret in ["2023123456", "2023111111", "hong", "kim", "Kim", "홍길동", arg(&class)] {
+        for (name, bytes) in &files {
+            assert!(!name.contains(secret), "{name} names {secret}");
+            assert!(
+                !bytes.windows(secret.len()).any(|window| window == secret.as_bytes()),
+                "{name} contains {secret}"
+            );
+        }
+    }
+    let (original, anonymous) =
+        (read_json(&out.join("results.json")), read_json(&shared.join("results.json")));
+    let scores = |json: &Value| -> Vec<f64> {
+        let mut scores: Vec<f64> = json["submissions"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|submission| submission["score"].as_f64().unwrap())
+            .collect();
+        scores.sort_by(f64::total_cmp);
+        scores
+    };
+    assert_eq!(scores(&original), scores(&anonymous));
+    let table = fs::read_to_string(out.join("pseudonyms.csv")).unwrap();
+    let hong = table.lines().find(|line| line.contains("2023123456_hong.c")).unwrap();
+    let pseudonym = hong.split(',').next().unwrap();
+    assert!(pseudonym.starts_with("s-") && hong.ends_with(",2023123456,홍길동"), "{table}");
+    let feedback = fs::read_to_string(shared.join(pseudonym).join("feedback.txt")).unwrap();
+    assert!(
+        feedback.contains(&format!("{pseudonym}:")),
+        "diagnostics name the pseudonym: {feedback}"
+    );
+
+    // The same key, the same pseudonyms; another key, others.
+    let again = root.join("again");
+    grade(&class, &again, &["--anonymize", arg(&key)]);
+    assert!(again.join("anonymized").join(pseudonym).is_dir());
+    let other = root.join("other");
+    grade(&class, &other, &["--anonymize", arg(&root.join("other.key"))]);
+    assert!(!other.join("anonymized").join(pseudonym).exists());
+
+    // A key inside the shared folder is refused before grading.
+    let inside = out.join("anonymized").join("k");
+    let output =
+        shadegrade(&["grade", arg(&class), "--out", arg(&out), "--anonymize", arg(&inside)]);
+    assert_eq!(output.status.code(), Some(2));
+    assert!(text(&output.stderr).contains("which is for sharing"), "{}", text(&output.stderr));
+    assert!(!inside.exists());
+}

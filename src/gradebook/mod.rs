@@ -11,6 +11,7 @@
 //!
 //! Tests: `tests/gradebook.rs`.
 
+pub mod anonymize;
 pub mod changes;
 pub mod overrides;
 pub mod roster;
