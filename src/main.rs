@@ -34,6 +34,9 @@ enum Command {
     /// Grade a class: every entry (file or folder) of each DIR is one student's submission,
     /// graded in worker processes, each with a time limit.
     Grade(GradeArgs),
+    /// Merge the --out folders of `grade --shard K/N` into one: results.json, grades.csv,
+    /// report.html and the student folders, as grading the class at once writes them.
+    Merge(MergeArgs),
     /// Show what your shaders compute at one pixel of a scene: the triangle there, your
     /// vertex shader's values on each of your lines at its three vertices, your fragment
     /// shader's at the pixel, the first NaN or Inf, and the lecture's formula at that pixel.
@@ -312,7 +315,20 @@ struct GradeArgs {
     backend: shadegrade::render::BackendChoice,
     #[command(flatten)]
     pair: PairArgs,
-    /// After grading, list each student whose status, score, named mistakes or checks changed
+    #[command(flatten)]
+    gradebook: GradebookArgs,
+    /// Grade only the K-th of N parts of the class (contiguous, in the class's order), for a
+    /// class spread over machines; `shadegrade merge` puts the parts' --out folders together.
+    /// The gradebook options (--roster, --overrides, --compare, --anonymize) go to merge.
+    #[arg(long, value_name = "K/N", requires = "out",
+          conflicts_with_all = ["compare", "overrides", "roster", "anonymize"])]
+    shard: Option<shadegrade::batch::shard::Shard>,
+}
+
+/// What an instructor's gradebook adds after grading (`grade` and `merge`).
+#[derive(Args)]
+struct GradebookArgs {
+    /// List each student whose status, score, named mistakes or checks changed
     /// since the run that wrote OLD_OUT (its results.json), and write OUT/changes.json. OLD_OUT
     /// may be --out itself: it is read before anything is written.
     #[arg(long, value_name = "OLD_OUT")]
@@ -331,6 +347,21 @@ struct GradeArgs {
     /// OUT/pseudonyms.csv, the table back, out of what you share).
     #[arg(long, value_name = "KEYFILE", requires = "out")]
     anonymize: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct MergeArgs {
+    /// The --out folders of `grade --shard K/N`, one per shard, in any order.
+    #[arg(required = true, value_name = "SHARD_OUT")]
+    shards: Vec<PathBuf>,
+    /// Write the class's results.json, grades.csv, report.html and student folders here.
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// Print one JSON document (every result) instead of the summary table.
+    #[arg(long)]
+    json: bool,
+    #[command(flatten)]
+    gradebook: GradebookArgs,
 }
 
 #[derive(Subcommand)]
@@ -437,6 +468,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Grade(args) => grade(args),
+        Command::Merge(args) => merge(args),
         Command::Debug(args) => debug(args),
         Command::Worker(args) => worker(args),
         Command::Gradescope(GradescopeCommand::Package(args)) => {
@@ -835,7 +867,6 @@ fn colorize(text: &str) -> String {
 }
 
 fn grade(args: GradeArgs) -> anyhow::Result<ExitCode> {
-    use anyhow::Context;
     use shadegrade::batch::{self, BatchOptions, GradeConfig};
 
     let grade = GradeConfig {
@@ -857,28 +888,11 @@ fn grade(args: GradeArgs) -> anyhow::Result<ExitCode> {
             args.dirs.iter().map(|dir| dir.display().to_string()).collect::<Vec<_>>().join(", ")
         );
     }
-    // The gradebook's files are read before any grading, so that a broken one costs nothing,
-    // and the earlier run before this one can overwrite it (--compare OUT --out OUT).
-    let roster = args.roster.as_deref().map(shadegrade::gradebook::roster::load).transpose()?;
-    let overrides =
-        args.overrides.as_deref().map(shadegrade::gradebook::overrides::load).transpose()?;
-    let old = args.compare.as_deref().map(shadegrade::gradebook::load_old).transpose()?;
-    // The key before any grading: a key that cannot be read or made, or one inside what is
-    // shared, is refused at once.
-    let key = match (&args.anonymize, &args.out) {
-        (Some(key), Some(out)) => {
-            let shared =
-                std::path::absolute(out)?.join(shadegrade::gradebook::anonymize::SHARED_FOLDER);
-            if std::path::absolute(key)?.starts_with(&shared) {
-                anyhow::bail!(
-                    "the key {} is inside {}, which is for sharing; keep it elsewhere",
-                    key.display(),
-                    shared.display()
-                );
-            }
-            Some(shadegrade::gradebook::anonymize::load_or_create(key)?)
-        }
-        _ => None,
+    let gradebook = load_gradebook(&args.gradebook, args.out.as_deref())?;
+    let class_size = entries.len();
+    let entries = match args.shard {
+        Some(shard) => entries[shard.range(class_size)].to_vec(),
+        None => entries,
     };
     // Held until the reports are written: a second run into the same folder is refused.
     let _lock =
@@ -897,7 +911,80 @@ fn grade(args: GradeArgs) -> anyhow::Result<ExitCode> {
     let result = batch::run(&entries, &options, |progress| bar.show(&progress));
     bar.finish();
     let mut batch = result?;
-    if let Some(roster) = &roster {
+    batch.shard = args.shard.map(|shard| shard.result(class_size));
+    publish(batch, &gradebook, &args.gradebook, args.out.as_deref(), args.json)
+}
+
+/// `merge`: the shards' output folders as one class, written and printed as `grade` does.
+fn merge(args: MergeArgs) -> anyhow::Result<ExitCode> {
+    use anyhow::Context;
+    use shadegrade::batch::shard;
+
+    let mut shards = Vec::new();
+    for folder in &args.shards {
+        let path = folder.join("results.json");
+        let text = std::fs::read_to_string(&path)
+            .with_context(|| format!("cannot read {}", path.display()))?;
+        let batch: shadegrade::grade::BatchResult = serde_json::from_str(&text)
+            .with_context(|| format!("{}: not a results.json of shadegrade", path.display()))?;
+        shards.push((folder.clone(), batch));
+    }
+    let batch = shard::merge(shards.clone())?;
+    let gradebook = load_gradebook(&args.gradebook, Some(&args.out))?;
+    let _lock = shadegrade::report::files::OutputLock::acquire(&args.out)?;
+    for (folder, shard) in &shards {
+        shard::copy_student_folders(folder, shard, &args.out)?;
+    }
+    publish(batch, &gradebook, &args.gradebook, Some(&args.out), args.json)
+}
+
+/// The gradebook's files, read before any grading, so that a broken one costs nothing, and
+/// the earlier run before this one can overwrite it (--compare OUT --out OUT).
+struct Gradebook {
+    roster: Option<shadegrade::gradebook::roster::Roster>,
+    overrides: Option<Vec<shadegrade::gradebook::overrides::Override>>,
+    old: Option<shadegrade::grade::BatchResult>,
+    key: Option<shadegrade::gradebook::anonymize::Key>,
+}
+
+fn load_gradebook(
+    args: &GradebookArgs,
+    out: Option<&std::path::Path>,
+) -> anyhow::Result<Gradebook> {
+    let roster = args.roster.as_deref().map(shadegrade::gradebook::roster::load).transpose()?;
+    let overrides =
+        args.overrides.as_deref().map(shadegrade::gradebook::overrides::load).transpose()?;
+    let old = args.compare.as_deref().map(shadegrade::gradebook::load_old).transpose()?;
+    // A key that cannot be read or made, or one inside what is shared, is refused at once.
+    let key = match (&args.anonymize, out) {
+        (Some(key), Some(out)) => {
+            let shared =
+                std::path::absolute(out)?.join(shadegrade::gradebook::anonymize::SHARED_FOLDER);
+            if std::path::absolute(key)?.starts_with(&shared) {
+                anyhow::bail!(
+                    "the key {} is inside {}, which is for sharing; keep it elsewhere",
+                    key.display(),
+                    shared.display()
+                );
+            }
+            Some(shadegrade::gradebook::anonymize::load_or_create(key)?)
+        }
+        _ => None,
+    };
+    Ok(Gradebook { roster, overrides, old, key })
+}
+
+/// What `grade` and `merge` do with a graded class: the roster, the overrides, the changes
+/// since the earlier run, the reports (and their shared copy), then the summary or the JSON.
+fn publish(
+    mut batch: shadegrade::grade::BatchResult,
+    gradebook: &Gradebook,
+    args: &GradebookArgs,
+    out: Option<&std::path::Path>,
+    json: bool,
+) -> anyhow::Result<ExitCode> {
+    use anyhow::Context;
+    if let Some(roster) = &gradebook.roster {
         shadegrade::gradebook::roster::apply(&mut batch, roster);
         let unmatched = batch.roster.as_ref().expect("apply records the roster's view");
         if !unmatched.unmatched_submissions.is_empty() {
@@ -920,7 +1007,7 @@ fn grade(args: GradeArgs) -> anyhow::Result<ExitCode> {
             );
         }
     }
-    if let Some(overrides) = &overrides {
+    if let Some(overrides) = &gradebook.overrides {
         let unknown = shadegrade::gradebook::overrides::apply(&mut batch, overrides);
         if !unknown.is_empty() {
             eprintln!(
@@ -930,22 +1017,22 @@ fn grade(args: GradeArgs) -> anyhow::Result<ExitCode> {
             );
         }
     }
-    let changes = match (&old, &args.compare) {
+    let changes = match (&gradebook.old, &args.compare) {
         (Some(old), Some(folder)) => {
             Some(shadegrade::gradebook::compare(old, &batch, &folder.display().to_string()))
         }
         _ => None,
     };
-    if let Some(out) = &args.out {
+    if let Some(out) = out {
         shadegrade::report::files::write_all_with_changes(out, &batch, changes.as_ref())
             .with_context(|| format!("cannot write the reports in {}", out.display()))?;
-        if let Some(key) = &key {
+        if let Some(key) = &gradebook.key {
             let shared = shadegrade::gradebook::anonymize::write_shared(out, &batch, key)?;
             eprintln!("shadegrade: the reports to share, with pseudonyms: {}", shared.display());
         }
     }
     let changes_text = changes.as_ref().map(shadegrade::report::changes::changes_text);
-    let text = if args.json {
+    let text = if json {
         // stdout is one JSON document: the changes go to stderr (and changes.json).
         if let Some(changes_text) = &changes_text {
             eprint!("{changes_text}");

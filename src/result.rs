@@ -585,6 +585,20 @@ pub struct BatchResult {
     /// What the roster did not match, when `grade --roster` gave one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub roster: Option<RosterResult>,
+    /// Which part of the class this is, in a run with `grade --shard K/N` (`merge` reads it;
+    /// the merged document has none, as a class graded at once).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<ShardResult>,
+}
+
+/// One shard of a class: shard `index` of `count` (1-based), which holds the submissions at
+/// positions `first..first + its submissions` of the class's `class_size`, in the class's order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ShardResult {
+    pub index: usize,
+    pub count: usize,
+    pub class_size: usize,
+    pub first: usize,
 }
 
 impl BatchResult {
@@ -606,6 +620,7 @@ impl BatchResult {
             backend: provenance.backend,
             submissions,
             roster: None,
+            shard: None,
         }
     }
 

@@ -922,3 +922,94 @@ fn a_submission_that_allocates_without_bound_is_a_crash_with_a_reason() {
     assert!(message.contains("512 MiB of memory"), "{message}");
     assert_eq!(submission(&json, "b_kim.c")["score"], 20.0, "the next worker grades on");
 }
+
+/// `grade --shard K/N` three times and `merge` give the class graded at once: the same
+/// results.json (but for `seconds`), grades.csv and report.html, byte for byte once the
+/// seconds are equal, and the same student folders. A missing, doubled or foreign shard is
+/// refused with the folder named.
+#[test]
+fn three_shards_merged_are_the_class_graded_at_once() {
+    let root = scratch("shards");
+    let class = small_class("shards-class");
+    copy_example(&class, "oh_attenuation_missing.c", "erin.c");
+    copy_example(&class, "lee_missing_semicolon.c", "fern.c");
+    garbage(&class.join("gus.c"));
+    let at_once = root.join("at_once");
+    let run = |out: &Path, extra: &[&str]| {
+        let mut args = vec!["grade", path_arg(&class), "--out", path_arg(out), "--jobs", "1", "-q"];
+        args.extend_from_slice(extra);
+        let output = shadegrade(&args);
+        assert_eq!(output.status.code(), Some(1), "{}", text(&output.stderr));
+    };
+    run(&at_once, &[]);
+    let shards: Vec<PathBuf> = (1..=3).map(|k| root.join(format!("shard{k}"))).collect();
+    let mut sizes = Vec::new();
+    for (k, shard) in shards.iter().enumerate() {
+        run(shard, &["--shard", &format!("{}/3", k + 1)]);
+        let json: Value =
+            serde_json::from_str(&fs::read_to_string(shard.join("results.json")).unwrap()).unwrap();
+        assert_eq!(json["shard"]["count"], 3);
+        sizes.push(json["submissions"].as_array().unwrap().len());
+    }
+    assert_eq!(sizes, [2, 2, 3], "7 submissions in 3 contiguous parts");
+
+    let merged = root.join("merged");
+    let (first, second, third) = (path_arg(&shards[0]), path_arg(&shards[1]), path_arg(&shards[2]));
+    let output = shadegrade(&["merge", third, first, second, "--out", path_arg(&merged)]);
+    assert_eq!(output.status.code(), Some(1), "lost points, as grade: {}", text(&output.stderr));
+    assert!(text(&output.stdout).contains("7 submission(s)"), "{}", text(&output.stdout));
+
+    let read = |out: &Path| -> Value {
+        serde_json::from_str(&fs::read_to_string(out.join("results.json")).unwrap()).unwrap()
+    };
+    let (expected, got) = (read(&at_once), read(&merged));
+    assert!(got.get("shard").is_none());
+    assert_eq!(without_seconds(got.clone()), without_seconds(expected.clone()));
+    assert_eq!(
+        fs::read(merged.join("grades.csv")).unwrap(),
+        fs::read(at_once.join("grades.csv")).unwrap()
+    );
+    // report.html shows each submission's time; with the seconds of the run at once it is the
+    // same page.
+    let mut with_their_seconds: shadegrade::grade::BatchResult =
+        serde_json::from_value(got).unwrap();
+    let expected_batch: shadegrade::grade::BatchResult = serde_json::from_value(expected).unwrap();
+    for (mine, theirs) in with_their_seconds.submissions.iter_mut().zip(&expected_batch.submissions)
+    {
+        mine.seconds = theirs.seconds;
+    }
+    assert_eq!(
+        shadegrade::report::html::report_html(&with_their_seconds),
+        fs::read_to_string(at_once.join("report.html")).unwrap()
+    );
+    for id in ids(&read(&at_once)) {
+        let list = |out: &Path| -> Vec<String> {
+            let mut names: Vec<String> = fs::read_dir(out.join(&id))
+                .map(|entries| {
+                    entries
+                        .flatten()
+                        .map(|entry| entry.file_name().to_string_lossy().into_owned())
+                        .collect()
+                })
+                .unwrap_or_default();
+            names.sort();
+            names
+        };
+        assert_eq!(list(&merged), list(&at_once), "{id}'s folder");
+    }
+
+    let refused = |args: &[&str], says: &str| {
+        let output = shadegrade(args);
+        assert_eq!(output.status.code(), Some(2), "{args:?}");
+        assert!(text(&output.stderr).contains(says), "{args:?}: {}", text(&output.stderr));
+    };
+    let elsewhere = root.join("elsewhere");
+    let elsewhere = path_arg(&elsewhere);
+    refused(&["merge", first, third, "--out", elsewhere], "shard(s) 2/3 missing");
+    refused(&["merge", first, first, second, third, "--out", elsewhere], "are both shard 1/3");
+    refused(&["merge", path_arg(&at_once), first, "--out", elsewhere], "not a shard");
+    refused(
+        &["grade", path_arg(&class), "--out", elsewhere, "--shard", "4/3"],
+        "not K/N with 1 <= K <= N",
+    );
+}

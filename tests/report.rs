@@ -222,6 +222,7 @@ fn class() -> BatchResult {
         backend: "gpu".into(),
         submissions: vec![alice, erin, bob, carol, dave, hostile, formula],
         roster: None,
+        shard: None,
     }
 }
 

@@ -396,6 +396,7 @@ fn a_graded_output_folder_shows_the_stored_scores() {
         rubric_hash: String::new(),
         backend: "gpu".to_owned(),
         roster: None,
+        shard: None,
         submissions: vec![
             result("kim", &submissions().join("kim_reference.c"), 20.0, Status::Graded),
             result("lee", Path::new("nowhere/lee.c"), 0.0, Status::CompileError),

@@ -25,6 +25,7 @@ mod one;
 mod options;
 pub mod protocol;
 pub mod resume;
+pub mod shard;
 mod worker;
 
 pub use one::grade_one;
