@@ -1,5 +1,8 @@
 //! The bench report as one SVG, written by hand: time per submission against disagreement with
 //! `exact` per preset (the trade), and the growth curves as small multiples below it.
+//! Hand-written rather than through plotters: plotters lays out text through a system font
+//! library loaded at run time (`ttf`) or a font embedded in the binary (`ab_glyph`), and this
+//! plot needs neither (README: Decisions where the design is silent).
 
 use std::fmt::Write;
 
