@@ -63,6 +63,7 @@ pub mod report;
 pub mod result;
 pub mod scene;
 pub mod source;
+#[cfg(feature = "viewer")]
 pub mod viewer;
 
 pub use diag::Diagnostic;

@@ -459,6 +459,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             write_stdout(&text)?;
             Ok(ExitCode::SUCCESS)
         }
+        #[cfg(feature = "viewer")]
         Command::View(args) => {
             shadegrade::viewer::run(shadegrade::viewer::ViewOptions {
                 paths: args.paths,
@@ -467,6 +468,11 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             })?;
             Ok(ExitCode::SUCCESS)
         }
+        #[cfg(not(feature = "viewer"))]
+        Command::View(_) => anyhow::bail!(
+            "this shadegrade was built without the viewer (cargo's `viewer` feature, in the \
+             default features)"
+        ),
         Command::Grade(args) => grade(args),
         Command::Merge(args) => merge(args),
         Command::Debug(args) => debug(args),

@@ -143,3 +143,35 @@ fn no_decision_reads_a_message() {
     }
     assert!(wrong.is_empty(), "a decision reads message text:\n{}", wrong.join("\n"));
 }
+
+/// `--no-default-features` builds the CPU backend only: no wgpu, no eframe or egui, nothing
+/// that loads a driver, in its dependency tree; the default build has them (so this test
+/// would notice the features losing their meaning). `.ci/run` builds that variant and grades
+/// with it.
+#[test]
+fn the_cpu_only_build_depends_on_no_gpu_or_window_crate() {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_owned());
+    let tree = |extra: &[&str]| -> String {
+        let output = std::process::Command::new(&cargo)
+            .args(["tree", "--locked", "--offline", "-e", "normal", "--prefix", "none"])
+            .args(extra)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .expect("cargo runs");
+        assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+        String::from_utf8(output.stdout).unwrap()
+    };
+    let crates = |tree: &str| -> Vec<String> {
+        tree.lines().filter_map(|line| line.split(' ').next()).map(str::to_owned).collect()
+    };
+    let windowing = ["wgpu", "wgpu-hal", "ash", "eframe", "egui", "egui-wgpu", "winit", "glow"];
+    let cpu_only = crates(&tree(&["--no-default-features"]));
+    for name in windowing {
+        assert!(!cpu_only.iter().any(|found| found == name), "{name} in the CPU-only build");
+    }
+    assert!(cpu_only.iter().any(|found| found == "naga"), "the CPU backend runs naga IR");
+    let default = crates(&tree(&[]));
+    for name in ["wgpu", "eframe"] {
+        assert!(default.iter().any(|found| found == name), "{name} in the default build");
+    }
+}

@@ -23,8 +23,14 @@
 //! Tests: `tests/render.rs` (packing and attribute names without a GPU; the rest on one).
 
 mod attributes;
+#[cfg(feature = "gpu")]
 mod coverage;
 mod cpu;
+#[cfg(feature = "gpu")]
+mod gpu;
+/// A build without the `gpu` feature: the GPU backend's types, none of which can be made.
+#[cfg(not(feature = "gpu"))]
+#[path = "no_gpu.rs"]
 mod gpu;
 
 use std::collections::BTreeMap;
@@ -49,6 +55,12 @@ pub enum RenderError {
         /// What was tried and what each try said.
         tried: String,
     },
+    /// This shadegrade was built without the GPU backend (`--no-default-features`).
+    #[error(
+        "this shadegrade was built without the GPU backend (cargo's `gpu` feature): use \
+         --backend cpu or auto, or a build with the default features"
+    )]
+    NoGpuBackend,
     /// An adapter was found but it gave no device.
     #[error("the GPU adapter {adapter} gave no device: {message}")]
     Device { adapter: String, message: String },
@@ -1083,8 +1095,11 @@ impl Backend {
 #[serde(rename_all = "snake_case")]
 pub enum BackendChoice {
     Auto,
-    #[default]
+    /// The default where the GPU backend is built in.
+    #[cfg_attr(feature = "gpu", default)]
     Gpu,
+    /// The default where it is not (`--no-default-features`).
+    #[cfg_attr(not(feature = "gpu"), default)]
     Cpu,
 }
 
@@ -1150,6 +1165,7 @@ impl Renderer {
     }
 
     /// A GPU renderer on the first adapter of these wgpu backends, in order.
+    #[cfg(feature = "gpu")]
     pub fn with_gpu_backends(order: &[wgpu::Backends]) -> Result<Renderer, RenderError> {
         Ok(Renderer {
             inner: RendererInner::Gpu(gpu::GpuRenderer::with_backends(order)?),
@@ -1199,6 +1215,7 @@ impl Renderer {
     }
 
     /// The wgpu adapter, when the GPU backend renders.
+    #[cfg(feature = "gpu")]
     pub fn adapter_info(&self) -> Option<&wgpu::AdapterInfo> {
         match &self.inner {
             RendererInner::Gpu(gpu) => Some(gpu.adapter_info()),
@@ -1222,7 +1239,10 @@ impl Renderer {
             RendererInner::Auto { gpu, .. } => gpu
                 .get_or_init(|| gpu::GpuRenderer::new().map_err(|error| error.to_string()))
                 .as_ref()
-                .map_err(|tried| RenderError::NoAdapter { tried: tried.clone() }),
+                .map_err(|tried| match cfg!(feature = "gpu") {
+                    true => RenderError::NoAdapter { tried: tried.clone() },
+                    false => RenderError::NoGpuBackend,
+                }),
             RendererInner::Cpu(_) => {
                 Err(RenderError::NoAdapter { tried: "--backend cpu uses no GPU".to_owned() })
             }
