@@ -484,3 +484,59 @@ fn a_shader_nested_too_deeply_is_reported_not_compiled() {
         assert_eq!(error.line, 4, "{error:?}");
     }
 }
+
+/// Varyings take one location per array element (and per matrix column, though naga 30
+/// refuses matrix varyings), as GL counts them: an array varying no longer shares the
+/// locations of the varyings after it (each varying took one location).
+#[test]
+fn an_array_varying_takes_a_location_per_element() {
+    let folder = Path::new(env!("CARGO_TARGET_TMPDIR")).join("glsl-array-varyings");
+    std::fs::create_dir_all(&folder).unwrap();
+    let vertex = folder.join("shade.vert");
+    let fragment = folder.join("shade.frag");
+    std::fs::write(
+        &vertex,
+        "#version 120\n\
+         attribute vec4 aPosition;\n\
+         varying vec4 colors[2];\n\
+         varying vec3 basis;\n\
+         varying float fade;\n\
+         void main() {\n\
+         \x20   colors[0] = vec4(1.0, 0.0, 0.0, 1.0);\n\
+         \x20   colors[1] = vec4(0.0, 1.0, 0.0, 1.0);\n\
+         \x20   basis = vec3(0.5);\n\
+         \x20   fade = 0.25;\n\
+         \x20   gl_Position = aPosition;\n\
+         }\n",
+    )
+    .unwrap();
+    std::fs::write(
+        &fragment,
+        "#version 120\n\
+         varying vec4 colors[2];\n\
+         varying vec3 basis;\n\
+         varying float fade;\n\
+         void main() {\n\
+         \x20   gl_FragColor = colors[0] + colors[1] * basis.z + vec4(fade);\n\
+         }\n",
+    )
+    .unwrap();
+    let submission = submission_of(&[&vertex, &fragment]);
+    let program = glsl::compile_program(&submission, 0, 1);
+    let rendered = shadegrade::diag::render(&program.diagnostics, &submission.files, false);
+    assert!(program.linked(), "{rendered}");
+    let locations: Vec<(String, u32)> = program
+        .vertex
+        .adapted
+        .varyings
+        .iter()
+        .map(|varying| (varying.name.clone(), varying.location))
+        .collect();
+    let expected = [("colors", 0), ("basis", 2), ("fade", 3)];
+    for (name, location) in expected {
+        assert!(
+            locations.iter().any(|(found, at)| found == name && *at == location),
+            "{name} at {location}: {locations:?}"
+        );
+    }
+}

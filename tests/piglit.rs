@@ -17,11 +17,11 @@ use runner::{Counts, Outcome, Verdict};
 use shadegrade::render::{BackendChoice, Renderer};
 
 /// What the CPU backend reaches over the folder.
-const CPU_COUNTS: Counts = Counts { run: 480, passed: 475, failed: 5, unsupported: 197 };
+const CPU_COUNTS: Counts = Counts { run: 490, passed: 485, failed: 5, unsupported: 187 };
 
 /// What the GPU backend (lavapipe) reaches: it also runs the derivative tests the interpreter
 /// refuses.
-const GPU_COUNTS: Counts = Counts { run: 486, passed: 471, failed: 15, unsupported: 191 };
+const GPU_COUNTS: Counts = Counts { run: 496, passed: 481, failed: 15, unsupported: 181 };
 
 /// Every test the CPU backend runs and fails, with the cause. Each fails on the GPU backend
 /// too: none is the interpreter's.

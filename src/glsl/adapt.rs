@@ -182,13 +182,15 @@ pub fn link_table(stages: &[(&str, &Scan, Stage)]) -> LinkTable {
                 .layout
                 .as_ref()
                 .and_then(|layout| layout_location(&text[layout.clone()]));
+            let type_text = &text[declaration.type_range.clone()];
             for declarator in &declaration.declarators {
                 let name = text[declarator.name.clone()].to_owned();
+                let array = declarator.array.clone().map(|range| &text[range]);
                 if let Some(location) = location {
                     explicit.entry(name.clone()).or_insert(location);
                 }
-                if !names.contains(&name) {
-                    names.push(name);
+                if !names.iter().any(|(known, _)| *known == name) {
+                    names.push((name, location_count(type_text, array)));
                 }
             }
         }
@@ -197,8 +199,8 @@ pub fn link_table(stages: &[(&str, &Scan, Stage)]) -> LinkTable {
             (stage == Stage::Vertex && name == "gl_FrontColor")
                 || (stage == Stage::Fragment && name == "gl_Color")
         });
-        if uses_front_color && !names.iter().any(|name| name == "gl_FrontColor") {
-            names.push("gl_FrontColor".to_owned());
+        if uses_front_color && !names.iter().any(|(name, _)| name == "gl_FrontColor") {
+            names.push(("gl_FrontColor".to_owned(), 1));
         }
         for (range, _) in &scan.uniform_blocks {
             if let Some(name) = block_name(text, scan, range)
@@ -209,13 +211,22 @@ pub fn link_table(stages: &[(&str, &Scan, Stage)]) -> LinkTable {
         }
     }
     let mut table = LinkTable::default();
-    let mut used: Vec<u32> = explicit.values().copied().collect();
-    for name in names {
+    // Each varying takes one location per array element and matrix column, as GL counts them:
+    // the placed ones first, then the lowest run of free locations long enough for each other.
+    let mut used: Vec<u32> = Vec::new();
+    for (name, count) in &names {
+        if let Some(&location) = explicit.get(name) {
+            used.extend(location..location + count);
+        }
+    }
+    for (name, count) in names {
         let location = match explicit.get(&name) {
             Some(&location) => location,
             None => {
-                let free = (0..).find(|location| !used.contains(location)).unwrap_or(0);
-                used.push(free);
+                let free = (0..)
+                    .find(|start| (*start..start + count).all(|at| !used.contains(&at)))
+                    .unwrap_or(0);
+                used.extend(free..free + count);
                 free
             }
         };
@@ -225,6 +236,31 @@ pub fn link_table(stages: &[(&str, &Scan, Stage)]) -> LinkTable {
         table.block_bindings.insert(name, FIRST_NAMED_BLOCK_BINDING + index as u32);
     }
     table
+}
+
+/// How many locations a varying of `type_text` (with its own array suffix `array`, such as
+/// `[3]`) takes: one per array element and per matrix column (`mat3 m[2]` takes 6). A size
+/// that is not a number (a macro) counts as 1, which leaves an overlap to naga's link check.
+fn location_count(type_text: &str, array: Option<&str>) -> u32 {
+    let elements = |suffixes: &str| -> u32 {
+        suffixes
+            .split('[')
+            .skip(1)
+            .map(|size| size.trim_end_matches(|c: char| c == ']' || c.is_whitespace()).trim())
+            .map(|size| size.parse::<u32>().ok().filter(|&size| size > 0).unwrap_or(1))
+            .product()
+    };
+    let (base, type_suffix) = match type_text.find('[') {
+        Some(at) => (type_text[..at].trim(), &type_text[at..]),
+        None => (type_text.trim(), ""),
+    };
+    let columns = base
+        .strip_prefix("mat")
+        .or_else(|| base.strip_prefix("dmat"))
+        .and_then(|shape| shape.chars().next())
+        .and_then(|columns| columns.to_digit(10))
+        .unwrap_or(1);
+    columns * elements(type_suffix) * elements(array.unwrap_or(""))
 }
 
 /// The number in `layout(location = N)`, if the layout names one.
