@@ -780,3 +780,108 @@ fn the_viewers_error_can_travel_through_anyhow() {
     .unwrap_err();
     assert!(error.to_string().starts_with("cannot read /no/such/class"), "{error}");
 }
+
+// ---------------------------------------------------------------------------------------------
+// The debugger in the viewer.
+
+/// The largest-channel difference summed over a frame pair, as the workbench ranks scenes.
+fn difference(student: &Frame, reference: &Frame) -> u64 {
+    student
+        .rgba8
+        .chunks_exact(4)
+        .zip(reference.rgba8.chunks_exact(4))
+        .map(|(a, b)| (0..3).map(|c| u64::from(a[c].abs_diff(b[c]))).max().unwrap())
+        .sum()
+}
+
+/// A click's pixel is traced as `shadegrade debug --reference` traces it, with the sliders'
+/// values; a pixel off the model names the nearest one; a graded submission opens on the scene
+/// it gets most wrong.
+#[test]
+fn the_workbench_traces_a_clicked_pixel_and_names_the_worst_scene() {
+    let mut bench = workbench();
+    let scenes = bench.scenes();
+    let scene = scenes.iter().position(|scene| scene.name == "diffuse_ambient_1").unwrap();
+    let sliders = SliderValues::from_uniforms(&scenes[scene].uniforms);
+    assert_eq!(
+        bench.debug(scene, &sliders, [250, 250]).unwrap_err(),
+        "no submission is graded yet"
+    );
+
+    let graded = bench.grade("seo", &submissions().join("seo_light_reversed.c"));
+    let worst = graded.worst_scene.expect("a program that draws has a worst scene");
+    let differences: Vec<u64> = (0..scenes.len())
+        .map(|index| {
+            let sliders = SliderValues::from_uniforms(&scenes[index].uniforms);
+            let frames = bench.render(index, &sliders).unwrap();
+            difference(frames.student.as_ref().unwrap(), &frames.reference)
+        })
+        .collect();
+    assert_eq!(differences[worst], *differences.iter().max().unwrap(), "{differences:?}");
+    assert!(differences[worst] > 0);
+
+    let debug = bench.debug(scene, &sliders, [250, 250]).unwrap();
+    assert!(debug.covered, "the teapot covers the centre");
+    assert_eq!(debug.pixel, [250, 250]);
+    let vertex = debug.vertex.as_ref().expect("per-vertex shading traces the vertex stage");
+    assert!(
+        vertex.lines.iter().any(|line| line.file.ends_with("seo_light_reversed.c")),
+        "{vertex:?}"
+    );
+    let reference = debug.reference.as_ref().expect("the lecture's formula at the pixel");
+    let text = shadegrade::report::debug::to_text(&debug, "seo_light_reversed.c");
+    assert!(text.contains("the lecture's formula here"), "{text}");
+
+    // The sliders reach the trace: without diffuse light the lecture's diffuse term is 0.
+    let mut dark = sliders;
+    dark.light_diffuse = [0.0; 3];
+    let darker = bench.debug(scene, &dark, [250, 250]).unwrap();
+    assert_eq!(darker.reference.as_ref().unwrap().diffuse[..3], [0.0; 3]);
+    assert_ne!(reference.diffuse[..3], [0.0; 3]);
+
+    let off = bench.debug(scene, &sliders, [0, 0]).unwrap();
+    assert!(!off.covered && off.nearest.is_some(), "{off:?}");
+}
+
+/// The debugger panel with `example`'s trace at the centre of diffuse_ambient_1, as snapshot
+/// `name`.
+fn debugger_panel_snapshot(example: &'static str, name: &str) {
+    use shadegrade::viewer::debug_panel::{self, Shown};
+    let mut bench = workbench();
+    let scenes = bench.scenes();
+    let scene = scenes.iter().position(|scene| scene.name == "diffuse_ambient_1").unwrap();
+    let sliders = SliderValues::from_uniforms(&scenes[scene].uniforms);
+    bench.grade(example, &submissions().join(example));
+    let debug = bench.debug(scene, &sliders, [250, 250]);
+    assert!(debug.is_ok(), "{debug:?}");
+    let mut harness = snapshot_harness(
+        Vec2::new(900.0, 420.0),
+        |ui, debug: &mut Result<_, String>| {
+            debug_panel::show(ui, Shown::Traced { path: example, debug })
+        },
+        debug,
+    );
+    harness.run();
+    harness.snapshot(name);
+}
+
+#[test]
+fn snapshot_of_the_debugger_panel_for_a_correct_program() {
+    debugger_panel_snapshot("kim_reference.c", "viewer_debug_panel_correct");
+}
+
+#[test]
+fn snapshot_of_the_debugger_panel_for_a_wrong_program() {
+    debugger_panel_snapshot("seo_light_reversed.c", "viewer_debug_panel_wrong");
+}
+
+/// Before a click the panel says what to do.
+#[test]
+fn the_debugger_panel_asks_for_a_click_first() {
+    use shadegrade::viewer::debug_panel::{self, Shown};
+    let mut harness = Harness::builder()
+        .with_size(Vec2::new(600.0, 60.0))
+        .build_ui(|ui| debug_panel::show(ui, Shown::Nothing));
+    harness.run();
+    let _ = harness.get_by_label_contains("click a pixel");
+}

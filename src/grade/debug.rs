@@ -286,7 +286,21 @@ const CALLS: [&str; 22] = [
 
 /// The lecture's formula at the pixel, from the f64 reference's per-vertex drawing.
 fn reference_at(prepared: &PreparedScene, pixel: [u32; 2]) -> Option<ReferenceAtPixel> {
-    let uniforms = prepared.scene.uniforms_for(&prepared.mesh);
+    // The values the student's program is traced with (the viewer's sliders move them), in
+    // f64; the scene's own when they are the scene's, to the last bit.
+    let own = prepared.scene.uniforms_for(&prepared.mesh);
+    let uniforms: BTreeMap<String, Vec<f64>> = prepared
+        .uniforms
+        .iter()
+        .map(|(name, values)| {
+            let widened: Vec<f64> = values.iter().map(|&value| f64::from(value)).collect();
+            let scene_value = own.get(name).filter(|exact| {
+                exact.len() == values.len()
+                    && exact.iter().zip(values).all(|(&exact, &value)| exact as f32 == value)
+            });
+            (name.clone(), scene_value.cloned().unwrap_or(widened))
+        })
+        .collect();
     let image = phong::render_reference(
         &prepared.mesh.positions,
         &prepared.mesh.normals,

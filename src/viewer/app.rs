@@ -17,7 +17,8 @@ use super::images_panel::{self, SceneTextures};
 use super::state::{Flip, SceneFrames, SliderValues, ViewState, probe};
 use super::watch::{FileWatch, POLL_INTERVAL};
 use super::workbench::{Command, Graded, Reply, SceneInfo, Workbench, Worker};
-use super::{checks_panel, list_panel, probe_panel, sliders_panel};
+use super::{checks_panel, debug_panel, list_panel, probe_panel, sliders_panel};
+use crate::grade::debug::PixelDebug;
 
 /// The viewer's window.
 pub struct ViewerApp {
@@ -43,6 +44,10 @@ pub struct ViewerApp {
     message: Option<String>,
     /// The selected submission is being graded again because its files changed.
     regrading: bool,
+    /// The debugger's newest trace (scene, pixel, trace) and the newest one asked for.
+    debug: Option<(usize, [u32; 2], Result<PixelDebug, String>)>,
+    debug_requested: u64,
+    debug_received: u64,
 }
 
 impl ViewerApp {
@@ -69,6 +74,9 @@ impl ViewerApp {
             received: 0,
             message: None,
             regrading: false,
+            debug: None,
+            debug_requested: 0,
+            debug_received: 0,
         };
         app.select_scene(0);
         if !app.entries.is_empty() {
@@ -115,6 +123,19 @@ impl ViewerApp {
             sliders: self.state.sliders,
             generation: self.requested,
         });
+        self.request_debug();
+    }
+
+    /// Traces the debugger's pixel again (after a click, or when what it shows changed).
+    fn request_debug(&mut self) {
+        let Some(pixel) = self.state.debug_pixel else { return };
+        self.debug_requested += 1;
+        self.worker.send(Command::Debug {
+            scene: self.state.scene,
+            sliders: self.state.sliders,
+            pixel,
+            generation: self.debug_requested,
+        });
     }
 
     fn receive(&mut self, ctx: &egui::Context) {
@@ -130,10 +151,18 @@ impl ViewerApp {
                             self.message = Some(format!("{} changed: regraded", graded.id));
                         }
                         self.grading = None;
-                        self.regrading = false;
                         self.watch = Some(FileWatch::new(graded.files.iter().cloned()));
+                        let opened = !std::mem::take(&mut self.regrading);
+                        let worst = graded.worst_scene;
                         self.graded = Some(*graded);
-                        self.request_render();
+                        // A submission opens on the scene it gets most wrong; a reload keeps
+                        // the scene being looked at.
+                        match worst {
+                            Some(scene) if opened && scene != self.state.scene => {
+                                self.select_scene(scene)
+                            }
+                            _ => self.request_render(),
+                        }
                     }
                 }
                 Reply::Rendered { generation, frames } => {
@@ -146,6 +175,12 @@ impl ViewerApp {
                         self.state.probe = probe(&frames, readout.pixel);
                     }
                     self.frames = Some(*frames);
+                }
+                Reply::Debugged { generation, scene, pixel, debug } => {
+                    if generation >= self.debug_received {
+                        self.debug_received = generation;
+                        self.debug = Some((scene, pixel, *debug));
+                    }
                 }
             }
         }
@@ -224,6 +259,7 @@ impl ViewerApp {
         }
         let legend =
             self.legend.get_or_insert_with(|| images_panel::legend_texture(ui.ctx())).clone();
+        let mut clicked = false;
         // The panes take what the probe and the sliders below them leave.
         let size = self.scenes.get(self.state.scene).map_or([500, 500], |scene| scene.resolution);
         let images_height = images_panel::height_for(ui.available_width(), size, self.state.flip)
@@ -232,13 +268,20 @@ impl ViewerApp {
         ui.allocate_ui(egui::vec2(ui.available_width(), images_height), |ui| {
             match (&self.frames, &self.textures) {
                 (Some(frames), Some(textures)) => {
+                    let before = self.state.debug_pixel;
                     images_panel::show(ui, &mut self.state, frames, textures, &legend);
+                    if self.state.debug_pixel != before {
+                        clicked = true;
+                    }
                 }
                 _ => {
                     ui.centered_and_justified(|ui| ui.spinner());
                 }
             }
         });
+        if clicked {
+            self.request_debug();
+        }
         ui.separator();
         probe_panel::show(ui, self.state.probe.as_ref());
         ui.separator();
@@ -279,6 +322,24 @@ impl eframe::App for ViewerApp {
                 };
                 checks_panel::show(ui, result);
             });
+        });
+        // A thin line until a pixel is clicked; then room for the trace (drag to resize).
+        let room = if self.state.debug_pixel.is_some() { 220.0 } else { 0.0 };
+        let debugger = egui::Panel::bottom("debugger").resizable(true).min_size(room);
+        debugger.show(ui, |ui| {
+            let path = self.graded.as_ref().map(|graded| graded.path.display().to_string());
+            let shown = match (&self.debug, self.state.debug_pixel) {
+                (_, None) => debug_panel::Shown::Nothing,
+                // The last trace of this pixel and scene stays while a newer one (sliders
+                // moving) is on its way.
+                (Some((scene, pixel, debug)), Some(wanted))
+                    if *scene == self.state.scene && *pixel == wanted =>
+                {
+                    debug_panel::Shown::Traced { path: path.as_deref().unwrap_or(""), debug }
+                }
+                (_, Some(wanted)) => debug_panel::Shown::Tracing(wanted),
+            };
+            debug_panel::show(ui, shown);
         });
         egui::CentralPanel::default().show(ui, |ui| self.central(ui));
     }

@@ -89,7 +89,10 @@ fn pane_rects(area: Rect, count: usize, image: [u32; 2]) -> Vec<Rect> {
         .collect()
 }
 
-/// Shows the panes and handles zoom, pan, the probe and Space.
+/// The colour of the debugger's pixel mark.
+pub const DEBUG_MARK: Color32 = Color32::from_rgb(255, 140, 0);
+
+/// Shows the panes and handles zoom, pan, the probe, a click (the debugger's pixel) and Space.
 pub fn show(
     ui: &mut Ui,
     state: &mut ViewState,
@@ -119,6 +122,7 @@ pub fn show(
     let rects = pane_rects(area, panes.len(), textures.size);
     let size = textures.size;
     let mut hovered_pixel = None;
+    let mut clicked_pixel = None;
     for (index, ((pane, title), rect)) in panes.iter().zip(&rects).enumerate() {
         let id = egui::Id::unique(("shadegrade image pane", index));
         let response = ui.interact(*rect, id, Sense::click_and_drag());
@@ -158,6 +162,10 @@ pub fn show(
         }
         if response.double_clicked() {
             state.view = Default::default();
+        } else if response.clicked()
+            && let Some(pointer) = response.interact_pointer_pos()
+        {
+            clicked_pixel = state.view.pixel_at(*rect, size, pointer);
         }
         if response.dragged() {
             state.view.pan(*rect, size, response.drag_delta());
@@ -174,6 +182,23 @@ pub fn show(
     }
     if let Some(pixel) = hovered_pixel {
         state.probe = probe(frames, pixel);
+    }
+    if clicked_pixel.is_some() {
+        state.debug_pixel = clicked_pixel;
+    }
+    // The debugger's pixel, outlined in orange in every pane.
+    if let Some([x, y]) = state.debug_pixel {
+        for rect in &rects {
+            let min = state.view.image_to_screen(*rect, size, Pos2::new(x as f32, y as f32));
+            let max =
+                state.view.image_to_screen(*rect, size, Pos2::new(x as f32 + 1.0, y as f32 + 1.0));
+            ui.painter().with_clip_rect(*rect).rect_stroke(
+                Rect::from_min_max(min, max).expand(3.0),
+                0.0,
+                egui::Stroke::new(2.0, DEBUG_MARK),
+                egui::StrokeKind::Outside,
+            );
+        }
     }
     // The probed pixel, outlined in every pane: the same pixel, since the panes are linked.
     if let Some(readout) = &state.probe {
@@ -215,7 +240,7 @@ pub fn show(
         legend_rect.right_center() + egui::vec2(10.0, 0.0),
         egui::Align2::LEFT_CENTER,
         format!(
-            "FLIP error per pixel  ·  zoom {:.1}×  ·  scroll: zoom, drag: pan, double-click: fit, Space: flip",
+            "FLIP error per pixel  ·  zoom {:.1}×  ·  scroll: zoom, drag: pan, click: debug, double-click: fit, Space: flip",
             state.view.zoom
         ),
         egui::FontId::proportional(11.0),

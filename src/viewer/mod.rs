@@ -9,7 +9,8 @@
 //!   ([`images_panel`]); a pixel probe with both colours and the reference's own quantities
 //!   ([`probe_panel`]); sliders for the light, material and attenuation values that re-render
 //!   both sides live ([`sliders_panel`]); the checks, the mistake named and the diagnostics
-//!   ([`checks_panel`]).
+//!   ([`checks_panel`]); a click on a pixel traces the student's shaders there, line by line,
+//!   beside the lecture's formula ([`debug_panel`]).
 //! - Live reload: the chosen submission's files are polled and regraded when they change
 //!   ([`watch`]).
 //!
@@ -33,6 +34,7 @@
 
 pub mod app;
 pub mod checks_panel;
+pub mod debug_panel;
 pub mod entries;
 pub mod images_panel;
 pub mod list_panel;

@@ -353,6 +353,9 @@ pub struct ViewState {
     pub sliders: SliderValues,
     /// The probe under the cursor, when it is over an image.
     pub probe: Option<ProbeReadout>,
+    /// The pixel last clicked, which the debugger traces (kept across scenes, sliders and
+    /// submissions, so that the trace follows them).
+    pub debug_pixel: Option<[u32; 2]>,
 }
 
 impl ViewState {

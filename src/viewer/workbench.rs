@@ -20,6 +20,7 @@ use std::sync::mpsc::{self, Receiver, Sender, TryRecvError};
 use std::thread::JoinHandle;
 
 use super::state::{SceneFrames, SliderValues};
+use crate::grade::debug::{self, PixelDebug};
 use crate::grade::{Compiled, GradeError, GradeOptions, Grader, PreparedScene, Quality};
 use crate::phong::{self, Interpolation, Lighting, Transform};
 use crate::render::Frame;
@@ -47,6 +48,10 @@ pub struct Graded {
     pub result: SubmissionResult,
     /// The files to watch for live reload: the submission's path and every file intake read.
     pub files: Vec<PathBuf>,
+    /// The rubric scene whose image differs most from the reference's (the mean of the
+    /// largest channel difference per pixel), where the viewer opens it; `None` when nothing
+    /// was drawn.
+    pub worst_scene: Option<usize>,
 }
 
 /// A grader and the student's program to re-render scenes with.
@@ -120,8 +125,44 @@ impl Workbench {
                 |check| check.message.clone(),
             )
         };
+        let worst_scene = worst_scene(&graded.frames, self.grader.reference_frames());
         self.student = Some(graded.compiled.ok_or_else(why));
-        Graded { id: id.to_owned(), path: path.to_owned(), result, files }
+        Graded { id: id.to_owned(), path: path.to_owned(), result, files, worst_scene }
+    }
+
+    /// The debugger at `pixel` (of the image as the viewer shows it) of scene `scene` with the
+    /// sliders' values: the last graded student's program traced there, and the lecture's
+    /// formula at the same pixel (`shadegrade debug --reference`, on the CPU interpreter).
+    pub fn debug(
+        &self,
+        scene: usize,
+        sliders: &SliderValues,
+        pixel: [u32; 2],
+    ) -> Result<PixelDebug, String> {
+        let prepared = self.grader.scenes().get(scene).ok_or("no such scene")?;
+        let prepared =
+            PreparedScene { uniforms: sliders.apply(&prepared.uniforms), ..prepared.clone() };
+        let compiled = match &self.student {
+            None => return Err("no submission is graded yet".to_owned()),
+            Some(Err(error)) => return Err(error.clone()),
+            Some(Ok(compiled)) => compiled,
+        };
+        // The viewer's image may be rendered at another size than the scene's (a preset).
+        let shown = self.grader.resolution(&prepared);
+        let [width, height] = prepared.scene.resolution;
+        let scale = |value: u32, from: u32, to: u32| {
+            ((u64::from(value) * u64::from(to)) / u64::from(from.max(1))).min(u64::from(to) - 1)
+                as u32
+        };
+        let pixel = [scale(pixel[0], shown[0], width), scale(pixel[1], shown[1], height)];
+        debug::debug_pixel(
+            &compiled.submission,
+            compiled.pipeline.program(),
+            &compiled.bindings,
+            &prepared,
+            pixel,
+        )
+        .map_err(|error| error.to_string())
     }
 
     /// Renders scene `scene` with the sliders' values: the reference, the last graded
@@ -179,6 +220,22 @@ impl Workbench {
             flip_mean,
         })
     }
+}
+
+/// The index of the frame that differs most from its reference (mean over pixels of the
+/// largest RGB difference; the first of equals), or `None` without frames.
+fn worst_scene(student: &[Frame], reference: &[Frame]) -> Option<usize> {
+    let difference = |(student, reference): (&Frame, &Frame)| -> u64 {
+        student
+            .rgba8
+            .chunks_exact(4)
+            .zip(reference.rgba8.chunks_exact(4))
+            .map(|(a, b)| (0..3).map(|c| u64::from(a[c].abs_diff(b[c]))).max().unwrap_or(0))
+            .sum()
+    };
+    let differences: Vec<u64> = student.iter().zip(reference).map(difference).collect();
+    let worst = *differences.iter().max()?;
+    differences.iter().position(|&value| value == worst)
 }
 
 /// A frame of the scene's clear colour, for a scene that cannot be drawn.
@@ -243,13 +300,24 @@ pub enum Command {
     Grade { id: String, path: PathBuf },
     /// Render a scene with these slider values; `generation` comes back with the frames.
     Render { scene: usize, sliders: SliderValues, generation: u64 },
+    /// Trace the student's program at a pixel of a scene (the debugger).
+    Debug { scene: usize, sliders: SliderValues, pixel: [u32; 2], generation: u64 },
 }
 
 /// What the worker answers.
 #[derive(Debug)]
 pub enum Reply {
     Graded(Box<Graded>),
-    Rendered { generation: u64, frames: Box<SceneFrames> },
+    Rendered {
+        generation: u64,
+        frames: Box<SceneFrames>,
+    },
+    Debugged {
+        generation: u64,
+        scene: usize,
+        pixel: [u32; 2],
+        debug: Box<Result<PixelDebug, String>>,
+    },
 }
 
 /// A [`Workbench`] on its own thread.
@@ -270,10 +338,14 @@ impl Worker {
                 while let Ok(first) = received.recv() {
                     let mut grade = None;
                     let mut render = None;
+                    let mut debug = None;
                     let mut take = |command: Command| match command {
                         Command::Grade { id, path } => grade = Some((id, path)),
                         Command::Render { scene, sliders, generation } => {
                             render = Some((scene, sliders, generation));
+                        }
+                        Command::Debug { scene, sliders, pixel, generation } => {
+                            debug = Some((scene, sliders, pixel, generation));
                         }
                     };
                     take(first);
@@ -295,6 +367,15 @@ impl Worker {
                         && let Some(frames) = workbench.render(scene, &sliders)
                     {
                         let reply = Reply::Rendered { generation, frames: Box::new(frames) };
+                        if replies_sender.send(reply).is_err() {
+                            return;
+                        }
+                        wake();
+                    }
+                    if let Some((scene, sliders, pixel, generation)) = debug {
+                        let traced = workbench.debug(scene, &sliders, pixel);
+                        let reply =
+                            Reply::Debugged { generation, scene, pixel, debug: Box::new(traced) };
                         if replies_sender.send(reply).is_err() {
                             return;
                         }
