@@ -193,11 +193,16 @@ struct DebugArgs {
     /// A submission: a .c/.cpp/.h file, a shader file, or a folder.
     path: PathBuf,
     /// A scene of the rubric, by name (as `render` takes it), or a scene file.
-    #[arg(long, value_name = "NAME|FILE")]
-    scene: String,
+    #[arg(long, value_name = "NAME|FILE", required_unless_present = "probe", requires = "pixel")]
+    scene: Option<String>,
     /// The pixel: column and row from the top left, as the images show it (`250,180`).
-    #[arg(long, value_name = "X,Y", value_parser = parse_pixel)]
-    pixel: [u32; 2],
+    #[arg(long, value_name = "X,Y", value_parser = parse_pixel, requires = "scene")]
+    pixel: Option<[u32; 2]>,
+    /// Instead of a pixel: one of the probes grading runs, by the id its evidence names
+    /// (`attenuation.d8.1,1,1`): the program at that point with the probe's values, beside
+    /// the lecture's colour there.
+    #[arg(long, value_name = "ID", conflicts_with_all = ["scene", "pixel", "reference"])]
+    probe: Option<String>,
     /// Also show the lecture's formula at that pixel (l.n, d, attenuation, ambient, diffuse).
     #[arg(long)]
     reference: bool,
@@ -574,27 +579,35 @@ fn debug(args: DebugArgs) -> anyhow::Result<ExitCode> {
     let Some(program) = linked_program(&submission, &args.pair, "debug")? else {
         return Ok(ExitCode::from(1));
     };
-    let scene = resolve_scene(&args.scene, &rubric)?;
+    let binds = checked_binds(&args.pair.bind, &rubric)?;
+    let bindings = shadegrade::bind::bind(&rubric, &binds, &program, &submission);
+    if let Some(id) = &args.probe {
+        let debug = shadegrade::grade::debug::debug_probe(&submission, &program, &bindings, id)?;
+        let text = if args.json {
+            serde_json::to_string_pretty(&debug)? + "\n"
+        } else {
+            shadegrade::report::debug::probe_text(&debug, &args.path.display().to_string())
+        };
+        write_stdout(&text)?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    let (Some(scene), Some(pixel)) = (&args.scene, args.pixel) else {
+        anyhow::bail!("debug needs --scene and --pixel, or --probe");
+    };
+    let scene = resolve_scene(scene, &rubric)?;
     let [width, height] = scene.resolution;
-    if args.pixel[0] >= width || args.pixel[1] >= height {
+    if pixel[0] >= width || pixel[1] >= height {
         anyhow::bail!(
             "pixel ({}, {}) is outside scene {}'s {width} x {height} image",
-            args.pixel[0],
-            args.pixel[1],
+            pixel[0],
+            pixel[1],
             scene.name
         );
     }
     let prepared = shadegrade::grade::scenes::prepare(&scene, None)
         .with_context(|| format!("scene {} cannot be rendered", scene.name))?;
-    let binds = checked_binds(&args.pair.bind, &rubric)?;
-    let bindings = shadegrade::bind::bind(&rubric, &binds, &program, &submission);
-    let mut debug = shadegrade::grade::debug::debug_pixel(
-        &submission,
-        &program,
-        &bindings,
-        &prepared,
-        args.pixel,
-    )?;
+    let mut debug =
+        shadegrade::grade::debug::debug_pixel(&submission, &program, &bindings, &prepared, pixel)?;
     if !args.reference {
         debug.reference = None;
     }

@@ -155,3 +155,59 @@ fn the_command_prints_a_real_mistake_beside_the_lecture_s_formula() {
     assert_eq!(value["covered"], true);
     assert!(value["vertex"]["lines"].as_array().is_some_and(|lines| !lines.is_empty()));
 }
+
+/// `debug --probe ID` replays the probe a grade's evidence names: the student's lines at the
+/// probe's point, their colour as the evidence gives it, and the lecture's colour; a wrong id
+/// is refused with examples of the names.
+#[test]
+fn a_probe_from_the_evidence_is_replayed_line_by_line() {
+    let run = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_shadegrade"))
+            .args(args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .env("NO_COLOR", "1")
+            .output()
+            .unwrap()
+    };
+    let program = "submissions/oh_attenuation_missing.c";
+    let checked = run(&["check", program, "--json"]);
+    let graded: serde_json::Value = serde_json::from_slice(&checked.stdout).unwrap();
+    let evidence = graded["submissions"][0]["checks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find_map(|check| check.get("evidence"))
+        .expect("the missing attenuation is shown by a probe")
+        .clone();
+    let id = evidence["probe"].as_str().unwrap();
+
+    let text = run(&["debug", program, "--probe", id]);
+    let stdout = String::from_utf8_lossy(&text.stdout);
+    assert_eq!(text.status.code(), Some(0), "{}", String::from_utf8_lossy(&text.stderr));
+    assert!(stdout.starts_with(&format!("shadegrade debug: {program}, probe {id}")), "{stdout}");
+    assert!(stdout.contains("vertex shader, at the probe's point"), "{stdout}");
+    assert!(stdout.contains("NdotL * light_diffuse * material_diffuse ="), "{stdout}");
+    assert!(stdout.contains("the lecture's formula here"), "{stdout}");
+
+    let json = run(&["debug", program, "--probe", id, "--json"]);
+    let value: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    assert_eq!(value["probe"], id);
+    let got: Vec<f64> =
+        evidence["got"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    let color: Vec<f64> =
+        value["color"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    for channel in 0..3 {
+        assert!((got[channel] - color[channel].clamp(0.0, 1.0)).abs() < 1e-6, "{got:?} {color:?}");
+    }
+    let expected: Vec<f64> =
+        evidence["expected"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    for channel in 0..3 {
+        assert!((expected[channel] - value["expected"][channel].as_f64().unwrap()).abs() < 1e-9);
+    }
+
+    let unknown = run(&["debug", program, "--probe", "no.such.probe"]);
+    assert_eq!(unknown.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&unknown.stderr).contains("no probe `no.such.probe`"));
+    let neither = run(&["debug", program]);
+    assert_eq!(neither.status.code(), Some(2), "--scene/--pixel or --probe is required");
+}

@@ -326,3 +326,69 @@ fn reference_at(prepared: &PreparedScene, pixel: [u32; 2]) -> Option<ReferenceAt
         color: image.color[index].to_array(),
     })
 }
+
+/// The debugger at one of the probes grading ran (`shadegrade debug --probe ID`): the
+/// student's program at the probe's point, its lines with their values, and the lecture's
+/// colour there.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ProbeDebug {
+    /// The probe's id, as evidence names it (`attenuation.d8.1,1,1`).
+    pub probe: String,
+    /// The roles' values and the model-space point and normal.
+    pub inputs: BTreeMap<String, Vec<f64>>,
+    pub n_dot_l: f64,
+    pub distance: f64,
+    pub vertex: StageTrace,
+    pub fragment: StageTrace,
+    /// The student's unclamped colour; `None` when the fragment was discarded.
+    pub color: Option<[f64; 4]>,
+    /// What the lecture's formula gives there.
+    pub expected: [f64; 3],
+}
+
+/// What `--probe ID` can fail with besides rendering.
+#[derive(Debug, thiserror::Error)]
+pub enum ProbeDebugError {
+    #[error("no probe `{id}`; the probes are named like {examples}")]
+    Unknown { id: String, examples: String },
+    #[error(transparent)]
+    Render(#[from] RenderError),
+}
+
+/// Traces `program` at the HW#22 probe `id`, its inputs bound by `bindings`.
+pub fn debug_probe(
+    submission: &Submission,
+    program: &Program,
+    bindings: &Bindings,
+    id: &str,
+) -> Result<ProbeDebug, ProbeDebugError> {
+    let probes = crate::probe::hw22::probes();
+    let Some(probe) = probes.iter().find(|probe| probe.id == id) else {
+        let examples: Vec<&str> =
+            probes.iter().step_by(10).map(|probe| probe.id.as_str()).collect();
+        return Err(ProbeDebugError::Unknown { id: id.to_owned(), examples: examples.join(", ") });
+    };
+    let options =
+        PipelineOptions { attributes: bindings.attributes.clone(), ..PipelineOptions::default() };
+    let pipeline = render::PointPipeline::new(program, &options)?;
+    let (uniforms, _) = bindings.fitted(program, &probe.values());
+    let run = pipeline.run(
+        &uniforms,
+        probe.position,
+        probe.normal,
+        crate::probe::WINDOW,
+        render::Precision::F32,
+        true,
+    )?;
+    let [vertex, fragment] = run.traces.expect("traced when asked");
+    Ok(ProbeDebug {
+        probe: probe.id.clone(),
+        inputs: probe.inputs(),
+        n_dot_l: probe.n_dot_l,
+        distance: probe.distance,
+        vertex: stage_trace(submission, &program.vertex, std::slice::from_ref(&vertex)),
+        fragment: stage_trace(submission, &program.fragment, std::slice::from_ref(&fragment)),
+        color: run.color,
+        expected: crate::probe::formula::Formula::LECTURE.color(probe),
+    })
+}

@@ -47,7 +47,7 @@ pub const TOLERANCE: f64 = 4.0 / 255.0;
 pub const MATCH: f64 = 2.0 / 255.0;
 
 /// The window the probes' `gl_FragCoord` is taken in.
-const WINDOW: [u32; 2] = [500, 500];
+pub const WINDOW: [u32; 2] = [500, 500];
 
 /// How a probe's quantity is read from the samples.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -6,7 +6,7 @@
 
 use std::fmt::Write;
 
-use crate::grade::debug::{PixelDebug, StageTrace};
+use crate::grade::debug::{PixelDebug, ProbeDebug, StageTrace};
 
 /// A number as a person reads it: four significant digits, NaN and Inf by name.
 fn number(value: f64) -> String {
@@ -127,5 +127,39 @@ pub fn to_text(debug: &PixelDebug, path: &str) -> String {
             eight_bit(&reference.color)
         );
     }
+    out
+}
+
+/// The debugger at a probe (`shadegrade debug --probe ID`) for a terminal.
+pub fn probe_text(debug: &ProbeDebug, path: &str) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "shadegrade debug: {path}, probe {} (l.n = {}, d = {})",
+        debug.probe,
+        number(debug.n_dot_l),
+        number(debug.distance)
+    );
+    for (name, values) in &debug.inputs {
+        let _ = writeln!(out, "  {name} = {}", vector(values));
+    }
+    stage_text(&mut out, &debug.vertex, "at the probe's point");
+    stage_text(&mut out, &debug.fragment, "at the probe's point");
+    match debug.color {
+        Some(color) => {
+            let _ =
+                writeln!(out, "\nyour colour: {} (8-bit {})", vector(&color), eight_bit(&color));
+        }
+        None => {
+            let _ = writeln!(out, "\nyour program discards the fragment");
+        }
+    }
+    let [r, g, b] = debug.expected;
+    let _ = writeln!(
+        out,
+        "the lecture's formula here: {} (8-bit {})",
+        vector(&[r, g, b]),
+        eight_bit(&[r, g, b, 1.0])
+    );
     out
 }

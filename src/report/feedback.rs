@@ -77,6 +77,13 @@ pub fn feedback_text(submission: &SubmissionResult) -> String {
             for mistake in labels::mistakes_for_check(submission, check) {
                 out.push_str(&format!("        -> likely mistake: {}\n", mistake.id));
             }
+            if let Some(evidence) = &check.evidence {
+                out.push_str(&format!(
+                    "        -> line by line: shadegrade debug {} --probe {}\n",
+                    submission.path.display(),
+                    evidence.probe
+                ));
+            }
         }
     }
 
