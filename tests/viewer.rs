@@ -688,7 +688,9 @@ fn fixed_result() -> SubmissionResult {
 fn snapshot_of_the_check_list_panel() {
     let mut harness = snapshot_harness(
         Vec2::new(370.0, 560.0),
-        |ui, result: &mut SubmissionResult| checks_panel::show(ui, Some(result)),
+        |ui, result: &mut SubmissionResult| {
+            checks_panel::show(ui, Some(result));
+        },
         fixed_result(),
     );
     harness.run();
@@ -852,7 +854,7 @@ fn debugger_panel_snapshot(example: &'static str, name: &str) {
     let scene = scenes.iter().position(|scene| scene.name == "diffuse_ambient_1").unwrap();
     let sliders = SliderValues::from_uniforms(&scenes[scene].uniforms);
     bench.grade(example, &submissions().join(example));
-    let debug = bench.debug(scene, &sliders, [250, 250]);
+    let debug = bench.debug(scene, &sliders, [250, 250]).map(workbench::Traced::Pixel);
     assert!(debug.is_ok(), "{debug:?}");
     let mut harness = snapshot_harness(
         Vec2::new(900.0, 420.0),
@@ -884,4 +886,47 @@ fn the_debugger_panel_asks_for_a_click_first() {
         .build_ui(|ui| debug_panel::show(ui, Shown::Nothing));
     harness.run();
     let _ = harness.get_by_label_contains("click a pixel");
+}
+
+/// A check's evidence is clickable: the check list's link returns its probe, and the
+/// workbench traces that probe (`debug --probe`) with the probe's own values.
+#[test]
+fn a_checks_evidence_opens_the_debugger_at_its_probe() {
+    use shadegrade::viewer::workbench::{DebugTarget, Traced};
+    let mut result = fixed_result();
+    let attenuation =
+        result.checks.iter_mut().find(|check| check.id.as_str() == "attenuation").unwrap();
+    attenuation.evidence = Some(shadegrade::result::EvidenceResult {
+        probe: "attenuation.d8.1,1,1".to_owned(),
+        inputs: BTreeMap::new(),
+        expected: vec![0.0; 3],
+        got: Some(vec![0.4, 0.3, 0.2]),
+        file: None,
+        line: None,
+    });
+    let mut harness = Harness::builder().with_size(Vec2::new(370.0, 700.0)).build_ui_state(
+        |ui, clicked: &mut Option<String>| {
+            if let Some(probe) = checks_panel::show(ui, Some(&result)) {
+                *clicked = Some(probe);
+            }
+        },
+        None,
+    );
+    harness.run();
+    harness.get_by_label("trace it line by line").click();
+    harness.run();
+    assert_eq!(harness.state().as_deref(), Some("attenuation.d8.1,1,1"));
+
+    let mut bench = workbench();
+    bench.grade("oh", &submissions().join("oh_attenuation_missing.c"));
+    let target = DebugTarget::Probe("attenuation.d8.1,1,1".to_owned());
+    let Ok(Traced::Probe(traced)) = bench.trace(&target, &SliderValues::default()) else {
+        panic!("the probe traces");
+    };
+    assert_eq!(traced.probe, "attenuation.d8.1,1,1");
+    let color = traced.color.unwrap();
+    assert!((color[0] - 0.4).abs() < 1e-6, "the program skips the attenuation: {color:?}");
+    assert!(traced.expected[0] < 0.01, "the lecture's colour at d = 8: {:?}", traced.expected);
+    let unknown = bench.trace(&DebugTarget::Probe("nope".to_owned()), &SliderValues::default());
+    assert!(unknown.is_err_and(|error| error.contains("no probe `nope`")));
 }

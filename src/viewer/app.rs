@@ -16,9 +16,8 @@ use super::entries::{self, Entry};
 use super::images_panel::{self, SceneTextures};
 use super::state::{Flip, SceneFrames, SliderValues, ViewState, probe};
 use super::watch::{FileWatch, POLL_INTERVAL};
-use super::workbench::{Command, Graded, Reply, SceneInfo, Workbench, Worker};
+use super::workbench::{Command, DebugTarget, Graded, Reply, SceneInfo, Traced, Workbench, Worker};
 use super::{checks_panel, debug_panel, list_panel, probe_panel, sliders_panel};
-use crate::grade::debug::PixelDebug;
 
 /// The viewer's window.
 pub struct ViewerApp {
@@ -45,7 +44,7 @@ pub struct ViewerApp {
     /// The selected submission is being graded again because its files changed.
     regrading: bool,
     /// The debugger's newest trace (scene, pixel, trace) and the newest one asked for.
-    debug: Option<(usize, [u32; 2], Result<PixelDebug, String>)>,
+    debug: Option<(DebugTarget, Result<Traced, String>)>,
     debug_requested: u64,
     debug_received: u64,
 }
@@ -128,14 +127,21 @@ impl ViewerApp {
 
     /// Traces the debugger's pixel again (after a click, or when what it shows changed).
     fn request_debug(&mut self) {
-        let Some(pixel) = self.state.debug_pixel else { return };
+        let Some(target) = self.debug_target() else { return };
         self.debug_requested += 1;
         self.worker.send(Command::Debug {
-            scene: self.state.scene,
+            target,
             sliders: self.state.sliders,
-            pixel,
             generation: self.debug_requested,
         });
+    }
+
+    /// What the debugger should show: the probe clicked, else the pixel clicked.
+    fn debug_target(&self) -> Option<DebugTarget> {
+        if let Some(id) = &self.state.debug_probe {
+            return Some(DebugTarget::Probe(id.clone()));
+        }
+        self.state.debug_pixel.map(|pixel| DebugTarget::Pixel { scene: self.state.scene, pixel })
     }
 
     fn receive(&mut self, ctx: &egui::Context) {
@@ -176,10 +182,10 @@ impl ViewerApp {
                     }
                     self.frames = Some(*frames);
                 }
-                Reply::Debugged { generation, scene, pixel, debug } => {
+                Reply::Debugged { generation, target, debug } => {
                     if generation >= self.debug_received {
                         self.debug_received = generation;
-                        self.debug = Some((scene, pixel, *debug));
+                        self.debug = Some((target, *debug));
                     }
                 }
             }
@@ -268,9 +274,9 @@ impl ViewerApp {
         ui.allocate_ui(egui::vec2(ui.available_width(), images_height), |ui| {
             match (&self.frames, &self.textures) {
                 (Some(frames), Some(textures)) => {
-                    let before = self.state.debug_pixel;
+                    let before = (self.state.debug_pixel, self.state.debug_probe.clone());
                     images_panel::show(ui, &mut self.state, frames, textures, &legend);
-                    if self.state.debug_pixel != before {
+                    if (self.state.debug_pixel, self.state.debug_probe.clone()) != before {
                         clicked = true;
                     }
                 }
@@ -313,6 +319,7 @@ impl eframe::App for ViewerApp {
                 self.select(clicked, &ctx);
             }
         });
+        let mut clicked_probe = None;
         egui::Panel::right("checks").resizable(true).default_size(340.0).show(ui, |ui| {
             egui::ScrollArea::vertical().auto_shrink([false, false]).show(ui, |ui| {
                 let result = match (&self.graded, self.state.selected) {
@@ -320,24 +327,32 @@ impl eframe::App for ViewerApp {
                     (None, Some(index)) => self.entries[index].stored.as_ref(),
                     (None, None) => None,
                 };
-                checks_panel::show(ui, result);
+                clicked_probe = checks_panel::show(ui, result);
             });
         });
+        if let Some(probe) = clicked_probe {
+            self.state.debug_probe = Some(probe);
+            self.request_debug();
+        }
         // A thin line until a pixel is clicked; then room for the trace (drag to resize).
-        let room = if self.state.debug_pixel.is_some() { 220.0 } else { 0.0 };
+        let room = if self.debug_target().is_some() { 220.0 } else { 0.0 };
         let debugger = egui::Panel::bottom("debugger").resizable(true).min_size(room);
         debugger.show(ui, |ui| {
             let path = self.graded.as_ref().map(|graded| graded.path.display().to_string());
-            let shown = match (&self.debug, self.state.debug_pixel) {
+            let wanted = self.debug_target();
+            let shown = match (&self.debug, &wanted) {
                 (_, None) => debug_panel::Shown::Nothing,
-                // The last trace of this pixel and scene stays while a newer one (sliders
-                // moving) is on its way.
-                (Some((scene, pixel, debug)), Some(wanted))
-                    if *scene == self.state.scene && *pixel == wanted =>
-                {
+                // The last trace of this target stays while a newer one (sliders moving) is on
+                // its way.
+                (Some((target, debug)), Some(wanted)) if target == wanted => {
                     debug_panel::Shown::Traced { path: path.as_deref().unwrap_or(""), debug }
                 }
-                (_, Some(wanted)) => debug_panel::Shown::Tracing(wanted),
+                (_, Some(DebugTarget::Pixel { pixel: [x, y], .. })) => {
+                    debug_panel::Shown::Tracing(format!("pixel ({x}, {y})"))
+                }
+                (_, Some(DebugTarget::Probe(id))) => {
+                    debug_panel::Shown::Tracing(format!("probe {id}"))
+                }
             };
             debug_panel::show(ui, shown);
         });

@@ -16,12 +16,14 @@ pub const PASSED: Color32 = Color32::from_rgb(60, 170, 90);
 pub const FAILED: Color32 = Color32::from_rgb(215, 70, 60);
 pub const WARNING: Color32 = Color32::from_rgb(220, 160, 40);
 
-/// Shows one submission's result; `None` before it is graded.
-pub fn show(ui: &mut Ui, result: Option<&SubmissionResult>) {
+/// Shows one submission's result; `None` before it is graded. Returns the probe id of the
+/// evidence whose "trace" link was clicked (the debugger opens there).
+pub fn show(ui: &mut Ui, result: Option<&SubmissionResult>) -> Option<String> {
     let Some(result) = result else {
         ui.weak("Choose a submission to grade it.");
-        return;
+        return None;
     };
+    let mut clicked = None;
     ui.horizontal(|ui| {
         ui.heading(&result.id);
     });
@@ -52,6 +54,14 @@ pub fn show(ui: &mut Ui, result: Option<&SubmissionResult>) {
         ui.horizontal_wrapped(|ui| {
             ui.label(RichText::new(check.id.as_str()).monospace().color(FAILED));
             ui.label(&check.message);
+            if let Some(evidence) = &check.evidence
+                && ui
+                    .small_button("trace it line by line")
+                    .on_hover_text(format!("the debugger at probe {}", evidence.probe))
+                    .clicked()
+            {
+                clicked = Some(evidence.probe.clone());
+            }
         });
     }
     if !result.mistakes.is_empty() {
@@ -83,4 +93,5 @@ pub fn show(ui: &mut Ui, result: Option<&SubmissionResult>) {
             }
         }
     }
+    clicked
 }

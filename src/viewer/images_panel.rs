@@ -185,6 +185,7 @@ pub fn show(
     }
     if clicked_pixel.is_some() {
         state.debug_pixel = clicked_pixel;
+        state.debug_probe = None;
     }
     // The debugger's pixel, outlined in orange in every pane.
     if let Some([x, y]) = state.debug_pixel {

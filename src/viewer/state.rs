@@ -356,6 +356,9 @@ pub struct ViewState {
     /// The pixel last clicked, which the debugger traces (kept across scenes, sliders and
     /// submissions, so that the trace follows them).
     pub debug_pixel: Option<[u32; 2]>,
+    /// The probe of a check's evidence last clicked, which the debugger traces instead until
+    /// a pixel is clicked.
+    pub debug_probe: Option<String>,
 }
 
 impl ViewState {

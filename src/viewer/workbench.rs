@@ -20,7 +20,7 @@ use std::sync::mpsc::{self, Receiver, Sender, TryRecvError};
 use std::thread::JoinHandle;
 
 use super::state::{SceneFrames, SliderValues};
-use crate::grade::debug::{self, PixelDebug};
+use crate::grade::debug::{self, PixelDebug, ProbeDebug};
 use crate::grade::{Compiled, GradeError, GradeOptions, Grader, PreparedScene, Quality};
 use crate::phong::{self, Interpolation, Lighting, Transform};
 use crate::render::Frame;
@@ -130,6 +130,36 @@ impl Workbench {
         Graded { id: id.to_owned(), path: path.to_owned(), result, files, worst_scene }
     }
 
+    /// The debugger at `target`: [`Workbench::debug`] at a pixel, or
+    /// [`debug::debug_probe`] at a probe (whose values are its own, not the sliders').
+    pub fn trace(&self, target: &DebugTarget, sliders: &SliderValues) -> Result<Traced, String> {
+        match target {
+            DebugTarget::Pixel { scene, pixel } => {
+                self.debug(*scene, sliders, *pixel).map(Traced::Pixel)
+            }
+            DebugTarget::Probe(id) => {
+                let compiled = self.student()?;
+                debug::debug_probe(
+                    &compiled.submission,
+                    compiled.pipeline.program(),
+                    &compiled.bindings,
+                    id,
+                )
+                .map(Traced::Probe)
+                .map_err(|error| error.to_string())
+            }
+        }
+    }
+
+    /// The last graded student's program, or why there is none.
+    fn student(&self) -> Result<&Compiled, String> {
+        match &self.student {
+            None => Err("no submission is graded yet".to_owned()),
+            Some(Err(error)) => Err(error.clone()),
+            Some(Ok(compiled)) => Ok(compiled),
+        }
+    }
+
     /// The debugger at `pixel` (of the image as the viewer shows it) of scene `scene` with the
     /// sliders' values: the last graded student's program traced there, and the lecture's
     /// formula at the same pixel (`shadegrade debug --reference`, on the CPU interpreter).
@@ -142,11 +172,7 @@ impl Workbench {
         let prepared = self.grader.scenes().get(scene).ok_or("no such scene")?;
         let prepared =
             PreparedScene { uniforms: sliders.apply(&prepared.uniforms), ..prepared.clone() };
-        let compiled = match &self.student {
-            None => return Err("no submission is graded yet".to_owned()),
-            Some(Err(error)) => return Err(error.clone()),
-            Some(Ok(compiled)) => compiled,
-        };
+        let compiled = self.student()?;
         // The viewer's image may be rendered at another size than the scene's (a preset).
         let shown = self.grader.resolution(&prepared);
         let [width, height] = prepared.scene.resolution;
@@ -300,24 +326,32 @@ pub enum Command {
     Grade { id: String, path: PathBuf },
     /// Render a scene with these slider values; `generation` comes back with the frames.
     Render { scene: usize, sliders: SliderValues, generation: u64 },
-    /// Trace the student's program at a pixel of a scene (the debugger).
-    Debug { scene: usize, sliders: SliderValues, pixel: [u32; 2], generation: u64 },
+    /// Trace the student's program (the debugger) at a pixel, with these slider values, or at
+    /// a probe.
+    Debug { target: DebugTarget, sliders: SliderValues, generation: u64 },
+}
+
+/// What the debugger traces: a pixel of a scene (a click), or one of grading's probes (a
+/// check's evidence, clicked).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum DebugTarget {
+    Pixel { scene: usize, pixel: [u32; 2] },
+    Probe(String),
+}
+
+/// A trace, of either target.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Traced {
+    Pixel(PixelDebug),
+    Probe(ProbeDebug),
 }
 
 /// What the worker answers.
 #[derive(Debug)]
 pub enum Reply {
     Graded(Box<Graded>),
-    Rendered {
-        generation: u64,
-        frames: Box<SceneFrames>,
-    },
-    Debugged {
-        generation: u64,
-        scene: usize,
-        pixel: [u32; 2],
-        debug: Box<Result<PixelDebug, String>>,
-    },
+    Rendered { generation: u64, frames: Box<SceneFrames> },
+    Debugged { generation: u64, target: DebugTarget, debug: Box<Result<Traced, String>> },
 }
 
 /// A [`Workbench`] on its own thread.
@@ -344,8 +378,8 @@ impl Worker {
                         Command::Render { scene, sliders, generation } => {
                             render = Some((scene, sliders, generation));
                         }
-                        Command::Debug { scene, sliders, pixel, generation } => {
-                            debug = Some((scene, sliders, pixel, generation));
+                        Command::Debug { target, sliders, generation } => {
+                            debug = Some((target, sliders, generation));
                         }
                     };
                     take(first);
@@ -372,10 +406,9 @@ impl Worker {
                         }
                         wake();
                     }
-                    if let Some((scene, sliders, pixel, generation)) = debug {
-                        let traced = workbench.debug(scene, &sliders, pixel);
-                        let reply =
-                            Reply::Debugged { generation, scene, pixel, debug: Box::new(traced) };
+                    if let Some((target, sliders, generation)) = debug {
+                        let traced = workbench.trace(&target, &sliders);
+                        let reply = Reply::Debugged { generation, target, debug: Box::new(traced) };
                         if replies_sender.send(reply).is_err() {
                             return;
                         }
