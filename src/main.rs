@@ -193,11 +193,16 @@ struct DebugArgs {
     /// A submission: a .c/.cpp/.h file, a shader file, or a folder.
     path: PathBuf,
     /// A scene of the rubric, by name (as `render` takes it), or a scene file.
-    #[arg(long, value_name = "NAME|FILE", required_unless_present = "probe", requires = "pixel")]
+    #[arg(long, value_name = "NAME|FILE", required_unless_present = "probe")]
     scene: Option<String>,
     /// The pixel: column and row from the top left, as the images show it (`250,180`).
     #[arg(long, value_name = "X,Y", value_parser = parse_pixel, requires = "scene")]
     pixel: Option<[u32; 2]>,
+    /// Instead of a pixel: vertex N of the scene's model (0-based, as a pixel's trace names its
+    /// triangle's vertices), traced through both stages, beside the lecture's vertex shader.
+    #[arg(long = "vertex", value_name = "N", requires = "scene",
+          conflicts_with_all = ["pixel", "reference"])]
+    vertex_index: Option<usize>,
     /// Instead of a pixel: one of the probes grading runs, by the id its evidence names
     /// (`attenuation.d8.1,1,1`): the program at that point with the probe's values, beside
     /// the lecture's colour there.
@@ -591,10 +596,29 @@ fn debug(args: DebugArgs) -> anyhow::Result<ExitCode> {
         write_stdout(&text)?;
         return Ok(ExitCode::SUCCESS);
     }
-    let (Some(scene), Some(pixel)) = (&args.scene, args.pixel) else {
-        anyhow::bail!("debug needs --scene and --pixel, or --probe");
-    };
+    let Some(scene) = &args.scene else { anyhow::bail!("debug needs --scene, or --probe") };
     let scene = resolve_scene(scene, &rubric)?;
+    if let Some(vertex) = args.vertex_index {
+        let prepared = shadegrade::grade::scenes::prepare(&scene, None)
+            .with_context(|| format!("scene {} cannot be rendered", scene.name))?;
+        let debug = shadegrade::grade::debug::debug_vertex(
+            &submission,
+            &program,
+            &bindings,
+            &prepared,
+            vertex,
+        )?;
+        let text = if args.json {
+            serde_json::to_string_pretty(&debug)? + "\n"
+        } else {
+            shadegrade::report::debug::vertex_text(&debug, &args.path.display().to_string())
+        };
+        write_stdout(&text)?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    let Some(pixel) = args.pixel else {
+        anyhow::bail!("debug needs --pixel X,Y or --vertex N with --scene, or --probe ID");
+    };
     let [width, height] = scene.resolution;
     if pixel[0] >= width || pixel[1] >= height {
         anyhow::bail!(

@@ -211,3 +211,57 @@ fn a_probe_from_the_evidence_is_replayed_line_by_line() {
     let neither = run(&["debug", program]);
     assert_eq!(neither.status.code(), Some(2), "--scene/--pixel or --probe is required");
 }
+
+/// `debug --vertex N` traces vertex N of the scene's model through both stages: its vertex
+/// values are those a pixel's trace shows for the same vertex, and beside them the lecture's
+/// vertex shader there (for the reversed light vector, l.n with the other sign); a vertex past
+/// the model's last is refused with the count.
+#[test]
+fn a_vertex_is_traced_as_a_pixel_trace_shows_it_beside_the_lecture() {
+    let run = |args: &[&str]| {
+        let output = std::process::Command::new(env!("CARGO_BIN_EXE_shadegrade"))
+            .args(args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .env("NO_COLOR", "1")
+            .output()
+            .unwrap();
+        (output.status.code(), output.stdout, String::from_utf8_lossy(&output.stderr).into_owned())
+    };
+    let program = "submissions/seo_light_reversed.c";
+    let (code, stdout, stderr) =
+        run(&["debug", program, "--scene", "diffuse", "--pixel", "250,250", "--json"]);
+    assert_eq!(code, Some(0), "{stderr}");
+    let pixel: serde_json::Value = serde_json::from_slice(&stdout).unwrap();
+    let vertex = pixel["vertices"][2].as_u64().unwrap().to_string();
+    let value_of = |stage: &serde_json::Value, expression: &str, invocation: usize| {
+        stage["lines"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .flat_map(|line| line["expressions"].as_array().unwrap().iter())
+            .find(|found| found["expression"] == expression)
+            .map(|found| found["values"][invocation].clone())
+            .unwrap_or_else(|| panic!("no {expression} in {stage:#}"))
+    };
+    let (code, stdout, stderr) =
+        run(&["debug", program, "--scene", "diffuse", "--vertex", &vertex, "--json"]);
+    assert_eq!(code, Some(0), "{stderr}");
+    let traced: serde_json::Value = serde_json::from_slice(&stdout).unwrap();
+    let position = "uscale * utranslate * aPosition";
+    assert_eq!(
+        value_of(&traced["vertex_stage"], position, 0),
+        value_of(&pixel["vertex"], position, 2)
+    );
+    let student = value_of(&traced["vertex_stage"], "dot(L, N)", 0)[0].as_f64().unwrap();
+    let lecture = traced["reference_n_dot_l"].as_f64().unwrap();
+    assert!((student + lecture).abs() < 1e-5, "reversed: {student} against {lecture}");
+
+    let (_, stdout, _) = run(&["debug", program, "--scene", "diffuse", "--vertex", &vertex]);
+    let text = String::from_utf8_lossy(&stdout);
+    assert!(text.contains(&format!("vertex {vertex} at")), "{text}");
+    assert!(text.contains("the lecture's vertex shader here (f64)"), "{text}");
+
+    let (code, _, stderr) = run(&["debug", program, "--scene", "diffuse", "--vertex", "99999"]);
+    assert_eq!(code, Some(2));
+    assert!(stderr.contains("has 1178 vertices (0 to 1177)"), "{stderr}");
+}

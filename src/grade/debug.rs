@@ -285,11 +285,11 @@ const CALLS: [&str; 22] = [
 ];
 
 /// The lecture's formula at the pixel, from the f64 reference's per-vertex drawing.
-fn reference_at(prepared: &PreparedScene, pixel: [u32; 2]) -> Option<ReferenceAtPixel> {
-    // The values the student's program is traced with (the viewer's sliders move them), in
-    // f64; the scene's own when they are the scene's, to the last bit.
+/// The values the student's program is traced with (the viewer's sliders move them), in f64:
+/// the scene's own where they are the scene's, to the last bit, else the f32 values widened.
+fn traced_uniforms(prepared: &PreparedScene) -> BTreeMap<String, Vec<f64>> {
     let own = prepared.scene.uniforms_for(&prepared.mesh);
-    let uniforms: BTreeMap<String, Vec<f64>> = prepared
+    prepared
         .uniforms
         .iter()
         .map(|(name, values)| {
@@ -300,7 +300,11 @@ fn reference_at(prepared: &PreparedScene, pixel: [u32; 2]) -> Option<ReferenceAt
             });
             (name.clone(), scene_value.cloned().unwrap_or(widened))
         })
-        .collect();
+        .collect()
+}
+
+fn reference_at(prepared: &PreparedScene, pixel: [u32; 2]) -> Option<ReferenceAtPixel> {
+    let uniforms = traced_uniforms(prepared);
     let image = phong::render_reference(
         &prepared.mesh.positions,
         &prepared.mesh.normals,
@@ -390,5 +394,88 @@ pub fn debug_probe(
         fragment: stage_trace(submission, &program.fragment, std::slice::from_ref(&fragment)),
         color: run.color,
         expected: crate::probe::formula::Formula::LECTURE.color(probe),
+    })
+}
+
+/// The debugger at one vertex of a scene's model (`shadegrade debug --vertex N`): the vertex
+/// stage there, and the fragment stage as a fragment exactly at that vertex gets its outputs,
+/// beside the lecture's vertex shader in f64 at the same vertex.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VertexDebug {
+    pub scene: String,
+    pub vertex: usize,
+    /// Model space, as `aPosition.xyz` and `aNormal.xyz`.
+    pub position: [f64; 3],
+    pub normal: [f64; 3],
+    #[serde(rename = "vertex_stage")]
+    pub vertex_trace: StageTrace,
+    pub fragment: StageTrace,
+    /// The student's unclamped colour there; `None` when the fragment was discarded.
+    pub color: Option<[f64; 4]>,
+    /// The lecture's vertex shader there: l·n before the clamp, d, and the colour.
+    pub reference_n_dot_l: f64,
+    pub reference_distance: f64,
+    pub reference_color: [f64; 4],
+}
+
+/// What `--vertex N` can fail with besides rendering.
+#[derive(Debug, thiserror::Error)]
+pub enum VertexDebugError {
+    #[error("vertex {vertex}: the model of scene {scene} has {count} vertices (0 to {last})")]
+    OutOfRange { vertex: usize, scene: String, count: usize, last: usize },
+    #[error(transparent)]
+    Render(#[from] RenderError),
+}
+
+/// Traces `program` at vertex `vertex` of `prepared`'s model, its inputs bound by `bindings`.
+pub fn debug_vertex(
+    submission: &Submission,
+    program: &Program,
+    bindings: &Bindings,
+    prepared: &PreparedScene,
+    vertex: usize,
+) -> Result<VertexDebug, VertexDebugError> {
+    let count = prepared.mesh.positions.len();
+    let (Some(&position), Some(&normal)) =
+        (prepared.mesh.positions.get(vertex), prepared.mesh.normals.get(vertex))
+    else {
+        return Err(VertexDebugError::OutOfRange {
+            vertex,
+            scene: prepared.scene.name.clone(),
+            count,
+            last: count.saturating_sub(1),
+        });
+    };
+    let (uniforms, _) = bindings.fitted(program, &prepared.uniforms);
+    let options =
+        PipelineOptions { attributes: bindings.attributes.clone(), ..PipelineOptions::default() };
+    let pipeline = render::PointPipeline::new(program, &options)?;
+    let run = pipeline.run(
+        &uniforms,
+        position,
+        normal,
+        prepared.scene.resolution,
+        render::Precision::F32,
+        true,
+    )?;
+    let [vertex_trace, fragment] = run.traces.expect("traced when asked");
+    let wide = traced_uniforms(prepared);
+    let lecture = phong::shade_vertex(
+        &Lighting::from_uniforms(&wide),
+        &Transform::from_uniforms(&wide),
+        glam::DVec3::from_array(position.map(f64::from)),
+        glam::DVec3::from_array(normal.map(f64::from)),
+    );
+    Ok(VertexDebug {
+        scene: prepared.scene.name.clone(),
+        vertex,
+        position: position.map(f64::from),
+        normal: normal.map(f64::from),
+        vertex_trace: stage_trace(submission, &program.vertex, std::slice::from_ref(&vertex_trace)),
+        fragment: stage_trace(submission, &program.fragment, std::slice::from_ref(&fragment)),
+        color: run.color,
+        reference_n_dot_l: lecture.n_dot_l,
+        reference_distance: lecture.distance,
+        reference_color: lecture.color.to_array(),
     })
 }

@@ -6,7 +6,7 @@
 
 use std::fmt::Write;
 
-use crate::grade::debug::{PixelDebug, ProbeDebug, StageTrace};
+use crate::grade::debug::{PixelDebug, ProbeDebug, StageTrace, VertexDebug};
 
 /// A number as a person reads it: four significant digits, NaN and Inf by name.
 fn number(value: f64) -> String {
@@ -160,6 +160,39 @@ pub fn probe_text(debug: &ProbeDebug, path: &str) -> String {
         "the lecture's formula here: {} (8-bit {})",
         vector(&[r, g, b]),
         eight_bit(&[r, g, b, 1.0])
+    );
+    out
+}
+
+/// The debugger at a vertex (`shadegrade debug --vertex N`) for a terminal.
+pub fn vertex_text(debug: &VertexDebug, path: &str) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "shadegrade debug: {path}, scene {}, vertex {} at {} with normal {}",
+        debug.scene,
+        debug.vertex,
+        vector(&debug.position),
+        vector(&debug.normal)
+    );
+    stage_text(&mut out, &debug.vertex_trace, &format!("at vertex {}", debug.vertex));
+    stage_text(&mut out, &debug.fragment, "as a fragment exactly at the vertex");
+    match debug.color {
+        Some(color) => {
+            let _ =
+                writeln!(out, "\nyour colour: {} (8-bit {})", vector(&color), eight_bit(&color));
+        }
+        None => {
+            let _ = writeln!(out, "\nyour program discards the fragment");
+        }
+    }
+    let _ = writeln!(
+        out,
+        "the lecture's vertex shader here (f64): l.n = {}, d = {}, colour = {} (8-bit {})",
+        number(debug.reference_n_dot_l),
+        number(debug.reference_distance),
+        vector(&debug.reference_color),
+        eight_bit(&debug.reference_color)
     );
     out
 }
