@@ -265,3 +265,70 @@ fn a_vertex_is_traced_as_a_pixel_trace_shows_it_beside_the_lecture() {
     assert_eq!(code, Some(2));
     assert!(stderr.contains("has 1178 vertices (0 to 1177)"), "{stderr}");
 }
+
+/// A student who puts the lighting in a helper with `out` parameters: the trace shows the
+/// helper's own lines with their values at each vertex (inlined calls keep their spans), and
+/// the result reaching `vColor` is the reference's colour.
+#[test]
+fn a_helper_with_out_parameters_is_traced_on_its_own_lines() {
+    let vertex = "#version 140
+in vec4 aPosition;
+in vec4 aNormal;
+out vec4 vColor;
+uniform mat4 uscale;
+uniform mat4 utranslate;
+uniform vec4 light_position;
+uniform vec4 light_ambient;
+uniform vec4 light_diffuse;
+uniform vec4 light_att;
+uniform vec4 material_ambient;
+uniform vec4 material_diffuse;
+
+// the light vector and the distance, in one call
+void lightAt(in vec3 p, out vec3 dir, out float dist) {
+    vec3 toLight = light_position.xyz - p;
+    dist = length(toLight);
+    dir = toLight / dist;
+}
+
+void main(void) {
+    vec4 vPosition = uscale * utranslate * aPosition;
+    vec3 N = normalize((transpose(inverse(uscale * utranslate)) * aNormal).xyz);
+    vec3 L;
+    float d;
+    lightAt(vPosition.xyz, L, d);
+    float att = 1.0 / (light_att.x + light_att.y * d + light_att.z * d * d);
+    vColor = light_ambient * material_ambient
+           + max(dot(L, N), 0.0) * att * light_diffuse * material_diffuse;
+    gl_Position = vPosition;
+}
+";
+    let debug = debug_at(&shaders("helper", vertex), "diffuse_ambient_2", [250, 250]);
+    assert!(debug.covered);
+    let trace = debug.vertex.as_ref().unwrap();
+    let line_of =
+        |text: &str| vertex.lines().position(|line| line.contains(text)).unwrap() as u32 + 1;
+    // Inside the helper: `dist = length(toLight)` at each of the three vertices.
+    let inside = trace.lines.iter().find(|line| line.line == line_of("dist = length(toLight)"));
+    let inside = inside.unwrap_or_else(|| panic!("the helper's line is traced: {trace:#?}"));
+    let length = inside.expressions.iter().find(|e| e.expression == "length(toLight)").unwrap();
+    assert!(length.values.iter().all(|value| value.as_ref().is_some_and(|v| v[0] > 0.0)));
+    // The distance the helper returns is the reference's at the pixel, weighted as the
+    // fragment's inputs are.
+    let weights = debug.weights.unwrap();
+    let at_pixel: f64 = length
+        .values
+        .iter()
+        .zip(weights)
+        .map(|(value, weight)| value.as_ref().unwrap()[0] * weight)
+        .sum();
+    let reference = debug.reference.as_ref().unwrap();
+    assert!((at_pixel - reference.distance).abs() < 1e-4, "{at_pixel} vs {}", reference.distance);
+    let color = debug.color.unwrap();
+    for channel in 0..3 {
+        assert!(
+            (color[channel] - reference.color[channel]).abs() < 1e-4,
+            "{color:?} {reference:?}"
+        );
+    }
+}
