@@ -634,6 +634,7 @@ fn debug(args: DebugArgs) -> anyhow::Result<ExitCode> {
         shadegrade::grade::debug::debug_pixel(&submission, &program, &bindings, &prepared, pixel)?;
     if !args.reference {
         debug.reference = None;
+        debug.reference_vertices = None;
     }
     let text = if args.json {
         serde_json::to_string_pretty(&debug)? + "\n"

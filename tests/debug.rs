@@ -332,3 +332,34 @@ void main(void) {
         );
     }
 }
+
+/// Beside the vertex lines, the lecture's vertex shader at the same three vertices: for the
+/// lecture's own program its N, L and d are the values the lines compute, within f32 rounding.
+#[test]
+fn the_lecture_s_vertex_quantities_line_up_with_the_student_s() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let debug =
+        debug_at(&root.join("submissions/kim_reference.c"), "diffuse_ambient_2", [250, 250]);
+    let lecture = debug.reference_vertices.as_ref().expect("the triangle's vertices");
+    let vertex = debug.vertex.as_ref().unwrap();
+    let values = |prefix: &str| -> Vec<Vec<f64>> {
+        let expression = vertex
+            .lines
+            .iter()
+            .flat_map(|line| &line.expressions)
+            .find(|expression| expression.expression.starts_with(prefix))
+            .unwrap_or_else(|| panic!("{prefix}: {vertex:#?}"));
+        expression.values.iter().map(|value| value.clone().unwrap()).collect()
+    };
+    let (n, l, d) =
+        (values("normalize(vNormal"), values("normalize(light_position"), values("length("));
+    for at in 0..3 {
+        for axis in 0..3 {
+            assert!((n[at][axis] - lecture[at].normal[axis]).abs() < 1e-5, "N at {at}");
+            assert!((l[at][axis] - lecture[at].light[axis]).abs() < 1e-5, "L at {at}");
+        }
+        assert!((d[at][0] - lecture[at].distance).abs() < 1e-4, "d at {at}");
+    }
+    let text = shadegrade::report::debug::to_text(&debug, "kim_reference.c");
+    assert!(text.contains("the lecture's vertex shader there (f64):\n    N         = ("), "{text}");
+}

@@ -76,6 +76,24 @@ pub struct ReferenceAtPixel {
     pub color: [f64; 4],
 }
 
+/// The lecture's vertex shader at one vertex, in f64: the quantities a student's vertex lines
+/// compute, to line up beside them.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LectureVertex {
+    /// `N`, the transformed normal, normalized.
+    pub normal: [f64; 3],
+    /// `L`, from the vertex to the light, normalized.
+    pub light: [f64; 3],
+    pub distance: f64,
+    /// `dot(L, N)` before the clamp.
+    pub n_dot_l: f64,
+    pub attenuation: f64,
+    pub ambient: [f64; 4],
+    pub diffuse: [f64; 4],
+    /// `vColor`, unclamped.
+    pub color: [f64; 4],
+}
+
 /// Everything the debugger found at one pixel.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PixelDebug {
@@ -95,6 +113,8 @@ pub struct PixelDebug {
     pub color: Option<[f64; 4]>,
     /// The lecture's formula at the pixel, when the reference covers it.
     pub reference: Option<ReferenceAtPixel>,
+    /// The lecture's vertex shader at the triangle's three vertices, with the scene's values.
+    pub reference_vertices: Option<[LectureVertex; 3]>,
 }
 
 /// Traces `program` at `pixel` of `prepared`, its inputs bound by `bindings`.
@@ -130,6 +150,7 @@ pub fn debug_pixel(
         fragment: None,
         color: None,
         reference: reference_at(prepared, pixel),
+        reference_vertices: None,
     };
     let (hit, vertex_inputs) = match traced.hit {
         Ok(hit) => hit,
@@ -158,6 +179,8 @@ pub fn debug_pixel(
     debug.covered = true;
     debug.triangle = Some(hit.triangle);
     debug.vertices = Some(hit.vertices);
+    debug.reference_vertices =
+        Some(hit.vertices.map(|index| lecture_vertex(prepared, index as usize)));
     debug.weights = Some(hit.weights);
     debug.vertex = Some(stage_trace(submission, &program.vertex, &vertex_traces));
     debug.fragment =
@@ -285,6 +308,26 @@ const CALLS: [&str; 22] = [
 ];
 
 /// The lecture's formula at the pixel, from the f64 reference's per-vertex drawing.
+/// The lecture's vertex shader at vertex `index` of the scene's model.
+fn lecture_vertex(prepared: &PreparedScene, index: usize) -> LectureVertex {
+    let uniforms = traced_uniforms(prepared);
+    let lighting = Lighting::from_uniforms(&uniforms);
+    let position = glam::DVec3::from_array(prepared.mesh.positions[index].map(f64::from));
+    let normal = glam::DVec3::from_array(prepared.mesh.normals[index].map(f64::from));
+    let shade =
+        phong::shade_vertex(&lighting, &Transform::from_uniforms(&uniforms), position, normal);
+    LectureVertex {
+        normal: shade.normal.to_array(),
+        light: (lighting.light_point() - shade.position).normalize().to_array(),
+        distance: shade.distance,
+        n_dot_l: shade.n_dot_l,
+        attenuation: shade.attenuation,
+        ambient: shade.ambient.to_array(),
+        diffuse: shade.diffuse.to_array(),
+        color: shade.color.to_array(),
+    }
+}
+
 /// The values the student's program is traced with (the viewer's sliders move them), in f64:
 /// the scene's own where they are the scene's, to the last bit, else the f32 values widened.
 fn traced_uniforms(prepared: &PreparedScene) -> BTreeMap<String, Vec<f64>> {

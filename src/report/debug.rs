@@ -106,6 +106,24 @@ pub fn to_text(debug: &PixelDebug, path: &str) -> String {
     if let Some(vertex) = &debug.vertex {
         let [a, b, c] = debug.vertices.unwrap_or([0; 3]);
         stage_text(&mut out, vertex, &format!("at vertices {a} | {b} | {c}"));
+        if let (Some(lecture), Some(_)) = (&debug.reference_vertices, &debug.reference) {
+            let _ = writeln!(out, "  the lecture's vertex shader there (f64):");
+            let row =
+                |name: &str, values: [String; 3]| format!("    {name:<9} = {}", values.join(" | "));
+            let rows = [
+                row("N", lecture.each_ref().map(|v| vector(&v.normal))),
+                row("L", lecture.each_ref().map(|v| vector(&v.light))),
+                row("d", lecture.each_ref().map(|v| number(v.distance))),
+                row("l.n", lecture.each_ref().map(|v| number(v.n_dot_l))),
+                row("1/denom", lecture.each_ref().map(|v| number(v.attenuation))),
+                row("ambient", lecture.each_ref().map(|v| vector(&v.ambient))),
+                row("diffuse", lecture.each_ref().map(|v| vector(&v.diffuse))),
+                row("vColor", lecture.each_ref().map(|v| vector(&v.color))),
+            ];
+            for line in rows {
+                let _ = writeln!(out, "{line}");
+            }
+        }
     }
     if let Some(fragment) = &debug.fragment {
         stage_text(&mut out, fragment, "at the pixel");
