@@ -854,7 +854,9 @@ fn debugger_panel_snapshot(example: &'static str, name: &str) {
     let scene = scenes.iter().position(|scene| scene.name == "diffuse_ambient_1").unwrap();
     let sliders = SliderValues::from_uniforms(&scenes[scene].uniforms);
     bench.grade(example, &submissions().join(example));
-    let debug = bench.debug(scene, &sliders, [250, 250]).map(workbench::Traced::Pixel);
+    let debug = bench
+        .debug(scene, &sliders, [250, 250])
+        .map(|debug| workbench::Traced::Pixel(Box::new(debug)));
     assert!(debug.is_ok(), "{debug:?}");
     let mut harness = snapshot_harness(
         Vec2::new(900.0, 420.0),

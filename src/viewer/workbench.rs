@@ -135,7 +135,7 @@ impl Workbench {
     pub fn trace(&self, target: &DebugTarget, sliders: &SliderValues) -> Result<Traced, String> {
         match target {
             DebugTarget::Pixel { scene, pixel } => {
-                self.debug(*scene, sliders, *pixel).map(Traced::Pixel)
+                self.debug(*scene, sliders, *pixel).map(|debug| Traced::Pixel(Box::new(debug)))
             }
             DebugTarget::Probe(id) => {
                 let compiled = self.student()?;
@@ -145,7 +145,7 @@ impl Workbench {
                     &compiled.bindings,
                     id,
                 )
-                .map(Traced::Probe)
+                .map(|debug| Traced::Probe(Box::new(debug)))
                 .map_err(|error| error.to_string())
             }
         }
@@ -342,8 +342,8 @@ pub enum DebugTarget {
 /// A trace, of either target.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Traced {
-    Pixel(PixelDebug),
-    Probe(ProbeDebug),
+    Pixel(Box<PixelDebug>),
+    Probe(Box<ProbeDebug>),
 }
 
 /// What the worker answers.
