@@ -586,15 +586,15 @@ fn debug(args: DebugArgs) -> anyhow::Result<ExitCode> {
     };
     let binds = checked_binds(&args.pair.bind, &rubric)?;
     let bindings = shadegrade::bind::bind(&rubric, &binds, &program, &submission);
+    let path = args.path.display().to_string();
+    // The trace as JSON or as text, printed.
+    fn print<T: serde::Serialize>(json: bool, debug: &T, text: String) -> anyhow::Result<ExitCode> {
+        write_stdout(&if json { serde_json::to_string_pretty(debug)? + "\n" } else { text })?;
+        Ok(ExitCode::SUCCESS)
+    }
     if let Some(id) = &args.probe {
         let debug = shadegrade::grade::debug::debug_probe(&submission, &program, &bindings, id)?;
-        let text = if args.json {
-            serde_json::to_string_pretty(&debug)? + "\n"
-        } else {
-            shadegrade::report::debug::probe_text(&debug, &args.path.display().to_string())
-        };
-        write_stdout(&text)?;
-        return Ok(ExitCode::SUCCESS);
+        return print(args.json, &debug, shadegrade::report::debug::probe_text(&debug, &path));
     }
     let Some(scene) = &args.scene else { anyhow::bail!("debug needs --scene, or --probe") };
     let scene = resolve_scene(scene, &rubric)?;
@@ -608,13 +608,7 @@ fn debug(args: DebugArgs) -> anyhow::Result<ExitCode> {
             &prepared,
             vertex,
         )?;
-        let text = if args.json {
-            serde_json::to_string_pretty(&debug)? + "\n"
-        } else {
-            shadegrade::report::debug::vertex_text(&debug, &args.path.display().to_string())
-        };
-        write_stdout(&text)?;
-        return Ok(ExitCode::SUCCESS);
+        return print(args.json, &debug, shadegrade::report::debug::vertex_text(&debug, &path));
     }
     let Some(pixel) = args.pixel else {
         anyhow::bail!("debug needs --pixel X,Y or --vertex N with --scene, or --probe ID");
@@ -636,13 +630,7 @@ fn debug(args: DebugArgs) -> anyhow::Result<ExitCode> {
         debug.reference = None;
         debug.reference_vertices = None;
     }
-    let text = if args.json {
-        serde_json::to_string_pretty(&debug)? + "\n"
-    } else {
-        shadegrade::report::debug::to_text(&debug, &args.path.display().to_string())
-    };
-    write_stdout(&text)?;
-    Ok(ExitCode::SUCCESS)
+    print(args.json, &debug, shadegrade::report::debug::to_text(&debug, &path))
 }
 
 fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {

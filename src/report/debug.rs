@@ -148,6 +148,16 @@ pub fn to_text(debug: &PixelDebug, path: &str) -> String {
     out
 }
 
+/// The student's colour at a point, or that the fragment was discarded.
+fn your_colour(out: &mut String, color: Option<[f64; 4]>) {
+    let _ = match color {
+        Some(color) => {
+            writeln!(out, "\nyour colour: {} (8-bit {})", vector(&color), eight_bit(&color))
+        }
+        None => writeln!(out, "\nyour program discards the fragment"),
+    };
+}
+
 /// The debugger at a probe (`shadegrade debug --probe ID`) for a terminal.
 pub fn probe_text(debug: &ProbeDebug, path: &str) -> String {
     let mut out = String::new();
@@ -163,15 +173,7 @@ pub fn probe_text(debug: &ProbeDebug, path: &str) -> String {
     }
     stage_text(&mut out, &debug.vertex, "at the probe's point");
     stage_text(&mut out, &debug.fragment, "at the probe's point");
-    match debug.color {
-        Some(color) => {
-            let _ =
-                writeln!(out, "\nyour colour: {} (8-bit {})", vector(&color), eight_bit(&color));
-        }
-        None => {
-            let _ = writeln!(out, "\nyour program discards the fragment");
-        }
-    }
+    your_colour(&mut out, debug.color);
     let [r, g, b] = debug.expected;
     let _ = writeln!(
         out,
@@ -195,15 +197,7 @@ pub fn vertex_text(debug: &VertexDebug, path: &str) -> String {
     );
     stage_text(&mut out, &debug.vertex_trace, &format!("at vertex {}", debug.vertex));
     stage_text(&mut out, &debug.fragment, "as a fragment exactly at the vertex");
-    match debug.color {
-        Some(color) => {
-            let _ =
-                writeln!(out, "\nyour colour: {} (8-bit {})", vector(&color), eight_bit(&color));
-        }
-        None => {
-            let _ = writeln!(out, "\nyour program discards the fragment");
-        }
-    }
+    your_colour(&mut out, debug.color);
     let _ = writeln!(
         out,
         "the lecture's vertex shader here (f64): l.n = {}, d = {}, colour = {} (8-bit {})",
