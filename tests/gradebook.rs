@@ -500,6 +500,8 @@ fn anonymized_reports_name_no_student_and_keep_the_same_pseudonyms() {
     fs::create_dir_all(&class).unwrap();
     copy_example("lee_missing_semicolon.c", &class.join("2023123456_hong.c"));
     copy_example("oh_attenuation_missing.c", &class.join("2023111111_kim.c"));
+    // A name that is one of the tool's own words: the check `diffuse` stays `diffuse`.
+    copy_example("lim_no_diffuse_clamp.c", &class.join("diffuse.c"));
     let roster = root.join("roster.csv");
     fs::write(
         &roster,
@@ -534,6 +536,13 @@ fn anonymized_reports_name_no_student_and_keep_the_same_pseudonyms() {
         scores
     };
     assert_eq!(scores(&original), scores(&anonymous));
+    let check_ids: Vec<&str> = anonymous["submissions"][0]["checks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|check| check["id"].as_str().unwrap())
+        .collect();
+    assert!(check_ids.contains(&"diffuse"), "{check_ids:?}");
     let table = fs::read_to_string(out.join("pseudonyms.csv")).unwrap();
     let hong = table.lines().find(|line| line.contains("2023123456_hong.c")).unwrap();
     let pseudonym = hong.split(',').next().unwrap();

@@ -157,6 +157,11 @@ fn anonymize_one(submission: &SubmissionResult, name: &str) -> anyhow::Result<Su
     Ok(anonymous)
 }
 
+/// The fields whose strings are the tool's own words (check and mistake ids, statuses,
+/// severities, metrics, visibilities), never a student's: a submission named `diffuse.c` must
+/// not turn the check `diffuse` into its pseudonym.
+const OWN_WORDS: [&str; 5] = ["id", "status", "severity", "difference_metric", "visibility"];
+
 fn replace_strings(value: &mut serde_json::Value, secrets: &[String], name: &str) {
     match value {
         serde_json::Value::String(text) => {
@@ -168,7 +173,11 @@ fn replace_strings(value: &mut serde_json::Value, secrets: &[String], name: &str
             items.iter_mut().for_each(|item| replace_strings(item, secrets, name))
         }
         serde_json::Value::Object(fields) => {
-            fields.values_mut().for_each(|item| replace_strings(item, secrets, name))
+            for (key, item) in fields.iter_mut() {
+                if !OWN_WORDS.contains(&key.as_str()) {
+                    replace_strings(item, secrets, name);
+                }
+            }
         }
         _ => {}
     }
