@@ -39,7 +39,9 @@ enum Command {
     Merge(MergeArgs),
     /// Show what your shaders compute at one pixel of a scene: the triangle there, your
     /// vertex shader's values on each of your lines at its three vertices, your fragment
-    /// shader's at the pixel, the first NaN or Inf, and the lecture's formula at that pixel.
+    /// shader's at the pixel, the first NaN or Inf, and the lecture's formula at that pixel
+    /// (or the same at one vertex of the model, `--vertex`, or at a probe of a grade's
+    /// evidence, `--probe`).
     Debug(DebugArgs),
     /// Open the viewer: reference, student and difference side by side, with a pixel probe,
     /// live light and material sliders, and live reload when a submission changes on disk.
