@@ -44,7 +44,8 @@ enum Command {
     /// evidence, `--probe`).
     Debug(DebugArgs),
     /// Open the viewer: reference, student and difference side by side, with a pixel probe,
-    /// live light and material sliders, and live reload when a submission changes on disk.
+    /// live light and material sliders, a debugger at the pixel clicked, and live reload when
+    /// a submission changes on disk.
     View(ViewArgs),
     /// Measure the speed-accuracy trade: each quality preset's cost and how often its verdicts
     /// differ from `exact`, cost growth with resolution, mesh size and jobs, and the peer
