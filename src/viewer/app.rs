@@ -266,10 +266,13 @@ impl ViewerApp {
         let legend =
             self.legend.get_or_insert_with(|| images_panel::legend_texture(ui.ctx())).clone();
         let mut clicked = false;
-        // The panes take what the probe and the sliders below them leave.
+        // The panes take what the probe and the sliders below them need, but never less than
+        // half the height (the debugger open below takes room too): the probe and the sliders
+        // scroll then.
         let size = self.scenes.get(self.state.scene).map_or([500, 500], |scene| scene.resolution);
+        let available = ui.available_height();
         let images_height = images_panel::height_for(ui.available_width(), size, self.state.flip)
-            .min(ui.available_height() - BELOW_IMAGES)
+            .min((available - BELOW_IMAGES).max(available * 0.5))
             .max(160.0);
         ui.allocate_ui(egui::vec2(ui.available_width(), images_height), |ui| {
             match (&self.frames, &self.textures) {
@@ -289,9 +292,13 @@ impl ViewerApp {
             self.request_debug();
         }
         ui.separator();
-        probe_panel::show(ui, self.state.probe.as_ref());
-        ui.separator();
-        if sliders_panel::show(ui, &mut self.state.sliders, &self.scene_sliders) {
+        let mut moved = false;
+        egui::ScrollArea::vertical().auto_shrink([false, false]).show(ui, |ui| {
+            probe_panel::show(ui, self.state.probe.as_ref());
+            ui.separator();
+            moved = sliders_panel::show(ui, &mut self.state.sliders, &self.scene_sliders);
+        });
+        if moved {
             self.request_render();
         }
     }
