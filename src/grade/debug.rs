@@ -138,6 +138,7 @@ pub fn debug_pixel(
         ..PipelineOptions::default()
     };
     let traced = render::trace_pixel(program, &options, &input, pixel)?;
+    let lecture_uniforms = traced_uniforms(prepared);
     let mut debug = PixelDebug {
         scene: prepared.scene.name.clone(),
         pixel,
@@ -149,7 +150,7 @@ pub fn debug_pixel(
         vertex: None,
         fragment: None,
         color: None,
-        reference: reference_at(prepared, pixel),
+        reference: reference_at(prepared, &lecture_uniforms, pixel),
         reference_vertices: None,
     };
     let (hit, vertex_inputs) = match traced.hit {
@@ -180,7 +181,7 @@ pub fn debug_pixel(
     debug.triangle = Some(hit.triangle);
     debug.vertices = Some(hit.vertices);
     debug.reference_vertices =
-        Some(hit.vertices.map(|index| lecture_vertex(prepared, index as usize)));
+        Some(hit.vertices.map(|index| lecture_vertex(prepared, &lecture_uniforms, index as usize)));
     debug.weights = Some(hit.weights);
     debug.vertex = Some(stage_trace(submission, &program.vertex, &vertex_traces));
     debug.fragment =
@@ -307,15 +308,18 @@ const CALLS: [&str; 22] = [
     "refract",
 ];
 
-/// The lecture's formula at the pixel, from the f64 reference's per-vertex drawing.
-/// The lecture's vertex shader at vertex `index` of the scene's model.
-fn lecture_vertex(prepared: &PreparedScene, index: usize) -> LectureVertex {
-    let uniforms = traced_uniforms(prepared);
-    let lighting = Lighting::from_uniforms(&uniforms);
+/// The lecture's vertex shader at vertex `index` of the scene's model, with `uniforms`
+/// ([`traced_uniforms`]).
+fn lecture_vertex(
+    prepared: &PreparedScene,
+    uniforms: &BTreeMap<String, Vec<f64>>,
+    index: usize,
+) -> LectureVertex {
+    let lighting = Lighting::from_uniforms(uniforms);
     let position = glam::DVec3::from_array(prepared.mesh.positions[index].map(f64::from));
     let normal = glam::DVec3::from_array(prepared.mesh.normals[index].map(f64::from));
     let shade =
-        phong::shade_vertex(&lighting, &Transform::from_uniforms(&uniforms), position, normal);
+        phong::shade_vertex(&lighting, &Transform::from_uniforms(uniforms), position, normal);
     LectureVertex {
         normal: shade.normal.to_array(),
         light: (lighting.light_point() - shade.position).normalize().to_array(),
@@ -346,14 +350,19 @@ fn traced_uniforms(prepared: &PreparedScene) -> BTreeMap<String, Vec<f64>> {
         .collect()
 }
 
-fn reference_at(prepared: &PreparedScene, pixel: [u32; 2]) -> Option<ReferenceAtPixel> {
-    let uniforms = traced_uniforms(prepared);
+/// The lecture's formula at the pixel, from the f64 reference's per-vertex drawing with
+/// `uniforms` ([`traced_uniforms`]).
+fn reference_at(
+    prepared: &PreparedScene,
+    uniforms: &BTreeMap<String, Vec<f64>>,
+    pixel: [u32; 2],
+) -> Option<ReferenceAtPixel> {
     let image = phong::render_reference(
         &prepared.mesh.positions,
         &prepared.mesh.normals,
         &prepared.mesh.triangles,
-        &Lighting::from_uniforms(&uniforms),
-        &Transform::from_uniforms(&uniforms),
+        &Lighting::from_uniforms(uniforms),
+        &Transform::from_uniforms(uniforms),
         prepared.scene.resolution,
         prepared.scene.background,
         Interpolation::PerVertex,
@@ -415,29 +424,43 @@ pub fn debug_probe(
             probes.iter().step_by(10).map(|probe| probe.id.as_str()).collect();
         return Err(ProbeDebugError::Unknown { id: id.to_owned(), examples: examples.join(", ") });
     };
-    let options =
-        PipelineOptions { attributes: bindings.attributes.clone(), ..PipelineOptions::default() };
-    let pipeline = render::PointPipeline::new(program, &options)?;
     let (uniforms, _) = bindings.fitted(program, &probe.values());
-    let run = pipeline.run(
-        &uniforms,
-        probe.position,
-        probe.normal,
-        crate::probe::WINDOW,
-        render::Precision::F32,
-        true,
-    )?;
-    let [vertex, fragment] = run.traces.expect("traced when asked");
+    let point = [probe.position, probe.normal];
+    let (vertex, fragment, color) =
+        trace_point(submission, program, bindings, &uniforms, point, crate::probe::WINDOW)?;
     Ok(ProbeDebug {
         probe: probe.id.clone(),
         inputs: probe.inputs(),
         n_dot_l: probe.n_dot_l,
         distance: probe.distance,
-        vertex: stage_trace(submission, &program.vertex, std::slice::from_ref(&vertex)),
-        fragment: stage_trace(submission, &program.fragment, std::slice::from_ref(&fragment)),
-        color: run.color,
+        vertex,
+        fragment,
+        color,
         expected: crate::probe::formula::Formula::LECTURE.color(probe),
     })
+}
+
+/// The student's program at one model-space point (`[position, normal]`), traced in f32 on the
+/// CPU interpreter: the vertex stage there and the fragment stage as a fragment exactly at it
+/// (`render::PointPipeline`, as the probes run), as source lines, and the unclamped colour.
+fn trace_point(
+    submission: &Submission,
+    program: &Program,
+    bindings: &Bindings,
+    uniforms: &BTreeMap<String, Vec<f32>>,
+    [position, normal]: [[f32; 3]; 2],
+    resolution: [u32; 2],
+) -> Result<(StageTrace, StageTrace, Option<[f64; 4]>), RenderError> {
+    let options =
+        PipelineOptions { attributes: bindings.attributes.clone(), ..PipelineOptions::default() };
+    let pipeline = render::PointPipeline::new(program, &options)?;
+    let run = pipeline.run(uniforms, position, normal, resolution, render::Precision::F32, true)?;
+    let [vertex, fragment] = run.traces.expect("traced when asked");
+    Ok((
+        stage_trace(submission, &program.vertex, std::slice::from_ref(&vertex)),
+        stage_trace(submission, &program.fragment, std::slice::from_ref(&fragment)),
+        run.color,
+    ))
 }
 
 /// The debugger at one vertex of a scene's model (`shadegrade debug --vertex N`): the vertex
@@ -490,35 +513,20 @@ pub fn debug_vertex(
         });
     };
     let (uniforms, _) = bindings.fitted(program, &prepared.uniforms);
-    let options =
-        PipelineOptions { attributes: bindings.attributes.clone(), ..PipelineOptions::default() };
-    let pipeline = render::PointPipeline::new(program, &options)?;
-    let run = pipeline.run(
-        &uniforms,
-        position,
-        normal,
-        prepared.scene.resolution,
-        render::Precision::F32,
-        true,
-    )?;
-    let [vertex_trace, fragment] = run.traces.expect("traced when asked");
-    let wide = traced_uniforms(prepared);
-    let lecture = phong::shade_vertex(
-        &Lighting::from_uniforms(&wide),
-        &Transform::from_uniforms(&wide),
-        glam::DVec3::from_array(position.map(f64::from)),
-        glam::DVec3::from_array(normal.map(f64::from)),
-    );
+    let point = [position, normal];
+    let (vertex_trace, fragment, color) =
+        trace_point(submission, program, bindings, &uniforms, point, prepared.scene.resolution)?;
+    let lecture = lecture_vertex(prepared, &traced_uniforms(prepared), vertex);
     Ok(VertexDebug {
         scene: prepared.scene.name.clone(),
         vertex,
         position: position.map(f64::from),
         normal: normal.map(f64::from),
-        vertex_trace: stage_trace(submission, &program.vertex, std::slice::from_ref(&vertex_trace)),
-        fragment: stage_trace(submission, &program.fragment, std::slice::from_ref(&fragment)),
-        color: run.color,
+        vertex_trace,
+        fragment,
+        color,
         reference_n_dot_l: lecture.n_dot_l,
         reference_distance: lecture.distance,
-        reference_color: lecture.color.to_array(),
+        reference_color: lecture.color,
     })
 }
