@@ -14,6 +14,8 @@ use std::process::Command;
 
 use shadegrade::intake;
 
+use crate::support::{bytes_contain, every_file};
+
 const BINARY: &str = env!("CARGO_BIN_EXE_shadegrade");
 
 /// In the grader's "own" files (outside every submission).
@@ -119,24 +121,6 @@ fn hostile_class(class: &Path, secret: &Path) {
     .unwrap();
 }
 
-/// Every file under `folder`, recursively, with its bytes.
-fn every_file(folder: &Path) -> Vec<(PathBuf, Vec<u8>)> {
-    let mut found = Vec::new();
-    for entry in fs::read_dir(folder).unwrap().flatten() {
-        let path = entry.path();
-        if path.is_dir() {
-            found.extend(every_file(&path));
-        } else {
-            found.push((path.clone(), fs::read(&path).unwrap()));
-        }
-    }
-    found
-}
-
-fn contains(haystack: &[u8], needle: &str) -> bool {
-    haystack.windows(needle.len()).any(|window| window == needle.as_bytes())
-}
-
 #[test]
 fn containment_no_byte_outside_a_submission_reaches_any_output() {
     let root = scratch("class");
@@ -161,11 +145,11 @@ fn containment_no_byte_outside_a_submission_reaches_any_output() {
     outputs.push((PathBuf::from("stderr"), output.stderr.clone()));
     assert!(outputs.len() > 20, "every output was written: {}", outputs.len());
     for (path, bytes) in &outputs {
-        assert!(!contains(bytes, MARKER), "{} holds a byte of a file outside", path.display());
+        assert!(!bytes_contain(bytes, MARKER), "{} holds a byte of a file outside", path.display());
     }
     // Alice's outputs hold nothing of Bob's file (Bob's own do, of course).
     for (path, bytes) in every_file(&out.join("g_alice.c")) {
-        assert!(!contains(&bytes, OTHER_STUDENT), "{} holds Bob's file", path.display());
+        assert!(!bytes_contain(&bytes, OTHER_STUDENT), "{} holds Bob's file", path.display());
     }
     let alice = submissions.iter().find(|entry| entry["id"] == "g_alice.c").unwrap();
     assert!(!alice.to_string().contains(OTHER_STUDENT), "{alice:#}");
@@ -213,7 +197,7 @@ fn containment_check_for_gradescope_shows_nothing_outside() {
     outputs.push((results.clone(), fs::read(&results).unwrap()));
     outputs.push((PathBuf::from("stdout"), output.stdout.clone()));
     for (path, bytes) in &outputs {
-        assert!(!contains(bytes, MARKER), "{} holds a byte of a file outside", path.display());
+        assert!(!bytes_contain(bytes, MARKER), "{} holds a byte of a file outside", path.display());
     }
     let gradescope = String::from_utf8(fs::read(&results).unwrap()).unwrap();
     assert!(

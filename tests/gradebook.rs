@@ -471,25 +471,6 @@ fn the_roster_names_students_by_id_or_folder_prefix_and_lists_what_did_not_match
     }
 }
 
-/// Every file under `folder`, its path relative to it and its bytes.
-fn files_under(folder: &Path) -> Vec<(String, Vec<u8>)> {
-    let mut found = Vec::new();
-    let mut pending = vec![folder.to_path_buf()];
-    while let Some(next) = pending.pop() {
-        for entry in fs::read_dir(&next).unwrap().flatten() {
-            let path = entry.path();
-            if path.is_dir() {
-                pending.push(path);
-            } else {
-                let relative = path.strip_prefix(folder).unwrap().to_string_lossy().into_owned();
-                found.push((relative, fs::read(&path).unwrap()));
-            }
-        }
-    }
-    found.sort();
-    found
-}
-
 /// `grade --anonymize KEY`: the shared copy names no student anywhere (file names, JSON, CSV,
 /// HTML, feedback, the diagnostics that quote a file name), keeps every score, and gives the
 /// same pseudonyms with the same key and others with another; the table back is beside it.
@@ -512,15 +493,13 @@ fn anonymized_reports_name_no_student_and_keep_the_same_pseudonyms() {
     let (_, _, stderr) = grade(&class, &out, &["--roster", arg(&roster), "--anonymize", arg(&key)]);
     assert!(stderr.contains("the reports to share"), "{stderr}");
     let shared = out.join("anonymized");
-    let files = files_under(&shared);
+    let files = crate::support::every_file(&shared);
     assert!(files.len() > 10, "reports, feedback and images: {:?}", files.len());
     for secret in ["2023123456", "2023111111", "hong", "kim", "Kim", "홍길동", arg(&class)] {
-        for (name, bytes) in &files {
+        for (path, bytes) in &files {
+            let name = path.strip_prefix(&shared).unwrap().to_string_lossy();
             assert!(!name.contains(secret), "{name} names {secret}");
-            assert!(
-                !bytes.windows(secret.len()).any(|window| window == secret.as_bytes()),
-                "{name} contains {secret}"
-            );
+            assert!(!crate::support::bytes_contain(bytes, secret), "{name} contains {secret}");
         }
     }
     let (original, anonymous) =

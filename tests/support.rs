@@ -145,3 +145,22 @@ pub fn submission<'a>(json: &'a serde_json::Value, id: &str) -> &'a serde_json::
         .find(|submission| submission["id"] == id)
         .unwrap_or_else(|| panic!("no submission {id} in {json:#}"))
 }
+
+/// Every file under `folder`, recursively, with its bytes.
+pub fn every_file(folder: &Path) -> Vec<(PathBuf, Vec<u8>)> {
+    let mut found = Vec::new();
+    for entry in std::fs::read_dir(folder).unwrap().flatten() {
+        let path = entry.path();
+        if path.is_dir() {
+            found.extend(every_file(&path));
+        } else {
+            found.push((path.clone(), std::fs::read(&path).unwrap()));
+        }
+    }
+    found
+}
+
+/// Whether `haystack` holds the bytes of `needle`.
+pub fn bytes_contain(haystack: &[u8], needle: &str) -> bool {
+    haystack.windows(needle.len()).any(|window| window == needle.as_bytes())
+}
