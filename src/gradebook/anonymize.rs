@@ -213,16 +213,17 @@ pub fn replace_word(text: &str, word: &str, by: &str) -> String {
 
 /// The table back from pseudonyms to students, as CSV (UTF-8 with a byte-order mark, as
 /// grades.csv).
-pub fn table_csv(table: &[Pseudonym]) -> anyhow::Result<String> {
-    let mut writer =
-        csv::WriterBuilder::new().terminator(csv::Terminator::CRLF).from_writer(Vec::new());
-    writer.write_record(["pseudonym", "submission", "student_id", "name"])?;
-    for row in table {
-        let cells = [&row.pseudonym, &row.submission, &row.student_id, &row.name];
-        writer.write_record(cells.map(|cell| crate::report::csv::defend(cell).into_owned()))?;
-    }
-    let bytes = writer.into_inner().map_err(|error| anyhow::anyhow!("{error}"))?;
-    Ok(format!("\u{feff}{}", String::from_utf8(bytes)?))
+pub fn table_csv(table: &[Pseudonym]) -> String {
+    let header = ["pseudonym", "submission", "student_id", "name"].map(str::to_owned).to_vec();
+    let rows = table.iter().map(|row| {
+        vec![
+            row.pseudonym.clone(),
+            row.submission.clone(),
+            row.student_id.clone(),
+            row.name.clone(),
+        ]
+    });
+    crate::report::csv::spreadsheet(&std::iter::once(header).chain(rows).collect::<Vec<_>>())
 }
 
 /// The folder of the shared copy inside an output folder.
@@ -251,7 +252,7 @@ pub fn write_shared(
             }
         }
     }
-    crate::report::files::write_atomic(&out.join("pseudonyms.csv"), table_csv(&table)?.as_bytes())?;
+    crate::report::files::write_atomic(&out.join("pseudonyms.csv"), table_csv(&table).as_bytes())?;
     Ok(shared)
 }
 

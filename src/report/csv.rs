@@ -48,14 +48,7 @@ pub fn defend(text: &str) -> Cow<'_, str> {
 /// order. A check a submission has no result for is an empty cell.
 pub fn grades_csv(batch: &BatchResult) -> String {
     let columns = check_columns(batch);
-    let mut writer = ::csv::WriterBuilder::new()
-        .terminator(::csv::Terminator::CRLF)
-        .from_writer(BOM.as_bytes().to_vec());
-    // Writing into memory fails only on a row of another length than the header's, and every
-    // row has one cell per column.
-    let mut write = |cells: Vec<String>| {
-        writer.write_record(cells.iter().map(|cell| defend(cell).into_owned())).expect("a row")
-    };
+    let mut rows = Vec::with_capacity(batch.submissions.len() + 1);
     let roster = batch.roster.is_some();
     let overrides = batch.submissions.iter().any(|submission| submission.overridden.is_some());
     let mut header = vec!["id".to_string()];
@@ -68,7 +61,7 @@ pub fn grades_csv(batch: &BatchResult) -> String {
     if overrides {
         header.extend(["computed_score".into(), "override_reason".into(), "override_by".into()]);
     }
-    write(header);
+    rows.push(header);
     for submission in &batch.submissions {
         let mut cells = vec![submission.id.clone()];
         if roster {
@@ -99,7 +92,20 @@ pub fn grades_csv(batch: &BatchResult) -> String {
             cells.push(overridden.map(|overridden| overridden.reason.clone()).unwrap_or_default());
             cells.push(overridden.and_then(|overridden| overridden.by.clone()).unwrap_or_default());
         }
-        write(cells);
+        rows.push(cells);
+    }
+    spreadsheet(&rows)
+}
+
+/// Rows as a spreadsheet opens them (the module doc): the byte-order mark, RFC 4180 with CRLF
+/// line ends, every cell [`defend`]ed. Every row must have as many cells as the first.
+pub fn spreadsheet(rows: &[Vec<String>]) -> String {
+    let mut writer = ::csv::WriterBuilder::new()
+        .terminator(::csv::Terminator::CRLF)
+        .from_writer(BOM.as_bytes().to_vec());
+    for cells in rows {
+        // Writing into memory fails only on a row of another length than the first's.
+        writer.write_record(cells.iter().map(|cell| defend(cell).into_owned())).expect("a row");
     }
     let bytes = writer.into_inner().expect("writing into memory");
     String::from_utf8(bytes).expect("UTF-8 fields make a UTF-8 file")
