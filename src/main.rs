@@ -964,7 +964,7 @@ fn merge(args: MergeArgs) -> anyhow::Result<ExitCode> {
             .with_context(|| format!("{}: not a results.json of shadegrade", path.display()))?;
         shards.push((folder.clone(), batch));
     }
-    let batch = shard::merge(shards.clone())?;
+    let batch = shard::merge(&shards)?;
     let gradebook = load_gradebook(&args.gradebook, Some(&args.out))?;
     let _lock = shadegrade::report::files::OutputLock::acquire(&args.out)?;
     for (folder, shard) in &shards {

@@ -60,13 +60,14 @@ impl Shard {
 /// The shards' documents (each from an output folder, named for the errors) as one, in the
 /// class's order: every shard of one run exactly once, each whole, all graded by the same
 /// version and rubric with the same backend. The renderer is every shard's, each once.
-pub fn merge(shards: Vec<(PathBuf, BatchResult)>) -> anyhow::Result<BatchResult> {
+pub fn merge(shards: &[(PathBuf, BatchResult)]) -> anyhow::Result<BatchResult> {
     let Some((first_path, first)) = shards.first() else { bail!("no shard to merge") };
     let Some(first_shard) = first.shard else {
         bail!("{}: not a shard (it was not graded with --shard K/N)", first_path.display())
     };
-    let mut slots: Vec<Option<(PathBuf, BatchResult)>> = vec![None; first_shard.count];
-    for (path, batch) in shards.iter().cloned() {
+    let mut slots: Vec<Option<&(PathBuf, BatchResult)>> = vec![None; first_shard.count];
+    for entry in shards {
+        let (path, batch) = entry;
         let Some(shard) = batch.shard else {
             bail!("{}: not a shard (it was not graded with --shard K/N)", path.display())
         };
@@ -120,7 +121,7 @@ pub fn merge(shards: Vec<(PathBuf, BatchResult)>) -> anyhow::Result<BatchResult>
                 shard.count
             );
         }
-        *slot = Some((path, batch));
+        *slot = Some(entry);
     }
     let missing: Vec<String> = slots
         .iter()
@@ -131,10 +132,7 @@ pub fn merge(shards: Vec<(PathBuf, BatchResult)>) -> anyhow::Result<BatchResult>
     if !missing.is_empty() {
         bail!("shard(s) {} missing", missing.join(", "));
     }
-    let mut merged = first.clone();
-    merged.shard = None;
-    merged.roster = None;
-    merged.submissions = Vec::with_capacity(first_shard.class_size);
+    let mut submissions = Vec::with_capacity(first_shard.class_size);
     let mut renderers: Vec<String> = Vec::new();
     for (_, batch) in slots.into_iter().flatten() {
         // A shard with nothing to grade (a class smaller than N) rendered nothing.
@@ -144,10 +142,20 @@ pub fn merge(shards: Vec<(PathBuf, BatchResult)>) -> anyhow::Result<BatchResult>
                 renderers.push(renderer.to_owned());
             }
         }
-        merged.submissions.extend(batch.submissions);
+        submissions.extend(batch.submissions.iter().cloned());
     }
-    merged.renderer = renderers.join("; ");
-    Ok(merged)
+    Ok(BatchResult {
+        tool: first.tool.clone(),
+        version: first.version.clone(),
+        rubric: first.rubric.clone(),
+        max_score: first.max_score,
+        renderer: renderers.join("; "),
+        rubric_hash: first.rubric_hash.clone(),
+        backend: first.backend.clone(),
+        submissions,
+        roster: None,
+        shard: None,
+    })
 }
 
 /// Copies each submission's folder (images, feedback) from the shard output `from` into `to`.
