@@ -151,6 +151,12 @@ impl Workbench {
         }
     }
 
+    /// Rubric scene `scene` with the sliders' values in place of its own.
+    fn with_sliders(&self, scene: usize, sliders: &SliderValues) -> Option<PreparedScene> {
+        let prepared = self.grader.scenes().get(scene)?;
+        Some(PreparedScene { uniforms: sliders.apply(&prepared.uniforms), ..prepared.clone() })
+    }
+
     /// The last graded student's program, or why there is none.
     fn student(&self) -> Result<&Compiled, String> {
         match &self.student {
@@ -169,9 +175,7 @@ impl Workbench {
         sliders: &SliderValues,
         pixel: [u32; 2],
     ) -> Result<PixelDebug, String> {
-        let prepared = self.grader.scenes().get(scene).ok_or("no such scene")?;
-        let prepared =
-            PreparedScene { uniforms: sliders.apply(&prepared.uniforms), ..prepared.clone() };
+        let prepared = self.with_sliders(scene, sliders).ok_or("no such scene")?;
         let compiled = self.student()?;
         // The viewer's image may be rendered at another size than the scene's (a preset).
         let shown = self.grader.resolution(&prepared);
@@ -194,9 +198,7 @@ impl Workbench {
     /// Renders scene `scene` with the sliders' values: the reference, the last graded
     /// student's program (if it renders), their FLIP difference, and the CPU reference.
     pub fn render(&self, scene: usize, sliders: &SliderValues) -> Option<SceneFrames> {
-        let prepared = self.grader.scenes().get(scene)?;
-        let prepared =
-            PreparedScene { uniforms: sliders.apply(&prepared.uniforms), ..prepared.clone() };
+        let prepared = self.with_sliders(scene, sliders)?;
         let resolution = self.grader.resolution(&prepared);
         let reference = match self.grader.render_scene(self.grader.reference(), &prepared) {
             Ok((frame, _)) => frame,
