@@ -99,11 +99,7 @@ pub fn run_autograder(deadline: u32, backend: BackendChoice) -> anyhow::Result<S
     if deadline == 0 {
         bail!("the deadline must be at least 1 second");
     }
-    let backend = match backend {
-        BackendChoice::Auto => "auto",
-        BackendChoice::Gpu => "gpu",
-        BackendChoice::Cpu => "cpu",
-    };
+    let backend = crate::batch::backend_name(backend);
     let mut found = (false, false);
     let text: Vec<String> = RUN_AUTOGRADER
         .lines()
