@@ -160,8 +160,9 @@ struct CheckArgs {
     /// Also write Gradescope's results.json here (for a Gradescope autograder).
     #[arg(long, value_name = "FILE")]
     gradescope: Option<PathBuf>,
-    /// Write the images (student, reference, difference per scene), feedback.txt and
-    /// results.json into this folder.
+    /// Write the images (student, reference, difference per scene), feedback.txt,
+    /// results.json and the measured curves (curve-diffuse.svg, curve-attenuation.svg) into
+    /// this folder.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// The rubric (default: the built-in HW#22 rubric).
@@ -874,6 +875,7 @@ fn write_check_files(
             &out.join("feedback.txt"),
             report::feedback::feedback_text(result).as_bytes(),
         )?;
+        report::files::write_curves(out, result)?;
     }
     Ok(())
 }

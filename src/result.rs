@@ -290,6 +290,22 @@ pub struct EvidenceResult {
     pub file: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub line: Option<u32>,
+    /// The student's expression on that line where the quantity leaves the lecture's formula
+    /// (absent for a NaN's line).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub expression: Option<String>,
+}
+
+/// A quantity of the student's program measured along one input, beside the lecture's
+/// (`diffuse` against `l.n`, `attenuation` against `d`): `[x, lecture, student]` per point,
+/// the student's `null` where nothing could be read.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CurveResult {
+    pub quantity: String,
+    pub input: String,
+    /// The lecture's formula along the curve, in words.
+    pub formula: String,
+    pub points: Vec<(f64, f64, Option<f64>)>,
 }
 
 /// A mistake from the catalogue that explains the student's images.
@@ -372,6 +388,9 @@ pub struct SubmissionResult {
     /// The rendered scenes, when images were written.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub images: Vec<SceneImages>,
+    /// The student's measured curves beside the lecture's, when the probes ran.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub curves: Vec<CurveResult>,
     /// Which shaders were graded, and why those.
     #[serde(default, skip_serializing_if = "String::is_empty")]
     pub pair: String,

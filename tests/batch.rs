@@ -764,7 +764,10 @@ fn outputs_show_paths_from_the_class_folder_and_each_student_folder_only_that_st
         let own = text_files(&folder);
         assert!(own.len() >= 3, "feedback.txt, results.json, resume.json in {}", folder.display());
         for (path, text) in own {
-            assert!(text.contains(id) || path.ends_with("results.json"), "{}", path.display());
+            // Gradescope's results.json and the curves' plots name no one.
+            let nameless = path.ends_with("results.json")
+                || path.extension().is_some_and(|extension| extension == "svg");
+            assert!(text.contains(id) || nameless, "{}", path.display());
             for other in ids.iter().filter(|other| **other != id) {
                 assert!(!text.contains(other), "{} names {other}:\n{text}", path.display());
             }

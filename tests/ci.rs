@@ -130,7 +130,7 @@ fn github_format_annotates_each_failed_check_and_diagnostic() {
 
     let markdown = std::fs::read_to_string(&summary).unwrap();
     assert!(markdown.starts_with("earlier step\n"), "appended, not replaced: {markdown}");
-    assert!(markdown.contains("**Score: 15.5 / 20**"), "{markdown}");
+    assert!(markdown.contains("**Score: 16 / 20**"), "{markdown}");
     assert!(markdown.contains("| check | result | points | message |\n| --- |"), "{markdown}");
     assert!(markdown.contains("| diffuse | FAIL | 0 / 4 |"), "{markdown}");
     assert!(markdown.contains("| compile | PASS | 4 / 4 |"), "{markdown}");

@@ -63,6 +63,9 @@ fn correct_programs_compute_the_lecture_s_formula_at_every_probe() {
                     );
                 }
             }
+            // However the program is written, nothing it computes leaves the lecture's
+            // quantities for good.
+            assert_eq!(sample.divergence, None, "{}: {}", path.display(), probe.id);
         }
         assert_eq!(judgement.wrong, Vec::new(), "{}", path.display());
         assert!(!judgement.transform_wrong, "{}", path.display());
@@ -84,6 +87,10 @@ struct ExpectedProgram {
     mistake: String,
     line: u32,
     line_file: String,
+    #[serde(default)]
+    also: Vec<u32>,
+    #[serde(default)]
+    unstable: bool,
     powers: Option<[f64; 2]>,
     seen: Option<bool>,
 }
@@ -106,6 +113,8 @@ fn every_program_of_the_mistake_set_is_named_by_what_it_computes_or_not_at_all()
     let expected: Expected = toml::from_str(&text).unwrap();
     assert!(expected.program.len() >= 25, "{} programs", expected.program.len());
     let (mut named, mut to_name, mut wrong_names, mut lines, mut wrong_lines) = (0, 0, 0, 0, 0);
+    let (mut located, mut to_locate) = (0, 0);
+
     let mut failures = Vec::new();
     for program in &expected.program {
         let (_, judgement) = probed(&mistakes().join(&program.file));
@@ -150,23 +159,47 @@ fn every_program_of_the_mistake_set_is_named_by_what_it_computes_or_not_at_all()
                     .push(format!("{}: law {law:?}, expected powers {b}, {c}", program.file)),
             }
         }
-        // Lines are given only for the first NaN, and must be the student's.
-        if let Some(evidence) = &judgement.non_finite {
+        // Every line given (the first NaN's, a wrong quantity's) must be the student's.
+        let given = judgement.non_finite.iter().chain(judgement.wrong.iter().map(|w| &w.evidence));
+        if program.quantity != "none" && program.seen != Some(false) {
+            to_locate += 1;
+            if given.clone().any(|evidence| evidence.line.is_some()) {
+                located += 1;
+            } else {
+                println!(
+                    "{}: no line given (the mistake is on line {})",
+                    program.file, program.line
+                );
+            }
+        }
+        for evidence in given.filter(|evidence| evidence.line.is_some()) {
             lines += 1;
-            if evidence.file.as_deref() != Some(&program.line_file)
-                || evidence.line != Some(program.line)
-            {
+            let what = evidence.expression.as_deref().unwrap_or("NaN");
+            let line_file = Path::new(&program.line_file).file_name().unwrap().to_str();
+            let right_line = evidence
+                .line
+                .is_some_and(|line| line == program.line || program.also.contains(&line));
+            if evidence.file.as_deref() != line_file || !right_line {
                 wrong_lines += 1;
                 failures.push(format!(
-                    "{}: NaN at {:?}:{:?}, expected {}:{}",
-                    program.file, evidence.file, evidence.line, program.line_file, program.line
+                    "{}: line for {} at {:?}:{:?} (`{what}`), expected {}:{}",
+                    program.file,
+                    evidence.probe,
+                    evidence.file,
+                    evidence.line,
+                    program.line_file,
+                    program.line
                 ));
+            } else {
+                let line = evidence.line.unwrap_or(0);
+                println!("{}: line {line} (`{what}`) at {}", program.file, evidence.probe);
             }
         }
     }
     println!(
         "probes: {named} of {to_name} named right, {wrong_names} named wrongly, {lines} lines \
-         given, {wrong_lines} wrong, over {} programs",
+         given, {wrong_lines} wrong; a line for {located} of {to_locate} mistaken programs; over \
+         {} programs",
         expected.program.len()
     );
     assert!(failures.is_empty(), "{failures:#?}");
@@ -232,7 +265,11 @@ fn a_named_mistake_carries_the_probe_that_shows_it() {
     );
     let index = run.probes.iter().position(|probe| probe.id == evidence.probe).unwrap();
     assert_eq!(run.samples[index].expected, evidence.expected);
-    assert_eq!(evidence.file, None, "a line is given only where the trace singles it out");
+    // The line where the unclamped l.n first enters a computation the lecture does not make.
+    assert_eq!(evidence.file.as_deref(), Some("lim_no_diffuse_clamp.c"));
+    assert_eq!(evidence.line, Some(41), "{evidence:?}");
+    assert!(evidence.expression.as_deref().is_some_and(|e| e.contains("cosTheta")), "{evidence:?}");
+    assert_eq!(evidence.operation, None, "not a NaN");
 }
 
 #[test]
@@ -245,4 +282,45 @@ fn the_attenuation_law_is_fitted_in_the_lecture_s_terms() {
     // Missing attenuation fits no law of the form a + k d^p + k' d^q: the terms do not add up.
     let (_, judgement) = probed(&root().join("submissions/oh_attenuation_missing.c"));
     assert_eq!(judgement.law, None);
+}
+
+/// The stability notes of the program at `path` (`probe::stability`).
+fn stability_notes(path: &Path) -> Vec<probe::stability::Unstable> {
+    let submission = shadegrade::intake::load(path).unwrap();
+    let rubric = Rubric::builtin();
+    let pair = shadegrade::intake::pick_pair(&submission, None, None).unwrap();
+    let program = shadegrade::glsl::compile_program(&submission, pair.vertex, pair.fragment);
+    let bindings = shadegrade::bind::bind(&rubric, &BTreeMap::new(), &program, &submission);
+    probe::stability::check(&submission, &program, &bindings, &probe::hw22::extremes()).unwrap()
+}
+
+#[test]
+fn stability_notes_come_only_where_the_student_s_way_of_computing_breaks() {
+    // The lecture's own program and the example class's correct ones: f32 loses precision at
+    // some extremes for them too, which is no note.
+    for file in ["kim_reference.c", "park_per_fragment.c", "jung_core330.c", "kang_rawstring.cpp"] {
+        let notes = stability_notes(&root().join("submissions").join(file));
+        assert_eq!(notes, Vec::new(), "{file}");
+    }
+    let text = std::fs::read_to_string(mistakes().join("expected.toml")).unwrap();
+    let expected: Expected = toml::from_str(&text).unwrap();
+    let mut noted = Vec::new();
+    for program in &expected.program {
+        let notes = stability_notes(&mistakes().join(&program.file));
+        if !notes.is_empty() {
+            noted.push(program.file.as_str());
+        }
+        // A program wrong inside the course's inputs may break at the extremes too; the notes
+        // are asserted for the correct ones.
+        if program.quantity == "none" {
+            assert_eq!(!notes.is_empty(), program.unstable, "{}: {notes:#?}", program.file);
+        }
+        if program.unstable {
+            let note = &notes[0];
+            assert!(note.probe.starts_with("extreme.d1e-6"), "{note:?}");
+            let (got, lecture) = (note.got.unwrap(), note.lecture);
+            assert!(got.iter().zip(lecture).all(|(g, l)| *g < l), "{note:?}");
+        }
+    }
+    println!("stability notes: {noted:?}");
 }

@@ -100,6 +100,7 @@ fn submission(id: &str, status: Status, score: f64) -> SubmissionResult {
         bindings: Vec::new(),
         review: Vec::new(),
         images: Vec::new(),
+        curves: Vec::new(),
         pair: String::new(),
         seconds: 1.5,
         provenance: None,
@@ -525,6 +526,7 @@ fn gradescope_markdown_escapes_the_students_text_and_tabulates_the_evidence() {
         got: None,
         file: Some("my|shader.vert".into()),
         line: Some(27),
+        expression: None,
     });
     let test = gradescope::results(&bob)
         .tests

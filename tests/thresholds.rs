@@ -286,10 +286,12 @@ fn faceted(graded: &Graded) -> Option<f64> {
     })
 }
 
-/// MAX_EXTRA_EDGES (0.5% of neighbouring pixel pairs): toon shading with 6 and with 7 levels a
-/// channel. Measured extra edges in diffuse_ambient_1: 0.0039 (passes by 0.0011) and 0.0053
-/// (fails by 0.0003). (6.5 levels gives 0.0075: the bands do not grow steadily with the levels,
-/// so whole levels are as close as programs get.)
+/// MAX_EXTRA_EDGES (0.6% of neighbouring pixel pairs): toon shading with 6 and with 7 levels a
+/// channel. Measured extra edges in diffuse_ambient_1 (pairs where the reference is clipped at
+/// 255 left out, even ramps not counted): 0.0053 (passes by 0.0007) and 0.0072 (fails by
+/// 0.0012); flat shading 0.024. (Before the clipped pairs were left out: 0.0039 and 0.0053
+/// against a line at 0.005. The bands do not grow steadily with the levels, so whole levels
+/// are as close as programs get.)
 #[test]
 fn the_facet_limit_passes_six_toon_levels_and_fails_seven() {
     let (_, passing) = grade("toon_6_levels");
@@ -304,10 +306,10 @@ fn the_facet_limit_passes_six_toon_levels_and_fails_seven() {
             ),
         )
     });
-    assert!((0.0035..0.005).contains(&extra), "{extra}");
+    assert!((0.005..0.006).contains(&extra), "{extra}");
     let (_, failing) = grade("toon_7_levels");
     let extra = faceted(&failing).expect("seven levels look faceted");
-    assert!((0.005..0.006).contains(&extra), "{extra}");
+    assert!((0.006..0.008).contains(&extra), "{extra}");
 }
 
 /// A covered 64 x 64 frame of one grey, with `change` applied to its pixels (RGBA).
@@ -361,6 +363,34 @@ fn a_step_of_two_is_smooth_and_a_step_of_three_is_an_edge() {
     };
     assert_eq!(facets(2), None);
     assert_eq!(facets(3), Some(960.0 / 8064.0));
+
+    // A ramp of three steps a pixel where the reference is flat (negative light on the dark
+    // side, a colour the reference clips) steps evenly: not an edge.
+    let ramp = grey_frame(|x, _, pixel| pixel[..3].iter_mut().for_each(|c| *c = 40 + 3 * x as u8));
+    let evidence = Evidence {
+        scenes: vec![SceneEvidence::new(scene, &ramp, &reference, &reference)],
+        own_values: None,
+        probes: None,
+    };
+    let outcomes = checks::run(&rubric.checks, &evidence);
+    assert!(
+        !outcome(&outcomes, CheckId::Naturalness)
+            .findings
+            .iter()
+            .any(|finding| matches!(finding, Finding::Faceted { .. })),
+        "{outcomes:?}"
+    );
+}
+
+/// A correct program that clamps its colour per vertex (as legacy GL clamps `gl_FrontColor`)
+/// shades smoothly where the reference, clamped per pixel, is flat at 255: those pairs say
+/// nothing of smoothness and are left out (it lost naturalness' facet quarter before).
+#[test]
+fn a_colour_clamped_per_vertex_is_not_faceted() {
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/mistakes/control_clamp_vec3.c");
+    let (result, graded) = crate::grade::grade_pictures_with_frames("control_clamp_vec3", &path);
+    assert_eq!(faceted(&graded), None, "{:?}", result.checks);
 }
 
 fn lit_side_away(graded: &Graded) -> Option<f64> {

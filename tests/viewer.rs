@@ -335,6 +335,7 @@ fn result(id: &str, path: &Path, score: f64, status: Status) -> SubmissionResult
         bindings: Vec::new(),
         review: Vec::new(),
         images: Vec::new(),
+        curves: Vec::new(),
         pair: String::new(),
         seconds: 0.0,
         provenance: None,
@@ -680,14 +681,46 @@ fn fixed_result() -> SubmissionResult {
             rendered: "warning: `inverse` needs GLSL 1.40\n   ┌─ shin.c:14:9\n   │\n14 │ \"  mat4 m = inverse(uscale);\\n\"\n   │           ^^^^^^^ not in #version 130\n".to_owned(),
         }],
         pair: "vertex shader vsSource and fragment shader fsSource".to_owned(),
+        curves: fixed_curves(),
         ..result("shin_attenuation_on_ambient.c", Path::new("shin.c"), 13.0, Status::Graded)
     }
+}
+
+/// A diffuse curve without the clamp (negative light down to what the window shows) and an
+/// attenuation curve of c d in place of c d^2, beside the lecture's.
+fn fixed_curves() -> Vec<shadegrade::result::CurveResult> {
+    let diffuse = (0..=20)
+        .map(|step| {
+            let x = -1.0 + f64::from(step) * 0.1;
+            (x, f64::max(x, 0.0), Some(f64::max(x, -1.0 / 3.0)))
+        })
+        .collect();
+    let attenuation = (0..=18)
+        .map(|step| {
+            let d = 1.0 + f64::from(step) * 0.5;
+            (d, 1.0 / (1.0 + 0.2 * d + 0.05 * d * d), Some(1.0 / (1.0 + 0.25 * d)))
+        })
+        .collect();
+    vec![
+        shadegrade::result::CurveResult {
+            quantity: "diffuse".to_owned(),
+            input: "l.n".to_owned(),
+            formula: "max(l.n, 0)".to_owned(),
+            points: diffuse,
+        },
+        shadegrade::result::CurveResult {
+            quantity: "attenuation".to_owned(),
+            input: "d".to_owned(),
+            formula: "1/(1 + 0.2 d + 0.05 d^2)".to_owned(),
+            points: attenuation,
+        },
+    ]
 }
 
 #[test]
 fn snapshot_of_the_check_list_panel() {
     let mut harness = snapshot_harness(
-        Vec2::new(370.0, 560.0),
+        Vec2::new(480.0, 760.0),
         |ui, result: &mut SubmissionResult| {
             checks_panel::show(ui, Some(result));
         },
@@ -905,6 +938,7 @@ fn a_checks_evidence_opens_the_debugger_at_its_probe() {
         got: Some(vec![0.4, 0.3, 0.2]),
         file: None,
         line: None,
+        expression: None,
     });
     let mut harness = Harness::builder().with_size(Vec2::new(370.0, 700.0)).build_ui_state(
         |ui, clicked: &mut Option<String>| {

@@ -54,16 +54,35 @@ pub fn loss(error: f64) -> f64 {
 }
 
 /// A check of a computed quantity (ambient, diffuse, attenuation) from its scenes' parts and
-/// the probes: with probes that find the quantity wrong, the check fails and its points fall
-/// with the error ([`loss`]; never above what its scenes give), the probe's finding first; with probes that find it right, or
-/// without probes, the scenes decide as parts.
+/// the probes. With probes that find the quantity wrong, the check fails and its points fall
+/// with the error ([`loss`]), not by the scenes' shares: one error fails scenes whole, so a
+/// colour 4 % too dark would lose most of the check by its scenes and a little by its size
+/// (the scenes that show it are said after the probe's finding). With probes that find the
+/// quantity right while they find another one wrong, scenes that differ differ because of that
+/// one, which its own check counts: the check passes and says so (one wrong quantity costs one
+/// check). Not for a model the probes find drawn out of place (`transform_wrong`): its scenes
+/// show no colour right, so they count whole and the probes only lower the check further.
+/// Without probes, or with probes that find nothing wrong, the scenes decide as parts.
 fn computed_outcome(
     check: &Check,
     parts: Vec<Option<Finding>>,
     evidence: &Evidence,
 ) -> CheckOutcome {
     let mut outcome = CheckOutcome::from_parts(check, parts);
-    let Some(wrong) = evidence.probes.and_then(|probes| probes.wrong_of(check.id)) else {
+    let Some(probes) = evidence.probes else { return outcome };
+    // A model drawn out of place shows no colour right: its scenes count whole, as the seed's
+    // "the entire model must be shown" asks.
+    let placed = !probes.transform_wrong;
+    let Some(wrong) = probes.wrong_of(check.id) else {
+        if let Some(other) = probes.wrong.first()
+            && !outcome.passed
+            && placed
+        {
+            outcome.passed = true;
+            outcome.score = check.points;
+            outcome.findings.clear();
+            outcome.remark = Some(Remark::CountedUnderCheck(other.check));
+        }
         return outcome;
     };
     outcome.findings.insert(
@@ -71,8 +90,8 @@ fn computed_outcome(
         Finding::Computed { error: wrong.error, evidence: Box::new(wrong.evidence.clone()) },
     );
     outcome.passed = false;
-    // The probes only lower a check: scenes that show nothing keep it at what they give.
-    outcome.score = outcome.score.min(round_points(check.points * (1.0 - loss(wrong.error))));
+    let by_size = round_points(check.points * (1.0 - loss(wrong.error)));
+    outcome.score = if placed { by_size } else { outcome.score.min(by_size) };
     outcome
 }
 

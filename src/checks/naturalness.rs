@@ -10,9 +10,10 @@ use crate::scene::rubric::Check;
 /// A student's step between neighbouring pixels counts as an edge above this many 8-bit steps.
 pub const EDGE_STEP: u8 = 2;
 /// Faceted: more than this fraction of neighbouring pairs are edges the reference lacks.
-/// Measured on the built-in teapot at 500x500 in `diffuse_ambient_1`: the reference forms and
-/// the per-fragment reference against each other 0.000; flat shading 0.016.
-pub const MAX_EXTRA_EDGES: f64 = 0.005;
+/// Measured on the built-in teapot at 500x500 in `diffuse_ambient_1` (pairs where the
+/// reference is clipped left out, ramps not counted): the reference forms against each other
+/// 0.000; flat shading 0.024; toon shading with 6 levels 0.0053 and with 7 levels 0.0072.
+pub const MAX_EXTRA_EDGES: f64 = 0.006;
 /// The least correlation between the student's brightness and the reference's, in the scene lit
 /// by a point light only. Measured: reference forms 0.99+; light_vector_reversed below 0.
 pub const MIN_LIGHT_CORRELATION: f64 = 0.5;
@@ -42,14 +43,24 @@ fn finite(evidence: &Evidence) -> Option<Finding> {
     seen.or(probed)
 }
 
-/// The fraction of neighbouring pixel pairs (covered in both images) where the student's image
-/// steps by more than [`EDGE_STEP`] while the reference's changes by at most one step: edges
-/// the student has and the smooth reference does not, as triangle borders under flat shading.
+/// The fraction of neighbouring pixel pairs (covered in both images, the reference not clipped
+/// at 255 in either) where the student's image steps by more than [`EDGE_STEP`] while the
+/// reference's changes by at most one step: edges the student has and the smooth reference
+/// does not, as triangle borders under flat shading. Clipped pixels are left out because a
+/// correct program that clamps its colour per vertex (as legacy GL clamps `gl_FrontColor`),
+/// or a colour a few percent dimmer, shades smoothly where the clipped reference is flat.
 pub fn extra_edges(student: &Frame, reference: &Frame) -> f64 {
     let width = student.width as usize;
     let (mut extra, mut pairs) = (0usize, 0usize);
     let step = |frame: &Frame, a: usize, b: usize| -> u8 {
         (0..3).map(|c| frame.rgba8[a * 4 + c].abs_diff(frame.rgba8[b * 4 + c])).max().unwrap_or(0)
+    };
+    // Which way the colour goes from `a` to `b`: brighter (1), darker (-1) or neither.
+    let direction = |frame: &Frame, a: usize, b: usize| -> i32 {
+        (0..3)
+            .map(|c| i32::from(frame.rgba8[b * 4 + c]) - i32::from(frame.rgba8[a * 4 + c]))
+            .sum::<i32>()
+            .signum()
     };
     // Both pixels of a pair are covered in both images only inside both frames' bounds.
     let Some(region) = Bounds::intersection(student.bounds, reference.bounds) else { return 0.0 };
@@ -57,19 +68,38 @@ pub fn extra_edges(student: &Frame, reference: &Frame) -> f64 {
     for y in region.y0 as usize..y1 {
         for x in x0..x1 {
             let here = y * width + x;
-            for there in [(x + 1 < x1).then(|| here + 1), (y + 1 < y1).then(|| here + width)]
-                .into_iter()
-                .flatten()
-            {
+            let across = (x + 1 < x1).then_some((here + 1, 1, x > x0, x + 2 < x1));
+            let down =
+                (y + 1 < y1).then_some((here + width, width, y > region.y0 as usize, y + 2 < y1));
+            for (there, stride, has_before, has_after) in [across, down].into_iter().flatten() {
                 let covered = student.coverage[here]
                     && student.coverage[there]
                     && reference.coverage[here]
                     && reference.coverage[there];
-                if !covered {
+                // Where the reference is clipped at full intensity it is flat whatever the
+                // light does, and says nothing about how smooth the shading is there.
+                let clipped =
+                    |index: usize| reference.rgba8[index * 4..index * 4 + 3].contains(&255);
+                if !covered || clipped(here) || clipped(there) {
                     continue;
                 }
                 pairs += 1;
-                if step(student, here, there) > EDGE_STEP && step(reference, here, there) <= 1 {
+                // An edge is a jump, not a ramp: a gradient where the reference is flat (as
+                // negative light on the dark side) steps the same way by about as much just
+                // before or just after (where it ends, as where the window clamps it to
+                // black, on one side only); a triangle's border or a thin stripe does not.
+                let student_step = step(student, here, there);
+                let beside = |has: bool, a: usize, b: usize| {
+                    (has && student.coverage[a] && student.coverage[b])
+                        .then(|| (step(student, a, b), direction(student, a, b)))
+                };
+                let way = direction(student, here, there);
+                let along = |next: Option<(u8, i32)>| {
+                    next.is_some_and(|(size, sign)| sign == way && size + 1 >= student_step)
+                };
+                let ramp = along(beside(has_before, here.wrapping_sub(stride), here))
+                    || along(beside(has_after, there, there + stride));
+                if student_step > EDGE_STEP && !ramp && step(reference, here, there) <= 1 {
                     extra += 1;
                 }
             }

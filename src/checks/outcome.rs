@@ -166,6 +166,9 @@ pub enum Remark {
     /// This check's scenes or probes differ only because of the mistake named, which another
     /// check counts: it passes (one wrong quantity costs one check).
     CountedUnder(crate::result::MistakeId),
+    /// This check's quantity is right at every probe and its scenes differ only because the
+    /// probes find another check's quantity wrong, which that check counts.
+    CountedUnderCheck(crate::result::CheckId),
 }
 
 impl CheckOutcome {

@@ -47,6 +47,10 @@ pub struct TraceStep {
     pub glsl_type: Arc<str>,
     /// Its scalars in slot order (column-major for matrices).
     pub value: Vec<Scalar>,
+    /// For an arithmetic operation or a float built-in: the values it computed from, one per
+    /// operand (a scalar operand of `vec * float` as one value); empty for anything else
+    /// (loads, swizzles, constructors, comparisons).
+    pub operands: Vec<Vec<f64>>,
 }
 
 impl TraceStep {
@@ -91,6 +95,10 @@ impl Trace {
         self.steps.iter().filter(move |step| step.span.to_range().is_some_and(|r| r.start == start))
     }
 }
+
+/// The steps whose operands are kept: a loop of a million operations keeps its values but not
+/// twice as many vectors again (`probe`'s line search stops well before).
+const OPERAND_STEPS: usize = 10_000;
 
 /// The observer of a traced invocation.
 pub(crate) struct Recorder<F> {
@@ -138,20 +146,93 @@ impl<F: Float> Observer for Recorder<F> {
                 operation: point.operation,
                 glsl_type: shape.glsl_type.clone(),
                 value: read_scalars::<F>(registers, point.slot, &shape.kinds),
+                operands: Vec::new(),
             });
+        }
+        let own = program.own_points[index];
+        let span = program.trace_points.get(own as usize).map_or(Span::UNDEFINED, |p| p.span);
+        let step = (own != u32::MAX)
+            .then(|| (first_step..self.steps.len()).rev().find(|&i| self.steps[i].span == span))
+            .flatten();
+        if let Some(step) = step
+            && step < OPERAND_STEPS
+        {
+            self.steps[step].operands = float_operands::<F>(&program.ops[index], registers);
         }
         if self.first_non_finite.is_some() {
             return;
         }
         if let Some((operation, value)) = non_finite_origin::<F>(&program.ops[index], registers) {
-            let own = program.own_points[index];
-            let span = program.trace_points.get(own as usize).map_or(Span::UNDEFINED, |p| p.span);
-            let step = (own != u32::MAX)
-                .then(|| (first_step..self.steps.len()).rev().find(|&i| self.steps[i].span == span))
-                .flatten();
             self.first_non_finite = Some(NonFinite { span, operation, value, step });
         }
     }
+}
+
+/// The float operands of `op` (just executed), for [`TraceStep::operands`].
+fn float_operands<F: Float>(op: &Op, r: &[u64]) -> Vec<Vec<f64>> {
+    let read = |slot: Slot, n: u32, step: u32| -> Vec<f64> {
+        let n = if step == 0 { 1 } else { n };
+        (0..n).map(|i| F::from_word(r[(slot + i * step) as usize]).to_f64()).collect()
+    };
+    match *op {
+        Op::Binary {
+            op:
+                BinaryOp::FloatAdd
+                | BinaryOp::FloatSubtract
+                | BinaryOp::FloatMultiply
+                | BinaryOp::FloatDivide
+                | BinaryOp::FloatModulo,
+            a,
+            b,
+            n,
+            a_step,
+            b_step,
+            ..
+        } => vec![read(a, n, a_step), read(b, n, b_step)],
+        Op::Unary { op: UnaryOp::FloatNegate, src, n, .. } => vec![read(src, n, 1)],
+        Op::Math { op, args, steps, n, .. } if float_math(op) => {
+            (0..3).filter(|&i| args[i] != NO_SLOT).map(|i| read(args[i], n, steps[i])).collect()
+        }
+        Op::Dot { a, b, n, float: true, .. } | Op::Distance { a, b, n, .. } => {
+            vec![read(a, n, 1), read(b, n, 1)]
+        }
+        Op::Length { src, n, .. } | Op::Normalize { src, n, .. } => vec![read(src, n, 1)],
+        Op::Cross { a, b, .. } => vec![read(a, 3, 1), read(b, 3, 1)],
+        Op::Reflect { incident, normal, n, .. } => vec![read(incident, n, 1), read(normal, n, 1)],
+        Op::MatrixProduct { a, b, rows, inner, columns, .. } => {
+            vec![read(a, rows * inner, 1), read(b, inner * columns, 1)]
+        }
+        Op::VectorMatrixProduct { vector, matrix, rows, columns, .. } => {
+            vec![read(vector, rows, 1), read(matrix, rows * columns, 1)]
+        }
+        _ => Vec::new(),
+    }
+}
+
+/// The built-ins of [`MathOp`] that compute floats from floats.
+fn float_math(op: MathOp) -> bool {
+    !matches!(
+        op,
+        MathOp::SintAbs
+            | MathOp::SintMin
+            | MathOp::UintMin
+            | MathOp::SintMax
+            | MathOp::UintMax
+            | MathOp::SintClamp
+            | MathOp::UintClamp
+            | MathOp::SintSign
+            | MathOp::Ldexp
+            | MathOp::CountOneBits
+            | MathOp::ReverseBits
+            | MathOp::CountTrailingZeros
+            | MathOp::CountLeadingZeros
+            | MathOp::FirstTrailingBit
+            | MathOp::SintFirstLeadingBit
+            | MathOp::UintFirstLeadingBit
+            | MathOp::SintExtractBits
+            | MathOp::UintExtractBits
+            | MathOp::InsertBits
+    )
 }
 
 /// If `op` (just executed) produced a non-finite float from finite operands: what happened, and

@@ -413,7 +413,24 @@ impl Grader {
         let probes = probe::hw22::probes();
         let program = compiled.pipeline.program();
         let run = probe::run(&compiled.submission, program, &compiled.bindings, probes).ok()?;
-        Some(probe::judge(&run))
+        let mut judgement = probe::judge(&run);
+        judgement.curves =
+            probe::curves(program, &compiled.bindings, &probe::hw22::curves()).unwrap_or_default();
+        // A program already wrong inside the course's inputs is wrong at the extremes too: the
+        // notes are for the programs the course's inputs find right.
+        if judgement.wrong.is_empty()
+            && !judgement.transform_wrong
+            && judgement.non_finite.is_none()
+        {
+            judgement.unstable = probe::stability::check(
+                &compiled.submission,
+                program,
+                &compiled.bindings,
+                &probe::hw22::extremes(),
+            )
+            .unwrap_or_default();
+        }
+        Some(judgement)
     }
 
     /// Judges a compiled program's images and, when it was probed, what it computes: every

@@ -242,3 +242,144 @@ pub fn probes() -> Vec<Probe> {
     }
     probes
 }
+
+/// How a curve's point is read from its two probes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reading {
+    /// The change from the base (the diffuse light off), per unit of the diffuse light.
+    Difference,
+    /// The ratio to the base (the same point unattenuated).
+    Ratio,
+}
+
+/// A measured curve's plan: the probes at each point of one input.
+#[derive(Debug, Clone)]
+pub struct CurvePlan {
+    /// `diffuse`, `attenuation`.
+    pub quantity: &'static str,
+    /// The input along the curve: `l.n`, `d`.
+    pub input: &'static str,
+    /// The lecture's formula for the curve, in its words.
+    pub lecture: &'static str,
+    pub reading: Reading,
+    /// Each point: the input's value, its probe and the probe it is read against.
+    pub points: Vec<(f64, Probe, Probe)>,
+}
+
+/// The diffuse light of the diffuse curve: white, so one number per point.
+pub const CURVE_DIFFUSE_LIGHT: f64 = 0.6;
+
+/// The attenuation coefficients of the attenuation curve.
+pub const CURVE_ATTENUATION: [f64; 3] = [1.0, 0.2, 0.05];
+
+/// The student's measured curves, beside the lecture's: the diffuse term against l·n from -1
+/// to 1 (white light over an ambient of 0.2, so light below zero shows) and attenuation against
+/// d from 1 to 10 with (a, b, c) = (1, 0.2, 0.05).
+pub fn curves() -> Vec<CurvePlan> {
+    let lit = |cosine: f64, diffuse: f64| Setting {
+        ambient_light: [0.4; 3],
+        ambient_material: [0.5; 3],
+        diffuse_light: [diffuse; 3],
+        diffuse_material: [1.0; 3],
+        cosine,
+        ..Setting::base()
+    };
+    let diffuse = (0..=20)
+        .map(|step| {
+            let cosine = -1.0 + f64::from(step) * 0.1;
+            let probe = lit(cosine, CURVE_DIFFUSE_LIGHT).probe(
+                &format!("curve.diffuse.{cosine:+.1}"),
+                CheckId::Diffuse,
+                Measure::Direct,
+            );
+            let base =
+                lit(cosine, 0.0).probe("curve.diffuse.base", CheckId::Ambient, Measure::Direct);
+            (cosine, probe, base)
+        })
+        .collect();
+    let at = |distance: f64, attenuation: [f64; 3]| Setting {
+        diffuse_light: [0.8; 3],
+        diffuse_material: [1.0; 3],
+        attenuation,
+        distance,
+        cosine: 1.0,
+        ..Setting::base()
+    };
+    let attenuation = (0..=18)
+        .map(|step| {
+            let distance = 1.0 + f64::from(step) * 0.5;
+            let id = format!("curve.attenuation.d{distance}");
+            let probe =
+                at(distance, CURVE_ATTENUATION).probe(&id, CheckId::Attenuation, Measure::Direct);
+            let base = at(distance, [1.0, 0.0, 0.0]).probe(&id, CheckId::Diffuse, Measure::Direct);
+            (distance, probe, base)
+        })
+        .collect();
+    vec![
+        CurvePlan {
+            quantity: "diffuse",
+            input: "l.n",
+            lecture: "max(l.n, 0)",
+            reading: Reading::Difference,
+            points: diffuse,
+        },
+        CurvePlan {
+            quantity: "attenuation",
+            input: "d",
+            lecture: "1/(1 + 0.2 d + 0.05 d^2)",
+            reading: Reading::Ratio,
+            points: attenuation,
+        },
+    ]
+}
+
+/// The extremes of HW#22's inputs, beyond the course's own (DESIGN.md's stability notes): d
+/// from 1e-6 to 1e6 under each coefficient alone, coefficients up to 1e12, and scales from
+/// 1e-6 to 1e6. Read directly (unclamped, against the lecture's own program), not as a
+/// quantity.
+pub fn extremes() -> Vec<Probe> {
+    let mut probes = Vec::new();
+    let lit = Setting {
+        ambient_light: [0.4, 0.3, 0.2],
+        ambient_material: [0.5, 0.6, 0.7],
+        diffuse_light: [0.8, 0.6, 0.4],
+        diffuse_material: [0.7, 0.8, 0.9],
+        cosine: 0.6,
+        ..Setting::base()
+    };
+    for distance in [1e-6, 1e-3, 1e3, 1e6] {
+        for (name, attenuation) in
+            [("1,0,0", [1.0, 0.0, 0.0]), ("0,1,0", [0.0, 1.0, 0.0]), ("0,0,1", [0.0, 0.0, 1.0])]
+        {
+            let setting = Setting { distance, attenuation, ..lit };
+            let id = format!("extreme.d{distance:e}.{name}");
+            probes.push(setting.probe(&id, CheckId::Attenuation, Measure::Direct));
+        }
+    }
+    for (name, attenuation) in [
+        ("1e12,0,0", [1e12, 0.0, 0.0]),
+        ("0,1e12,0", [0.0, 1e12, 0.0]),
+        ("0,0,1e12", [0.0, 0.0, 1e12]),
+        ("1e12,1e12,1e12", [1e12, 1e12, 1e12]),
+    ] {
+        let setting = Setting { distance: 2.0, attenuation, ..lit };
+        probes.push(setting.probe(
+            &format!("extreme.abc{name}"),
+            CheckId::Attenuation,
+            Measure::Direct,
+        ));
+    }
+    for (name, scale) in [
+        ("1e-6", DVec3::splat(1e-6)),
+        ("1e6", DVec3::splat(1e6)),
+        ("1e-6,1,1e6", DVec3::new(1e-6, 1.0, 1e6)),
+    ] {
+        let setting = Setting { uscale: DMat4::from_scale(scale), distance: 2.0, ..lit };
+        probes.push(setting.probe(
+            &format!("extreme.scale{name}"),
+            CheckId::Diffuse,
+            Measure::Direct,
+        ));
+    }
+    probes
+}

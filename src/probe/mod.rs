@@ -20,6 +20,8 @@
 pub mod formula;
 pub mod hw22;
 mod law;
+mod line;
+pub mod stability;
 
 use std::collections::BTreeMap;
 
@@ -27,6 +29,7 @@ use glam::{DMat4, DVec3};
 use serde::Serialize;
 
 pub use law::{Law, Term};
+pub use line::Divergence;
 
 use crate::bind::Bindings;
 use crate::exec;
@@ -148,6 +151,8 @@ pub struct Sample {
     /// The student's `gl_Position`.
     pub clip: [f64; 4],
     pub non_finite: Option<NonFiniteAt>,
+    /// Where the trace shows the student's quantities leave the lecture's for good.
+    pub divergence: Option<Divergence>,
 }
 
 /// Every probe of a set and what the student's program gave there.
@@ -194,15 +199,88 @@ pub fn run(
                 },
             )
         });
+        let divergence = traced
+            .traces
+            .as_ref()
+            .and_then(|traces| line::divergence(submission, program, probe, traces, traced.color));
         samples.push(Sample {
             expected: lecture.color(probe),
             got: rgb(traced.color),
             got_f64: rgb(wide.color),
             clip: traced.clip,
             non_finite,
+            divergence,
         });
     }
     Ok(Run { probes, samples })
+}
+
+/// The student's quantity against one input, beside the lecture's (`hw22::curves`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Curve {
+    /// `diffuse`, `attenuation`.
+    pub quantity: String,
+    /// The input along the curve: `l.n`, `d`.
+    pub input: String,
+    /// The lecture's formula for it, in its words.
+    pub formula: String,
+    pub points: Vec<CurvePoint>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CurvePoint {
+    pub x: f64,
+    pub lecture: f64,
+    /// `None` where the student's program shows nothing to read it from (a fragment
+    /// discarded, a base of zero).
+    pub student: Option<f64>,
+}
+
+/// Measures the curves of `plans` on the student's program (f32, untraced: a few dozen
+/// invocations).
+pub fn curves(
+    program: &Program,
+    bindings: &Bindings,
+    plans: &[hw22::CurvePlan],
+) -> Result<Vec<Curve>, RenderError> {
+    let options =
+        PipelineOptions { attributes: bindings.attributes.clone(), ..PipelineOptions::default() };
+    let pipeline = PointPipeline::new(program, &options)?;
+    let lecture = formula::Formula::LECTURE;
+    let color = |probe: &Probe| -> Result<Option<[f64; 3]>, RenderError> {
+        let (uniforms, _) = bindings.fitted(program, &probe.values());
+        let run =
+            pipeline.run(&uniforms, probe.position, probe.normal, WINDOW, Precision::F32, false)?;
+        Ok(run.color.map(|[r, g, b, _]| [r, g, b].map(|value| value.clamp(0.0, 1.0))))
+    };
+    let mut curves = Vec::with_capacity(plans.len());
+    for plan in plans {
+        let read = |value: [f64; 3], base: [f64; 3]| {
+            let mean = |v: [f64; 3]| (v[0] + v[1] + v[2]) / 3.0;
+            match plan.reading {
+                hw22::Reading::Difference => {
+                    Some((mean(value) - mean(base)) / hw22::CURVE_DIFFUSE_LIGHT)
+                }
+                hw22::Reading::Ratio => (mean(base) > 1e-4).then(|| mean(value) / mean(base)),
+            }
+        };
+        let mut points = Vec::with_capacity(plan.points.len());
+        for (x, probe, base) in &plan.points {
+            let expected = read(lecture.color(probe), lecture.color(base)).unwrap_or(f64::NAN);
+            let student = match (color(probe)?, color(base)?) {
+                (Some(value), Some(base)) => read(value, base).filter(|y| y.is_finite()),
+                _ => None,
+            };
+            points.push(CurvePoint { x: *x, lecture: expected, student });
+        }
+        curves.push(Curve {
+            quantity: plan.quantity.to_owned(),
+            input: plan.input.to_owned(),
+            formula: plan.lecture.to_owned(),
+            points,
+        });
+    }
+    Ok(curves)
 }
 
 /// A probe where the student's value and the lecture's differ, as evidence shows it.
@@ -225,6 +303,12 @@ pub struct Evidence {
     /// What made the first NaN or infinity there ("normalize of a zero vector").
     #[serde(skip_serializing_if = "Option::is_none")]
     pub operation: Option<String>,
+    /// The student's expression on that line where the quantities leave the lecture's, and
+    /// its value there (not for a NaN, which `operation` explains).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub expression: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub value: Option<Vec<f64>>,
 }
 
 /// A check whose quantity the probes show computed wrongly.
@@ -251,6 +335,11 @@ pub struct Judgement {
     pub law: Option<Law>,
     /// The first NaN or infinity computed at a probe, with its line.
     pub non_finite: Option<Evidence>,
+    /// The student's measured curves beside the lecture's (filled by the grader).
+    pub curves: Vec<Curve>,
+    /// The extreme inputs where the student's result breaks and the lecture's does not
+    /// (`stability`; filled by the grader).
+    pub unstable: Vec<stability::Unstable>,
 }
 
 /// The attenuation law a student computes, as the probes establish it.
@@ -322,10 +411,46 @@ fn evidence(run: &Run, index: usize) -> Evidence {
         distance: probe.distance,
         expected: sample.expected,
         got: sample.got,
-        file: None,
-        line: None,
+        file: sample.divergence.as_ref().map(|at| at.file.clone()),
+        line: sample.divergence.as_ref().map(|at| at.line),
         operation: None,
+        expression: sample.divergence.as_ref().map(|at| at.expression.clone()),
+        value: sample.divergence.as_ref().map(|at| at.value.clone()),
     }
+}
+
+/// The evidence of a wrong quantity: its worst probe, with the student's line where the probes
+/// that show the error (`errors` above [`TOLERANCE`]) agree on one, more of them on it than on
+/// any other (probes chosen for round numbers make some quantities coincide, so one probe can
+/// point elsewhere); the evidence is then the worst probe that shows that line.
+fn shown(run: &Run, worst: usize, errors: &[(usize, f64)]) -> Evidence {
+    let showing: Vec<(usize, f64)> =
+        errors.iter().copied().filter(|&(_, error)| error > TOLERANCE).collect();
+    let line_of =
+        |index: usize| run.samples[index].divergence.as_ref().map(|at| (at.file.clone(), at.line));
+    let mut counts: BTreeMap<(String, u32), usize> = BTreeMap::new();
+    for &(index, _) in &showing {
+        if let Some(line) = line_of(index) {
+            *counts.entry(line).or_default() += 1;
+        }
+    }
+    let most = counts.values().copied().max().unwrap_or(0);
+    let mut agreed = counts.iter().filter(|&(_, &count)| count == most);
+    let line = match (agreed.next(), agreed.next()) {
+        (Some((line, _)), None) => Some(line.clone()),
+        _ => None,
+    };
+    let Some(line) = line else {
+        let mut shown = evidence(run, worst);
+        (shown.file, shown.line, shown.expression, shown.value) = (None, None, None, None);
+        return shown;
+    };
+    let index = showing
+        .iter()
+        .filter(|&&(index, _)| line_of(index).as_ref() == Some(&line))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .map_or(worst, |&(index, _)| index);
+    evidence(run, index)
 }
 
 /// Whether `clip` is the lecture's (or a formula's) `gl_Position`, to f32 rounding.
@@ -338,14 +463,15 @@ fn same_clip(clip: [f64; 4], expected: glam::DVec4) -> bool {
 pub fn judge(run: &Run) -> Judgement {
     let mut judgement = Judgement::default();
     for check in [CheckId::Ambient, CheckId::Diffuse, CheckId::Attenuation] {
-        let worst = (0..run.probes.len())
+        let errors: Vec<(usize, f64)> = (0..run.probes.len())
             .filter(|&index| run.probes[index].check == check)
             .filter_map(|index| Some((index, error(run, index)?)))
-            .max_by(|a, b| a.1.total_cmp(&b.1));
+            .collect();
+        let worst = errors.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1));
         if let Some((index, error)) = worst
             && error > TOLERANCE
         {
-            judgement.wrong.push(Wrong { check, error, evidence: evidence(run, index) });
+            judgement.wrong.push(Wrong { check, error, evidence: shown(run, index, &errors) });
         }
     }
     let lecture = formula::Formula::LECTURE;
@@ -361,6 +487,8 @@ pub fn judge(run: &Run) -> Judgement {
         shown.file = Some(found.file.clone());
         shown.line = Some(found.line);
         shown.operation = Some(found.operation.clone());
+        shown.expression = None;
+        shown.value = None;
         judgement.non_finite = Some(shown);
     }
     judgement.law = law::fit(run);

@@ -1,6 +1,7 @@
 //! Writing the reports of a batch to disk: `results.json`, `grades.csv`, `report.html` (and
-//! `changes.json` with `grade --compare`) in the output folder, and `feedback.txt` and the Gradescope `results.json` in each submission's
-//! own folder. Every file is written atomically (to `NAME.tmp`, then renamed), so a reader
+//! `changes.json` with `grade --compare`) in the output folder, and `feedback.txt`, the
+//! Gradescope `results.json` and the measured curves (`curve-*.svg`) in each submission's own
+//! folder. Every file is written atomically (to `NAME.tmp`, then renamed), so a reader
 //! never sees half a report and an interrupted run leaves the previous one in place.
 //!
 //! Tests: `tests/report.rs`.
@@ -75,6 +76,16 @@ impl OutputLock {
     }
 }
 
+/// Writes `curve-QUANTITY.svg` in `folder` for each of the submission's measured curves
+/// (`curve-diffuse.svg`, `curve-attenuation.svg`).
+pub fn write_curves(folder: &Path, submission: &crate::result::SubmissionResult) -> io::Result<()> {
+    for curve in &submission.curves {
+        let name = format!("curve-{}.svg", curve.quantity);
+        write_atomic(&folder.join(name), super::curves::svg(curve).as_bytes())?;
+    }
+    Ok(())
+}
+
 /// Whether `id` names one folder inside the output folder (not `..`, no separators).
 fn is_single_component(id: &str) -> bool {
     let mut components = Path::new(id).components();
@@ -123,6 +134,7 @@ pub fn write_all_with_changes(
         fs::create_dir_all(&folder)?;
         write_atomic(&folder.join("feedback.txt"), feedback::feedback_text(submission).as_bytes())?;
         write_atomic(&folder.join("results.json"), gradescope::to_json(submission).as_bytes())?;
+        write_curves(&folder, submission)?;
     }
     if refused.is_empty() {
         Ok(())

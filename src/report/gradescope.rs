@@ -188,6 +188,9 @@ fn evidence_table(evidence: &EvidenceResult) -> String {
     if let (Some(file), Some(line)) = (&evidence.file, evidence.line) {
         out.push_str(&format!("| where | {} line {line} |\n", cell(file)));
     }
+    if let Some(expression) = &evidence.expression {
+        out.push_str(&format!("| the expression there | {} |\n", cell(&format!("`{expression}`"))));
+    }
     out
 }
 

@@ -469,11 +469,41 @@ fn row(page: &mut String, index: usize, submission: &SubmissionResult, columns: 
             escape_html(&mistake.message),
         );
     }
+    curves(page, submission);
     page.push_str("</td>");
 
     page.push_str("<td class=\"scenes\">");
     scenes_cell(page, submission);
     page.push_str("</td></tr>\n");
+}
+
+/// The measured curves (written beside feedback.txt by `files::write_curves`), folded; the
+/// summary says when the student's curve leaves the lecture's.
+fn curves(page: &mut String, submission: &SubmissionResult) {
+    if submission.curves.is_empty() {
+        return;
+    }
+    let differs = submission.curves.iter().any(|curve| {
+        curve.points.iter().any(|&(_, lecture, student)| {
+            student.is_none_or(|student| (student - lecture).abs() > crate::probe::TOLERANCE)
+        })
+    });
+    let _ = write!(
+        page,
+        "<details class=\"curves\"><summary>{}</summary>",
+        if differs { "curves: yours leave the lecture's" } else { "curves: as the lecture's" }
+    );
+    for curve in &submission.curves {
+        let file = format!("curve-{}.svg", curve.quantity);
+        let _ = write!(
+            page,
+            "<img loading=\"lazy\" src=\"{}\" width=\"300\" height=\"190\" alt=\"{} against {}\">",
+            escape_html(&relative_url(&submission.id, &file)),
+            escape_html(&curve.quantity),
+            escape_html(&curve.input),
+        );
+    }
+    page.push_str("</details>");
 }
 
 fn check_cell(page: &mut String, submission: &SubmissionResult, check: &CheckResult) {
@@ -1074,6 +1104,7 @@ td.mistakes { min-width: 220px; max-width: 260px; font-size: 12px; }
 td.mistakes summary code { white-space: nowrap; }
 td.mistakes details + details { margin-top: 4px; }
 td.mistakes p { margin: 4px 0 0; }
+td.mistakes details.curves img { display: block; margin-top: 4px; border: 1px solid #ddd; }
 code {
   padding: 0 3px; background: #f0f2f5; border-radius: 3px;
   font: 12px ui-monospace, SFMono-Regular, Menlo, Consolas, monospace;

@@ -5,6 +5,7 @@
 pub mod changes;
 pub mod ci;
 pub mod csv;
+pub mod curves;
 pub mod debug;
 pub mod extract;
 pub mod feedback;

@@ -33,6 +33,9 @@ pub fn submission_result(
     let mut diagnostics = verdict.diagnostics.clone();
     diagnostics.extend(verdict.notes.iter().map(|note| note_result(note_message(note))));
     diagnostics.extend(image_notes.into_iter().map(note_result));
+    if let Some(probes) = &verdict.probes {
+        diagnostics.extend(probes.unstable.iter().map(unstable_result));
+    }
     SubmissionResult {
         id: id.to_owned(),
         path: path.to_owned(),
@@ -53,6 +56,22 @@ pub fn submission_result(
             .collect(),
         review: verdict.review.iter().map(review_message).collect(),
         images,
+        curves: verdict.probes.as_ref().map_or_else(Vec::new, |probes| {
+            probes
+                .curves
+                .iter()
+                .map(|curve| crate::result::CurveResult {
+                    quantity: curve.quantity.clone(),
+                    input: curve.input.clone(),
+                    formula: curve.formula.clone(),
+                    points: curve
+                        .points
+                        .iter()
+                        .map(|point| (point.x, point.lecture, point.student))
+                        .collect(),
+                })
+                .collect()
+        }),
         pair: verdict.pair.clone(),
         seconds,
         provenance: None,
@@ -84,8 +103,9 @@ fn mistake_result(id: MistakeId, verdict: &Verdict) -> MistakeResult {
 /// The law a student's attenuation follows, in the lecture's terms.
 pub fn law_words(law: crate::probe::StudentLaw) -> String {
     match law {
-        crate::probe::StudentLaw::Multiplied => "your program multiplies by a + b d + c d^2                                                  where the lecture divides by it"
-            .to_owned(),
+        crate::probe::StudentLaw::Multiplied => {
+            "your program multiplies by a + b d + c d^2 where the lecture divides by it".to_owned()
+        }
         crate::probe::StudentLaw::Fitted(law) => format!(
             "your program divides by {} where the lecture divides by a + b d + c d^2",
             law_formula(&law)
@@ -131,18 +151,38 @@ pub fn evidence_sentence(evidence: &crate::probe::Evidence) -> String {
         "At a test point with l.n = {:.2} and d = {:.2}{att}{scaled}",
         evidence.n_dot_l, evidence.distance
     );
-    if let (Some(file), Some(line)) = (&evidence.file, evidence.line) {
-        let operation = evidence.operation.as_deref().unwrap_or("a NaN or an infinity");
+    if let (Some(file), Some(line), Some(operation)) =
+        (&evidence.file, evidence.line, &evidence.operation)
+    {
         return format!("{at}, {file} line {line} computes {operation}");
     }
     let got = evidence.got.as_ref().map_or_else(
         || "discards the fragment".to_owned(),
         |got| format!("gives {}", rgb_words(got)),
     );
-    format!(
+    let colours = format!(
         "{at}, the lecture's formula gives the colour {} and your program {got}",
         rgb_words(&evidence.expected)
-    )
+    );
+    match (&evidence.file, evidence.line, &evidence.expression, &evidence.value) {
+        (Some(file), Some(line), Some(expression), Some(value)) => format!(
+            "{colours}; the first computation that leaves the lecture's formula is {file} line \
+             {line}: `{expression}` gives {} there, from values that agree with the lecture's",
+            value_words(value)
+        ),
+        _ => colours,
+    }
+}
+
+/// A traced value as a student reads it: `0.25`, `(0.30, 0.23, 0.15, 1.00)`.
+fn value_words(value: &[f64]) -> String {
+    match value {
+        [only] => format!("{only:.3}"),
+        _ => {
+            let parts: Vec<String> = value.iter().map(|x| format!("{x:.2}")).collect();
+            format!("({})", parts.join(", "))
+        }
+    }
 }
 
 /// A probe's evidence as DESIGN.md's JSON has it.
@@ -154,6 +194,7 @@ pub fn evidence_result(evidence: &crate::probe::Evidence) -> crate::result::Evid
         got: evidence.got.map(|got| got.to_vec()),
         file: evidence.file.clone(),
         line: evidence.line,
+        expression: evidence.expression.clone(),
     }
 }
 
@@ -327,7 +368,12 @@ pub fn check_message(outcome: &CheckOutcome, rubric: &Rubric) -> String {
         [] => success(outcome).to_owned(),
         [only] => finding_message(only, rubric),
         [first @ Finding::Computed { .. }, rest @ ..] => {
-            format!("{} ({} of its scenes show it too)", finding_message(first, rubric), rest.len())
+            let verb = if rest.len() == 1 { "shows" } else { "show" };
+            format!(
+                "{} ({} of its scenes {verb} it too)",
+                finding_message(first, rubric),
+                rest.len()
+            )
         }
         [first, rest @ ..] => {
             format!("{} (and {} more scene(s) like it)", finding_message(first, rubric), rest.len())
@@ -347,6 +393,10 @@ pub fn check_message(outcome: &CheckOutcome, rubric: &Rubric) -> String {
         Some(Remark::CountedUnder(mistake)) => message.push_str(&format!(
             " (its scenes differ only because of `{mistake}`, which the {} check counts)",
             mistake.check()
+        )),
+        Some(Remark::CountedUnderCheck(check)) => message.push_str(&format!(
+            " (its quantity is right at every test point; its scenes differ only because of the \
+             {check} term, which the {check} check counts)"
         )),
         None => {}
     }
@@ -680,6 +730,39 @@ pub fn note_message(note: &Note) -> String {
             format!("drawn on the GPU backend, since {reason}")
         }
     }
+}
+
+/// A stability note (`probe::stability`) as a diagnostic: at the student's line when the trace
+/// found the first NaN or infinity there.
+fn unstable_result(unstable: &crate::probe::stability::Unstable) -> DiagnosticResult {
+    let colour = |rgb: &Option<[f64; 3]>| {
+        rgb.map_or_else(
+            || "discarded".to_owned(),
+            |[r, g, b]| {
+                let number =
+                    |x: f64| if x.abs() >= 1e4 { format!("{x:.2e}") } else { format!("{x:.3}") };
+                format!("({})", [r, g, b].map(number).join(", "))
+            },
+        )
+    };
+    let cause = unstable.non_finite.as_ref().map_or_else(String::new, |found| {
+        format!(" ({} line {} computes {})", found.file, found.line, found.operation)
+    });
+    let message = format!(
+        "stability, not a deduction: at an input far outside the course's ({}), your program \
+         gives the colour {}{cause} in f32, as the GPU computes (and {} in f64), where the \
+         lecture's program gives {}; the window shows colours clamped to [0, 1]",
+        unstable.inputs,
+        colour(&unstable.got),
+        colour(&unstable.got_f64),
+        colour(&Some(unstable.lecture)),
+    );
+    let mut result = note_result(message);
+    if let Some(found) = &unstable.non_finite {
+        result.file = found.file.clone();
+        result.line = found.line;
+    }
+    result
 }
 
 /// A note as the JSON's diagnostics hold it: no file, no line.

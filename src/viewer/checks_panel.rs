@@ -1,5 +1,5 @@
 //! The check list panel, beside the images: the score, each check's verdict and message, the
-//! mistake named with its hint, and the diagnostics with the student's source lines
+//! mistake named with its hint, the measured curves, and the diagnostics with the student's source lines
 //! (monospace, as a terminal shows them).
 //!
 //! Tests: `tests/viewer.rs` (a kittest snapshot with fixed data).
@@ -72,6 +72,7 @@ pub fn show(ui: &mut Ui, result: Option<&SubmissionResult>) -> Option<String> {
             ui.label(&mistake.message);
         }
     }
+    super::curves_panel::show(ui, &result.curves);
     if !result.diagnostics.is_empty() {
         ui.separator();
         ui.label(RichText::new("Diagnostics").strong());

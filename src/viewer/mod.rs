@@ -34,6 +34,7 @@
 
 pub mod app;
 pub mod checks_panel;
+pub mod curves_panel;
 pub mod debug_panel;
 pub mod entries;
 pub mod images_panel;
