@@ -1140,3 +1140,59 @@ fn chromium_renders_the_report_and_runs_no_student_script() {
         screenshot.display()
     );
 }
+
+/// The SVG elements a parser reads in `text`: (name, attributes).
+fn svg_elements(text: &str) -> Vec<(String, Vec<(String, String)>)> {
+    use xml::reader::{EventReader, XmlEvent};
+    let mut elements = Vec::new();
+    for event in EventReader::new(text.as_bytes()) {
+        if let XmlEvent::StartElement { name, attributes, .. } = event.expect("well-formed SVG") {
+            let attributes = attributes.into_iter().map(|a| (a.name.local_name, a.value)).collect();
+            elements.push((name.local_name, attributes));
+        }
+    }
+    elements
+}
+
+#[test]
+fn measured_curves_are_written_beside_feedback_and_folded_in_the_report() {
+    let mut batch = class();
+    let points: Vec<(f64, f64, Option<f64>)> = (0..=10)
+        .map(|step| {
+            let x = -1.0 + f64::from(step) * 0.2;
+            // The student's is missing at one point: the curve breaks there.
+            (x, x.max(0.0), (step != 3).then_some(x))
+        })
+        .collect();
+    batch.submissions[0].curves = vec![shadegrade::result::CurveResult {
+        quantity: "diffuse".into(),
+        input: "l.n".into(),
+        formula: "max(l.n, 0) <with markup>".into(),
+        points,
+    }];
+    let out = scratch("curves");
+    let _ = files::write_all(&out, &batch);
+    let svg = std::fs::read_to_string(out.join("alice/curve-diffuse.svg")).unwrap();
+    let elements = svg_elements(&svg);
+    assert_eq!(elements[0].0, "svg");
+    let paths: Vec<_> = elements.iter().filter(|(name, _)| name == "path").collect();
+    // The lecture's dashed, the student's in two runs either side of the missing point.
+    assert_eq!(paths.len(), 3, "{svg}");
+    assert!(paths[0].1.iter().any(|(key, _)| key == "stroke-dasharray"));
+    assert!(svg.contains("&lt;with markup&gt;"), "escaped: {svg}");
+    let page = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(page.contains(r#"src="alice/curve-diffuse.svg""#), "the report shows it");
+    assert!(
+        page.contains("curves: yours leave the lecture&#39;s")
+            || page.contains("curves: yours leave the lecture's")
+    );
+    // Only a submission with curves gets the fold.
+    assert_eq!(page.matches("<details class=\"curves\">").count(), 1);
+    // And the JSON has them as [x, lecture, student].
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    let curve = &json["submissions"][0]["curves"][0];
+    assert_eq!(curve["points"][3][1], 0.0);
+    assert!((curve["points"][3][0].as_f64().unwrap() + 0.4).abs() < 1e-12);
+    assert!(curve["points"][3][2].is_null(), "{curve}");
+}

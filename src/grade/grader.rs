@@ -760,6 +760,13 @@ fn counted_once(judged: &mut [CheckOutcome], mistake: MistakeId) {
                 check.findings.clear();
                 check.remark = Some(Remark::CountedUnder(mistake));
             }
+            // Passed already because the probes find another quantity wrong: the mistake
+            // named says it better.
+            CheckId::Ambient | CheckId::Diffuse | CheckId::Attenuation
+                if matches!(check.remark, Some(Remark::CountedUnderCheck(_))) =>
+            {
+                check.remark = Some(Remark::CountedUnder(mistake));
+            }
             CheckId::Naturalness => {
                 let before = check.findings.len();
                 check.findings.retain(|finding| !matches!(finding, Finding::LitSideAway { .. }));
