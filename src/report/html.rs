@@ -1104,7 +1104,7 @@ td.mistakes { min-width: 220px; max-width: 260px; font-size: 12px; }
 td.mistakes summary code { white-space: nowrap; }
 td.mistakes details + details { margin-top: 4px; }
 td.mistakes p { margin: 4px 0 0; }
-td.mistakes details.curves img { display: block; margin-top: 4px; border: 1px solid #ddd; }
+td.mistakes details.curves img { display: block; margin-top: 4px; border: 1px solid #ddd; width: 100%; height: auto; }
 code {
   padding: 0 3px; background: #f0f2f5; border-radius: 3px;
   font: 12px ui-monospace, SFMono-Regular, Menlo, Consolas, monospace;
