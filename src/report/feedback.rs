@@ -90,9 +90,16 @@ pub fn feedback_text(submission: &SubmissionResult) -> String {
     if !submission.diagnostics.is_empty() {
         out.push_str("\nDiagnostics\n");
         for diagnostic in &submission.diagnostics {
-            for line in labels::diagnostic_text(diagnostic).lines() {
-                out.push_str(format!("  {line}").trim_end());
-                out.push('\n');
+            let text = labels::diagnostic_text(diagnostic);
+            if diagnostic.rendered.is_empty() {
+                // One sentence (a note): wrapped as the messages above are.
+                out.push_str(&labels::wrap(&text, WIDTH, "  "));
+            } else {
+                // The compiler's picture of the student's lines: kept as drawn.
+                for line in text.lines() {
+                    out.push_str(format!("  {line}").trim_end());
+                    out.push('\n');
+                }
             }
             out.push('\n');
         }
