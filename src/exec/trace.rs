@@ -24,6 +24,18 @@ pub enum Scalar {
     Bool(bool),
 }
 
+impl Scalar {
+    /// The scalar as a number (a bool as 0 or 1).
+    pub fn to_f64(self) -> f64 {
+        match self {
+            Scalar::Float(value) => value,
+            Scalar::Sint(value) => f64::from(value),
+            Scalar::Uint(value) => f64::from(value),
+            Scalar::Bool(value) => f64::from(u8::from(value)),
+        }
+    }
+}
+
 impl fmt::Display for Scalar {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {

@@ -208,16 +208,7 @@ fn stage_trace(submission: &Submission, stage: &CompiledStage, traces: &[Trace])
             let line_range = file.line_range(place.line);
             let line_text = file.text.get(line_range.clone()).unwrap_or("").trim_end().to_owned();
             texts.entry(key.clone()).or_insert(line_text);
-            let values: Vec<f64> = step
-                .value
-                .iter()
-                .map(|scalar| match *scalar {
-                    exec::Scalar::Float(value) => value,
-                    exec::Scalar::Sint(value) => f64::from(value),
-                    exec::Scalar::Uint(value) => f64::from(value),
-                    exec::Scalar::Bool(value) => f64::from(u8::from(value)),
-                })
-                .collect();
+            let values: Vec<f64> = step.value.iter().map(|scalar| scalar.to_f64()).collect();
             let entry = lines
                 .entry(key)
                 .or_default()

@@ -179,15 +179,7 @@ fn computes(step: &TraceStep) -> bool {
 }
 
 fn floats(step: &TraceStep) -> Vec<f64> {
-    step.value
-        .iter()
-        .map(|scalar| match *scalar {
-            exec::Scalar::Float(x) => x,
-            exec::Scalar::Sint(x) => f64::from(x),
-            exec::Scalar::Uint(x) => f64::from(x),
-            exec::Scalar::Bool(x) => f64::from(u8::from(x)),
-        })
-        .collect()
+    step.value.iter().map(|scalar| scalar.to_f64()).collect()
 }
 
 /// The line where the quantities of `probe` leave the lecture's for good in the traced

@@ -139,6 +139,25 @@ pub struct NonFiniteAt {
     pub operation: String,
 }
 
+/// The first NaN or infinity of a traced point (vertex stage first), at the student's line.
+pub(crate) fn first_non_finite(
+    submission: &Submission,
+    program: &Program,
+    [vertex, fragment]: &[exec::Trace; 2],
+) -> Option<NonFiniteAt> {
+    [(vertex, &program.vertex), (fragment, &program.fragment)].into_iter().find_map(
+        |(trace, stage)| {
+            let found = trace.first_non_finite.as_ref()?;
+            let place = exec::locate(submission, stage, found.span)?;
+            Some(NonFiniteAt {
+                file: crate::intake::files::file_name(&place.file),
+                line: place.line,
+                operation: found.operation.clone(),
+            })
+        },
+    )
+}
+
 /// What the student's program gave at one probe.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sample {
@@ -186,19 +205,8 @@ pub fn run(
         };
         // clamp() keeps a NaN; the window shows it as 0, but the samples keep it as NaN so
         // nothing matches it.
-        let non_finite = traced.traces.as_ref().and_then(|[vertex, fragment]| {
-            [(vertex, &program.vertex), (fragment, &program.fragment)].into_iter().find_map(
-                |(trace, stage)| {
-                    let found = trace.first_non_finite.as_ref()?;
-                    let place = exec::locate(submission, stage, found.span)?;
-                    Some(NonFiniteAt {
-                        file: crate::intake::files::file_name(&place.file),
-                        line: place.line,
-                        operation: found.operation.clone(),
-                    })
-                },
-            )
-        });
+        let non_finite =
+            traced.traces.as_ref().and_then(|traces| first_non_finite(submission, program, traces));
         let divergence = traced
             .traces
             .as_ref()

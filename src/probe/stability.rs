@@ -17,7 +17,6 @@ use serde::Serialize;
 
 use super::{NonFiniteAt, Probe, WINDOW};
 use crate::bind::Bindings;
-use crate::exec;
 use crate::glsl::Program;
 use crate::intake::Submission;
 use crate::render::{PipelineOptions, PointPipeline, Precision, RenderError};
@@ -158,19 +157,10 @@ pub fn check(
             continue;
         }
         let traced = at(Precision::F32, true)?;
-        let non_finite = traced.traces.as_ref().and_then(|[vertex, fragment]| {
-            [(vertex, &program.vertex), (fragment, &program.fragment)].into_iter().find_map(
-                |(trace, stage)| {
-                    let found = trace.first_non_finite.as_ref()?;
-                    let place = exec::locate(submission, stage, found.span)?;
-                    Some(NonFiniteAt {
-                        file: crate::intake::files::file_name(&place.file),
-                        line: place.line,
-                        operation: found.operation.clone(),
-                    })
-                },
-            )
-        });
+        let non_finite = traced
+            .traces
+            .as_ref()
+            .and_then(|traces| super::first_non_finite(submission, program, traces));
         notes.push(Unstable {
             probe: probe.id.clone(),
             inputs: describe(probe),
