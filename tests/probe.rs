@@ -229,6 +229,40 @@ fn the_example_class_s_mistakes_are_named_by_what_they_compute() {
     }
 }
 
+/// The lines the example class's mistakes get: the student's, or where a right value is first
+/// used without the missing operation (kwon's N, computed on 37, is not normalized where
+/// dot(L, N) uses it on 41). Programs whose mistake computes nothing get none.
+#[test]
+fn the_example_class_s_mistakes_are_given_the_student_s_lines() {
+    for (file, want) in [
+        ("baek_transform_order.c", Some((44, "utranslate * uscale"))),
+        ("choi_glsl120.c", Some((31, "uscale * utranslate * aNormal"))),
+        ("kwon_normal_not_normalized.c", Some((41, "dot(L, N)"))),
+        ("lim_no_diffuse_clamp.c", Some((41, "cosTheta * light_diffuse"))),
+        ("seo_light_reversed.c", Some((37, "vPosition.xyz - light_position.xyz"))),
+        ("shin_attenuation_on_ambient.c", Some((42, "(ambient + diffuse) / denom"))),
+        ("oh_attenuation_missing.c", None),
+        ("song_missing_ambient.c", None),
+        ("jang_flat_shading.c", None),
+    ] {
+        let (_, judgement) = probed(&root().join("submissions").join(file));
+        let given: Vec<_> = judgement
+            .wrong
+            .iter()
+            .filter_map(|wrong| Some((wrong.evidence.line?, wrong.evidence.expression.clone()?)))
+            .collect();
+        match want {
+            Some((line, expression)) => {
+                assert!(!given.is_empty(), "{file}: no line");
+                for (got_line, got_expression) in &given {
+                    assert_eq!((*got_line, got_expression.as_str()), (line, expression), "{file}");
+                }
+            }
+            None => assert_eq!(given, Vec::new(), "{file}"),
+        }
+    }
+}
+
 #[test]
 fn each_catalogue_variant_is_named_its_own_mistake() {
     for mistake in shadegrade::phong::mistakes::CATALOGUE {

@@ -230,6 +230,12 @@ pub(crate) fn divergence(
         let mut tainted = vec![steps[start].2.clone()];
         for (_, step, value) in &steps[start + 1..] {
             if !step.operands.iter().any(|operand| tainted.iter().any(|t| related(operand, t))) {
+                // The same value computed again from untainted operands (`length(P - light)`
+                // on the line after `normalize(P - light)`): what uses it next may use this
+                // one, so it no longer tells that the candidate's value went on.
+                if computes(step) {
+                    tainted.retain(|t| t != value);
+                }
                 continue;
             }
             if computes(step) && quantities.agrees(value) {
@@ -265,12 +271,25 @@ pub(crate) fn divergence(
     })
 }
 
-/// The text of `range`, continued to the parentheses it leaves open (naga's span of
-/// `f * (a + b)` ends at `b`).
+/// The text of `range`, widened to the parentheses it leaves open on either side (naga's span
+/// of `f * (a + b)` ends at `b`, and that of `(a + b) / c` starts at `a`).
 fn balanced(text: &str, range: std::ops::Range<usize>) -> &str {
     let Some(inside) = text.get(range.clone()) else { return "" };
-    let mut open = inside.matches('(').count().saturating_sub(inside.matches(')').count());
-    let mut end = range.end;
+    let opens = inside.matches('(').count();
+    let closes = inside.matches(')').count();
+    let (mut start, mut end) = (range.start, range.end);
+    // Closing parentheses without their opening one: take in what comes before, back to it.
+    let mut missing = closes.saturating_sub(opens);
+    for (offset, c) in text[..range.start].char_indices().rev() {
+        if missing == 0 || c == ';' || c == '\n' || c == '=' {
+            break;
+        }
+        if c == '(' {
+            missing -= 1;
+        }
+        start = offset;
+    }
+    let mut open = opens.saturating_sub(closes);
     for (offset, c) in text[range.end..].char_indices() {
         if open == 0 || c == ';' || c == '\n' {
             break;
@@ -280,5 +299,5 @@ fn balanced(text: &str, range: std::ops::Range<usize>) -> &str {
         }
         end = range.end + offset + c.len_utf8();
     }
-    if open == 0 { &text[range.start..end] } else { inside }
+    if open == 0 && missing == 0 { &text[start..end] } else { inside }
 }
