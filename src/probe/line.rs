@@ -18,8 +18,8 @@ use crate::exec::{self, Trace, TraceStep};
 use crate::glsl::Program;
 use crate::intake::Submission;
 
-/// The most traced steps (both stages) a probe's line is looked for in: a few times what the
-/// longest honest homework shader evaluates (the lecture's, about 150).
+/// The most traced steps (both stages) a probe's line is looked for in: fifty times what the
+/// lecture's program evaluates at a point (61 steps), room for any honest homework shader.
 pub const MAX_STEPS: usize = 3000;
 
 /// Where a probe's quantity leaves the lecture's, in the student's file.
