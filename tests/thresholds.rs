@@ -702,3 +702,37 @@ fn the_probes_find_an_error_over_four_steps_and_its_cost_grows_with_it() {
     let gone = ambient(&dimmed("0.0"));
     assert_eq!(gone.score, 0.0);
 }
+
+/// Points fall with the size of the error, not off a cliff (DESIGN.md, Scores): the lecture's
+/// colour scaled by k loses nothing at 0.98, a little at 0.97 and 0.96 (where, by the pictures
+/// alone, each failing scene dropped its share whole: 20, then 12.8), and keeps falling evenly
+/// to 0.9. Measured (`cargo run --release --example score_family`): 20, 19.87, 19.7, 19.44,
+/// 18.21 at 0.98, 0.97, 0.96, 0.95, 0.9.
+#[test]
+fn a_colour_a_few_percent_off_costs_a_few_points_not_a_cliff() {
+    let scaled = |k: &str| {
+        let text = shadegrade::reference::VERTEX_SHADER.replace(
+            "vColor = ambient + diffuse;",
+            &format!("vColor = {k} * (ambient + diffuse);"),
+        );
+        assert_ne!(text, shadegrade::reference::VERTEX_SHADER);
+        let result = crate::grade::grade_shaders(
+            &format!("colour_scaled_{k}"),
+            &text,
+            shadegrade::reference::FRAGMENT_SHADER,
+        );
+        assert_eq!(result.status, Status::Graded, "{k}: {:?}", result.checks);
+        result.score
+    };
+    let factors = [0.98, 0.97, 0.96, 0.95, 0.9];
+    let scores: Vec<f64> = factors.iter().map(|k| scaled(&k.to_string())).collect();
+    assert_eq!(scores[0], 20.0, "{scores:?}");
+    for index in 1..factors.len() {
+        // Falling, and by at most a point for each percent of colour.
+        let percent = (factors[index - 1] - factors[index]) * 100.0;
+        let cost = scores[index - 1] - scores[index];
+        assert!(cost > 0.0 && cost <= percent + 1e-9, "{factors:?}: {scores:?}");
+    }
+    assert!(scores[1] > 19.5 && scores[2] > 19.0, "a small error costs little: {scores:?}");
+    assert!(scores[4] > 17.0 && scores[4] < 19.0, "ten percent costs some: {scores:?}");
+}
