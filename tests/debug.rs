@@ -205,6 +205,23 @@ fn a_probe_from_the_evidence_is_replayed_line_by_line() {
         assert!((expected[channel] - value["expected"][channel].as_f64().unwrap()).abs() < 1e-9);
     }
 
+    // The missing attenuation computes nothing a line shows: no line is named.
+    assert!(value.get("leaves").is_none(), "{value:#}");
+    // A reversed light vector is named at the student's line, in the text and the JSON.
+    let reversed = "submissions/seo_light_reversed.c";
+    let text = run(&["debug", reversed, "--probe", "diffuse.-0.5"]);
+    let stdout = String::from_utf8_lossy(&text.stdout);
+    assert!(
+        stdout.contains(
+            "leaves the lecture's formula: seo_light_reversed.c line 37: \
+             `vPosition.xyz - light_position.xyz`"
+        ),
+        "{stdout}"
+    );
+    let json = run(&["debug", reversed, "--probe", "diffuse.-0.5", "--json"]);
+    let value: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    assert_eq!(value["leaves"]["line"], 37, "{value:#}");
+
     let unknown = run(&["debug", program, "--probe", "no.such.probe"]);
     assert_eq!(unknown.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&unknown.stderr).contains("no probe `no.such.probe`"));

@@ -391,6 +391,10 @@ pub struct ProbeDebug {
     pub color: Option<[f64; 4]>,
     /// What the lecture's formula gives there.
     pub expected: [f64; 3],
+    /// The first computation at this probe that leaves the lecture's quantities for good
+    /// (`probe::Divergence`), read with every probe's trace as grading reads it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub leaves: Option<crate::probe::Divergence>,
 }
 
 /// What `--probe ID` can fail with besides rendering.
@@ -419,6 +423,9 @@ pub fn debug_probe(
     let point = [probe.position, probe.normal];
     let (vertex, fragment, color) =
         trace_point(submission, program, bindings, &uniforms, point, crate::probe::WINDOW)?;
+    let index = probes.iter().position(|other| other.id == probe.id).expect("found above");
+    let run = crate::probe::run(submission, program, bindings, probes.clone())?;
+    let leaves = run.samples[index].divergence.clone();
     Ok(ProbeDebug {
         probe: probe.id.clone(),
         inputs: probe.inputs(),
@@ -428,6 +435,7 @@ pub fn debug_probe(
         fragment,
         color,
         expected: crate::probe::formula::Formula::LECTURE.color(probe),
+        leaves,
     })
 }
 

@@ -181,6 +181,16 @@ pub fn probe_text(debug: &ProbeDebug, path: &str) -> String {
         vector(&[r, g, b]),
         eight_bit(&[r, g, b, 1.0])
     );
+    if let Some(leaves) = &debug.leaves {
+        let _ = writeln!(
+            out,
+            "the first computation here that leaves the lecture's formula: {} line {}: `{}` = {}",
+            leaves.file,
+            leaves.line,
+            leaves.expression,
+            vector(&leaves.value)
+        );
+    }
     out
 }
 
