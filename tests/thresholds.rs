@@ -736,3 +736,23 @@ fn a_colour_a_few_percent_off_costs_a_few_points_not_a_cliff() {
     assert!(scores[1] > 19.5 && scores[2] > 19.0, "a small error costs little: {scores:?}");
     assert!(scores[4] > 17.0 && scores[4] < 19.0, "ten percent costs some: {scores:?}");
 }
+
+/// "One wrong quantity costs one check" gives back a check whose quantity is right at every
+/// probe while another is wrong, but not one its probes could not measure: without the diffuse
+/// term there is no attenuation to see, so attenuation is not given back (11 of 20, as before).
+#[test]
+fn a_quantity_the_probes_cannot_see_is_not_given_back() {
+    let text = shadegrade::reference::VERTEX_SHADER
+        .replace("vColor = ambient + diffuse;", "vColor = ambient;");
+    assert_ne!(text, shadegrade::reference::VERTEX_SHADER);
+    let result =
+        crate::grade::grade_shaders("ambient_only", &text, shadegrade::reference::FRAGMENT_SHADER);
+    let check = |id: CheckId| result.checks.iter().find(|check| check.id == id).unwrap().clone();
+    assert_eq!(check(CheckId::Diffuse).score, 0.0, "{:?}", result.checks);
+    let attenuation = check(CheckId::Attenuation);
+    assert!(!attenuation.passed && attenuation.score == 0.0, "{attenuation:?}");
+    assert_eq!(
+        result.mistakes.iter().map(|m| m.id).collect::<Vec<_>>(),
+        [MistakeId::MissingDiffuse]
+    );
+}

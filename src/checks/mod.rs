@@ -60,7 +60,8 @@ pub fn loss(error: f64) -> f64 {
 /// (the scenes that show it are said after the probe's finding). With probes that find the
 /// quantity right while they find another one wrong, scenes that differ differ because of that
 /// one, which its own check counts: the check passes and says so (one wrong quantity costs one
-/// check). Not for a model the probes find drawn out of place (`transform_wrong`): its scenes
+/// check), unless some of this check's probes could not be read (no diffuse light to
+/// attenuate). Not for a model the probes find drawn out of place (`transform_wrong`): its scenes
 /// show no colour right, so they count whole and the probes only lower the check further.
 /// Without probes, or with probes that find nothing wrong, the scenes decide as parts.
 fn computed_outcome(
@@ -77,6 +78,7 @@ fn computed_outcome(
         if let Some(other) = probes.wrong.first()
             && !outcome.passed
             && placed
+            && !probes.unmeasured.contains(&check.id)
         {
             outcome.passed = true;
             outcome.score = check.points;
@@ -90,7 +92,8 @@ fn computed_outcome(
         Finding::Computed { error: wrong.error, evidence: Box::new(wrong.evidence.clone()) },
     );
     outcome.passed = false;
-    let by_size = round_points(check.points * (1.0 - loss(wrong.error)));
+    // A failed check loses something, however close to the tolerance its error is.
+    let by_size = round_points(check.points * (1.0 - loss(wrong.error))).min(check.points - 0.01);
     outcome.score = if placed { by_size } else { outcome.score.min(by_size) };
     outcome
 }

@@ -95,7 +95,9 @@ pub fn extra_edges(student: &Frame, reference: &Frame) -> f64 {
                 };
                 let way = direction(student, here, there);
                 let along = |next: Option<(u8, i32)>| {
-                    next.is_some_and(|(size, sign)| sign == way && size + 1 >= student_step)
+                    next.is_some_and(|(size, sign)| {
+                        sign == way && size.saturating_add(1) >= student_step
+                    })
                 };
                 let ramp = along(beside(has_before, here.wrapping_sub(stride), here))
                     || along(beside(has_after, there, there + stride));

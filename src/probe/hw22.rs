@@ -335,8 +335,8 @@ pub fn curves() -> Vec<CurvePlan> {
 
 /// The extremes of HW#22's inputs, beyond the course's own (DESIGN.md's stability notes): d
 /// from 1e-6 to 1e6 under each coefficient alone, coefficients up to 1e12, and scales from
-/// 1e-6 to 1e6. Read directly (unclamped, against the lecture's own program), not as a
-/// quantity.
+/// 1e-6 to 1e6. Read directly (the colour as the window shows it, against the lecture's own
+/// program), not as a quantity.
 pub fn extremes() -> Vec<Probe> {
     let mut probes = Vec::new();
     let lit = Setting {

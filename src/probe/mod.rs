@@ -274,7 +274,9 @@ pub fn curves(
         };
         let mut points = Vec::with_capacity(plan.points.len());
         for (x, probe, base) in &plan.points {
-            let expected = read(lecture.color(probe), lecture.color(base)).unwrap_or(f64::NAN);
+            let Some(expected) = read(lecture.color(probe), lecture.color(base)) else {
+                continue;
+            };
             let student = match (color(probe)?, color(base)?) {
                 (Some(value), Some(base)) => read(value, base).filter(|y| y.is_finite()),
                 _ => None,
@@ -312,7 +314,8 @@ pub struct Evidence {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub operation: Option<String>,
     /// The student's expression on that line where the quantities leave the lecture's, and
-    /// its value there (not for a NaN, which `operation` explains).
+    /// its value there (not for the first NaN's evidence, which `operation` explains; a value
+    /// may still hold a NaN).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub expression: Option<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -343,6 +346,9 @@ pub struct Judgement {
     pub law: Option<Law>,
     /// The first NaN or infinity computed at a probe, with its line.
     pub non_finite: Option<Evidence>,
+    /// The checks some of whose probes could not be read (a ratio to a colour of zero: a
+    /// program without diffuse light shows no attenuation to measure).
+    pub unmeasured: Vec<CheckId>,
     /// The student's measured curves beside the lecture's (filled by the grader).
     pub curves: Vec<Curve>,
     /// The extreme inputs where the student's result breaks and the lecture's does not
@@ -445,7 +451,8 @@ fn shown(run: &Run, worst: usize, errors: &[(usize, f64)]) -> Evidence {
     let most = counts.values().copied().max().unwrap_or(0);
     let mut agreed = counts.iter().filter(|&(_, &count)| count == most);
     let line = match (agreed.next(), agreed.next()) {
-        (Some((line, _)), None) => Some(line.clone()),
+        // One probe alone among many that show the error names no line.
+        (Some((line, _)), None) if most >= 2 || showing.len() == 1 => Some(line.clone()),
         _ => None,
     };
     let Some(line) = line else {
@@ -471,10 +478,13 @@ fn same_clip(clip: [f64; 4], expected: glam::DVec4) -> bool {
 pub fn judge(run: &Run) -> Judgement {
     let mut judgement = Judgement::default();
     for check in [CheckId::Ambient, CheckId::Diffuse, CheckId::Attenuation] {
-        let errors: Vec<(usize, f64)> = (0..run.probes.len())
-            .filter(|&index| run.probes[index].check == check)
-            .filter_map(|index| Some((index, error(run, index)?)))
-            .collect();
+        let of_check: Vec<usize> =
+            (0..run.probes.len()).filter(|&index| run.probes[index].check == check).collect();
+        let errors: Vec<(usize, f64)> =
+            of_check.iter().filter_map(|&index| Some((index, error(run, index)?))).collect();
+        if errors.len() < of_check.len() {
+            judgement.unmeasured.push(check);
+        }
         let worst = errors.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1));
         if let Some((index, error)) = worst
             && error > TOLERANCE

@@ -32,7 +32,7 @@ const LECTURE_F32: f64 = 1.0 / 255.0;
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Unstable {
     pub probe: String,
-    /// The inputs in the lecture's terms: "d = 1e-6, (a, b, c) = (0, 0, 1), scale 1".
+    /// The inputs in the lecture's terms: "d = 1e-6, (a, b, c) = (0, 0, 1), model scale 1".
     pub inputs: String,
     /// The colour before the window clamps it (RGB): the lecture's program in f64, and the
     /// student's in f32 and f64.

@@ -483,9 +483,12 @@ fn curves(page: &mut String, submission: &SubmissionResult) {
     if submission.curves.is_empty() {
         return;
     }
+    // The curves' values are the term per unit of light, or a ratio: 0.02 of either is about
+    // what the probes' four 8-bit steps are at their colours.
+    const CURVE_TOLERANCE: f64 = 0.02;
     let differs = submission.curves.iter().any(|curve| {
         curve.points.iter().any(|&(_, lecture, student)| {
-            student.is_none_or(|student| (student - lecture).abs() > crate::probe::TOLERANCE)
+            student.is_none_or(|student| (student - lecture).abs() > CURVE_TOLERANCE)
         })
     });
     let _ = write!(

@@ -174,7 +174,7 @@ pub fn evidence_sentence(evidence: &crate::probe::Evidence) -> String {
     }
 }
 
-/// A traced value as a student reads it: `0.25`, `(0.30, 0.23, 0.15, 1.00)`.
+/// A traced value as a student reads it: `0.250`, `(0.30, 0.23, 0.15, 1.00)`.
 fn value_words(value: &[f64]) -> String {
     match value {
         [only] => format!("{only:.3}"),
@@ -737,7 +737,7 @@ pub fn note_message(note: &Note) -> String {
 fn unstable_result(unstable: &crate::probe::stability::Unstable) -> DiagnosticResult {
     let colour = |rgb: &Option<[f64; 3]>| {
         rgb.map_or_else(
-            || "discarded".to_owned(),
+            || "nothing (it discards the fragment)".to_owned(),
             |[r, g, b]| {
                 let number =
                     |x: f64| if x.abs() >= 1e4 { format!("{x:.2e}") } else { format!("{x:.3}") };
@@ -761,6 +761,7 @@ fn unstable_result(unstable: &crate::probe::stability::Unstable) -> DiagnosticRe
     if let Some(found) = &unstable.non_finite {
         result.file = found.file.clone();
         result.line = found.line;
+        result.column = 1;
     }
     result
 }
