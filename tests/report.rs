@@ -1118,10 +1118,16 @@ fn chromium_renders_the_report_and_runs_no_student_script() {
     assert!(dom.contains("&lt;img src=x onerror=alert(2)&gt;"));
 
     let screenshot = out.join("report.png");
+    // The virtual time budget lets the page's images load before the shot: on a loaded
+    // machine (the whole suite on two cores) the shot once came before erin's thumbnail.
     chromium(
         &out,
         "screenshot",
-        &[format!("--screenshot={}", screenshot.display()), "--window-size=1400,900".to_string()],
+        &[
+            format!("--screenshot={}", screenshot.display()),
+            "--window-size=1400,900".to_string(),
+            "--virtual-time-budget=10000".to_string(),
+        ],
         &url,
     );
     let image = image::open(&screenshot).expect("a PNG screenshot").to_rgb8();
