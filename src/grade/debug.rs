@@ -392,7 +392,7 @@ pub struct ProbeDebug {
     /// What the lecture's formula gives there.
     pub expected: [f64; 3],
     /// The first computation at this probe that leaves the lecture's quantities for good
-    /// (`probe::Divergence`), read with every probe's trace as grading reads it.
+    /// (`probe::Divergence`), read from this probe's trace as grading reads each probe's.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub leaves: Option<crate::probe::Divergence>,
 }
@@ -421,11 +421,11 @@ pub fn debug_probe(
     };
     let (uniforms, _) = bindings.fitted(program, &probe.values());
     let point = [probe.position, probe.normal];
-    let (vertex, fragment, color) =
+    let (vertex, fragment, run) =
         trace_point(submission, program, bindings, &uniforms, point, crate::probe::WINDOW)?;
-    let index = probes.iter().position(|other| other.id == probe.id).expect("found above");
-    let run = crate::probe::run(submission, program, bindings, probes.clone())?;
-    let leaves = run.samples[index].divergence.clone();
+    let traces = run.traces.as_ref().expect("traced when asked");
+    let leaves = crate::probe::divergence(submission, program, probe, traces, run.color);
+    let color = run.color;
     Ok(ProbeDebug {
         probe: probe.id.clone(),
         inputs: probe.inputs(),
@@ -441,7 +441,8 @@ pub fn debug_probe(
 
 /// The student's program at one model-space point (`[position, normal]`), traced in f32 on the
 /// CPU interpreter: the vertex stage there and the fragment stage as a fragment exactly at it
-/// (`render::PointPipeline`, as the probes run), as source lines, and the unclamped colour.
+/// (`render::PointPipeline`, as the probes run), as source lines, and the run itself (its
+/// unclamped colour and both traces).
 fn trace_point(
     submission: &Submission,
     program: &Program,
@@ -449,16 +450,16 @@ fn trace_point(
     uniforms: &BTreeMap<String, Vec<f32>>,
     [position, normal]: [[f32; 3]; 2],
     resolution: [u32; 2],
-) -> Result<(StageTrace, StageTrace, Option<[f64; 4]>), RenderError> {
+) -> Result<(StageTrace, StageTrace, render::PointRun), RenderError> {
     let options =
         PipelineOptions { attributes: bindings.attributes.clone(), ..PipelineOptions::default() };
     let pipeline = render::PointPipeline::new(program, &options)?;
     let run = pipeline.run(uniforms, position, normal, resolution, render::Precision::F32, true)?;
-    let [vertex, fragment] = run.traces.expect("traced when asked");
+    let [vertex, fragment] = run.traces.as_ref().expect("traced when asked");
     Ok((
-        stage_trace(submission, &program.vertex, std::slice::from_ref(&vertex)),
-        stage_trace(submission, &program.fragment, std::slice::from_ref(&fragment)),
-        run.color,
+        stage_trace(submission, &program.vertex, std::slice::from_ref(vertex)),
+        stage_trace(submission, &program.fragment, std::slice::from_ref(fragment)),
+        run,
     ))
 }
 
@@ -513,8 +514,9 @@ pub fn debug_vertex(
     };
     let (uniforms, _) = bindings.fitted(program, &prepared.uniforms);
     let point = [position, normal];
-    let (vertex_trace, fragment, color) =
+    let (vertex_trace, fragment, run) =
         trace_point(submission, program, bindings, &uniforms, point, prepared.scene.resolution)?;
+    let color = run.color;
     let lecture = lecture_vertex(prepared, &traced_uniforms(prepared), vertex);
     Ok(VertexDebug {
         scene: prepared.scene.name.clone(),

@@ -30,6 +30,7 @@ use serde::Serialize;
 
 pub use law::{Law, Term};
 pub use line::Divergence;
+pub(crate) use line::divergence;
 
 use crate::bind::Bindings;
 use crate::exec;
