@@ -18,7 +18,9 @@ fn probe_submission(submission: &Submission) -> (Run, Judgement) {
     let program = shadegrade::glsl::compile_program(submission, pair.vertex, pair.fragment);
     assert!(program.linked(), "{}", submission.path.display());
     let bindings = shadegrade::bind::bind(&rubric, &BTreeMap::new(), &program, submission);
-    let run = probe::run(submission, &program, &bindings, probe::hw22::probes()).unwrap();
+    let pipeline = probe::pipeline(&program, &bindings).unwrap();
+    let run =
+        probe::run(submission, &program, &bindings, &pipeline, probe::hw22::probes()).unwrap();
     let judgement = probe::judge(&run);
     (run, judgement)
 }
@@ -325,7 +327,9 @@ fn stability_notes(path: &Path) -> Vec<probe::stability::Unstable> {
     let pair = shadegrade::intake::pick_pair(&submission, None, None).unwrap();
     let program = shadegrade::glsl::compile_program(&submission, pair.vertex, pair.fragment);
     let bindings = shadegrade::bind::bind(&rubric, &BTreeMap::new(), &program, &submission);
-    probe::stability::check(&submission, &program, &bindings, &probe::hw22::extremes()).unwrap()
+    let pipeline = probe::pipeline(&program, &bindings).unwrap();
+    probe::stability::check(&submission, &program, &bindings, &pipeline, &probe::hw22::extremes())
+        .unwrap()
 }
 
 #[test]

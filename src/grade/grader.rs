@@ -412,10 +412,12 @@ impl Grader {
         }
         let probes = probe::hw22::probes();
         let program = compiled.pipeline.program();
-        let run = probe::run(&compiled.submission, program, &compiled.bindings, probes).ok()?;
+        let bindings = &compiled.bindings;
+        let pipeline = probe::pipeline(program, bindings).ok()?;
+        let run = probe::run(&compiled.submission, program, bindings, &pipeline, probes).ok()?;
         let mut judgement = probe::judge(&run);
         judgement.curves =
-            probe::curves(program, &compiled.bindings, &probe::hw22::curves()).unwrap_or_default();
+            probe::curves(program, bindings, &pipeline, &probe::hw22::curves()).unwrap_or_default();
         // A program already wrong inside the course's inputs is wrong at the extremes too: the
         // notes are for the programs the course's inputs find right.
         if judgement.wrong.is_empty()
@@ -425,7 +427,8 @@ impl Grader {
             judgement.unstable = probe::stability::check(
                 &compiled.submission,
                 program,
-                &compiled.bindings,
+                bindings,
+                &pipeline,
                 &probe::hw22::extremes(),
             )
             .unwrap_or_default();

@@ -182,16 +182,23 @@ pub struct Run {
     pub samples: Vec<Sample>,
 }
 
-/// Runs `probes` through the student's program, its inputs bound by `bindings`.
+/// The student's program ready to be probed, its attributes bound by `bindings`: made once
+/// and shared by [`run`], [`curves`] and [`stability::check`].
+pub fn pipeline(program: &Program, bindings: &Bindings) -> Result<PointPipeline, RenderError> {
+    let options =
+        PipelineOptions { attributes: bindings.attributes.clone(), ..PipelineOptions::default() };
+    PointPipeline::new(program, &options)
+}
+
+/// Runs `probes` through the student's program on `pipeline` ([`pipeline`]), its inputs bound
+/// by `bindings`.
 pub fn run(
     submission: &Submission,
     program: &Program,
     bindings: &Bindings,
+    pipeline: &PointPipeline,
     probes: Vec<Probe>,
 ) -> Result<Run, RenderError> {
-    let options =
-        PipelineOptions { attributes: bindings.attributes.clone(), ..PipelineOptions::default() };
-    let pipeline = PointPipeline::new(program, &options)?;
     let lecture = formula::Formula::LECTURE;
     let mut samples = Vec::with_capacity(probes.len());
     for probe in &probes {
@@ -245,16 +252,14 @@ pub struct CurvePoint {
     pub student: Option<f64>,
 }
 
-/// Measures the curves of `plans` on the student's program (f32, untraced: a few dozen
-/// invocations).
+/// Measures the curves of `plans` on the student's program on `pipeline` ([`pipeline`]; f32,
+/// untraced: a few dozen invocations).
 pub fn curves(
     program: &Program,
     bindings: &Bindings,
+    pipeline: &PointPipeline,
     plans: &[hw22::CurvePlan],
 ) -> Result<Vec<Curve>, RenderError> {
-    let options =
-        PipelineOptions { attributes: bindings.attributes.clone(), ..PipelineOptions::default() };
-    let pipeline = PointPipeline::new(program, &options)?;
     let lecture = formula::Formula::LECTURE;
     let color = |probe: &Probe| -> Result<Option<[f64; 3]>, RenderError> {
         let (uniforms, _) = bindings.fitted(program, &probe.values());

@@ -116,18 +116,16 @@ fn shown_difference(got: [f64; 3], want: [f64; 3]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Runs `probes` through the student's program and the lecture's, and notes each probe where
-/// the student's result breaks alone.
+/// Runs `probes` through the student's program (on `pipeline`, `super::pipeline`) and the
+/// lecture's, and notes each probe where the student's result breaks alone.
 pub fn check(
     submission: &Submission,
     program: &Program,
     bindings: &Bindings,
+    pipeline: &PointPipeline,
     probes: &[Probe],
 ) -> Result<Vec<Unstable>, RenderError> {
     let Some(lecture) = lecture() else { return Ok(Vec::new()) };
-    let options =
-        PipelineOptions { attributes: bindings.attributes.clone(), ..PipelineOptions::default() };
-    let pipeline = PointPipeline::new(program, &options)?;
     let mut notes = Vec::new();
     for probe in probes {
         let values = probe.values();
