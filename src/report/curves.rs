@@ -38,6 +38,20 @@ fn number(value: f64) -> String {
     if text == "-0" { "0".to_owned() } else { text.to_owned() }
 }
 
+/// The range a plot of `curve` shows: `[x_min, x_max, y_min, y_max]`, the inputs' span and
+/// the finite values' span with 0 and 1 always inside (the report's SVG and the viewer's plot
+/// draw the same range).
+pub fn bounds(curve: &CurveResult) -> [f64; 4] {
+    let xs = curve.points.iter().map(|p| p.0);
+    let ys = curve.points.iter().flat_map(|p| [Some(p.1), p.2]).flatten().filter(|y| y.is_finite());
+    [
+        xs.clone().fold(f64::INFINITY, f64::min),
+        xs.fold(f64::NEG_INFINITY, f64::max),
+        ys.clone().fold(0.0, f64::min),
+        ys.fold(1.0, f64::max),
+    ]
+}
+
 /// The plot of `curve`, a standalone SVG document (`<svg>` with its namespace).
 pub fn svg(curve: &CurveResult) -> String {
     svg_labelled(curve, ["lecture", "yours"])
@@ -45,20 +59,7 @@ pub fn svg(curve: &CurveResult) -> String {
 
 /// [`svg`] with other names for the dashed and the solid curve (a figure of the docs).
 pub fn svg_labelled(curve: &CurveResult, labels: [&str; 2]) -> String {
-    let xs: Vec<f64> = curve.points.iter().map(|p| p.0).collect();
-    let ys: Vec<f64> = curve
-        .points
-        .iter()
-        .flat_map(|p| [Some(p.1), p.2])
-        .flatten()
-        .filter(|y| y.is_finite())
-        .collect();
-    let (x_min, x_max) = (
-        xs.iter().copied().fold(f64::INFINITY, f64::min),
-        xs.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-    );
-    let y_min = ys.iter().copied().fold(0.0, f64::min);
-    let y_max = ys.iter().copied().fold(1.0, f64::max);
+    let [x_min, x_max, y_min, y_max] = bounds(curve);
     let pad = (y_max - y_min) * 0.05;
     let (y_min, y_max) = (y_min - pad, y_max + pad);
     let px = |x: f64| LEFT + (x - x_min) / (x_max - x_min).max(1e-12) * (WIDTH - LEFT - RIGHT);

@@ -39,12 +39,7 @@ fn plot(ui: &mut Ui, curve: &CurveResult) {
     let weak = visuals.weak_text_color();
     let area =
         Rect::from_min_max(rect.min + Vec2::new(34.0, 18.0), rect.max - Vec2::new(8.0, 20.0));
-    let x_min = curve.points.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
-    let x_max = curve.points.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
-    let values = curve.points.iter().flat_map(|p| [Some(p.1), p.2]).flatten();
-    let values: Vec<f64> = values.filter(|y| y.is_finite()).collect();
-    let y_min = values.iter().copied().fold(0.0, f64::min);
-    let y_max = values.iter().copied().fold(1.0, f64::max);
+    let [x_min, x_max, y_min, y_max] = crate::report::curves::bounds(curve);
     let at = |x: f64, y: f64| {
         Pos2::new(
             area.left() + ((x - x_min) / (x_max - x_min).max(1e-12)) as f32 * area.width(),
