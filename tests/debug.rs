@@ -27,6 +27,12 @@ fn shaders(name: &str, vertex: &str) -> PathBuf {
     folder
 }
 
+/// A traced scalar's values at a triangle's three vertices, weighted as the pixel's fragment
+/// gets them: the value the fragment's interpolated input has.
+fn weighted(values: &[Option<Vec<f64>>], weights: [f64; 3]) -> f64 {
+    values.iter().zip(weights).map(|(value, weight)| value.as_ref().unwrap()[0] * weight).sum()
+}
+
 #[test]
 fn the_lecture_s_lines_at_a_pixel_carry_the_reference_s_values() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -45,12 +51,7 @@ fn the_lecture_s_lines_at_a_pixel_carry_the_reference_s_values() {
     assert!(text.lines().nth(line.line as usize - 1).unwrap().contains("float d = length("));
     let d = &line.expressions[0];
     assert!(d.expression.starts_with("length("), "{}", d.expression);
-    let at_pixel: f64 = d
-        .values
-        .iter()
-        .zip(weights)
-        .map(|(value, weight)| value.as_ref().unwrap()[0] * weight)
-        .sum();
+    let at_pixel = weighted(&d.values, weights);
     assert!((at_pixel - reference.distance).abs() < 1e-4, "{at_pixel} vs {}", reference.distance);
     // The colour the fragment writes is the reference's.
     let color = debug.color.unwrap();
@@ -333,12 +334,7 @@ void main(void) {
     // The distance the helper returns is the reference's at the pixel, weighted as the
     // fragment's inputs are.
     let weights = debug.weights.unwrap();
-    let at_pixel: f64 = length
-        .values
-        .iter()
-        .zip(weights)
-        .map(|(value, weight)| value.as_ref().unwrap()[0] * weight)
-        .sum();
+    let at_pixel = weighted(&length.values, weights);
     let reference = debug.reference.as_ref().unwrap();
     assert!((at_pixel - reference.distance).abs() < 1e-4, "{at_pixel} vs {}", reference.distance);
     let color = debug.color.unwrap();
