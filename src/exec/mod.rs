@@ -605,7 +605,7 @@ impl<'e, F: Float> Invocation<'e, F> {
     /// kind, without the checks or the [`Value`]s of [`Invocation::run`]. Components past the
     /// input's size are ignored; those not given keep the previous invocation's.
     pub fn set_input(&mut self, index: usize, components: &[f64]) {
-        write_port::<F>(&mut self.registers, &self.entry.program.inputs[index], components);
+        write_port::<F>(&mut self.registers, 1, 0, &self.entry.program.inputs[index], components);
     }
 
     /// Runs one invocation on the inputs [`Invocation::set_input`] set; `Ok(false)` when it
@@ -617,7 +617,7 @@ impl<'e, F: Float> Invocation<'e, F> {
     /// Output `index` (of [`EntryPoint::outputs`]) of the last [`Invocation::run_set`] that
     /// finished, as RGBA-like components: the output's own, then zeros.
     pub fn output(&self, index: usize) -> [f64; 4] {
-        read_port::<F>(&self.registers, &self.entry.program.outputs[index])
+        read_port::<F>(&self.registers, 1, 0, &self.entry.program.outputs[index])
     }
 
     /// When the main list only moves values (zeros, copies: a fragment shader that writes its
@@ -660,33 +660,33 @@ impl<'e, F: Float> Invocation<'e, F> {
         }
         let mut outputs = Vec::with_capacity(program.outputs.len());
         for port in &program.outputs {
-            let mut components = [Source::Word(0); 4];
-            for (component, source) in components.iter_mut().enumerate().take(port.size as usize) {
-                *source = sources[port.slot as usize + component];
-                // A word moved between kinds (never in a valid module) is left to the
-                // interpreter.
-                if let Source::Input { input, .. } = *source
-                    && program.inputs[input].kind != port.kind
-                {
-                    return None;
-                }
+            let mut parts = [Part::Constant(0.0); 4];
+            for (component, part) in parts.iter_mut().enumerate().take(port.size.min(4) as usize) {
+                *part = match sources[port.slot as usize + component] {
+                    // A word moved between kinds (never in a valid module) is left to the
+                    // interpreter.
+                    Source::Input { input, .. } if program.inputs[input].kind != port.kind => {
+                        return None;
+                    }
+                    Source::Input { input, component } => Part::Input { input, component },
+                    Source::Word(word) => {
+                        let single = program::Port { slot: 0, kind: port.kind, size: 1 };
+                        Part::Constant(read_port::<F>(&[word], 1, 0, &single)[0])
+                    }
+                };
             }
-            outputs.push((components, *port));
+            outputs.push((parts, port.kind));
         }
         Some(PassThrough { outputs, precision: PhantomData })
     }
 
     /// [`LANES`] invocations side by side, each starting from this one's bound uniforms.
     pub fn lanes(&self) -> Lanes<'e, F> {
-        let stride = self.registers.len();
-        let mut registers = Vec::with_capacity(stride * LANES);
-        for _ in 0..LANES {
-            registers.extend_from_slice(&self.registers);
-        }
+        // Slot `s` of lane `k` at `s * LANES + k` (`run::execute_lanes`).
+        let registers = self.registers.iter().flat_map(|&word| [word; LANES]).collect();
         Lanes {
             entry: self.entry,
             registers,
-            stride,
             buffers: self.buffers.clone(),
             budget: self.budget,
             exits: [Exit::Finished; LANES],
@@ -759,11 +759,18 @@ pub fn locate(
     })
 }
 
-/// Writes an input's components into its slots, converted to the slots' kind.
-fn write_port<F: Float>(registers: &mut [u64], port: &program::Port, components: &[f64]) {
-    let slots = &mut registers[port.slot as usize..][..port.size as usize];
-    for (slot, &component) in slots.iter_mut().zip(components) {
-        *slot = match port.kind {
+/// Writes an input's components into its slots of lane `lane` of a register file of `lanes`
+/// lanes (slot `s` of lane `k` at `s * lanes + k`), converted to the slots' kind.
+fn write_port<F: Float>(
+    registers: &mut [u64],
+    lanes: usize,
+    lane: usize,
+    port: &program::Port,
+    components: &[f64],
+) {
+    let slots = (port.slot as usize..).take(port.size as usize);
+    for (slot, &component) in slots.zip(components) {
+        registers[slot * lanes + lane] = match port.kind {
             WordKind::Float => F::from_f64(component).to_word(),
             WordKind::Sint => u64::from(component as i32 as u32),
             WordKind::Uint => u64::from(component as u32),
@@ -772,11 +779,18 @@ fn write_port<F: Float>(registers: &mut [u64], port: &program::Port, components:
     }
 }
 
-/// An output's components (at most four), then zeros.
-fn read_port<F: Float>(registers: &[u64], port: &program::Port) -> [f64; 4] {
+/// An output's components (at most four) in lane `lane` of a register file of `lanes` lanes,
+/// then zeros.
+fn read_port<F: Float>(
+    registers: &[u64],
+    lanes: usize,
+    lane: usize,
+    port: &program::Port,
+) -> [f64; 4] {
     let mut components = [0.0; 4];
-    let slots = &registers[port.slot as usize..][..port.size as usize];
-    for (component, &word) in components.iter_mut().zip(slots) {
+    let slots = (port.slot as usize..).take(port.size as usize);
+    for (component, slot) in components.iter_mut().zip(slots) {
+        let word = registers[slot * lanes + lane];
         *component = match port.kind {
             WordKind::Float => F::from_word(word).to_f64(),
             WordKind::Sint => f64::from(word as u32 as i32),
@@ -797,9 +811,8 @@ pub const LANES: usize = 32;
 /// while they take the same branches (`run::execute_lanes`).
 pub struct Lanes<'e, F: Float> {
     entry: &'e EntryPoint,
-    /// Each lane's register file, `stride` slots each, one after another.
+    /// The lanes' register files, interleaved: slot `s` of lane `k` at `s * LANES + k`.
     registers: Vec<u64>,
-    stride: usize,
     buffers: Vec<Vec<u8>>,
     budget: u64,
     exits: [Exit; LANES],
@@ -809,8 +822,8 @@ pub struct Lanes<'e, F: Float> {
 impl<F: Float> Lanes<'_, F> {
     /// Sets input `index` of lane `lane`, as [`Invocation::set_input`] does.
     pub fn set_input(&mut self, lane: usize, index: usize, components: &[f64]) {
-        let registers = &mut self.registers[lane * self.stride..][..self.stride];
-        write_port::<F>(registers, &self.entry.program.inputs[index], components);
+        let port = &self.entry.program.inputs[index];
+        write_port::<F>(&mut self.registers, LANES, lane, port, components);
     }
 
     /// Runs lanes `0..count` (at most [`LANES`]) on the inputs set.
@@ -824,7 +837,6 @@ impl<F: Float> Lanes<'_, F> {
             program,
             &program.ops,
             &mut self.registers,
-            self.stride,
             count,
             &self.buffers,
             self.budget,
@@ -839,8 +851,7 @@ impl<F: Float> Lanes<'_, F> {
 
     /// Output `index` of lane `lane` of the last run, as [`Invocation::output`] gives it.
     pub fn output(&self, lane: usize, index: usize) -> [f64; 4] {
-        let registers = &self.registers[lane * self.stride..][..self.stride];
-        read_port::<F>(registers, &self.entry.program.outputs[index])
+        read_port::<F>(&self.registers, LANES, lane, &self.entry.program.outputs[index])
     }
 }
 
@@ -851,31 +862,40 @@ enum Source {
     Word(u64),
 }
 
+/// What an output component of a [`PassThrough`] is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Part {
+    /// The value the output would hold whatever the inputs (as [`Invocation::output`] gives it).
+    Constant(f64),
+    /// An input's component, converted to the output's kind and back.
+    Input { input: usize, component: usize },
+}
+
 /// A program that only moves its inputs to its outputs ([`Invocation::pass_through`]).
 #[derive(Debug, Clone)]
 pub struct PassThrough<F: Float> {
-    outputs: Vec<([Source; 4], program::Port)>,
+    outputs: Vec<([Part; 4], WordKind)>,
     precision: PhantomData<F>,
 }
 
 impl<F: Float> PassThrough<F> {
     /// Output `index` as [`Invocation::output`] gives it after a run on these inputs
     /// (`input(i)`: input `i`'s components, as [`Invocation::set_input`] takes them).
+    #[inline]
     pub fn output(&self, index: usize, input: impl Fn(usize) -> [f64; 4]) -> [f64; 4] {
-        let (sources, port) = &self.outputs[index];
-        let mut words = [0u64; 4];
-        for (word, source) in words.iter_mut().zip(sources).take(port.size as usize) {
-            *word = match *source {
-                Source::Word(word) => word,
-                Source::Input { input: index, component } => {
-                    let mut slot = [0u64];
-                    let single = program::Port { slot: 0, kind: port.kind, size: 1 };
-                    write_port::<F>(&mut slot, &single, &input(index)[component..]);
-                    slot[0]
+        let (parts, kind) = &self.outputs[index];
+        parts.map(|part| match part {
+            Part::Constant(value) => value,
+            // What `write_port` then `read_port` make of the value.
+            Part::Input { input: index, component } => {
+                let value = input(index)[component];
+                match kind {
+                    WordKind::Float => F::from_f64(value).to_f64(),
+                    WordKind::Sint => f64::from(value as i32),
+                    WordKind::Uint => f64::from(value as u32),
+                    WordKind::Bool => f64::from(u8::from(value != 0.0)),
                 }
-            };
-        }
-        let local = program::Port { slot: 0, kind: port.kind, size: port.size.min(4) };
-        read_port::<F>(&words, &local)
+            }
+        })
     }
 }

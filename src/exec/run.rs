@@ -11,9 +11,9 @@
 //!
 //! Tests: `tests/exec.rs`.
 
-use super::ExecError;
 use super::float::{self, Float};
 use super::program::*;
+use super::{ExecError, LANES};
 
 /// Watches an invocation operation by operation. `ENABLED` is a constant, so the interpreter
 /// for [`Silent`] has no trace code in it at all.
@@ -97,7 +97,7 @@ fn resume<F: Float, O: Observer>(
                 }
                 return Ok(Exit::Finished);
             }
-            op => data::<F>(program, op, r, buffers),
+            op => data::<F, 1>(program, op, r, 1, buffers),
         }
         if O::ENABLED {
             observer.after(program, index, r);
@@ -105,22 +105,28 @@ fn resume<F: Float, O: Observer>(
     }
 }
 
-/// Runs `ops` for `lanes` invocations side by side. `registers` holds each lane's register
-/// file, `stride` slots each, one after another. While the lanes agree on every branch, each
-/// operation runs for all of them in turn (one dispatch for all: the interpreter's cost is
-/// mostly its dispatch); from the first branch they disagree on, each lane goes on alone.
-/// `exits` gets each lane's exit. The budget is charged as each lane alone would charge it.
+/// Runs `ops` for `lanes` invocations side by side in a register file of [`LANES`] lanes
+/// (slot `s` of lane `k` at `s * LANES + k`, so that one slot of every lane is contiguous and
+/// each operation is one loop over the lanes, which the compiler vectorizes). While the lanes
+/// agree on every branch, each operation runs for all of them at once; from the first branch
+/// they disagree on, each lane goes on alone (copied out into a register file of its own, its
+/// outputs copied back). `exits` gets each lane's exit. The budget is charged as each lane
+/// alone would charge it.
+///
+/// Lanes past `lanes` compute along with the others (on whatever their registers hold: a
+/// previous invocation's values) and are never read: no operation indexes registers by a
+/// value in its vectorized form, so they cannot go out of bounds.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn execute_lanes<F: Float>(
     program: &Program,
     ops: &[Op],
     registers: &mut [u64],
-    stride: usize,
     lanes: usize,
     buffers: &[Vec<u8>],
     budget: u64,
     exits: &mut [Exit],
 ) -> Result<(), ExecError> {
+    const L: usize = LANES;
     let mut spent: u64 = 0;
     let mut pc = 0usize;
     loop {
@@ -129,16 +135,16 @@ pub(crate) fn execute_lanes<F: Float>(
         pc += 1;
         // Where each lane goes next, for the branches; `None`: the op is no branch.
         let branch = |registers: &[u64], lane: usize| -> Option<usize> {
-            let r = &registers[lane * stride..(lane + 1) * stride];
+            let word = |slot: Slot| registers[slot as usize * L + lane];
             match op {
                 Op::JumpIfFalse { condition, target } => {
-                    Some(if r[condition as usize] == 0 { target as usize } else { pc })
+                    Some(if word(condition) == 0 { target as usize } else { pc })
                 }
                 Op::JumpIfTrue { condition, target } => {
-                    Some(if r[condition as usize] != 0 { target as usize } else { pc })
+                    Some(if word(condition) != 0 { target as usize } else { pc })
                 }
                 Op::Switch { selector, table } => {
-                    Some(switch_target(program, r[selector as usize], table))
+                    Some(switch_target(program, word(selector), table))
                 }
                 _ => None,
             }
@@ -153,18 +159,27 @@ pub(crate) fn execute_lanes<F: Float>(
                 if (1..lanes).all(|lane| branch(registers, lane) == Some(first)) {
                     pc = first;
                 } else {
+                    let slots = registers.len() / L;
+                    let mut alone = vec![0u64; slots];
                     for (lane, exit) in exits.iter_mut().enumerate().take(lanes) {
-                        let r = &mut registers[lane * stride..(lane + 1) * stride];
+                        for (slot, word) in alone.iter_mut().enumerate() {
+                            *word = registers[slot * L + lane];
+                        }
                         *exit = resume::<F, Silent>(
                             program,
                             ops,
-                            r,
+                            &mut alone,
                             buffers,
                             budget,
                             &mut Silent,
                             index,
                             spent,
                         )?;
+                        for port in &program.outputs {
+                            for slot in port.slot as usize..(port.slot + port.size) as usize {
+                                registers[slot * L + lane] = alone[slot];
+                            }
+                        }
                     }
                     return Ok(());
                 }
@@ -177,54 +192,7 @@ pub(crate) fn execute_lanes<F: Float>(
                 exits[..lanes].fill(Exit::Finished);
                 return Ok(());
             }
-            // The commonest operations, each as one loop over the lanes.
-            Op::Zero { dst, n } => {
-                for lane in 0..lanes {
-                    let at = lane * stride + dst as usize;
-                    registers[at..at + n as usize].fill(0);
-                }
-            }
-            Op::Copy { dst, src, n } => {
-                for lane in 0..lanes {
-                    let r = &mut registers[lane * stride..(lane + 1) * stride];
-                    copy(r, dst as usize, src as usize, n as usize);
-                }
-            }
-            // A uniform at a static place is the same in every lane: read once.
-            Op::LoadUniform { dst, offset: NO_SLOT, layout, .. } => {
-                data::<F>(program, op, &mut registers[..stride], buffers);
-                let n = program.layouts[layout as usize].len();
-                let (first, rest) = registers.split_at_mut(stride);
-                for lane in 1..lanes {
-                    let at = (lane - 1) * stride + dst as usize;
-                    rest[at..at + n].copy_from_slice(&first[dst as usize..dst as usize + n]);
-                }
-            }
-            Op::Binary { op, dst, a, b, n, a_step, b_step } => {
-                for lane in 0..lanes {
-                    let r = &mut registers[lane * stride..(lane + 1) * stride];
-                    binary::<F>(
-                        r,
-                        op,
-                        dst as usize,
-                        a as usize,
-                        b as usize,
-                        n as usize,
-                        a_step,
-                        b_step,
-                    );
-                }
-            }
-            op => {
-                for lane in 0..lanes {
-                    data::<F>(
-                        program,
-                        op,
-                        &mut registers[lane * stride..(lane + 1) * stride],
-                        buffers,
-                    );
-                }
-            }
+            op => data::<F, L>(program, op, registers, lanes, buffers),
         }
     }
 }
@@ -256,272 +224,408 @@ fn switch_target(program: &Program, selector: u64, table: u32) -> usize {
         as usize
 }
 
-/// Runs one operation that is not control flow.
+/// Runs one operation that is not control flow in a register file of `L` lanes (slot `s` of
+/// lane `k` at `s * L + k`; a single invocation is `L == 1`), for lanes `0..live`. Arithmetic
+/// runs on all `L` lanes as one loop per component (see [`execute_lanes`]); what indexes
+/// registers by a value, and the rarer operations, run lane by lane ([`one_lane`]).
 #[inline(always)]
-fn data<F: Float>(program: &Program, op: Op, r: &mut [u64], buffers: &[Vec<u8>]) {
+fn data<F: Float, const L: usize>(
+    program: &Program,
+    op: Op,
+    r: &mut [u64],
+    live: usize,
+    buffers: &[Vec<u8>],
+) {
+    let s = |slot: Slot| slot as usize;
     match op {
-        Op::Zero { dst, n } => r[dst as usize..(dst + n) as usize].fill(0),
-        Op::Copy { dst, src, n } => copy(r, dst as usize, src as usize, n as usize),
+        Op::Zero { dst, n } => r[s(dst) * L..s(dst + n) * L].fill(0),
+        Op::Copy { dst, src, n } => copy::<L>(r, s(dst), s(src), s(n)),
+        // A uniform at a static place is the same in every lane: read once.
+        Op::LoadUniform { dst, buffer, byte_offset, offset: NO_SLOT, layout } => {
+            let bytes = &buffers[buffer as usize];
+            for (i, &(relative, kind)) in program.layouts[layout as usize].iter().enumerate() {
+                let word = uniform_word::<F>(bytes, byte_offset.wrapping_add(relative), kind);
+                store::<L>(r, s(dst) + i, [word; L]);
+            }
+        }
+        Op::Splat { dst, src, n } => {
+            let value = load::<L>(r, s(src));
+            for i in 0..s(n) {
+                store::<L>(r, s(dst) + i, value);
+            }
+        }
+        Op::Swizzle { dst, src, pattern, n } => {
+            let picked = pattern.map(|component| load::<L>(r, s(src) + usize::from(component)));
+            for (i, value) in picked.into_iter().enumerate().take(s(n)) {
+                store::<L>(r, s(dst) + i, value);
+            }
+        }
+        Op::Unary { op, dst, src, n } => {
+            macro_rules! each {
+                (|$x:ident| $e:expr) => {
+                    for i in 0..s(n) {
+                        let words = load::<L>(r, s(src) + i);
+                        let out: [u64; L] = std::array::from_fn(|k| {
+                            let $x = words[k];
+                            $e
+                        });
+                        store::<L>(r, s(dst) + i, out);
+                    }
+                };
+            }
+            match op {
+                UnaryOp::FloatNegate => each!(|x| (-F::from_word(x)).to_word()),
+                UnaryOp::IntNegate => each!(|x| u64::from((x as u32).wrapping_neg())),
+                UnaryOp::LogicalNot => each!(|x| u64::from(x == 0)),
+                UnaryOp::BitwiseNot => each!(|x| u64::from(!(x as u32))),
+            }
+        }
+        Op::Binary { op, dst, a, b, n, a_step, b_step } => {
+            binary::<F, L>(r, op, s(dst), s(a), s(b), s(n), s(a_step), s(b_step))
+        }
+        Op::Select { dst, condition, accept, reject, n, condition_step } => {
+            for i in 0..s(n) {
+                let condition = load::<L>(r, s(condition) + i * s(condition_step));
+                let (accept, reject) = (load::<L>(r, s(accept) + i), load::<L>(r, s(reject) + i));
+                let chosen =
+                    std::array::from_fn(|k| if condition[k] != 0 { accept[k] } else { reject[k] });
+                store::<L>(r, s(dst) + i, chosen);
+            }
+        }
+        Op::Convert { op, dst, src, n } => {
+            macro_rules! each {
+                (|$x:ident| $e:expr) => {
+                    for i in 0..s(n) {
+                        let words = load::<L>(r, s(src) + i);
+                        let out: [u64; L] = std::array::from_fn(|k| {
+                            let $x = words[k];
+                            $e
+                        });
+                        store::<L>(r, s(dst) + i, out);
+                    }
+                };
+            }
+            match op {
+                ConvertOp::FloatToSint => {
+                    each!(|x| u64::from(float::to_i32(operand::<F>(x)) as u32))
+                }
+                ConvertOp::FloatToUint => each!(|x| u64::from(float::to_u32(operand::<F>(x)))),
+                ConvertOp::SintToFloat => each!(|x| F::from_i32(x as u32 as i32).to_word()),
+                ConvertOp::UintToFloat => each!(|x| F::from_u32(x as u32).to_word()),
+                ConvertOp::FloatToBool => each!(|x| u64::from(operand::<F>(x) != F::ZERO)),
+                ConvertOp::IntToBool => each!(|x| u64::from(x as u32 != 0)),
+                ConvertOp::BoolToFloat => {
+                    each!(|x| if x != 0 { F::ONE.to_word() } else { F::ZERO.to_word() })
+                }
+                ConvertOp::BoolToInt => each!(|x| u64::from(x != 0)),
+                ConvertOp::FloatBitsToInt => {
+                    each!(|x| u64::from(F::from_word(x).to_f32().to_bits()))
+                }
+                ConvertOp::IntBitsToFloat => {
+                    each!(|x| F::from_f32(f32::from_bits(x as u32)).to_word())
+                }
+            }
+        }
+        Op::Math { op, dst, args, steps, extra, n } => {
+            math::<F, L>(r, op, s(dst), args, steps, extra, s(n))
+        }
+        Op::Dot { dst, a, b, n, float: true } => {
+            let sum = dot::<F, L>(r, s(a), s(b), s(n));
+            store_floats::<F, L>(r, s(dst), sum);
+        }
+        Op::Dot { dst, a, b, n, float: false } => {
+            let mut sum = [0u32; L];
+            for i in 0..s(n) {
+                let (x, y) = (load::<L>(r, s(a) + i), load::<L>(r, s(b) + i));
+                for k in 0..L {
+                    sum[k] = sum[k].wrapping_add((x[k] as u32).wrapping_mul(y[k] as u32));
+                }
+            }
+            store::<L>(r, s(dst), std::array::from_fn(|k| u64::from(sum[k])));
+        }
+        Op::Length { dst, src, n } => {
+            let squared = dot::<F, L>(r, s(src), s(src), s(n));
+            let length: [F; L] = std::array::from_fn(|k| squared[k].sqrt());
+            store_floats::<F, L>(r, s(dst), length);
+        }
+        Op::Distance { dst, a, b, n } => {
+            let difference = |r: &[u64], i: usize| {
+                let (x, y) = (floats::<F, L>(r, s(a) + i), floats::<F, L>(r, s(b) + i));
+                std::array::from_fn::<F, L, _>(|k| (x[k] - y[k]).flush())
+            };
+            let first = difference(r, 0);
+            let mut squared: [F; L] = std::array::from_fn(|k| (first[k] * first[k]).flush());
+            for i in 1..s(n) {
+                let d = difference(r, i);
+                for k in 0..L {
+                    squared[k] = (squared[k] + (d[k] * d[k]).flush()).flush();
+                }
+            }
+            store_floats::<F, L>(r, s(dst), std::array::from_fn(|k| squared[k].sqrt()));
+        }
+        Op::Normalize { dst, src, n } => {
+            // llvmpipe divides by the length (rather than multiply by inversesqrt).
+            let squared = dot::<F, L>(r, s(src), s(src), s(n));
+            let length: [F; L] = std::array::from_fn(|k| squared[k].sqrt());
+            for i in 0..s(n) {
+                let x = floats::<F, L>(r, s(src) + i);
+                store_floats::<F, L>(
+                    r,
+                    s(dst) + i,
+                    std::array::from_fn(|k| (x[k] / length[k]).flush()),
+                );
+            }
+        }
+        Op::Cross { dst, a, b } => {
+            let x = |r: &[u64], slot: Slot, i: u32| floats::<F, L>(r, s(slot + i));
+            let (a0, a1, a2) = (x(r, a, 0), x(r, a, 1), x(r, a, 2));
+            let (b0, b1, b2) = (x(r, b, 0), x(r, b, 1), x(r, b, 2));
+            let product = |p: F, q: F| (p * q).flush();
+            let component = |p: &[F; L], q: &[F; L], u: &[F; L], v: &[F; L]| -> [F; L] {
+                std::array::from_fn(|k| (product(p[k], q[k]) - product(u[k], v[k])).flush())
+            };
+            let result = [
+                component(&a1, &b2, &a2, &b1),
+                component(&a2, &b0, &a0, &b2),
+                component(&a0, &b1, &a1, &b0),
+            ];
+            for (i, value) in result.into_iter().enumerate() {
+                store_floats::<F, L>(r, s(dst) + i, value);
+            }
+        }
+        // The destination is a fresh slot, never an operand: results go straight there.
+        Op::MatrixProduct { dst, a, b, rows, inner, columns } => {
+            let (dst, a, b) = (s(dst), s(a), s(b));
+            let (rows, inner) = (s(rows), s(inner));
+            for column in 0..s(columns) {
+                let right = b + column * inner;
+                for row in 0..rows {
+                    let term = |k: usize| {
+                        let (x, y) =
+                            (floats::<F, L>(r, a + k * rows + row), floats::<F, L>(r, right + k));
+                        std::array::from_fn::<F, L, _>(|lane| (x[lane] * y[lane]).flush())
+                    };
+                    let sum = matrix_sum::<F, L>(inner, term);
+                    store_floats::<F, L>(r, dst + column * rows + row, sum);
+                }
+            }
+        }
+        Op::VectorMatrixProduct { dst, vector, matrix, rows, columns } => {
+            let (dst, vector, matrix, rows) = (s(dst), s(vector), s(matrix), s(rows));
+            for column in 0..s(columns) {
+                let left = matrix + column * rows;
+                let term = |k: usize| {
+                    let (x, y) = (floats::<F, L>(r, left + k), floats::<F, L>(r, vector + k));
+                    std::array::from_fn::<F, L, _>(|lane| (x[lane] * y[lane]).flush())
+                };
+                let sum = matrix_sum::<F, L>(rows, term);
+                store_floats::<F, L>(r, dst + column, sum);
+            }
+        }
+        op => {
+            for lane in 0..live {
+                one_lane::<F, L>(program, op, &mut View { r, lane }, buffers);
+            }
+        }
+    }
+}
+
+/// One lane of a register file of `L` lanes, for the operations run lane by lane.
+struct View<'a, const L: usize> {
+    r: &'a mut [u64],
+    lane: usize,
+}
+
+impl<const L: usize> View<'_, L> {
+    #[inline(always)]
+    fn get(&self, slot: usize) -> u64 {
+        self.r[slot * L + self.lane]
+    }
+
+    #[inline(always)]
+    fn set(&mut self, slot: usize, word: u64) {
+        self.r[slot * L + self.lane] = word;
+    }
+
+    /// An arithmetic operand: a subnormal reads as zero (DAZ).
+    #[inline(always)]
+    fn float<F: Float>(&self, slot: usize) -> F {
+        operand::<F>(self.get(slot))
+    }
+
+    /// Moves `n` words as [`copy`] does: one by one up to four, else as a memmove.
+    fn copy(&mut self, dst: usize, src: usize, n: usize) {
+        if n > 4 && dst > src {
+            for i in (0..n).rev() {
+                self.set(dst + i, self.get(src + i));
+            }
+        } else {
+            for i in 0..n {
+                self.set(dst + i, self.get(src + i));
+            }
+        }
+    }
+
+    fn dot<F: Float>(&self, a: usize, b: usize, n: usize) -> F {
+        let mut sum = (self.float::<F>(a) * self.float::<F>(b)).flush();
+        for i in 1..n {
+            sum = (sum + (self.float::<F>(a + i) * self.float::<F>(b + i)).flush()).flush();
+        }
+        sum
+    }
+}
+
+/// The operations [`data`] runs lane by lane.
+fn one_lane<F: Float, const L: usize>(
+    program: &Program,
+    op: Op,
+    v: &mut View<'_, L>,
+    buffers: &[Vec<u8>],
+) {
+    let s = |slot: Slot| slot as usize;
+    match op {
         Op::LoadDynamic { dst, base, offset, n } => {
-            let from = base as usize + r[offset as usize] as u32 as usize;
-            copy(r, dst as usize, from, n as usize);
+            let from = s(base) + v.get(s(offset)) as u32 as usize;
+            v.copy(s(dst), from, s(n));
         }
         Op::StoreDynamic { base, offset, src, n } => {
-            let to = base as usize + r[offset as usize] as u32 as usize;
-            copy(r, to, src as usize, n as usize);
+            let to = s(base) + v.get(s(offset)) as u32 as usize;
+            v.copy(to, s(src), s(n));
         }
         Op::LoadUniform { dst, buffer, byte_offset, offset, layout } => {
             let bytes = &buffers[buffer as usize];
             let mut at = byte_offset;
             if offset != NO_SLOT {
-                at = at.wrapping_add(r[offset as usize] as u32);
+                at = at.wrapping_add(v.get(s(offset)) as u32);
             }
             for (i, &(relative, kind)) in program.layouts[layout as usize].iter().enumerate() {
-                let start = at.wrapping_add(relative) as usize;
-                // Robust buffer access: a read past the end of the buffer gives zero.
-                let word = match bytes.get(start..start + 4) {
-                    Some(word) => u32::from_le_bytes(word.try_into().expect("four bytes")),
-                    None => 0,
-                };
-                r[dst as usize + i] = match kind {
-                    WordKind::Float => F::from_f32(f32::from_bits(word)).to_word(),
-                    WordKind::Sint | WordKind::Uint => u64::from(word),
-                    WordKind::Bool => u64::from(word != 0),
-                };
+                v.set(s(dst) + i, uniform_word::<F>(bytes, at.wrapping_add(relative), kind));
             }
         }
         Op::Offset { dst, base, index, length, stride, clamp } => {
-            let mut element = r[index as usize] as u32;
+            let mut element = v.get(s(index)) as u32;
             if clamp {
                 element = element.min(length - 1);
             }
-            let start = if base == NO_SLOT { 0 } else { r[base as usize] as u32 };
-            r[dst as usize] = u64::from(start.wrapping_add(element.wrapping_mul(stride)));
+            let start = if base == NO_SLOT { 0 } else { v.get(s(base)) as u32 };
+            v.set(s(dst), u64::from(start.wrapping_add(element.wrapping_mul(stride))));
         }
         Op::Extract { dst, src, index, length, n } => {
-            let element = (r[index as usize] as u32).min(length - 1);
-            copy(r, dst as usize, (src + element * n) as usize, n as usize);
-        }
-        Op::Splat { dst, src, n } => {
-            let value = r[src as usize];
-            r[dst as usize..(dst + n) as usize].fill(value);
-        }
-        Op::Swizzle { dst, src, pattern, n } => {
-            let picked = pattern.map(|component| r[src as usize + component as usize]);
-            r[dst as usize..(dst + n) as usize].copy_from_slice(&picked[..n as usize]);
-        }
-        Op::Unary { op, dst, src, n } => {
-            for i in 0..n as usize {
-                let x = r[src as usize + i];
-                r[dst as usize + i] = match op {
-                    UnaryOp::FloatNegate => (-F::from_word(x)).to_word(),
-                    UnaryOp::IntNegate => u64::from((x as u32).wrapping_neg()),
-                    UnaryOp::LogicalNot => u64::from(x == 0),
-                    UnaryOp::BitwiseNot => u64::from(!(x as u32)),
-                };
-            }
-        }
-        Op::Binary { op, dst, a, b, n, a_step, b_step } => {
-            binary::<F>(r, op, dst as usize, a as usize, b as usize, n as usize, a_step, b_step)
-        }
-        Op::Select { dst, condition, accept, reject, n, condition_step } => {
-            for i in 0..n as usize {
-                let chosen = if r[condition as usize + i * condition_step as usize] != 0 {
-                    accept
-                } else {
-                    reject
-                };
-                r[dst as usize + i] = r[chosen as usize + i];
-            }
-        }
-        Op::Convert { op, dst, src, n } => {
-            for i in 0..n as usize {
-                let x = r[src as usize + i];
-                r[dst as usize + i] = match op {
-                    ConvertOp::FloatToSint => {
-                        u64::from(float::to_i32(F::from_word(x).flush()) as u32)
-                    }
-                    ConvertOp::FloatToUint => u64::from(float::to_u32(F::from_word(x).flush())),
-                    ConvertOp::SintToFloat => F::from_i32(x as u32 as i32).to_word(),
-                    ConvertOp::UintToFloat => F::from_u32(x as u32).to_word(),
-                    ConvertOp::FloatToBool => u64::from(F::from_word(x).flush() != F::ZERO),
-                    ConvertOp::IntToBool => u64::from(x as u32 != 0),
-                    ConvertOp::BoolToFloat => {
-                        if x != 0 {
-                            F::ONE.to_word()
-                        } else {
-                            F::ZERO.to_word()
-                        }
-                    }
-                    ConvertOp::BoolToInt => u64::from(x != 0),
-                    ConvertOp::FloatBitsToInt => u64::from(F::from_word(x).to_f32().to_bits()),
-                    ConvertOp::IntBitsToFloat => F::from_f32(f32::from_bits(x as u32)).to_word(),
-                };
-            }
-        }
-        Op::Math { op, dst, args, steps, extra, n } => math::<F>(r, op, dst, args, steps, extra, n),
-        Op::Dot { dst, a, b, n, float } => {
-            r[dst as usize] = if float {
-                dot::<F>(r, a as usize, b as usize, n as usize).to_word()
-            } else {
-                let mut sum = 0u32;
-                for i in 0..n as usize {
-                    sum = sum.wrapping_add(
-                        (r[a as usize + i] as u32).wrapping_mul(r[b as usize + i] as u32),
-                    );
-                }
-                u64::from(sum)
-            };
-        }
-        Op::Length { dst, src, n } => {
-            r[dst as usize] = dot::<F>(r, src as usize, src as usize, n as usize).sqrt().to_word();
-        }
-        Op::Distance { dst, a, b, n } => {
-            let mut difference = [F::ZERO; 4];
-            for (i, value) in difference.iter_mut().enumerate().take(n as usize) {
-                *value = (f::<F>(r, a as usize + i) - f::<F>(r, b as usize + i)).flush();
-            }
-            let squared = sum_of_products(&difference[..n as usize], &difference[..n as usize]);
-            r[dst as usize] = squared.sqrt().to_word();
-        }
-        Op::Normalize { dst, src, n } => {
-            // llvmpipe divides by the length (rather than multiply by inversesqrt).
-            let length = dot::<F>(r, src as usize, src as usize, n as usize).sqrt();
-            for i in 0..n as usize {
-                r[dst as usize + i] = (f::<F>(r, src as usize + i) / length).flush().to_word();
-            }
-        }
-        Op::Cross { dst, a, b } => {
-            let x = |slot: Slot, i: u32| f::<F>(r, (slot + i) as usize);
-            let product = |p: F, q: F| (p * q).flush();
-            let result = [
-                (product(x(a, 1), x(b, 2)) - product(x(a, 2), x(b, 1))).flush(),
-                (product(x(a, 2), x(b, 0)) - product(x(a, 0), x(b, 2))).flush(),
-                (product(x(a, 0), x(b, 1)) - product(x(a, 1), x(b, 0))).flush(),
-            ];
-            for (i, value) in result.into_iter().enumerate() {
-                r[dst as usize + i] = value.to_word();
-            }
+            let element = (v.get(s(index)) as u32).min(length - 1);
+            v.copy(s(dst), s(src + element * n), s(n));
         }
         Op::FaceForward { dst, normal, incident, reference, n } => {
-            let facing = dot::<F>(r, reference as usize, incident as usize, n as usize);
-            for i in 0..n as usize {
+            let facing = v.dot::<F>(s(reference), s(incident), s(n));
+            for i in 0..s(n) {
                 // A select of N or -N: bit operations, no flush.
-                let value = F::from_word(r[normal as usize + i]);
-                r[dst as usize + i] = if facing < F::ZERO { value } else { -value }.to_word();
+                let value = F::from_word(v.get(s(normal) + i));
+                v.set(s(dst) + i, if facing < F::ZERO { value } else { -value }.to_word());
             }
         }
         Op::Reflect { dst, incident, normal, n } => {
-            let twice = (dot::<F>(r, normal as usize, incident as usize, n as usize)
-                * F::from_f32(2.0))
-            .flush();
-            for i in 0..n as usize {
-                let value = (f::<F>(r, incident as usize + i)
-                    - (twice * f::<F>(r, normal as usize + i)).flush())
+            let twice = (v.dot::<F>(s(normal), s(incident), s(n)) * F::from_f32(2.0)).flush();
+            for i in 0..s(n) {
+                let value = (v.float::<F>(s(incident) + i)
+                    - (twice * v.float::<F>(s(normal) + i)).flush())
                 .flush();
-                r[dst as usize + i] = value.to_word();
+                v.set(s(dst) + i, value.to_word());
             }
         }
         Op::Refract { dst, incident, normal, eta, n } => {
-            let eta = f::<F>(r, eta as usize);
-            let d = dot::<F>(r, normal as usize, incident as usize, n as usize);
+            let eta = v.float::<F>(s(eta));
+            let d = v.dot::<F>(s(normal), s(incident), s(n));
             let k = (F::ONE - ((eta * eta).flush() * (F::ONE - (d * d).flush()).flush()).flush())
                 .flush();
-            for i in 0..n as usize {
+            for i in 0..s(n) {
                 let value = if k < F::ZERO {
                     F::ZERO
                 } else {
                     let scale = ((eta * d).flush() + k.sqrt()).flush();
-                    ((eta * f::<F>(r, incident as usize + i)).flush()
-                        - (scale * f::<F>(r, normal as usize + i)).flush())
+                    ((eta * v.float::<F>(s(incident) + i)).flush()
+                        - (scale * v.float::<F>(s(normal) + i)).flush())
                     .flush()
                 };
-                r[dst as usize + i] = value.to_word();
-            }
-        }
-        // The destination is a fresh slot, never an operand: results go straight there.
-        Op::MatrixProduct { dst, a, b, rows, inner, columns } => {
-            let (dst, a, b) = (dst as usize, a as usize, b as usize);
-            let (rows, inner) = (rows as usize, inner as usize);
-            for column in 0..columns as usize {
-                let right = b + column * inner;
-                for row in 0..rows {
-                    let term =
-                        |k: usize| (f::<F>(r, a + k * rows + row) * f::<F>(r, right + k)).flush();
-                    r[dst + column * rows + row] = matrix_sum(inner, term).to_word();
-                }
-            }
-        }
-        Op::VectorMatrixProduct { dst, vector, matrix, rows, columns } => {
-            let (dst, vector, matrix, rows) =
-                (dst as usize, vector as usize, matrix as usize, rows as usize);
-            for column in 0..columns as usize {
-                let left = matrix + column * rows;
-                let term = |k: usize| (f::<F>(r, left + k) * f::<F>(r, vector + k)).flush();
-                r[dst + column] = matrix_sum(rows, term).to_word();
+                v.set(s(dst) + i, value.to_word());
             }
         }
         Op::Outer { dst, a, b, rows, columns } => {
-            for column in 0..columns as usize {
-                for row in 0..rows as usize {
-                    let value =
-                        (f::<F>(r, a as usize + row) * f::<F>(r, b as usize + column)).flush();
-                    r[dst as usize + column * rows as usize + row] = value.to_word();
+            for column in 0..s(columns) {
+                for row in 0..s(rows) {
+                    let value = (v.float::<F>(s(a) + row) * v.float::<F>(s(b) + column)).flush();
+                    v.set(s(dst) + column * s(rows) + row, value.to_word());
                 }
             }
         }
         Op::Transpose { dst, src, columns, rows } => {
             let mut result = [0u64; 16];
-            for column in 0..columns as usize {
-                for row in 0..rows as usize {
-                    result[row * columns as usize + column] =
-                        r[src as usize + column * rows as usize + row];
+            for column in 0..s(columns) {
+                for row in 0..s(rows) {
+                    result[row * s(columns) + column] = v.get(s(src) + column * s(rows) + row);
                 }
             }
-            let count = (columns * rows) as usize;
-            r[dst as usize..dst as usize + count].copy_from_slice(&result[..count]);
+            for (i, &word) in result.iter().enumerate().take(s(columns * rows)) {
+                v.set(s(dst) + i, word);
+            }
         }
         Op::Determinant { dst, src, size } => {
-            let matrix = read_matrix::<F>(r, src as usize, size as usize);
-            r[dst as usize] = determinant(&matrix, size as usize).to_word();
+            let matrix = read_matrix::<F>(|slot| v.float::<F>(slot), s(src), s(size));
+            v.set(s(dst), determinant(&matrix, s(size)).to_word());
         }
         Op::Inverse { dst, src, size } => {
-            let matrix = read_matrix::<F>(r, src as usize, size as usize);
-            let inverse = inverse(&matrix, size as usize);
-            for (i, value) in inverse.iter().take((size * size) as usize).enumerate() {
-                r[dst as usize + i] = value.to_word();
+            let matrix = read_matrix::<F>(|slot| v.float::<F>(slot), s(src), s(size));
+            let inverse = inverse(&matrix, s(size));
+            for (i, value) in inverse.iter().take(s(size * size)).enumerate() {
+                v.set(s(dst) + i, value.to_word());
             }
         }
         Op::Modf { dst, src, n } => {
-            for i in 0..n as usize {
-                let x = f::<F>(r, src as usize + i);
+            for i in 0..s(n) {
+                let x = v.float::<F>(s(src) + i);
                 let whole = x.trunc();
-                r[dst as usize + i] = (x - whole).flush().to_word();
-                r[dst as usize + n as usize + i] = whole.to_word();
+                v.set(s(dst) + i, (x - whole).flush().to_word());
+                v.set(s(dst) + s(n) + i, whole.to_word());
             }
         }
         Op::Frexp { dst, src, n } => {
-            for i in 0..n as usize {
-                let (mantissa, exponent) = f::<F>(r, src as usize + i).frexp();
-                r[dst as usize + i] = mantissa.to_word();
-                r[dst as usize + n as usize + i] = u64::from(exponent as u32);
+            for i in 0..s(n) {
+                let (mantissa, exponent) = v.float::<F>(s(src) + i).frexp();
+                v.set(s(dst) + i, mantissa.to_word());
+                v.set(s(dst) + s(n) + i, u64::from(exponent as u32));
             }
         }
-        Op::Relational { op, dst, src, n } => {
-            let words = &r[src as usize..(src + n) as usize];
-            match op {
-                RelationalOp::All => r[dst as usize] = u64::from(words.iter().all(|&w| w != 0)),
-                RelationalOp::Any => r[dst as usize] = u64::from(words.iter().any(|&w| w != 0)),
-                RelationalOp::IsNan | RelationalOp::IsInf => {
-                    for i in 0..n as usize {
-                        let x = f::<F>(r, src as usize + i);
-                        let test =
-                            if op == RelationalOp::IsNan { x.is_nan() } else { x.is_infinite() };
-                        r[dst as usize + i] = u64::from(test);
-                    }
+        Op::Relational { op, dst, src, n } => match op {
+            RelationalOp::All => {
+                let all = (0..s(n)).all(|i| v.get(s(src) + i) != 0);
+                v.set(s(dst), u64::from(all));
+            }
+            RelationalOp::Any => {
+                let any = (0..s(n)).any(|i| v.get(s(src) + i) != 0);
+                v.set(s(dst), u64::from(any));
+            }
+            RelationalOp::IsNan | RelationalOp::IsInf => {
+                for i in 0..s(n) {
+                    let x = v.float::<F>(s(src) + i);
+                    let test = if op == RelationalOp::IsNan { x.is_nan() } else { x.is_infinite() };
+                    v.set(s(dst) + i, u64::from(test));
                 }
             }
-        }
+        },
+        Op::Zero { .. }
+        | Op::Copy { .. }
+        | Op::Splat { .. }
+        | Op::Swizzle { .. }
+        | Op::Unary { .. }
+        | Op::Binary { .. }
+        | Op::Select { .. }
+        | Op::Convert { .. }
+        | Op::Math { .. }
+        | Op::Dot { .. }
+        | Op::Length { .. }
+        | Op::Distance { .. }
+        | Op::Normalize { .. }
+        | Op::Cross { .. }
+        | Op::MatrixProduct { .. }
+        | Op::VectorMatrixProduct { .. } => unreachable!("run on every lane at once by `data`"),
         Op::Charge { .. }
         | Op::Jump { .. }
         | Op::JumpIfFalse { .. }
@@ -532,57 +636,102 @@ fn data<F: Float>(program: &Program, op: Op, r: &mut [u64], buffers: &[Vec<u8>])
     }
 }
 
-fn copy(r: &mut [u64], dst: usize, src: usize, n: usize) {
-    // Small copies (a scalar, a vector) are the common case: a loop beats a memmove call.
+/// The word a uniform of `kind` at byte `start` of `bytes` is decoded to. Bytes past the
+/// buffer's end read as zero (robust buffer access, as lavapipe).
+fn uniform_word<F: Float>(bytes: &[u8], start: u32, kind: WordKind) -> u64 {
+    let start = start as usize;
+    let word = match bytes.get(start..start + 4) {
+        Some(word) => u32::from_le_bytes(word.try_into().expect("four bytes")),
+        None => 0,
+    };
+    match kind {
+        WordKind::Float => F::from_f32(f32::from_bits(word)).to_word(),
+        WordKind::Sint | WordKind::Uint => u64::from(word),
+        WordKind::Bool => u64::from(word != 0),
+    }
+}
+
+/// Slot `slot` of every lane.
+#[inline(always)]
+fn load<const L: usize>(r: &[u64], slot: usize) -> [u64; L] {
+    r[slot * L..slot * L + L].try_into().expect("a slot of every lane")
+}
+
+#[inline(always)]
+fn store<const L: usize>(r: &mut [u64], slot: usize, words: [u64; L]) {
+    r[slot * L..slot * L + L].copy_from_slice(&words);
+}
+
+/// Slot `slot` of every lane as arithmetic operands.
+#[inline(always)]
+fn floats<F: Float, const L: usize>(r: &[u64], slot: usize) -> [F; L] {
+    let words = load::<L>(r, slot);
+    std::array::from_fn(|k| operand::<F>(words[k]))
+}
+
+#[inline(always)]
+fn store_floats<F: Float, const L: usize>(r: &mut [u64], slot: usize, values: [F; L]) {
+    for (word, value) in r[slot * L..slot * L + L].iter_mut().zip(values) {
+        *word = value.to_word();
+    }
+}
+
+/// Moves `n` slots of every lane: one by one up to four (the common case: a loop beats a
+/// memmove call), else as a memmove.
+#[inline(always)]
+fn copy<const L: usize>(r: &mut [u64], dst: usize, src: usize, n: usize) {
     if n <= 4 {
         for i in 0..n {
-            r[dst + i] = r[src + i];
+            let words = load::<L>(r, src + i);
+            store::<L>(r, dst + i, words);
         }
     } else {
-        r.copy_within(src..src + n, dst);
+        r.copy_within(src * L..(src + n) * L, dst * L);
     }
 }
 
 /// An arithmetic operand: a subnormal reads as zero (DAZ).
-#[inline]
-fn f<F: Float>(r: &[u64], slot: usize) -> F {
-    F::from_word(r[slot]).flush()
+#[inline(always)]
+fn operand<F: Float>(word: u64) -> F {
+    F::from_word(word).flush()
 }
 
-/// `a[0] * b[0] + a[1] * b[1] + ...`, left to right, every step rounded (and flushed), as
-/// llvmpipe evaluates `dot`.
-fn sum_of_products<F: Float>(a: &[F], b: &[F]) -> F {
-    let mut sum = (a[0] * b[0]).flush();
-    for i in 1..a.len() {
-        sum = (sum + (a[i] * b[i]).flush()).flush();
-    }
-    sum
-}
-
-fn dot<F: Float>(r: &[u64], a: usize, b: usize, n: usize) -> F {
-    let mut sum = (f::<F>(r, a) * f::<F>(r, b)).flush();
+/// `dot(a, b)` in every lane: `a[0] * b[0] + a[1] * b[1] + ...`, left to right, every step
+/// rounded (and flushed), as llvmpipe evaluates it.
+#[inline(always)]
+fn dot<F: Float, const L: usize>(r: &[u64], a: usize, b: usize, n: usize) -> [F; L] {
+    let (x, y) = (floats::<F, L>(r, a), floats::<F, L>(r, b));
+    let mut sum: [F; L] = std::array::from_fn(|k| (x[k] * y[k]).flush());
     for i in 1..n {
-        sum = (sum + (f::<F>(r, a + i) * f::<F>(r, b + i)).flush()).flush();
+        let (x, y) = (floats::<F, L>(r, a + i), floats::<F, L>(r, b + i));
+        for k in 0..L {
+            sum[k] = (sum[k] + (x[k] * y[k]).flush()).flush();
+        }
     }
     sum
 }
 
-/// One component of a matrix product, `term(0) + ... + term(count - 1)` summed from the last
-/// term to the first, as Mesa's SPIR-V translation builds it (`vtn_ssa_matrix_multiply`: the
-/// last product, then a multiply-add per earlier column, which llvmpipe does unfused).
-fn matrix_sum<F: Float>(count: usize, term: impl Fn(usize) -> F) -> F {
+/// One component of a matrix product in every lane, `term(0) + ... + term(count - 1)` summed
+/// from the last term to the first, as Mesa's SPIR-V translation builds it
+/// (`vtn_ssa_matrix_multiply`: the last product, then a multiply-add per earlier column, which
+/// llvmpipe does unfused).
+#[inline(always)]
+fn matrix_sum<F: Float, const L: usize>(count: usize, term: impl Fn(usize) -> [F; L]) -> [F; L] {
     let mut sum = term(count - 1);
     for k in (0..count - 1).rev() {
-        sum = (term(k) + sum).flush();
+        let t = term(k);
+        for lane in 0..L {
+            sum[lane] = (t[lane] + sum[lane]).flush();
+        }
     }
     sum
 }
 
-fn read_matrix<F: Float>(r: &[u64], src: usize, size: usize) -> [[F; 4]; 4] {
+fn read_matrix<F: Float>(f: impl Fn(usize) -> F, src: usize, size: usize) -> [[F; 4]; 4] {
     let mut matrix = [[F::ZERO; 4]; 4];
     for (column, values) in matrix.iter_mut().enumerate().take(size) {
         for (row, value) in values.iter_mut().enumerate().take(size) {
-            *value = f::<F>(r, src + column * size + row);
+            *value = f(src + column * size + row);
         }
     }
     matrix
@@ -661,42 +810,51 @@ fn inverse<F: Float>(m: &[[F; 4]; 4], size: usize) -> [F; 16] {
 }
 
 #[allow(clippy::too_many_arguments)]
-fn binary<F: Float>(
+#[inline(always)]
+fn binary<F: Float, const L: usize>(
     r: &mut [u64],
     op: BinaryOp,
     dst: usize,
     a: usize,
     b: usize,
     n: usize,
-    a_step: u32,
-    b_step: u32,
+    a_step: usize,
+    b_step: usize,
 ) {
-    let (a_step, b_step) = (a_step as usize, b_step as usize);
-    macro_rules! floats {
+    macro_rules! each {
         (|$x:ident, $y:ident| $e:expr) => {
             for i in 0..n {
-                let $x = F::from_word(r[a + i * a_step]).flush();
-                let $y = F::from_word(r[b + i * b_step]).flush();
-                r[dst + i] = F::flush($e).to_word();
+                let (xs, ys) = (load::<L>(r, a + i * a_step), load::<L>(r, b + i * b_step));
+                let out: [u64; L] = std::array::from_fn(|k| {
+                    let ($x, $y) = (xs[k], ys[k]);
+                    $e
+                });
+                store::<L>(r, dst + i, out);
             }
+        };
+    }
+    macro_rules! floats {
+        (|$x:ident, $y:ident| $e:expr) => {
+            each!(|x, y| {
+                let ($x, $y) = (operand::<F>(x), operand::<F>(y));
+                F::flush($e).to_word()
+            })
         };
     }
     macro_rules! compare {
         (|$x:ident, $y:ident| $e:expr) => {
-            for i in 0..n {
-                let $x = F::from_word(r[a + i * a_step]).flush();
-                let $y = F::from_word(r[b + i * b_step]).flush();
-                r[dst + i] = u64::from($e);
-            }
+            each!(|x, y| {
+                let ($x, $y) = (operand::<F>(x), operand::<F>(y));
+                u64::from($e)
+            })
         };
     }
     macro_rules! ints {
         (|$x:ident, $y:ident| $e:expr) => {
-            for i in 0..n {
-                let $x = r[a + i * a_step] as u32;
-                let $y = r[b + i * b_step] as u32;
-                r[dst + i] = u64::from($e);
-            }
+            each!(|x, y| {
+                let ($x, $y) = (x as u32, y as u32);
+                u64::from($e)
+            })
         };
     }
     match op {
@@ -753,61 +911,89 @@ fn safe_sint_divisor(x: i32, y: i32) -> i32 {
 }
 
 #[allow(clippy::too_many_arguments)]
-fn math<F: Float>(
+fn math<F: Float, const L: usize>(
     r: &mut [u64],
     op: MathOp,
-    dst: Slot,
+    dst: usize,
     args: [Slot; 3],
     steps: [u32; 3],
     extra: Slot,
-    n: u32,
+    n: usize,
 ) {
-    let dst = dst as usize;
-    let slot = |argument: usize, i: usize| args[argument] as usize + i * steps[argument] as usize;
+    // Argument `argument`'s component `i` in every lane; zeros for an argument not given.
+    let arg = |r: &[u64], argument: usize, i: usize| -> [u64; L] {
+        match args[argument] {
+            NO_SLOT => [0; L],
+            slot => load::<L>(r, slot as usize + i * steps[argument] as usize),
+        }
+    };
+    macro_rules! each {
+        (|$x:ident| $e:expr) => {
+            for i in 0..n {
+                let xs = arg(r, 0, i);
+                let out: [u64; L] = std::array::from_fn(|k| {
+                    let $x = xs[k];
+                    $e
+                });
+                store::<L>(r, dst + i, out);
+            }
+        };
+        (|$x:ident, $y:ident| $e:expr) => {
+            for i in 0..n {
+                let (xs, ys) = (arg(r, 0, i), arg(r, 1, i));
+                let out: [u64; L] = std::array::from_fn(|k| {
+                    let ($x, $y) = (xs[k], ys[k]);
+                    $e
+                });
+                store::<L>(r, dst + i, out);
+            }
+        };
+        (|$x:ident, $y:ident, $z:ident| $e:expr) => {
+            for i in 0..n {
+                let (xs, ys, zs) = (arg(r, 0, i), arg(r, 1, i), arg(r, 2, i));
+                let out: [u64; L] = std::array::from_fn(|k| {
+                    let ($x, $y, $z) = (xs[k], ys[k], zs[k]);
+                    $e
+                });
+                store::<L>(r, dst + i, out);
+            }
+        };
+    }
     macro_rules! floats1 {
         (|$x:ident| $e:expr) => {
-            for i in 0..n as usize {
-                let $x = F::from_word(r[slot(0, i)]).flush();
-                r[dst + i] = F::flush($e).to_word();
-            }
+            each!(|x| {
+                let $x = operand::<F>(x);
+                F::flush($e).to_word()
+            })
         };
     }
     macro_rules! floats2 {
         (|$x:ident, $y:ident| $e:expr) => {
-            for i in 0..n as usize {
-                let $x = F::from_word(r[slot(0, i)]).flush();
-                let $y = F::from_word(r[slot(1, i)]).flush();
-                r[dst + i] = F::flush($e).to_word();
-            }
+            each!(|x, y| {
+                let ($x, $y) = (operand::<F>(x), operand::<F>(y));
+                F::flush($e).to_word()
+            })
         };
     }
     macro_rules! floats3 {
         (|$x:ident, $y:ident, $z:ident| $e:expr) => {
-            for i in 0..n as usize {
-                let $x = F::from_word(r[slot(0, i)]).flush();
-                let $y = F::from_word(r[slot(1, i)]).flush();
-                let $z = F::from_word(r[slot(2, i)]).flush();
-                r[dst + i] = F::flush($e).to_word();
-            }
+            each!(|x, y, z| {
+                let ($x, $y, $z) = (operand::<F>(x), operand::<F>(y), operand::<F>(z));
+                F::flush($e).to_word()
+            })
         };
     }
     macro_rules! ints {
         (|$x:ident, $y:ident, $z:ident| $e:expr) => {
-            for i in 0..n as usize {
-                let $x = r[slot(0, i)] as u32;
-                let $y = if args[1] == NO_SLOT { 0 } else { r[slot(1, i)] as u32 };
-                let $z = if args[2] == NO_SLOT { 0 } else { r[slot(2, i)] as u32 };
-                r[dst + i] = u64::from($e);
-            }
+            each!(|x, y, z| {
+                let ($x, $y, $z) = (x as u32, y as u32, z as u32);
+                u64::from($e)
+            })
         };
     }
     match op {
         // A bit operation (clear the sign): a subnormal stays as it is.
-        MathOp::FloatAbs => {
-            for i in 0..n as usize {
-                r[dst + i] = F::from_word(r[slot(0, i)]).abs().to_word();
-            }
-        }
+        MathOp::FloatAbs => each!(|x| F::from_word(x).abs().to_word()),
         MathOp::SintAbs => ints!(|x, _y, _z| (x as i32).wrapping_abs() as u32),
         MathOp::FloatMin => floats2!(|x, y| float::min(x, y)),
         MathOp::SintMin => ints!(|x, y, _z| (x as i32).min(y as i32) as u32),
@@ -856,11 +1042,7 @@ fn math<F: Float>(
         MathOp::InverseSqrt => floats1!(|x| float::inverse_sqrt(x)),
         MathOp::QuantizeToF16 => floats1!(|x| x.quantize_to_f16()),
         MathOp::Ldexp => {
-            for i in 0..n as usize {
-                let x = F::from_word(r[slot(0, i)]).flush();
-                let exponent = r[slot(1, i)] as u32 as i32;
-                r[dst + i] = x.ldexp(exponent).flush().to_word();
-            }
+            each!(|x, exponent| operand::<F>(x).ldexp(exponent as u32 as i32).flush().to_word())
         }
         MathOp::CountOneBits => ints!(|x, _y, _z| x.count_ones()),
         MathOp::ReverseBits => ints!(|x, _y, _z| x.reverse_bits()),
@@ -893,20 +1075,25 @@ fn math<F: Float>(
             }
         }),
         MathOp::InsertBits => {
-            for i in 0..n as usize {
-                let base = r[slot(0, i)] as u32;
-                let insert = r[slot(1, i)] as u32;
-                let offset = (r[args[2] as usize] as u32).min(32);
-                let count = (r[extra as usize] as u32).min(32 - offset);
-                let mask = if count == 0 {
-                    0
-                } else if count == 32 {
-                    u32::MAX
-                } else {
-                    ((1u32 << count) - 1) << offset
-                };
-                let shifted = if offset >= 32 { 0 } else { insert << offset };
-                r[dst + i] = u64::from((base & !mask) | (shifted & mask));
+            // The offset (the third argument) and the count (`extra`) are scalars.
+            let (offsets, counts) = (load::<L>(r, args[2] as usize), load::<L>(r, extra as usize));
+            for i in 0..n {
+                let (bases, inserts) = (arg(r, 0, i), arg(r, 1, i));
+                let out: [u64; L] = std::array::from_fn(|k| {
+                    let (base, insert) = (bases[k] as u32, inserts[k] as u32);
+                    let offset = (offsets[k] as u32).min(32);
+                    let count = (counts[k] as u32).min(32 - offset);
+                    let mask = if count == 0 {
+                        0
+                    } else if count == 32 {
+                        u32::MAX
+                    } else {
+                        ((1u32 << count) - 1) << offset
+                    };
+                    let shifted = if offset >= 32 { 0 } else { insert << offset };
+                    u64::from((base & !mask) | (shifted & mask))
+                });
+                store::<L>(r, dst + i, out);
             }
         }
     }

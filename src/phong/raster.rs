@@ -295,9 +295,20 @@ pub fn raster<V: Interpolated, E>(
     assert!(depth.len() >= width as usize * height as usize, "a depth value per pixel");
     let mut polygon: Vec<V> = Vec::with_capacity(16);
     let mut scratch: Vec<V> = Vec::with_capacity(16);
+    let inside = |vertex: &V| CLIP_PLANES.iter().all(|plane| plane(vertex.clip()) >= 0.0);
     for (triangle, corners) in triangles.iter().enumerate() {
+        let corners = corners.map(|index| &vertices[index as usize]);
+        if corners.iter().all(|vertex| inside(vertex)) {
+            // Nothing to clip (the common case): drawn from the vertices themselves, as the
+            // clipped polygon would be (every plane leaves it as it is).
+            let screen = corners.map(|vertex| ScreenVertex::new(vertex.clip(), width, height));
+            let target =
+                Target { width, height, depth: &mut *depth, counts: counts.as_deref_mut() };
+            draw_triangle(target, triangle, screen.each_ref(), corners, &mut shade)?;
+            continue;
+        }
         polygon.clear();
-        polygon.extend(corners.map(|index| vertices[index as usize].clone()));
+        polygon.extend(corners.map(|vertex| vertex.clone()));
         clip_polygon(&mut polygon, &mut scratch);
         if polygon.len() < 3 {
             continue;

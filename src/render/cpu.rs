@@ -259,7 +259,7 @@ impl CpuPipeline {
         let pixels = width as usize * height as usize;
         let background = input.background;
         let clear8 = background.map(|value| unorm8(f64::from(value)));
-        let rgba8: Vec<u8> = clear8.iter().copied().cycle().take(pixels * 4).collect();
+        let rgba8: Vec<u8> = clear8.repeat(pixels);
         let color = vec![background; pixels];
         let coverage = vec![false; pixels];
         let non_finite = vec![false; pixels];
@@ -530,12 +530,13 @@ enum Feed {
 
 /// The values in `range` of a fragment's vertex, blended from its triangle's corners in the
 /// order `CpuVertex::blend` adds them.
+#[inline]
 fn blend_range(corners: &Corners<'_, CpuVertex>, range: std::ops::Range<usize>) -> [f64; 4] {
+    let [a, b, c] = corners.vertices.map(|vertex| &vertex.values[range.clone()]);
+    let [wa, wb, wc] = corners.weights;
     let mut components = [0.0; 4];
-    for (vertex, weight) in corners.vertices.iter().zip(corners.weights) {
-        for (total, value) in components.iter_mut().zip(&vertex.values[range.clone()]) {
-            *total += value * weight;
-        }
+    for (i, total) in components.iter_mut().enumerate().take(range.len()) {
+        *total = ((0.0 + a[i] * wa) + b[i] * wb) + c[i] * wc;
     }
     components
 }
@@ -584,7 +585,11 @@ fn unorm8(value: f64) -> u8 {
     if value.is_nan() {
         return 0;
     }
-    (value.clamp(0.0, 1.0) * 255.0).round_ties_even() as u8
+    // Rounded to an integer, ties to even, by adding and taking away 2^23: in [0, 255] the sum
+    // is in [2^23, 2^24), where f32's step is 1 (`round_ties_even` without the library call it
+    // is on x86-64's baseline).
+    const SHIFT: f32 = 8_388_608.0;
+    ((value.clamp(0.0, 1.0) * 255.0 + SHIFT) - SHIFT) as u8
 }
 
 /// f64 values rounded to f32, as the GPU's interpolators deliver them.
