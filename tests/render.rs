@@ -495,6 +495,40 @@ fn the_cpu_backend_draws_the_same_frames_on_any_number_of_threads() {
     assert_eq!(error.to_string(), alone_error.to_string());
 }
 
+/// One scene is drawn in bands of rows on several threads: the same frame as on one, and
+/// where only some rows' fragments run out of budget, the same error (the band that fails
+/// gives way to drawing the scene on one thread, whose first error is the one in drawing
+/// order).
+#[test]
+fn one_scene_in_bands_is_the_scene_drawn_on_one_thread() {
+    let mesh = quad();
+    let lit = lecture_values();
+    let mut renderer = Renderer::with_backend(shadegrade::render::BackendChoice::Cpu)
+        .expect("the CPU backend needs no driver");
+    let seed = program("glsl/seed_diffuse.vert", "glsl/seed_diffuse.frag");
+    let pipeline = renderer.pipeline(&seed, &PipelineOptions::default()).expect("pipeline");
+    renderer.set_threads(1);
+    let alone = renderer.render(&pipeline, &input(&mesh, &lit, 61)).expect("one thread draws");
+    assert!(alone.bounds.is_some(), "the quad is drawn");
+    for threads in [2, 3, 8, 61, 100] {
+        renderer.set_threads(threads);
+        let banded = renderer.render(&pipeline, &input(&mesh, &lit, 61)).expect("bands draw");
+        assert!(banded == alone, "{threads} bands drew another frame than one thread");
+    }
+
+    let stuck = program("glsl/seed_diffuse.vert", "glsl/stuck_low.frag");
+    let pipeline = renderer.pipeline(&stuck, &PipelineOptions::default()).expect("pipeline");
+    renderer.set_threads(1);
+    let alone = renderer.render(&pipeline, &input(&mesh, &lit, 64)).expect_err("a loop stops");
+    assert!(
+        matches!(alone, shadegrade::render::RenderError::Budget { .. }),
+        "the loop is stopped by the budget: {alone}"
+    );
+    renderer.set_threads(2);
+    let banded = renderer.render(&pipeline, &input(&mesh, &lit, 64)).expect_err("a loop stops");
+    assert_eq!(banded.to_string(), alone.to_string());
+}
+
 /// The lecture's values with the quad moved out of the window: a draw without one fragment,
 /// as a program whose transforms are multiplied in the wrong order draws the teapot.
 fn moved_out_values() -> BTreeMap<String, Vec<f32>> {

@@ -884,18 +884,22 @@ impl<F: Float> PassThrough<F> {
     #[inline]
     pub fn output(&self, index: usize, input: impl Fn(usize) -> [f64; 4]) -> [f64; 4] {
         let (parts, kind) = &self.outputs[index];
-        parts.map(|part| match part {
-            Part::Constant(value) => value,
-            // What `write_port` then `read_port` make of the value.
-            Part::Input { input: index, component } => {
-                let value = input(index)[component];
-                match kind {
-                    WordKind::Float => F::from_f64(value).to_f64(),
-                    WordKind::Sint => f64::from(value as i32),
-                    WordKind::Uint => f64::from(value as u32),
-                    WordKind::Bool => f64::from(u8::from(value != 0.0)),
+        let mut components = [0.0; 4];
+        for (component, part) in components.iter_mut().zip(parts) {
+            *component = match *part {
+                Part::Constant(value) => value,
+                // What `write_port` then `read_port` make of the value.
+                Part::Input { input: index, component } => {
+                    let value = input(index)[component];
+                    match kind {
+                        WordKind::Float => F::from_f64(value).to_f64(),
+                        WordKind::Sint => f64::from(value as i32),
+                        WordKind::Uint => f64::from(value as u32),
+                        WordKind::Bool => f64::from(u8::from(value != 0.0)),
+                    }
                 }
-            }
-        })
+            };
+        }
+        components
     }
 }

@@ -285,14 +285,31 @@ pub fn raster<V: Interpolated, E>(
     triangles: &[[u32; 3]],
     resolution: [u32; 2],
     depth: &mut [f64],
+    counts: Option<&mut [u32]>,
+    shade: impl FnMut(&Corners<'_, V>, &FragmentSite) -> Result<bool, E>,
+) -> Result<(), E> {
+    raster_rows(vertices, triangles, resolution, 0..resolution[1], depth, counts, shade)
+}
+
+/// [`raster`] for the fragments in image rows `rows` only (a band of the image, which another
+/// thread may draw beside the others: every pixel's fragments come in the same order as in
+/// the whole image, so the band's pixels are the same). `depth` and `counts` hold the band's
+/// rows only, from `rows.start`; a fragment's `pixel` is still its place in the whole image.
+pub fn raster_rows<V: Interpolated, E>(
+    vertices: &[V],
+    triangles: &[[u32; 3]],
+    resolution: [u32; 2],
+    rows: std::ops::Range<u32>,
+    depth: &mut [f64],
     mut counts: Option<&mut [u32]>,
     mut shade: impl FnMut(&Corners<'_, V>, &FragmentSite) -> Result<bool, E>,
 ) -> Result<(), E> {
     let [width, height] = resolution;
-    if width == 0 || height == 0 {
+    let rows = rows.start..rows.end.min(height);
+    if width == 0 || rows.is_empty() {
         return Ok(());
     }
-    assert!(depth.len() >= width as usize * height as usize, "a depth value per pixel");
+    assert!(depth.len() >= width as usize * rows.len(), "a depth value per pixel");
     let mut polygon: Vec<V> = Vec::with_capacity(16);
     let mut scratch: Vec<V> = Vec::with_capacity(16);
     let inside = |vertex: &V| CLIP_PLANES.iter().all(|plane| plane(vertex.clip()) >= 0.0);
@@ -302,8 +319,12 @@ pub fn raster<V: Interpolated, E>(
             // Nothing to clip (the common case): drawn from the vertices themselves, as the
             // clipped polygon would be (every plane leaves it as it is).
             let screen = corners.map(|vertex| ScreenVertex::new(vertex.clip(), width, height));
-            let target =
-                Target { width, height, depth: &mut *depth, counts: counts.as_deref_mut() };
+            let target = Target {
+                width,
+                rows: rows.clone(),
+                depth: &mut *depth,
+                counts: counts.as_deref_mut(),
+            };
             draw_triangle(target, triangle, screen.each_ref(), corners, &mut shade)?;
             continue;
         }
@@ -316,8 +337,12 @@ pub fn raster<V: Interpolated, E>(
         let screen: Vec<ScreenVertex> =
             polygon.iter().map(|vertex| ScreenVertex::new(vertex.clip(), width, height)).collect();
         for i in 1..polygon.len() - 1 {
-            let target =
-                Target { width, height, depth: &mut *depth, counts: counts.as_deref_mut() };
+            let target = Target {
+                width,
+                rows: rows.clone(),
+                depth: &mut *depth,
+                counts: counts.as_deref_mut(),
+            };
             draw_triangle(
                 target,
                 triangle,
@@ -330,10 +355,10 @@ pub fn raster<V: Interpolated, E>(
     Ok(())
 }
 
-/// The buffers one triangle is drawn into.
+/// The buffers one triangle is drawn into: image rows `rows` of them.
 struct Target<'a> {
     width: u32,
-    height: u32,
+    rows: std::ops::Range<u32>,
     depth: &'a mut [f64],
     counts: Option<&'a mut [u32]>,
 }
@@ -468,7 +493,7 @@ fn draw_triangle<V: Interpolated, E>(
     vertices: [&V; 3],
     shade: &mut impl FnMut(&Corners<'_, V>, &FragmentSite) -> Result<bool, E>,
 ) -> Result<(), E> {
-    let Target { width, height, depth: depth_buffer, mut counts } = target;
+    let Target { width, rows: band, depth: depth_buffer, mut counts } = target;
     let [s0, s1, s2] = screen;
     let doubled_area = Edge::new(s0, s1, 1).value(s2.x, s2.y);
     if doubled_area == 0 {
@@ -488,8 +513,8 @@ fn draw_triangle<V: Interpolated, E>(
     let max_y = s0.y.max(s1.y).max(s2.y);
     let columns = first_sample_at_or_after(min_x).max(0)
         ..=last_sample_at_or_before(max_x).min(i64::from(width) - 1);
-    let rows = first_sample_at_or_after(min_y).max(0)
-        ..=last_sample_at_or_before(max_y).min(i64::from(height) - 1);
+    let rows = first_sample_at_or_after(min_y).max(i64::from(band.start))
+        ..=last_sample_at_or_before(max_y).min(i64::from(band.end) - 1);
 
     // Each edge function steps by a constant per column: evaluated once per row, then added
     // to (exact integers, so the same values as evaluating each sample).
@@ -510,7 +535,7 @@ fn draw_triangle<V: Interpolated, E>(
             }
             // The bounds above keep row and column within the image, so they fit in u32.
             let pixel = [column as u32, row as u32];
-            let index = pixel[1] as usize * width as usize + pixel[0] as usize;
+            let index = (pixel[1] - band.start) as usize * width as usize + pixel[0] as usize;
             if let Some(counts) = counts.as_deref_mut() {
                 counts[index] += 1;
             }

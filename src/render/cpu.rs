@@ -37,7 +37,7 @@ use crate::exec::{
 use crate::glsl::Program;
 use crate::glsl::adapt::{COLOR_LOCATION, FLOAT_COLOR_LOCATION};
 use crate::intake::Stage;
-use crate::phong::raster::{Corners, FragmentSite, Interpolated, raster};
+use crate::phong::raster::{Corners, FragmentSite, Interpolated, raster, raster_rows};
 
 /// The most varying components a vertex carries (GL guarantees 60 at least; a homework shader
 /// uses a handful).
@@ -161,9 +161,11 @@ impl CpuRenderer {
         inputs: &[RenderInput<'_>],
         threads: usize,
     ) -> Result<Vec<Frame>, RenderError> {
+        // Fewer scenes than threads: each scene drawn in bands on its share of them.
+        let per_scene = (threads / inputs.len().max(1)).max(1);
         let threads = threads.min(inputs.len());
         if threads <= 1 {
-            return inputs.iter().map(|input| pipeline.render(input)).collect();
+            return inputs.iter().map(|input| pipeline.render(input, per_scene)).collect();
         }
         let next = std::sync::atomic::AtomicUsize::new(0);
         let mut results: Vec<Option<Result<Frame, RenderError>>> =
@@ -176,7 +178,7 @@ impl CpuRenderer {
                         loop {
                             let index = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                             let Some(input) = inputs.get(index) else { break drawn };
-                            drawn.push((index, pipeline.render(input)));
+                            drawn.push((index, pipeline.render(input, per_scene)));
                         }
                     })
                 })
@@ -236,7 +238,11 @@ impl CpuPipeline {
         }
     }
 
-    fn render(&self, input: &RenderInput<'_>) -> Result<Frame, RenderError> {
+    /// Draws one scene, on `threads` threads when more than one: each draws a band of the
+    /// image's rows (every triangle, only the fragments in its rows), which gives the same
+    /// pixels, each pixel's fragments coming in the same order. When a band fails, the scene is
+    /// drawn again on one thread, so that the error is the first one in drawing order.
+    fn render(&self, input: &RenderInput<'_>, threads: usize) -> Result<Frame, RenderError> {
         let [width, height] = input.resolution;
         if width == 0
             || height == 0
@@ -254,20 +260,90 @@ impl CpuPipeline {
         let resources = Resources::from_uniform_buffers(&packed.buffers);
         let options = RunOptions { budget: self.budget };
         let vertices = self.shade_vertices::<f32>(input, &resources, &options)?;
-        let triangles = input.mesh.triangles;
 
         let pixels = width as usize * height as usize;
         let background = input.background;
         let clear8 = background.map(|value| unorm8(f64::from(value)));
-        let rgba8: Vec<u8> = clear8.repeat(pixels);
-        let color = vec![background; pixels];
-        let coverage = vec![false; pixels];
-        let non_finite = vec![false; pixels];
+        let mut rgba8: Vec<u8> = clear8.repeat(pixels);
+        let mut color = vec![background; pixels];
+        let mut coverage = vec![false; pixels];
+        let mut non_finite = vec![false; pixels];
         let mut depth = vec![1.0; pixels];
 
+        let bands = threads.clamp(1, height as usize);
+        let band_rows = (height as usize).div_ceil(bands);
+        let band_pixels = band_rows * width as usize;
+        let drawn = std::thread::scope(|scope| {
+            let drawers: Vec<_> = rgba8
+                .chunks_mut(band_pixels * 4)
+                .zip(color.chunks_mut(band_pixels))
+                .zip(coverage.chunks_mut(band_pixels))
+                .zip(non_finite.chunks_mut(band_pixels))
+                .zip(depth.chunks_mut(band_pixels))
+                .enumerate()
+                .map(|(band, ((((rgba8, color), coverage), non_finite), depth))| {
+                    let first_row = (band * band_rows) as u32;
+                    let rows = first_row..(first_row + band_rows as u32).min(height);
+                    let mut target =
+                        Target { width, first_row, rgba8, color, coverage, non_finite };
+                    let (vertices, resources, options) = (&vertices, &resources, &options);
+                    let draw = move || {
+                        self.draw(input, vertices, resources, options, rows, &mut target, depth)
+                    };
+                    // The first band on this thread, the others each on their own.
+                    if band == 0 { Err(draw) } else { Ok(scope.spawn(draw)) }
+                })
+                .collect();
+            let mut results = Vec::with_capacity(drawers.len());
+            for drawer in drawers {
+                results.push(match drawer {
+                    Err(draw) => draw(),
+                    // A panic while drawing is the caller's, as it would be on one thread.
+                    Ok(handle) => handle.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
+                });
+            }
+            results.into_iter().collect::<Result<(), RenderError>>()
+        });
+        if let Err(error) = drawn {
+            return if bands > 1 { self.render(input, 1) } else { Err(error) };
+        }
+        // The 8-bit window shows no NaN: the GPU stores it as 0, and so does unorm8.
+        let bounds = Bounds::of(&coverage, width);
+        if !self.float_image {
+            color = Vec::new();
+        }
+        Ok(Frame {
+            width,
+            height,
+            rgba8,
+            color,
+            coverage,
+            non_finite,
+            bounds,
+            unset_uniforms: packed.unset,
+            initialized_uniforms: packed.initialized,
+            unused_values: packed.unused,
+        })
+    }
+
+    /// Draws the fragments in image rows `rows` into `target` (those rows of the images) and
+    /// `depth` (those rows of the depth buffer).
+    #[allow(clippy::too_many_arguments)]
+    fn draw(
+        &self,
+        input: &RenderInput<'_>,
+        vertices: &[CpuVertex],
+        resources: &Resources<'_>,
+        options: &RunOptions,
+        rows: std::ops::Range<u32>,
+        target: &mut Target<'_>,
+        depth: &mut [f64],
+    ) -> Result<(), RenderError> {
+        let triangles = input.mesh.triangles;
+        let resolution = input.resolution;
         let mut fragment = self
             .fragment
-            .invocation::<f32>(&resources, &options)
+            .invocation::<f32>(resources, options)
             .map_err(Self::run_error(Stage::Fragment))?;
         let feeds = self.feeds();
         let outputs = self.fragment.outputs();
@@ -275,7 +351,6 @@ impl CpuPipeline {
             outputs.iter().position(|output| output.binding == Binding::Location(location))
         };
         let (shown_at, float_at) = (at_location(COLOR_LOCATION), at_location(FLOAT_COLOR_LOCATION));
-        let mut target = Target { width, rgba8, color, coverage, non_finite };
         let rgba = |index: Option<usize>, output: &dyn Fn(usize) -> [f64; 4]| {
             index.map(|index| {
                 let mut value = output(index);
@@ -289,7 +364,7 @@ impl CpuPipeline {
             // A fragment stage that only moves its inputs to its outputs (per-vertex
             // shading's): its outputs straight from the inputs, no interpreter.
             let mut values = vec![[0.0; 4]; feeds.len()];
-            raster(&vertices, triangles, input.resolution, &mut depth, None, |corners, site| {
+            raster_rows(vertices, triangles, resolution, rows, depth, None, |corners, site| {
                 let provoking = &vertices[triangles[site.triangle][2] as usize];
                 for (value, feed) in values.iter_mut().zip(&feeds) {
                     *value = feed.components(|range| blend_range(corners, range), site, provoking);
@@ -317,7 +392,7 @@ impl CpuPipeline {
                 waiting.clear();
                 Ok(())
             };
-            raster(&vertices, triangles, input.resolution, &mut depth, None, |corners, site| {
+            raster_rows(vertices, triangles, resolution, rows, depth, None, |corners, site| {
                 let provoking = &vertices[triangles[site.triangle][2] as usize];
                 let lane = waiting.len();
                 for (index, feed) in feeds.iter().enumerate() {
@@ -329,13 +404,13 @@ impl CpuPipeline {
                 }
                 waiting.push(site.pixel);
                 if waiting.len() == LANES {
-                    shade_waiting(&mut lanes, &mut waiting, &mut target)?;
+                    shade_waiting(&mut lanes, &mut waiting, target)?;
                 }
                 Ok(true)
             })?;
-            shade_waiting(&mut lanes, &mut waiting, &mut target)?;
+            shade_waiting(&mut lanes, &mut waiting, target)?;
         } else {
-            raster(&vertices, triangles, input.resolution, &mut depth, None, |corners, site| {
+            raster_rows(vertices, triangles, resolution, rows, depth, None, |corners, site| {
                 let provoking = &vertices[triangles[site.triangle][2] as usize];
                 for (index, feed) in feeds.iter().enumerate() {
                     fragment.set_input(
@@ -352,24 +427,7 @@ impl CpuPipeline {
                 Ok(true)
             })?;
         }
-        let Target { rgba8, mut color, coverage, non_finite, .. } = target;
-        // The 8-bit window shows no NaN: the GPU stores it as 0, and so does unorm8.
-        let bounds = Bounds::of(&coverage, width);
-        if !self.float_image {
-            color = Vec::new();
-        }
-        Ok(Frame {
-            width,
-            height,
-            rgba8,
-            color,
-            coverage,
-            non_finite,
-            bounds,
-            unset_uniforms: packed.unset,
-            initialized_uniforms: packed.initialized,
-            unused_values: packed.unused,
-        })
+        Ok(())
     }
 
     /// Runs the vertex stage on every mesh vertex.
@@ -497,19 +555,21 @@ fn padded(value: &Value) -> [f64; 4] {
     components
 }
 
-/// The images a frame is drawn into.
-struct Target {
+/// The images a frame is drawn into, from row `first_row` on (a band of them, or all).
+struct Target<'a> {
     width: u32,
-    rgba8: Vec<u8>,
-    color: Vec<[f32; 4]>,
-    coverage: Vec<bool>,
-    non_finite: Vec<bool>,
+    first_row: u32,
+    rgba8: &'a mut [u8],
+    color: &'a mut [[f32; 4]],
+    coverage: &'a mut [bool],
+    non_finite: &'a mut [bool],
 }
 
-impl Target {
+impl Target<'_> {
     /// Stores a fragment's colour (`shown` at location 0, `unclamped` for the float image).
     fn write(&mut self, pixel: [u32; 2], shown: [f64; 4], unclamped: [f64; 4]) {
-        let index = pixel[1] as usize * self.width as usize + pixel[0] as usize;
+        let row = (pixel[1] - self.first_row) as usize;
+        let index = row * self.width as usize + pixel[0] as usize;
         for (channel, value) in shown.iter().enumerate() {
             self.rgba8[index * 4 + channel] = unorm8(*value);
         }
