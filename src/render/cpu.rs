@@ -274,7 +274,7 @@ impl CpuPipeline {
         let band_rows = (height as usize).div_ceil(bands);
         let band_pixels = band_rows * width as usize;
         let drawn = std::thread::scope(|scope| {
-            let drawers: Vec<_> = rgba8
+            let mut draws: Vec<_> = rgba8
                 .chunks_mut(band_pixels * 4)
                 .zip(color.chunks_mut(band_pixels))
                 .zip(coverage.chunks_mut(band_pixels))
@@ -287,22 +287,19 @@ impl CpuPipeline {
                     let mut target =
                         Target { width, first_row, rgba8, color, coverage, non_finite };
                     let (vertices, resources, options) = (&vertices, &resources, &options);
-                    let draw = move || {
-                        self.draw(input, vertices, resources, options, rows, &mut target, depth)
-                    };
-                    // The first band on this thread, the others each on their own.
-                    if band == 0 { Err(draw) } else { Ok(scope.spawn(draw)) }
+                    move || self.draw(input, vertices, resources, options, rows, &mut target, depth)
                 })
                 .collect();
-            let mut results = Vec::with_capacity(drawers.len());
-            for drawer in drawers {
-                results.push(match drawer {
-                    Err(draw) => draw(),
-                    // A panic while drawing is the caller's, as it would be on one thread.
-                    Ok(handle) => handle.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
-                });
+            // The first band on this thread, the others each on their own.
+            let first = draws.remove(0);
+            let others: Vec<_> = draws.into_iter().map(|draw| scope.spawn(draw)).collect();
+            let mut drawn = first();
+            for other in others {
+                // A panic while drawing is the caller's, as it would be on one thread.
+                let result = other.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+                drawn = drawn.and(result);
             }
-            results.into_iter().collect::<Result<(), RenderError>>()
+            drawn
         });
         if let Err(error) = drawn {
             return if bands > 1 { self.render(input, 1) } else { Err(error) };
