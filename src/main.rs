@@ -126,6 +126,16 @@ struct BenchArgs {
     backend: shadegrade::render::BackendChoice,
 }
 
+/// The viewer draws live on the GPU where that backend is built in (DESIGN.md); grading's
+/// default is `auto`.
+fn default_view_backend() -> shadegrade::render::BackendChoice {
+    if cfg!(feature = "gpu") {
+        shadegrade::render::BackendChoice::Gpu
+    } else {
+        shadegrade::render::BackendChoice::Cpu
+    }
+}
+
 #[derive(Args)]
 struct ViewArgs {
     /// Submissions (files or folders), class folders, or a graded `grade --out` folder.
@@ -134,9 +144,9 @@ struct ViewArgs {
     /// The rubric (default: the built-in HW#22 rubric).
     #[arg(long, value_name = "FILE")]
     rubric: Option<PathBuf>,
-    /// Which renderer draws live and grades: gpu, cpu (the same bits as `check --backend
-    /// cpu`, a little slower to follow the sliders) or auto
-    #[arg(long, value_enum, default_value_t)]
+    /// Which renderer draws live and grades: gpu (the default where it is built in), cpu (the
+    /// same bits as `check`, a little slower to follow the sliders) or auto
+    #[arg(long, value_enum, default_value_t = default_view_backend())]
     backend: shadegrade::render::BackendChoice,
 }
 

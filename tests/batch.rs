@@ -99,14 +99,14 @@ fn a_class_is_graded_in_input_order_and_the_same_with_one_or_two_workers() {
     assert_eq!(two["tool"], "shadegrade");
     assert_eq!(two["rubric"], "hw22");
     assert_eq!(two["max_score"], 20.0);
-    // The workers' adapter is the one this process gets, whatever the machine has (llvmpipe
-    // here, a GPU elsewhere), named with its wgpu backend.
+    // The workers' renderer is the one this process gets: by default (`auto`) the CPU
+    // backend, the same on every machine.
     let renderer = crate::grade::grader()
         .lock()
         .unwrap_or_else(|poisoned| poisoned.into_inner())
         .renderer_description();
     assert_eq!(two["renderer"], renderer.as_str());
-    assert!(renderer.contains(" via Vulkan") || renderer.contains(" via GL"), "{renderer}");
+    assert!(renderer.starts_with("shadegrade's CPU interpreter"), "{renderer}");
     let alice = submission(&two, "alice.c");
     assert_eq!(alice["status"], "graded");
     assert_eq!(alice["score"], 20.0, "{alice:#}");
@@ -121,8 +121,9 @@ fn a_class_is_graded_in_input_order_and_the_same_with_one_or_two_workers() {
 
 #[test]
 fn a_shader_that_loops_for_ever_times_out_and_the_next_submission_is_graded() {
-    // `i += 0` never reaches 4, nor `j += 0`. llvmpipe cuts every loop off after 65535
-    // iterations, so on this renderer the two nested loops end after 65535^2 iterations a
+    // `i += 0` never reaches 4, nor `j += 0`. On the GPU backend (which this test is about:
+    // the CPU backend's budget stops the loop itself, tests/backends.rs) llvmpipe cuts every
+    // loop off after 65535 iterations, so the two nested loops end after 65535^2 iterations a
     // fragment, far longer than any limit a class would set (a real GPU hangs); the test does
     // not depend on how fast the machine is.
     let class = scratch("endless_loop").join("class");
@@ -130,7 +131,8 @@ fn a_shader_that_loops_for_ever_times_out_and_the_next_submission_is_graded() {
     let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/batch/endless_loop.c");
     fs::copy(&data, class.join("a_loop.c")).unwrap();
     copy_example(&class, "lee_missing_semicolon.c", "b_lee.c");
-    let (code, json) = grade_json(&[path_arg(&class), "--jobs", "1", "--timeout", "2"]);
+    let args = [path_arg(&class), "--jobs", "1", "--timeout", "2", "--backend", "gpu"];
+    let (code, json) = grade_json(&args);
     assert_eq!(code, 1);
     let looping = submission(&json, "a_loop.c");
     assert_eq!(looping["status"], "timeout", "{looping:#}");
@@ -466,7 +468,8 @@ fn a_worker_on_wgpu_s_gl_backend_grades_as_a_vulkan_worker_and_is_named() {
     let mut vulkan: Option<BTreeMap<String, Value>> = None;
     for (name, choose, jobs) in wrappers {
         let program = backend_wrapper(&root, name, &choose);
-        let options = BatchOptions { jobs, program: Some(program), ..BatchOptions::default() };
+        let mut options = BatchOptions { jobs, program: Some(program), ..BatchOptions::default() };
+        options.grade.backend = shadegrade::render::BackendChoice::Gpu;
         let batch = batch::run(&entries, &options, |_| {}).unwrap();
         let results = results_by_id(&batch);
         assert_off_screen_program_draws_nothing(&results, name);

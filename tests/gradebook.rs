@@ -96,13 +96,13 @@ fn every_result_records_version_rubric_hash_backend_and_renderer() {
     let hash = shadegrade::batch::rubric_hash(&shadegrade::scene::rubric::Rubric::builtin());
     assert!(hash.starts_with("fnv1a64:") && hash.len() == "fnv1a64:".len() + 16, "{hash}");
     assert_eq!(json["rubric_hash"], hash.as_str());
-    assert_eq!(json["backend"], "gpu");
+    assert_eq!(json["backend"], "auto", "the default backend");
     assert_eq!(json["version"], env!("CARGO_PKG_VERSION"));
     let alice = &submission(&json, "alice.c")["provenance"];
     assert_eq!(alice["version"], json["version"]);
     assert_eq!(alice["rubric"], "hw22");
     assert_eq!(alice["rubric_hash"], hash.as_str());
-    assert_eq!(alice["backend"], "gpu");
+    assert_eq!(alice["backend"], "auto");
     assert_eq!(alice["renderer"], json["renderer"], "one worker's adapter renders it all");
     let bora = &submission(&json, "bora.c")["provenance"];
     assert_eq!(bora["rubric_hash"], hash.as_str());

@@ -179,7 +179,7 @@ fn gradescope_package_runs_in_gradescopes_layout_and_writes_valid_results() {
     assert_eq!(attenuation["status"], "failed");
     assert!(attenuation["output"].as_str().unwrap().contains("| the lecture's colour |"));
     assert_eq!(document["extra_data"]["mistakes"], serde_json::json!(["attenuation_missing"]));
-    assert_eq!(document["extra_data"]["backend"], "gpu");
+    assert_eq!(document["extra_data"]["backend"], "auto", "the default backend");
     fs::remove_dir_all(&root).unwrap();
 }
 

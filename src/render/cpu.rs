@@ -257,6 +257,10 @@ impl CpuPipeline {
         }
         super::check_mesh(input.mesh)?;
         let packed = pack_uniforms(&self.program, input.uniforms)?;
+        let max = super::MAX_UNIFORM_BUFFER;
+        if let Some(size) = packed.buffers.iter().map(|(_, bytes)| bytes.len()).find(|&n| n > max) {
+            return Err(RenderError::UniformBuffer { size, max });
+        }
         let resources = Resources::from_uniform_buffers(&packed.buffers);
         let options = RunOptions { budget: self.budget };
         let vertices = self.shade_vertices::<f32>(input, &resources, &options)?;

@@ -99,6 +99,13 @@ pub enum RenderError {
          that does not end?)"
     )]
     Budget { stage: crate::intake::Stage, budget: u64, span: crate::exec::Span },
+    /// A uniform buffer larger than [`MAX_UNIFORM_BUFFER`]: the CPU backend refuses it as
+    /// lavapipe refuses the GPU backend's bind group.
+    #[error(
+        "the shaders' uniforms take {size} bytes, more than the {max} a uniform buffer may hold \
+         (lavapipe's limit; the course's OpenGL allows less in loose uniforms)"
+    )]
+    UniformBuffer { size: usize, max: usize },
     /// The GPU reported an error while drawing or reading back.
     #[error("the GPU failed while rendering: {message}")]
     Gpu { message: String },
@@ -343,6 +350,12 @@ impl Bounds {
 }
 
 /// The uniform buffers of a program, filled from a scene's values.
+/// The most bytes a uniform buffer may hold on the CPU backend: 64 KiB, lavapipe's (and
+/// llvmpipe's) `maxUniformBufferRange`, so that a program the GPU backend cannot bind there is
+/// refused on both. Mesa's OpenGL allows 16 KiB of loose uniforms a stage
+/// (`GL_MAX_VERTEX_UNIFORM_COMPONENTS`, 4096), which every course program stays far below.
+pub const MAX_UNIFORM_BUFFER: usize = 65536;
+
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct UniformBuffers {
     /// Binding -> bytes, for every uniform buffer either stage uses, in binding order.
@@ -1094,11 +1107,14 @@ impl Backend {
 )]
 #[serde(rename_all = "snake_case")]
 pub enum BackendChoice {
-    Auto,
-    /// The default where the GPU backend is built in.
+    /// The CPU backend for every program it can run, the GPU backend for the others: the
+    /// default for grading where the GPU backend is built in.
     #[cfg_attr(feature = "gpu", default)]
+    Auto,
+    /// wgpu: a GPU, or lavapipe / llvmpipe without one (the viewer's default).
     Gpu,
-    /// The default where it is not (`--no-default-features`).
+    /// shadegrade's own interpreter and rasterizer: the default where the GPU backend is not
+    /// built in (`--no-default-features`).
     #[cfg_attr(not(feature = "gpu"), default)]
     Cpu,
 }
