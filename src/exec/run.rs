@@ -9,6 +9,10 @@
 //! ordered, so every comparison with NaN is false, `!=` included (naga emits
 //! `OpFOrdNotEqual`), while `bool(NaN)` is true (`OpFUnordNotEqual`).
 //!
+//! Registers: a register file of `L` lanes holds slot `s` of lane `k` at `s * L + k`. One
+//! invocation is `L == 1`; [`execute_lanes`] runs [`LANES`] side by side, where one slot of
+//! every lane is contiguous and each operation is one loop over the lanes ([`data`]).
+//!
 //! Tests: `tests/exec.rs`.
 
 use super::float::{self, Float};

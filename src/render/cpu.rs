@@ -18,7 +18,9 @@
 //! stage when it never discards (fragments wait in lanes after the depth test and are written
 //! in the order drawn); a fragment stage that only moves its inputs to its outputs (per-vertex
 //! shading's) is not interpreted at all ([`crate::exec::Invocation::pass_through`]). A call
-//! drawing several scenes draws them on several threads. None of it changes a bit of a frame.
+//! drawing several scenes draws them on several threads, and one scene is drawn in bands of
+//! rows on the threads it is given (`CpuPipeline::render`). None of it changes a bit of a
+//! frame.
 //!
 //! One sample per pixel: a pipeline asked for 4x multisampling is refused
 //! ([`RenderError::Samples`]), and `auto` draws it on the GPU.
