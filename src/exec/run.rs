@@ -265,23 +265,16 @@ fn data<F: Float, const L: usize>(
             }
         }
         Op::Unary { op, dst, src, n } => {
-            macro_rules! each {
-                (|$x:ident| $e:expr) => {
-                    for i in 0..s(n) {
-                        let words = load::<L>(r, s(src) + i);
-                        let out: [u64; L] = std::array::from_fn(|k| {
-                            let $x = words[k];
-                            $e
-                        });
-                        store::<L>(r, s(dst) + i, out);
-                    }
-                };
-            }
+            let (dst, src, n) = (s(dst), s(src), s(n));
             match op {
-                UnaryOp::FloatNegate => each!(|x| (-F::from_word(x)).to_word()),
-                UnaryOp::IntNegate => each!(|x| u64::from((x as u32).wrapping_neg())),
-                UnaryOp::LogicalNot => each!(|x| u64::from(x == 0)),
-                UnaryOp::BitwiseNot => each!(|x| u64::from(!(x as u32))),
+                UnaryOp::FloatNegate => {
+                    map_words::<L>(r, dst, src, n, |x| (-F::from_word(x)).to_word())
+                }
+                UnaryOp::IntNegate => {
+                    map_words::<L>(r, dst, src, n, |x| u64::from((x as u32).wrapping_neg()))
+                }
+                UnaryOp::LogicalNot => map_words::<L>(r, dst, src, n, |x| u64::from(x == 0)),
+                UnaryOp::BitwiseNot => map_words::<L>(r, dst, src, n, |x| u64::from(!(x as u32))),
             }
         }
         Op::Binary { op, dst, a, b, n, a_step, b_step } => {
@@ -297,37 +290,36 @@ fn data<F: Float, const L: usize>(
             }
         }
         Op::Convert { op, dst, src, n } => {
-            macro_rules! each {
-                (|$x:ident| $e:expr) => {
-                    for i in 0..s(n) {
-                        let words = load::<L>(r, s(src) + i);
-                        let out: [u64; L] = std::array::from_fn(|k| {
-                            let $x = words[k];
-                            $e
-                        });
-                        store::<L>(r, s(dst) + i, out);
-                    }
-                };
-            }
+            let (dst, src, n) = (s(dst), s(src), s(n));
             match op {
-                ConvertOp::FloatToSint => {
-                    each!(|x| u64::from(float::to_i32(operand::<F>(x)) as u32))
+                ConvertOp::FloatToSint => map_words::<L>(r, dst, src, n, |x| {
+                    u64::from(float::to_i32(operand::<F>(x)) as u32)
+                }),
+                ConvertOp::FloatToUint => {
+                    map_words::<L>(r, dst, src, n, |x| u64::from(float::to_u32(operand::<F>(x))))
                 }
-                ConvertOp::FloatToUint => each!(|x| u64::from(float::to_u32(operand::<F>(x)))),
-                ConvertOp::SintToFloat => each!(|x| F::from_i32(x as u32 as i32).to_word()),
-                ConvertOp::UintToFloat => each!(|x| F::from_u32(x as u32).to_word()),
-                ConvertOp::FloatToBool => each!(|x| u64::from(operand::<F>(x) != F::ZERO)),
-                ConvertOp::IntToBool => each!(|x| u64::from(x as u32 != 0)),
-                ConvertOp::BoolToFloat => {
-                    each!(|x| if x != 0 { F::ONE.to_word() } else { F::ZERO.to_word() })
+                ConvertOp::SintToFloat => {
+                    map_words::<L>(r, dst, src, n, |x| F::from_i32(x as u32 as i32).to_word())
                 }
-                ConvertOp::BoolToInt => each!(|x| u64::from(x != 0)),
-                ConvertOp::FloatBitsToInt => {
-                    each!(|x| u64::from(F::from_word(x).to_f32().to_bits()))
+                ConvertOp::UintToFloat => {
+                    map_words::<L>(r, dst, src, n, |x| F::from_u32(x as u32).to_word())
                 }
-                ConvertOp::IntBitsToFloat => {
-                    each!(|x| F::from_f32(f32::from_bits(x as u32)).to_word())
+                ConvertOp::FloatToBool => {
+                    map_words::<L>(r, dst, src, n, |x| u64::from(operand::<F>(x) != F::ZERO))
                 }
+                ConvertOp::IntToBool => {
+                    map_words::<L>(r, dst, src, n, |x| u64::from(x as u32 != 0))
+                }
+                ConvertOp::BoolToFloat => map_words::<L>(r, dst, src, n, |x| {
+                    if x != 0 { F::ONE.to_word() } else { F::ZERO.to_word() }
+                }),
+                ConvertOp::BoolToInt => map_words::<L>(r, dst, src, n, |x| u64::from(x != 0)),
+                ConvertOp::FloatBitsToInt => map_words::<L>(r, dst, src, n, |x| {
+                    u64::from(F::from_word(x).to_f32().to_bits())
+                }),
+                ConvertOp::IntBitsToFloat => map_words::<L>(r, dst, src, n, |x| {
+                    F::from_f32(f32::from_bits(x as u32)).to_word()
+                }),
             }
         }
         Op::Math { op, dst, args, steps, extra, n } => {
@@ -652,6 +644,22 @@ fn uniform_word<F: Float>(bytes: &[u8], start: u32, kind: WordKind) -> u64 {
         WordKind::Float => F::from_f32(f32::from_bits(word)).to_word(),
         WordKind::Sint | WordKind::Uint => u64::from(word),
         WordKind::Bool => u64::from(word != 0),
+    }
+}
+
+/// `dst[i] = f(src[i])` for the `n` components, in every lane.
+#[inline(always)]
+fn map_words<const L: usize>(
+    r: &mut [u64],
+    dst: usize,
+    src: usize,
+    n: usize,
+    f: impl Fn(u64) -> u64,
+) {
+    for i in 0..n {
+        let words = load::<L>(r, src + i);
+        let out: [u64; L] = std::array::from_fn(|k| f(words[k]));
+        store::<L>(r, dst + i, out);
     }
 }
 
