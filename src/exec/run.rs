@@ -751,71 +751,79 @@ fn read_matrix<F: Float>(f: impl Fn(usize) -> F, src: usize, size: usize) -> [[F
 
 /// The determinant by cofactor expansion along the first column (`m[column][row]`).
 fn determinant<F: Float>(m: &[[F; 4]; 4], size: usize) -> F {
-    let mul = |a: F, b: F| (a * b).flush();
     match size {
-        2 => (mul(m[0][0], m[1][1]) - mul(m[1][0], m[0][1])).flush(),
-        3 => {
-            let minor =
-                |r0: usize, r1: usize| (mul(m[1][r0], m[2][r1]) - mul(m[2][r0], m[1][r1])).flush();
-            let t0 = mul(m[0][0], minor(1, 2));
-            let t1 = mul(m[0][1], minor(0, 2));
-            let t2 = mul(m[0][2], minor(0, 1));
-            ((t0 - t1).flush() + t2).flush()
-        }
+        2 => determinant_2(m),
+        3 => determinant_3(m),
         _ => {
             let mut sum = F::ZERO;
             for row in 0..4 {
-                let cofactor = cofactor(m, 4, 0, row);
-                sum = (sum + mul(m[0][row], cofactor)).flush();
+                sum = (sum + (m[0][row] * cofactor::<F, 4>(m, 0, row)).flush()).flush();
             }
             sum
         }
     }
 }
 
-/// The signed minor of element (`column`, `row`).
+fn determinant_2<F: Float>(m: &[[F; 4]; 4]) -> F {
+    ((m[0][0] * m[1][1]).flush() - (m[1][0] * m[0][1]).flush()).flush()
+}
+
+fn determinant_3<F: Float>(m: &[[F; 4]; 4]) -> F {
+    let mul = |a: F, b: F| (a * b).flush();
+    let minor = |r0: usize, r1: usize| (mul(m[1][r0], m[2][r1]) - mul(m[2][r0], m[1][r1])).flush();
+    let t0 = mul(m[0][0], minor(1, 2));
+    let t1 = mul(m[0][1], minor(0, 2));
+    let t2 = mul(m[0][2], minor(0, 1));
+    ((t0 - t1).flush() + t2).flush()
+}
+
+/// The signed minor of element (`column`, `row`) of an `N` x `N` matrix (`N` a constant, so
+/// that the loops unroll: a per-vertex `inverse(mat4)` is the lecture's normal matrix).
 #[allow(clippy::needless_range_loop)] // The indices name matrix positions.
-fn cofactor<F: Float>(m: &[[F; 4]; 4], size: usize, column: usize, row: usize) -> F {
+#[inline(always)]
+fn cofactor<F: Float, const N: usize>(m: &[[F; 4]; 4], column: usize, row: usize) -> F {
     let mut minor = [[F::ZERO; 4]; 4];
-    let mut target_column = 0;
-    for c in 0..size {
-        if c == column {
-            continue;
+    for c in 0..N - 1 {
+        for r in 0..N - 1 {
+            minor[c][r] = m[c + usize::from(c >= column)][r + usize::from(r >= row)];
         }
-        let mut target_row = 0;
-        for r in 0..size {
-            if r == row {
-                continue;
-            }
-            minor[target_column][target_row] = m[c][r];
-            target_row += 1;
-        }
-        target_column += 1;
     }
-    let value = if size == 2 { minor[0][0] } else { determinant(&minor, size - 1) };
+    let value = match N {
+        2 => minor[0][0],
+        3 => determinant_2(&minor),
+        _ => determinant_3(&minor),
+    };
     if (column + row) % 2 == 1 { -value } else { value }
 }
 
 /// The inverse as the adjugate times `1 / determinant`: a singular matrix gives Inf and NaN,
 /// as on the GPU.
-#[allow(clippy::needless_range_loop)] // The indices name matrix positions.
 fn inverse<F: Float>(m: &[[F; 4]; 4], size: usize) -> [F; 16] {
+    match size {
+        2 => inverse_n::<F, 2>(m),
+        3 => inverse_n::<F, 3>(m),
+        _ => inverse_n::<F, 4>(m),
+    }
+}
+
+#[allow(clippy::needless_range_loop)] // The indices name matrix positions.
+fn inverse_n<F: Float, const N: usize>(m: &[[F; 4]; 4]) -> [F; 16] {
     let mut adjugate = [[F::ZERO; 4]; 4];
-    for column in 0..size {
-        for row in 0..size {
+    for column in 0..N {
+        for row in 0..N {
             // The adjugate is the transpose of the cofactor matrix.
-            adjugate[row][column] = cofactor(m, size, column, row);
+            adjugate[row][column] = cofactor::<F, N>(m, column, row);
         }
     }
     let mut det = F::ZERO;
-    for row in 0..size {
+    for row in 0..N {
         det = (det + (m[0][row] * adjugate[row][0]).flush()).flush();
     }
     let scale = (F::ONE / det).flush();
     let mut result = [F::ZERO; 16];
-    for column in 0..size {
-        for row in 0..size {
-            result[column * size + row] = (adjugate[column][row] * scale).flush();
+    for column in 0..N {
+        for row in 0..N {
+            result[column * N + row] = (adjugate[column][row] * scale).flush();
         }
     }
     result
