@@ -198,8 +198,8 @@ fn interpreter(c: &mut Criterion) {
     group.finish();
 }
 
-/// One scene at 512 x 512 on each backend, the lecture's per-vertex program and the
-/// per-fragment reference: the CPU backend against wgpu (lavapipe here, a GPU elsewhere), the
+/// One scene at 512 x 512 on each backend as grading draws it, the lecture's per-vertex program
+/// and the per-fragment reference: the CPU backend against wgpu (lavapipe here, a GPU elsewhere), the
 /// first of the speed milestone's targets (per vertex no slower, per fragment within 3x).
 fn backends(c: &mut Criterion) {
     use shadegrade::render::BackendChoice;
@@ -227,9 +227,9 @@ fn backends(c: &mut Criterion) {
         ] {
             let pair = intake::pick_pair(&submission, None, None).expect("the reference pair");
             let program = glsl::compile_program(&submission, pair.vertex, pair.fragment);
-            let pipeline = renderer
-                .pipeline(&program, &PipelineOptions::default())
-                .expect("the reference's pipeline");
+            // As grading draws a scene: no float image.
+            let options = PipelineOptions { float_image: false, ..PipelineOptions::default() };
+            let pipeline = renderer.pipeline(&program, &options).expect("the reference's pipeline");
             renderer.render(&pipeline, &input).expect("the reference renders");
             group.bench_function(format!("{choice:?}, {name}"), |bench| {
                 bench.iter(|| renderer.render(&pipeline, black_box(&input)).expect("renders"))

@@ -864,7 +864,7 @@ enum Source {
 
 /// What an output component of a [`PassThrough`] is.
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum Part {
+pub enum Part {
     /// The value the output would hold whatever the inputs (as [`Invocation::output`] gives it).
     Constant(f64),
     /// An input's component, converted to the output's kind and back.
@@ -901,5 +901,19 @@ impl<F: Float> PassThrough<F> {
             };
         }
         components
+    }
+
+    /// Where float output `index`'s components come from, for a caller that resolves the
+    /// inputs once rather than at every fragment; an input's component reaches the output
+    /// rounded to `F` ([`PassThrough::round`]). `None` for an output of another kind.
+    pub fn float_parts(&self, index: usize) -> Option<[Part; 4]> {
+        let (parts, kind) = &self.outputs[index];
+        (*kind == WordKind::Float).then_some(*parts)
+    }
+
+    /// A float input's value as it reaches an output: rounded to `F`.
+    #[inline]
+    pub fn round(value: f64) -> f64 {
+        F::from_f64(value).to_f64()
     }
 }

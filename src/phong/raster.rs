@@ -313,19 +313,25 @@ pub fn raster_rows<V: Interpolated, E>(
     let mut polygon: Vec<V> = Vec::with_capacity(16);
     let mut scratch: Vec<V> = Vec::with_capacity(16);
     let inside = |vertex: &V| CLIP_PLANES.iter().all(|plane| plane(vertex.clip()) >= 0.0);
-    for (triangle, corners) in triangles.iter().enumerate() {
-        let corners = corners.map(|index| &vertices[index as usize]);
-        if corners.iter().all(|vertex| inside(vertex)) {
+    // Each vertex inside every clip plane in window space, once (a vertex is shared by about
+    // six triangles); `None` for one outside.
+    let on_screen: Vec<Option<ScreenVertex>> = vertices
+        .iter()
+        .map(|vertex| inside(vertex).then(|| ScreenVertex::new(vertex.clip(), width, height)))
+        .collect();
+    for (triangle, &indices) in triangles.iter().enumerate() {
+        let corners = indices.map(|index| &vertices[index as usize]);
+        if let [Some(s0), Some(s1), Some(s2)] = indices.map(|index| &on_screen[index as usize]) {
             // Nothing to clip (the common case): drawn from the vertices themselves, as the
             // clipped polygon would be (every plane leaves it as it is).
-            let screen = corners.map(|vertex| ScreenVertex::new(vertex.clip(), width, height));
+            let screen = [s0, s1, s2];
             let target = Target {
                 width,
                 rows: rows.clone(),
                 depth: &mut *depth,
                 counts: counts.as_deref_mut(),
             };
-            draw_triangle(target, triangle, screen.each_ref(), corners, &mut shade)?;
+            draw_triangle(target, triangle, screen, corners, &mut shade)?;
             continue;
         }
         polygon.clear();

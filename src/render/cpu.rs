@@ -33,8 +33,8 @@ use super::attributes::{AttributeBinding, AttributeScalar, attribute_value, vert
 use super::{Bounds, Frame, PipelineOptions, RenderError, RenderInput, pack_uniforms};
 use super::{PointRun, Precision};
 use crate::exec::{
-    Binding, BuiltIn, EntryPoint, ExecError, Float, Interface, Interpolation, LANES, Outputs,
-    Resources, RunOptions, Trace, Value, ValueKind,
+    Binding, BuiltIn, EntryPoint, ExecError, Float, Interface, Interpolation, LANES, Outputs, Part,
+    PassThrough, Resources, RunOptions, Trace, Value, ValueKind,
 };
 use crate::glsl::Program;
 use crate::glsl::adapt::{COLOR_LOCATION, FLOAT_COLOR_LOCATION};
@@ -65,6 +65,9 @@ pub(super) struct CpuPipeline {
     varyings: Vec<Varying>,
     budget: u64,
     float_image: bool,
+    /// Depth buffers of earlier scenes, to draw the next ones in (a fresh 2 MB buffer at every
+    /// scene is pages the kernel maps, clears and takes back each time).
+    depth_buffers: std::sync::Mutex<Vec<Vec<f64>>>,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -152,6 +155,7 @@ impl CpuRenderer {
             varyings,
             budget,
             float_image: options.float_image,
+            depth_buffers: Default::default(),
         })
     }
 
@@ -265,16 +269,20 @@ impl CpuPipeline {
         }
         let resources = Resources::from_uniform_buffers(&packed.buffers);
         let options = RunOptions { budget: self.budget };
-        let vertices = self.shade_vertices::<f32>(input, &resources, &options)?;
+        let vertices = self.shade_vertices::<f32>(input, &resources, &options, threads)?;
 
         let pixels = width as usize * height as usize;
         let background = input.background;
         let clear8 = background.map(|value| unorm8(f64::from(value)));
-        let mut rgba8: Vec<u8> = clear8.repeat(pixels);
-        let mut color = vec![background; pixels];
+        // Zeroed (fresh pages, untouched), and cleared by each band on its own thread.
+        let mut rgba8 = vec![0u8; pixels * 4];
+        // The float image only where the pipeline keeps it (grading does not).
+        let mut color = if self.float_image { vec![[0.0; 4]; pixels] } else { Vec::new() };
         let mut coverage = vec![false; pixels];
         let mut non_finite = vec![false; pixels];
-        let mut depth = vec![1.0; pixels];
+        let pooled = self.depth_buffers.lock().map_or(None, |mut pool| pool.pop());
+        let mut depth = pooled.unwrap_or_default();
+        depth.resize(pixels, 1.0);
 
         let bands = threads.clamp(1, height as usize);
         let band_rows = (height as usize).div_ceil(bands);
@@ -282,7 +290,7 @@ impl CpuPipeline {
         let drawn = std::thread::scope(|scope| {
             let mut draws: Vec<_> = rgba8
                 .chunks_mut(band_pixels * 4)
-                .zip(color.chunks_mut(band_pixels))
+                .zip(bands_of(&mut color, band_pixels, bands))
                 .zip(coverage.chunks_mut(band_pixels))
                 .zip(non_finite.chunks_mut(band_pixels))
                 .zip(depth.chunks_mut(band_pixels))
@@ -290,10 +298,17 @@ impl CpuPipeline {
                 .map(|(band, ((((rgba8, color), coverage), non_finite), depth))| {
                     let first_row = (band * band_rows) as u32;
                     let rows = first_row..(first_row + band_rows as u32).min(height);
-                    let mut target =
-                        Target { width, first_row, rgba8, color, coverage, non_finite };
                     let (vertices, resources, options) = (&vertices, &resources, &options);
-                    move || self.draw(input, vertices, resources, options, rows, &mut target, depth)
+                    move || {
+                        for pixel in rgba8.chunks_exact_mut(4) {
+                            pixel.copy_from_slice(&clear8);
+                        }
+                        color.fill(background);
+                        depth.fill(1.0);
+                        let mut target =
+                            Target { width, first_row, rgba8, color, coverage, non_finite };
+                        self.draw(input, vertices, resources, options, rows, &mut target, depth)
+                    }
                 })
                 .collect();
             // The first band on this thread, the others each on their own.
@@ -307,14 +322,14 @@ impl CpuPipeline {
             }
             drawn
         });
+        if let Ok(mut pool) = self.depth_buffers.lock() {
+            pool.push(depth);
+        }
         if let Err(error) = drawn {
             return if bands > 1 { self.render(input, 1) } else { Err(error) };
         }
         // The 8-bit window shows no NaN: the GPU stores it as 0, and so does unorm8.
         let bounds = Bounds::of(&coverage, width);
-        if !self.float_image {
-            color = Vec::new();
-        }
         Ok(Frame {
             width,
             height,
@@ -363,9 +378,21 @@ impl CpuPipeline {
                 value
             })
         };
-        if let Some(pass_through) = fragment.pass_through() {
-            // A fragment stage that only moves its inputs to its outputs (per-vertex
-            // shading's): its outputs straight from the inputs, no interpreter.
+        let pass_through = fragment.pass_through();
+        let copies = pass_through.as_ref().and_then(|pass_through| {
+            ColorCopies::new(pass_through, outputs, &feeds, shown_at, float_at)
+        });
+        if let Some(copies) = copies {
+            // A fragment stage that writes its smooth varyings (per-vertex shading's): each
+            // colour three multiply-adds per component from its triangle's corners.
+            raster_rows(vertices, triangles, resolution, rows, depth, None, |corners, site| {
+                let (shown, unclamped) = copies.colors(corners);
+                target.write(site.pixel, shown, unclamped);
+                Ok(true)
+            })?;
+        } else if let Some(pass_through) = pass_through {
+            // A fragment stage that only moves its inputs to its outputs: its outputs straight
+            // from the inputs, no interpreter.
             let mut values = vec![[0.0; 4]; feeds.len()];
             raster_rows(vertices, triangles, resolution, rows, depth, None, |corners, site| {
                 let provoking = &vertices[triangles[site.triangle][2] as usize];
@@ -433,22 +460,58 @@ impl CpuPipeline {
         Ok(())
     }
 
-    /// Runs the vertex stage on every mesh vertex.
+    /// Runs the vertex stage on every mesh vertex, on `threads` threads when more than one
+    /// (each a run of whole batches of lanes: the same values as on one thread, and the first
+    /// error in vertex order).
     fn shade_vertices<F: Float>(
         &self,
         input: &RenderInput<'_>,
         resources: &Resources<'_>,
         options: &RunOptions,
+        threads: usize,
+    ) -> Result<Vec<CpuVertex>, RenderError> {
+        let count = input.mesh.positions.len();
+        let chunk = count.div_ceil(LANES).div_ceil(threads.max(1)).max(1) * LANES;
+        if count <= chunk {
+            return self.shade_range::<F>(input, resources, options, 0..count);
+        }
+        std::thread::scope(|scope| {
+            let mut ranges =
+                (0..count).step_by(chunk).map(|first| first..(first + chunk).min(count));
+            let first = ranges.next().expect("more than one chunk");
+            let others: Vec<_> = ranges
+                .map(|range| {
+                    scope.spawn(|| self.shade_range::<F>(input, resources, options, range))
+                })
+                .collect();
+            let mut vertices = self.shade_range::<F>(input, resources, options, first);
+            for other in others {
+                // A panic while shading is the caller's, as it would be on one thread.
+                let shaded = other.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+                if let Ok(vertices) = &mut vertices {
+                    vertices.extend(shaded?);
+                }
+            }
+            vertices
+        })
+    }
+
+    /// Runs the vertex stage on the mesh vertices in `range`, [`LANES`] at a time.
+    fn shade_range<F: Float>(
+        &self,
+        input: &RenderInput<'_>,
+        resources: &Resources<'_>,
+        options: &RunOptions,
+        range: std::ops::Range<usize>,
     ) -> Result<Vec<CpuVertex>, RenderError> {
         let invocation = self
             .vertex
             .invocation::<F>(resources, options)
             .map_err(Self::run_error(Stage::Vertex))?;
         let mut lanes = invocation.lanes();
-        let count = input.mesh.positions.len();
-        let mut vertices = Vec::with_capacity(count);
-        for first in (0..count).step_by(LANES) {
-            let batch = (count - first).min(LANES);
+        let mut vertices = Vec::with_capacity(range.len());
+        for first in range.clone().step_by(LANES) {
+            let batch = (range.end - first).min(LANES);
             for lane in 0..batch {
                 for (index, value) in self.vertex_inputs(input, first + lane).iter().enumerate() {
                     lanes.set_input(lane, index, value.components());
@@ -558,11 +621,22 @@ fn padded(value: &Value) -> [f64; 4] {
     components
 }
 
+/// `image` cut into `bands` bands of `band_pixels`; an image not kept (empty) gives as many
+/// empty bands.
+fn bands_of<T>(image: &mut [T], band_pixels: usize, bands: usize) -> Vec<&mut [T]> {
+    if image.is_empty() {
+        (0..bands).map(|_| &mut [][..]).collect()
+    } else {
+        image.chunks_mut(band_pixels).collect()
+    }
+}
+
 /// The images a frame is drawn into, from row `first_row` on (a band of them, or all).
 struct Target<'a> {
     width: u32,
     first_row: u32,
     rgba8: &'a mut [u8],
+    /// Empty when the pipeline keeps no float image.
     color: &'a mut [[f32; 4]],
     coverage: &'a mut [bool],
     non_finite: &'a mut [bool],
@@ -570,15 +644,108 @@ struct Target<'a> {
 
 impl Target<'_> {
     /// Stores a fragment's colour (`shown` at location 0, `unclamped` for the float image).
+    #[inline(always)]
     fn write(&mut self, pixel: [u32; 2], shown: [f64; 4], unclamped: [f64; 4]) {
         let row = (pixel[1] - self.first_row) as usize;
         let index = row * self.width as usize + pixel[0] as usize;
-        for (channel, value) in shown.iter().enumerate() {
-            self.rgba8[index * 4 + channel] = unorm8(*value);
+        self.rgba8[index * 4..index * 4 + 4].copy_from_slice(&unorm8x4(shown));
+        if let Some(color) = self.color.get_mut(index) {
+            *color = unclamped.map(|value| value as f32);
         }
-        self.color[index] = unclamped.map(|value| value as f32);
         self.non_finite[index] = unclamped[..3].iter().any(|value| !value.is_finite());
         self.coverage[index] = true;
+    }
+}
+
+/// The colours of a fragment stage that only moves values ([`PassThrough`]) when each of
+/// their components is a constant or a perspective-correct float varying, the varyings in
+/// order (`vColor`, `vec4(vColor.rgb, 1.0)`): resolved once per draw, so that a fragment's
+/// colour is blended straight from its triangle's corners, four components side by side. The
+/// values are those the general path (`Feed::components`, then [`PassThrough::output`]) gives.
+struct ColorCopies {
+    /// The colour at location 0 (black where the program writes none).
+    shown: Copied,
+    /// The float image's colour, where the program writes one apart.
+    unclamped: Option<Copied>,
+}
+
+/// A colour whose component `k` is either the varying value at `first + k` of
+/// [`CpuVertex::values`] (`smooth[k]`) or `constant[k]`.
+#[derive(Debug, Clone, Copy)]
+struct Copied {
+    first: usize,
+    smooth: [bool; 4],
+    constant: [f64; 4],
+}
+
+impl ColorCopies {
+    fn new(
+        pass_through: &PassThrough<f32>,
+        outputs: &[Interface],
+        feeds: &[Feed],
+        shown_at: Option<usize>,
+        float_at: Option<usize>,
+    ) -> Option<ColorCopies> {
+        let copies = |index: usize| -> Option<Copied> {
+            let mut copied = Copied { first: 0, smooth: [false; 4], constant: [0.0; 4] };
+            let mut first = None;
+            for (k, part) in pass_through.float_parts(index)?.into_iter().enumerate() {
+                match part {
+                    Part::Constant(value) => copied.constant[k] = value,
+                    Part::Input { input, component } => match feeds[input] {
+                        Feed::Varying {
+                            offset,
+                            size,
+                            interpolation: Interpolation::Perspective,
+                        } if component < size => {
+                            let slot = offset + component;
+                            // Component k at `first + k`, all four within the values.
+                            let start = slot.checked_sub(k)?;
+                            if *first.get_or_insert(start) != start || start + 4 > MAX_VARYINGS {
+                                return None;
+                            }
+                            copied.smooth[k] = true;
+                        }
+                        _ => return None,
+                    },
+                }
+            }
+            copied.first = first.unwrap_or(0);
+            // As `rgba` in `draw`: a colour of fewer than four components has alpha 1.
+            if outputs[index].size < 4 {
+                (copied.smooth[3], copied.constant[3]) = (false, 1.0);
+            }
+            Some(copied)
+        };
+        let black = Copied { first: 0, smooth: [false; 4], constant: [0.0, 0.0, 0.0, 1.0] };
+        let shown = shown_at.map_or(Some(black), copies)?;
+        let unclamped = match float_at {
+            Some(index) => Some(copies(index)?),
+            None => None,
+        };
+        Some(ColorCopies { shown, unclamped })
+    }
+
+    /// The fragment's colour at location 0 and its float image's.
+    #[inline(always)]
+    fn colors(&self, corners: &Corners<'_, CpuVertex>) -> ([f64; 4], [f64; 4]) {
+        let shown = self.shown.colour(corners);
+        (shown, self.unclamped.as_ref().map_or(shown, |unclamped| unclamped.colour(corners)))
+    }
+}
+
+impl Copied {
+    #[inline(always)]
+    fn colour(&self, corners: &Corners<'_, CpuVertex>) -> [f64; 4] {
+        let [a, b, c] = corners.vertices.map(|vertex| &vertex.values[self.first..self.first + 4]);
+        let [wa, wb, wc] = corners.weights;
+        let mut colour = [0.0; 4];
+        for k in 0..4 {
+            // As `blend_range` adds, then rounded as the output gets it.
+            let blended = PassThrough::<f32>::round(((0.0 + a[k] * wa) + b[k] * wb) + c[k] * wc);
+            colour[k] = if self.smooth[k] { blended } else { self.constant[k] };
+        }
+        colour
     }
 }
 
@@ -644,15 +811,22 @@ impl Feed {
 /// 255 in f32 (so 0.3f * 255 is exactly 76.5), rounded to nearest, ties to even (76), and NaN
 /// as 0. (The f64 reference's `phong::raster::unorm8` rounds the exact product instead.)
 fn unorm8(value: f64) -> u8 {
-    let value = value as f32;
-    if value.is_nan() {
-        return 0;
-    }
+    unorm8x4([value; 4])[0]
+}
+
+/// [`unorm8`] of four channels, side by side.
+#[inline(always)]
+fn unorm8x4(values: [f64; 4]) -> [u8; 4] {
     // Rounded to an integer, ties to even, by adding and taking away 2^23: in [0, 255] the sum
     // is in [2^23, 2^24), where f32's step is 1 (`round_ties_even` without the library call it
-    // is on x86-64's baseline).
+    // is on x86-64's baseline). `max` gives 0 for NaN.
     const SHIFT: f32 = 8_388_608.0;
-    ((value.clamp(0.0, 1.0) * 255.0 + SHIFT) - SHIFT) as u8
+    let mut bytes = [0; 4];
+    #[allow(clippy::manual_clamp)] // `clamp` keeps NaN, this gives 0 for it.
+    for (byte, value) in bytes.iter_mut().zip(values) {
+        *byte = (((value as f32).max(0.0).min(1.0) * 255.0 + SHIFT) - SHIFT) as u8;
+    }
+    bytes
 }
 
 /// f64 values rounded to f32, as the GPU's interpolators deliver them.
@@ -713,7 +887,7 @@ impl CpuPipeline {
         let packed = pack_uniforms(&self.program, input.uniforms)?;
         let resources = Resources::from_uniform_buffers(&packed.buffers);
         let options = RunOptions { budget: self.budget };
-        let shared = self.shade_vertices::<f32>(input, &resources, &options)?;
+        let shared = self.shade_vertices::<f32>(input, &resources, &options, 1)?;
         let triangles = input.mesh.triangles;
         // Each triangle its own three corners, so the blended weights say where in it a
         // fragment lies (the drawing is the same: the same positions in the same order).
