@@ -4,8 +4,9 @@
 //! measurements, never expectations): a time is only required to be a duration (finite, not
 //! negative), and the figures derived from times to be derived as documented.
 //!
-//! The peer (`tests/gl/glrender.c`) is built with gcc against Debian's `libegl-dev libgl-dev`
-//! (`.ci/run` installs them); without them this test fails and says so.
+//! The peer (`tests/gl/glrender.c`) is built with gcc against Debian's `libegl-dev libgl-dev
+//! libx11-dev` and runs over EGL and, on an Xvfb of its own, over GLX (`.ci/run` installs
+//! them); without them this test fails and says so.
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -177,10 +178,27 @@ fn the_small_bench_reports_every_preset_growth_and_the_peer() {
     // 0.5/255 on average in every scene.
     assert!(peer.max_mean_channel_difference < 0.5, "{}", peer.max_mean_channel_difference);
 
+    // The same script over GLX on an Xvfb of its own drew the same images too, and the class's
+    // time per submission is set against it.
+    let glx = &peer.glx;
+    assert!(
+        glx.available,
+        "the GLX peer is not available: {} (CI installs libx11-dev xvfb)",
+        glx.reason.as_deref().unwrap_or("no reason given")
+    );
+    assert_durations("GLX peer", &[glx.seconds]);
+    assert_same("GLX per image", glx.per_image_seconds, glx.seconds / 12.0);
+    let one_worker = report.class_growth.points.iter().find(|point| point.jobs == 1);
+    let class = one_worker.expect("the class with one worker").per_submission_seconds;
+    assert_eq!(glx.class_per_submission_seconds, Some(class));
+    let ratio = glx.ratio_class_per_submission.expect("a ratio");
+    assert_same("GLX ratio", ratio, class / glx.seconds);
+    assert!(glx.max_mean_channel_difference < 0.5, "{}", glx.max_mean_channel_difference);
+
     // The text and the picture name what they show.
     let text = bench::to_text(&report);
     for needle in
-        ["fast", "standard", "exact", "stages", "resolution", "mesh size", "jobs", "ratio"]
+        ["fast", "standard", "exact", "stages", "resolution", "mesh size", "jobs", "ratio", "GLX"]
     {
         assert!(text.contains(needle), "the text lacks `{needle}`:\n{text}");
     }

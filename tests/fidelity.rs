@@ -31,12 +31,12 @@ fn glrender() -> &'static Path {
             .args(["-O2", "-Wall", "-o"])
             .arg(&binary)
             .arg(&source)
-            .args(["-lEGL", "-lGL"])
+            .args(["-lEGL", "-lGL", "-lX11"])
             .output()
             .unwrap_or_else(|error| panic!("gcc could not run ({error}): install gcc"));
         assert!(
             output.status.success(),
-            "building tests/gl/glrender.c failed; install Debian's libegl-dev libgl-dev \
+            "building tests/gl/glrender.c failed; install Debian's libegl-dev libgl-dev libx11-dev \
              (and libegl-mesa0 libgl1-mesa-dri to run it):\n{}",
             String::from_utf8_lossy(&output.stderr)
         );

@@ -278,6 +278,29 @@ pub struct PeerReport {
     /// The largest mean RGB difference, in 8-bit steps, between the peer's image of a scene
     /// and shadegrade's: both drew the same thing.
     pub max_mean_channel_difference: f64,
+    /// The same script under an X server, as a TA runs the students' freeglut programs.
+    pub glx: GlxPeerReport,
+}
+
+/// The peer over GLX: Xvfb started once, then one process per scene image with a GLX context
+/// on it (`glrender --glx`), the same drawing as over EGL.
+#[derive(Debug, Clone, Serialize, Default)]
+pub struct GlxPeerReport {
+    pub available: bool,
+    /// Why it was not measured, if it was not.
+    pub reason: Option<String>,
+    /// All the scene images, one process each (median over repetitions; Xvfb's start not
+    /// included).
+    pub seconds: f64,
+    pub per_image_seconds: f64,
+    /// `grade --out` of the whole class with one worker, start-up included
+    /// ([`ClassPoint::per_submission_seconds`]), per submission; `None` when the class was
+    /// not timed.
+    pub class_per_submission_seconds: Option<f64>,
+    /// `class_per_submission_seconds / seconds` (the speed milestone's goal: under 0.1).
+    pub ratio_class_per_submission: Option<f64>,
+    /// As [`PeerReport::max_mean_channel_difference`], for the GLX images.
+    pub max_mean_channel_difference: f64,
 }
 
 /// The three presets' names, as `--quality` spells them.
@@ -379,6 +402,11 @@ pub fn run(options: &BenchOptions) -> Result<BenchReport, BenchError> {
             startup_standard,
             repetitions: if options.small { 1 } else { 3 },
             scratch: &scratch.path,
+            class_per_submission: class_growth
+                .points
+                .iter()
+                .find(|point| point.jobs == 1)
+                .map(|point| point.per_submission_seconds),
         })
     } else {
         PeerReport { reason: Some("not asked for".to_owned()), ..PeerReport::default() }

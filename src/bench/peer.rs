@@ -1,13 +1,15 @@
 //! The peer to beat: a grader script that draws each scene image with one process of a C
 //! program over the machine's real OpenGL (`tests/gl/glrender.c`, Mesa llvmpipe over EGL,
 //! surfaceless), built here with gcc. It only draws; shadegrade also compares and diagnoses.
+//! The same script is also timed under an X server (Xvfb, a GLX context per process), the way
+//! a TA runs the students' own freeglut programs.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::Command;
-use std::time::Instant;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
 
-use super::{PeerReport, PresetReport, median, to_f32, verdict_seconds};
+use super::{GlxPeerReport, PeerReport, PresetReport, median, to_f32, verdict_seconds};
 use crate::grade::{GradeOptions, Grader, Quality};
 use crate::render::{
     AttributeSource, Pipeline, PipelineOptions, RenderError, RenderInput, Renderer,
@@ -30,6 +32,18 @@ pub(super) struct PeerInput<'a> {
     pub startup_standard: Option<f64>,
     pub repetitions: usize,
     pub scratch: &'a Path,
+    /// `grade --out` of the class with one worker, per submission, start-up included.
+    pub class_per_submission: Option<f64>,
+}
+
+/// One scene image the peer draws: its files, and what shadegrade draws it from.
+struct Job<'a> {
+    scene: &'a crate::scene::Scene,
+    mesh: crate::model::Mesh,
+    uniforms: BTreeMap<String, Vec<f32>>,
+    background: [f32; 4],
+    model_path: PathBuf,
+    uniforms_path: PathBuf,
 }
 
 /// Times the peer on one submission; a report with `available: false` and the reason when it
@@ -99,55 +113,59 @@ fn try_measure(input: &PeerInput<'_>) -> Result<PeerReport, String> {
             &uniforms_path,
             uniforms_file(&pipeline, &uniforms, scene.resolution, background).as_bytes(),
         )?;
-        let out_path = folder.join(format!("image-{index}.rgba"));
-        jobs.push((scene, mesh, uniforms, background, model_path, uniforms_path, out_path));
+        jobs.push(Job { scene, mesh, uniforms, background, model_path, uniforms_path });
     }
-
-    let mut totals = Vec::new();
-    for _ in 0..input.repetitions.max(1) {
-        let started = Instant::now();
-        for (scene, _, _, _, model_path, uniforms_path, out_path) in &jobs {
-            let output = Command::new(&glrender)
-                .arg(&vertex_path)
-                .arg(&fragment_path)
-                .arg(model_path)
-                .arg(uniforms_path)
-                .arg(out_path)
-                .env("XDG_RUNTIME_DIR", &folder)
-                .output()
-                .map_err(|error| format!("cannot run the peer: {error}"))?;
-            if !output.status.success() {
-                return Err(format!(
-                    "the peer failed on scene {} of {id} (real OpenGL needs Debian's libegl-mesa0 \
-                     libgl1-mesa-dri): {}",
-                    scene.name,
-                    String::from_utf8_lossy(&output.stderr).trim()
-                ));
+    let script = Script {
+        glrender: &glrender,
+        vertex: &vertex_path,
+        fragment: &fragment_path,
+        folder: &folder,
+        jobs: &jobs,
+        id,
+        repetitions: input.repetitions.max(1),
+    };
+    let compare = |kind: &str| -> Result<f64, String> {
+        let mut max_mean_channel_difference: f64 = 0.0;
+        for (index, job) in jobs.iter().enumerate() {
+            let out_path = folder.join(format!("image-{index}-{kind}.rgba"));
+            let peer_image = std::fs::read(&out_path)
+                .map_err(|error| format!("{}: {error}", out_path.display()))?;
+            let render_input = RenderInput {
+                mesh: (&job.mesh).into(),
+                uniforms: &job.uniforms,
+                resolution: job.scene.resolution,
+                background: job.background,
+            };
+            let frame = render_fitting(input.renderer, &pipeline, render_input)
+                .map_err(|error| format!("{id}: scene {}: {error}", job.scene.name))?;
+            if peer_image.len() != frame.rgba8.len() {
+                let scene = &job.scene.name;
+                return Err(format!("the peer's image of scene {scene} has the wrong size"));
             }
+            let difference = mean_channel_difference(&peer_image, &frame.rgba8);
+            max_mean_channel_difference = max_mean_channel_difference.max(difference);
         }
-        totals.push(started.elapsed().as_secs_f64());
-    }
-    let peer_seconds = median(&mut totals);
+        Ok(max_mean_channel_difference)
+    };
 
+    let peer_seconds = script.run("egl", &[])?;
     // Both drew the same thing: compare each peer image with shadegrade's.
-    let mut max_mean_channel_difference: f64 = 0.0;
-    for (scene, mesh, uniforms, background, _, _, out_path) in &jobs {
-        let peer_image =
-            std::fs::read(out_path).map_err(|error| format!("{}: {error}", out_path.display()))?;
-        let render_input = RenderInput {
-            mesh: mesh.into(),
-            uniforms,
-            resolution: scene.resolution,
-            background: *background,
-        };
-        let frame = render_fitting(input.renderer, &pipeline, render_input)
-            .map_err(|error| format!("{id}: scene {}: {error}", scene.name))?;
-        if peer_image.len() != frame.rgba8.len() {
-            return Err(format!("the peer's image of scene {} has the wrong size", scene.name));
-        }
-        max_mean_channel_difference =
-            max_mean_channel_difference.max(mean_channel_difference(&peer_image, &frame.rgba8));
-    }
+    let max_mean_channel_difference = compare("egl")?;
+    let glx = match Xvfb::start().and_then(|xvfb| {
+        let seconds = script.run("glx", &[("DISPLAY", xvfb.display.as_str())])?;
+        Ok((seconds, compare("glx")?))
+    }) {
+        Ok((seconds, max_mean_channel_difference)) => GlxPeerReport {
+            available: true,
+            reason: None,
+            seconds,
+            per_image_seconds: seconds / jobs.len().max(1) as f64,
+            class_per_submission_seconds: input.class_per_submission,
+            ratio_class_per_submission: input.class_per_submission.map(|class| class / seconds),
+            max_mean_channel_difference,
+        },
+        Err(reason) => GlxPeerReport { reason: Some(reason), ..GlxPeerReport::default() },
+    };
 
     let (shadegrade, startup) = shadegrade_time(input, id, path)?;
     // The class median as the standard preset measured it (this submission alone if not).
@@ -174,7 +192,111 @@ fn try_measure(input: &PeerInput<'_>) -> Result<PeerReport, String> {
         ratio_class_median_verdict: class.verdict / peer_seconds,
         ratio_with_startup: (startup + shadegrade.with_images) / peer_seconds,
         max_mean_channel_difference,
+        glx,
     })
+}
+
+/// The peer's script: every scene image drawn by its own glrender process.
+struct Script<'a> {
+    glrender: &'a Path,
+    vertex: &'a Path,
+    fragment: &'a Path,
+    folder: &'a Path,
+    jobs: &'a [Job<'a>],
+    id: &'a str,
+    repetitions: usize,
+}
+
+impl Script<'_> {
+    /// Runs the script `repetitions` times, over EGL (`kind` "egl") or GLX ("glx", on the X
+    /// display `environment` names), writing `image-N-KIND.rgba`; the median time.
+    fn run(&self, kind: &str, environment: &[(&str, &str)]) -> Result<f64, String> {
+        let mut totals = Vec::new();
+        for _ in 0..self.repetitions {
+            let started = Instant::now();
+            for (index, job) in self.jobs.iter().enumerate() {
+                let mut command = Command::new(self.glrender);
+                if kind == "glx" {
+                    command.arg("--glx");
+                }
+                let output = command
+                    .arg(self.vertex)
+                    .arg(self.fragment)
+                    .arg(&job.model_path)
+                    .arg(&job.uniforms_path)
+                    .arg(self.folder.join(format!("image-{index}-{kind}.rgba")))
+                    .env("XDG_RUNTIME_DIR", self.folder)
+                    .envs(environment.iter().copied())
+                    .output()
+                    .map_err(|error| format!("cannot run the peer: {error}"))?;
+                if !output.status.success() {
+                    return Err(format!(
+                        "the peer ({kind}) failed on scene {} of {} (real OpenGL needs Debian's \
+                         libegl-mesa0 libgl1-mesa-dri): {}",
+                        job.scene.name,
+                        self.id,
+                        String::from_utf8_lossy(&output.stderr).trim()
+                    ));
+                }
+            }
+            totals.push(started.elapsed().as_secs_f64());
+        }
+        Ok(median(&mut totals))
+    }
+}
+
+/// An X server of its own for the GLX peer (`Xvfb :N`, the first free N from 90), stopped
+/// when dropped.
+struct Xvfb {
+    child: Child,
+    display: String,
+    /// Its socket and lock file, which a killed server leaves behind.
+    files: [PathBuf; 2],
+}
+
+impl Xvfb {
+    fn start() -> Result<Xvfb, String> {
+        for number in 90..190 {
+            let socket = PathBuf::from(format!("/tmp/.X11-unix/X{number}"));
+            let lock = PathBuf::from(format!("/tmp/.X{number}-lock"));
+            if socket.exists() || lock.exists() {
+                continue;
+            }
+            let display = format!(":{number}");
+            let child = Command::new("Xvfb")
+                .arg(&display)
+                .args(["-screen", "0", "640x480x24", "-nolisten", "tcp"])
+                .stdin(Stdio::null())
+                .stdout(Stdio::null())
+                .stderr(Stdio::null())
+                .spawn()
+                .map_err(|error| format!("cannot start Xvfb ({error}): install Debian's xvfb"))?;
+            let mut xvfb = Xvfb { child, display, files: [socket.clone(), lock] };
+            // Ready when its socket is there; gone when another server took the number first.
+            let started = Instant::now();
+            while started.elapsed() < Duration::from_secs(10) {
+                if socket.exists() {
+                    return Ok(xvfb);
+                }
+                if xvfb.child.try_wait().ok().flatten().is_some() {
+                    break;
+                }
+                std::thread::sleep(Duration::from_millis(20));
+            }
+        }
+        Err("Xvfb did not start on any display from :90 to :189".to_owned())
+    }
+}
+
+impl Drop for Xvfb {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+        // Ours: neither was there before it started.
+        for file in &self.files {
+            let _ = std::fs::remove_file(file);
+        }
+    }
 }
 
 /// Builds glrender with gcc, saying which Debian package is missing when it cannot.
@@ -187,17 +309,19 @@ fn build(folder: &Path) -> Result<PathBuf, String> {
         .args(["-O2", "-o"])
         .arg(&binary)
         .arg(&source)
-        .args(["-lEGL", "-lGL"])
+        .args(["-lEGL", "-lGL", "-lX11"])
         .output()
         .map_err(|error| format!("gcc cannot run ({error}): install Debian's gcc"))?;
     if !output.status.success() {
         let log = String::from_utf8_lossy(&output.stderr);
         let missing = if log.contains("EGL/egl.h") || log.contains("-lEGL") {
             "libegl-dev"
+        } else if log.contains("X11/Xlib.h") || log.contains("-lX11") {
+            "libx11-dev"
         } else if log.contains("GL/gl.h") || log.contains("-lGL") {
             "libgl-dev"
         } else {
-            "libegl-dev libgl-dev"
+            "libegl-dev libgl-dev libx11-dev"
         };
         let first_lines: Vec<&str> = log.lines().take(3).collect();
         return Err(format!(

@@ -368,6 +368,34 @@ pub fn to_text(report: &BenchReport) -> String {
             "the peer's images against shadegrade's: mean channel difference at most {:.3} steps",
             peer.max_mean_channel_difference
         );
+        let glx = &peer.glx;
+        if glx.available {
+            let _ = writeln!(
+                out,
+                "the peer over GLX on Xvfb: {} ({} ms per image, mean channel difference at \
+                 most {:.3} steps)",
+                secs(glx.seconds),
+                ms(glx.per_image_seconds),
+                glx.max_mean_channel_difference
+            );
+            if let (Some(class), Some(ratio)) =
+                (glx.class_per_submission_seconds, glx.ratio_class_per_submission)
+            {
+                let _ = writeln!(
+                    out,
+                    "grade --out of the class, one worker, start-up included: {} per submission, \
+                     {ratio:.3} of the GLX peer (goal < 0.1: {})",
+                    secs(class),
+                    verdict(ratio)
+                );
+            }
+        } else {
+            let _ = writeln!(
+                out,
+                "the peer over GLX: not available: {}",
+                glx.reason.as_deref().unwrap_or("unknown reason")
+            );
+        }
     } else {
         let _ = writeln!(
             out,

@@ -3,7 +3,9 @@
  * the course's program) and writes the pixels. It is the judge of shadegrade's fidelity:
  * tests render the same scene with both and compare (tests/fidelity.rs).
  *
- * Usage: glrender VERTEX.glsl FRAGMENT.glsl MODEL UNIFORMS OUT.rgba
+ * Usage: glrender [--glx] VERTEX.glsl FRAGMENT.glsl MODEL UNIFORMS OUT.rgba
+ *   --glx     a GLX context on the X server that DISPLAY names (Xvfb, as a TA's script runs a
+ *             freeglut program) instead of surfaceless EGL; the drawing is the same
  *   MODEL     the course's teapot.obj format: "NV NF", NV positions, NV normals, NF triangles
  *   UNIFORMS  lines "name v1 v2 ..." (the count and GL's reflected type decide the call),
  *             plus "@resolution W H", "@background R G B A" and
@@ -15,6 +17,8 @@
 #define GL_GLEXT_PROTOTYPES
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
+#include <GL/glx.h>
+#include <X11/Xlib.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
 #include <ctype.h>
@@ -50,11 +54,29 @@ static GLuint compile(GLenum stage, const char *path) {
     return shader;
 }
 
-int main(int argc, char **argv) {
-    if (argc != 6) { fprintf(stderr, "usage: glrender VS FS MODEL UNIFORMS OUT.rgba\n"); return 2; }
+/* A compatibility context current on a 1x1 pbuffer of the X display (drawing goes to the
+ * framebuffer object below, as with EGL). */
+static int make_glx_context(void) {
+    Display *display = XOpenDisplay(NULL);
+    if (!display) {
+        const char *name = getenv("DISPLAY");
+        fprintf(stderr, "glrender: cannot open the X display '%s'\n", name ? name : "");
+        return 0;
+    }
+    int attributes[] = {GLX_DRAWABLE_TYPE, GLX_PBUFFER_BIT, GLX_RENDER_TYPE, GLX_RGBA_BIT, None};
+    int n_configs = 0;
+    GLXFBConfig *configs = glXChooseFBConfig(display, DefaultScreen(display), attributes, &n_configs);
+    if (!configs || n_configs == 0) { fprintf(stderr, "glrender: no GLX pbuffer config\n"); return 0; }
+    int pbuffer_attributes[] = {GLX_PBUFFER_WIDTH, 1, GLX_PBUFFER_HEIGHT, 1, None};
+    GLXPbuffer pbuffer = glXCreatePbuffer(display, configs[0], pbuffer_attributes);
+    GLXContext context = glXCreateNewContext(display, configs[0], GLX_RGBA_TYPE, NULL, True);
+    return context && glXMakeContextCurrent(display, pbuffer, pbuffer, context);
+}
+
+static int make_egl_context(void) {
     PFNEGLGETPLATFORMDISPLAYEXTPROC get_display = (void *)eglGetProcAddress("eglGetPlatformDisplayEXT");
     EGLDisplay display = get_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, NULL);
-    if (!eglInitialize(display, NULL, NULL)) { fprintf(stderr, "glrender: no EGL display\n"); return 2; }
+    if (!eglInitialize(display, NULL, NULL)) { fprintf(stderr, "glrender: no EGL display\n"); return 0; }
     eglBindAPI(EGL_OPENGL_API);
     EGLint config_attributes[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
     EGLConfig config;
@@ -62,7 +84,15 @@ int main(int argc, char **argv) {
     eglChooseConfig(display, config_attributes, &config, 1, &n_configs);
     EGLint context_attributes[] = {EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_COMPATIBILITY_PROFILE_BIT, EGL_NONE};
     EGLContext context = eglCreateContext(display, config, EGL_NO_CONTEXT, context_attributes);
-    if (!context || !eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
+    return context && eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context);
+}
+
+int main(int argc, char **argv) {
+    int glx = argc > 1 && strcmp(argv[1], "--glx") == 0;
+    argc -= glx;
+    argv += glx;
+    if (argc != 6) { fprintf(stderr, "usage: glrender [--glx] VS FS MODEL UNIFORMS OUT.rgba\n"); return 2; }
+    if (!(glx ? make_glx_context() : make_egl_context())) {
         fprintf(stderr, "glrender: no OpenGL context\n");
         return 2;
     }
