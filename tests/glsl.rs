@@ -176,8 +176,20 @@ fn a_missing_semicolon_is_reported_where_the_compiler_sees_it() {
 }
 
 #[test]
+fn an_error_in_a_global_initializer_is_reported_at_the_student_s_text() {
+    // The rewrite moves the initializer's evaluation into a function; its bytes stay put.
+    let (submission, program) = compile_pair("err_global_init");
+    let error = program.diagnostics.iter().find(|d| d.is_error()).expect("an error");
+    let rendered = shadegrade::diag::render(&program.diagnostics, &submission.files, false);
+    assert_eq!((error.line, error.column), (9, 32), "{rendered}");
+    assert!(error.file.as_ref().unwrap().ends_with("err_global_init.vert"));
+    assert!(rendered.contains("materal_ambient"), "{rendered}");
+}
+
+#[test]
 fn internal_names_never_reach_the_student() {
-    for name in ["err_semicolon", "err_link", "err_fixed_function", "err_types"] {
+    for name in ["err_semicolon", "err_link", "err_fixed_function", "err_types", "err_global_init"]
+    {
         let (submission, program) = compile_pair(name);
         let rendered = shadegrade::diag::render(&program.diagnostics, &submission.files, false);
         assert!(!program.diagnostics.is_empty(), "{name} has errors");

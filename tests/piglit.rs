@@ -17,11 +17,11 @@ use runner::{Counts, Outcome, Verdict};
 use shadegrade::render::{BackendChoice, Renderer};
 
 /// What the CPU backend reaches over the folder.
-const CPU_COUNTS: Counts = Counts { run: 490, passed: 485, failed: 5, unsupported: 187 };
+const CPU_COUNTS: Counts = Counts { run: 490, passed: 486, failed: 4, unsupported: 187 };
 
 /// What the GPU backend (lavapipe) reaches: it also runs the derivative tests the interpreter
 /// refuses.
-const GPU_COUNTS: Counts = Counts { run: 496, passed: 481, failed: 15, unsupported: 181 };
+const GPU_COUNTS: Counts = Counts { run: 496, passed: 482, failed: 14, unsupported: 181 };
 
 /// Every test the CPU backend runs and fails, with the cause. Each fails on the GPU backend
 /// too: none is the interpreter's.
@@ -34,11 +34,6 @@ const CPU_FAILURES: &[(&str, &str)] = &[
     (
         "glsl-1.10/execution/or-operator-short-circuit.shader_test",
         "naga's GLSL front end evaluates both sides of `||` (as for `&&`)",
-    ),
-    (
-        "glsl-1.10/execution/global-vars-and-initializers-expression.shader_test",
-        "a global initialized from other globals (`vec4 c3 = c1 + c2;`) is zero on both \
-         backends: the IR naga's GLSL front end makes of it (not looked into further)",
     ),
     (
         "glsl-1.10/execution/loops/glsl-fs-continue-inside-do-while.shader_test",

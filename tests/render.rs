@@ -314,6 +314,31 @@ fn an_unset_uniform_is_zero_and_listed() {
     assert_eq!(frame.n_covered(), 32 * 32);
 }
 
+/// naga keeps a global's initializer only when it is a constant expression; the rewrite runs
+/// the others before the student's `main`, as GL does, on both backends.
+#[test]
+fn globals_initialized_from_uniforms_and_varyings_hold_their_values() {
+    let program = program("glsl/global_init.vert", "glsl/global_init.frag");
+    let mesh = quad();
+    let values = lecture_values();
+    let cpu = Renderer::with_backend(shadegrade::render::BackendChoice::Cpu)
+        .expect("the CPU backend needs no driver");
+    let cpu_pipeline = cpu.pipeline(&program, &PipelineOptions::default()).expect("pipeline");
+    let frames = [
+        ("gpu", render(&program, &PipelineOptions::default(), &input(&mesh, &values, 32))),
+        ("cpu", cpu.render(&cpu_pipeline, &input(&mesh, &values, 32)).expect("render")),
+    ];
+    for (backend, frame) in frames {
+        // ambient = 0.3 * 1 (alpha 1 * 1), boosted = ambient * 0.5: vColor = 1.5 * ambient.
+        let color = frame.color_at(16, 16);
+        for (channel, expected) in [0.45, 0.45, 0.45, 1.5].into_iter().enumerate() {
+            let error = (f64::from(color[channel]) - expected).abs();
+            assert!(error < float_tolerance(), "{backend}: {color:?}");
+        }
+        assert_eq!(frame.rgba8_at(16, 16), [115, 115, 115, 255], "{backend}");
+    }
+}
+
 #[test]
 fn renders_are_byte_identical() {
     let program = program("glsl/seed_diffuse.vert", "glsl/seed_diffuse.frag");

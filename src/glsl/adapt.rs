@@ -4,8 +4,10 @@
 //!
 //! No line ever moves: declarations are rewritten on their own line, removed ones are blanked
 //! with spaces, and new declarations go on the line of the first code token. The only text
-//! added after the student's last line is a new `main` that calls theirs and then does what GL
-//! does after a vertex shader and wgpu does not:
+//! added after the student's last line is a new `main` that runs the initializers of the
+//! student's non-`const` globals (naga keeps only constant ones; `Rewriter::late_initializers`),
+//! calls the student's `main`, and then does what GL does after a vertex shader and wgpu does
+//! not:
 //! - the clip-space z remap from GL's [-w, w] to wgpu's [0, w], and
 //! - the clamp of `gl_FrontColor` that legacy GL applies.
 //!
@@ -362,6 +364,9 @@ struct Rewriter<'a> {
     front_color_used: Option<Range<usize>>,
     /// The rewrite's own `main`, appended after the student's last line.
     wrapper: String,
+    /// Globals whose initializers run at the start of the rewrite's `main`, in order: their
+    /// names (`sg_init_NAME()` returns each one's value).
+    late_initialized: Vec<String>,
 }
 
 impl<'a> Rewriter<'a> {
@@ -411,6 +416,7 @@ impl<'a> Rewriter<'a> {
             fragment_color_written: false,
             front_color_used: None,
             wrapper: String::new(),
+            late_initialized: Vec::new(),
         }
     }
 
@@ -544,8 +550,46 @@ impl<'a> Rewriter<'a> {
                         .map_or(declaration.range.start, |layout| layout.start);
                     self.edits.push(blank(text, start..declaration.type_start));
                 }
+                (_, Storage::Plain) => self.late_initializers(declaration),
                 _ => {}
             }
+        }
+    }
+
+    /// A global that is not `const` and has an initializer (`vec4 c = a + b;`, `vec3 L =
+    /// normalize(light_position.xyz);`, which GLSL 1.10 and Mesa take): naga keeps the
+    /// initializer only when it is a constant expression and silently drops any other (the
+    /// global starts at zero). GL runs it before `main`, so the rewrite does: the declaration
+    /// becomes `vec4 c; vec4 sg_init_c() { return a + b; }` on its own line, the expression's
+    /// bytes where they were (errors and traces point at the student's text), and the
+    /// rewrite's `main` assigns `c = sg_init_c();` before calling the student's.
+    fn late_initializers(&mut self, declaration: &Declaration) {
+        let text = self.text;
+        let qualifiers = &text[declaration.range.start..declaration.type_start];
+        if qualifiers.split_whitespace().any(|word| word == "const") {
+            return;
+        }
+        let type_text = &text[declaration.type_range.clone()];
+        for (index, declarator) in declaration.declarators.iter().enumerate() {
+            let Some(initializer) = declarator.initializer.clone() else { continue };
+            let array = declarator.array.as_ref().map_or("", |range| &text[range.clone()]);
+            let return_type = format!("{type_text}{array}");
+            if return_type.contains("[]") {
+                continue; // An unsized array's type cannot be written as a return type.
+            }
+            let name = &text[declarator.name.clone()];
+            let declared_end = declarator.array.as_ref().map_or(declarator.name.end, |a| a.end);
+            self.edits.push(Edit {
+                range: declared_end..initializer.start,
+                text: format!("; {return_type} sg_init_{name}() {{ return "),
+            });
+            // Up to the next declarator's name (`, b`): the declaration goes on with its type.
+            let (end, rest) = match declaration.declarators.get(index + 1) {
+                Some(next) => (next.name.start, format!("; }} {type_text} ")),
+                None => (declaration.range.end, "; }".to_owned()),
+            };
+            self.edits.push(Edit { range: initializer.end..end, text: rest });
+            self.late_initialized.push(name.to_owned());
         }
     }
 
@@ -782,10 +826,15 @@ impl<'a> Rewriter<'a> {
         if let Some(range) = main {
             self.edits.push(Edit { range, text: STUDENT_MAIN.to_owned() });
         }
+        let initializers: String = self
+            .late_initialized
+            .iter()
+            .map(|name| format!("{name} = sg_init_{name}(); "))
+            .collect();
         let mut wrapper = String::new();
         match self.stage {
             Stage::Vertex => {
-                wrapper.push_str(&format!("void main() {{ {STUDENT_MAIN}(); "));
+                wrapper.push_str(&format!("void main() {{ {initializers}{STUDENT_MAIN}(); "));
                 if self.front_color_used.is_some() {
                     wrapper.push_str(&format!(
                         "{FRONT_COLOR_VARYING} = clamp({FRONT_COLOR}, 0.0, 1.0); "
@@ -806,7 +855,7 @@ impl<'a> Rewriter<'a> {
                         .unwrap_or_else(|| "vec4(0.0)".to_owned())
                 };
                 wrapper.push_str(&format!(
-                    "void main() {{ {STUDENT_MAIN}(); {COLOR_OUTPUT} = {color}; {FLOAT_COLOR_OUTPUT} = {color}; }}\n"
+                    "void main() {{ {initializers}{STUDENT_MAIN}(); {COLOR_OUTPUT} = {color}; {FLOAT_COLOR_OUTPUT} = {color}; }}\n"
                 ));
             }
         }
