@@ -500,6 +500,37 @@ fn a_shader_nested_too_deeply_is_reported_not_compiled() {
 /// Varyings take one location per array element (and per matrix column, though naga 30
 /// refuses matrix varyings), as GL counts them: an array varying no longer shares the
 /// locations of the varyings after it (each varying took one location).
+/// A location at the top of u32's range, or an array varying of billions of elements, is
+/// an error naga reports, not an overflow in the rewrite's location table (found by the fuzz
+/// test).
+#[test]
+fn absurd_varying_locations_and_sizes_are_errors_not_panics() {
+    let folder = Path::new(env!("CARGO_TARGET_TMPDIR")).join("glsl-absurd-locations");
+    std::fs::create_dir_all(&folder).unwrap();
+    for (name, declaration) in [
+        ("top", "layout(location = 4294967295) out vec4 vColor[2];"),
+        ("huge", "out vec4 vColor[4294967295];"),
+    ] {
+        let vertex = folder.join(format!("{name}.vert"));
+        let fragment = folder.join(format!("{name}.frag"));
+        let input = declaration.replace("out", "in");
+        std::fs::write(
+            &vertex,
+            format!("#version 330\n{declaration}\nvoid main() {{ gl_Position = vec4(0.0); }}\n"),
+        )
+        .unwrap();
+        std::fs::write(
+            &fragment,
+            format!("#version 330\n{input}\nout vec4 c;\nvoid main() {{ c = vColor[0]; }}\n"),
+        )
+        .unwrap();
+        let submission = submission_of(&[&vertex, &fragment]);
+        let program = glsl::compile_program(&submission, 0, 1);
+        assert!(!program.linked(), "{name}: a location past every limit cannot link");
+        assert!(program.diagnostics.iter().any(|d| d.is_error()), "{name}: an error says why");
+    }
+}
+
 #[test]
 fn an_array_varying_takes_a_location_per_element() {
     let folder = Path::new(env!("CARGO_TARGET_TMPDIR")).join("glsl-array-varyings");

@@ -17,11 +17,11 @@ use runner::{Counts, Outcome, Verdict};
 use shadegrade::render::{BackendChoice, Renderer};
 
 /// What the CPU backend reaches over the folder.
-const CPU_COUNTS: Counts = Counts { run: 490, passed: 486, failed: 4, unsupported: 187 };
+const CPU_COUNTS: Counts = Counts { run: 490, passed: 488, failed: 2, unsupported: 187 };
 
 /// What the GPU backend (lavapipe) reaches: it also runs the derivative tests the interpreter
 /// refuses.
-const GPU_COUNTS: Counts = Counts { run: 496, passed: 482, failed: 14, unsupported: 181 };
+const GPU_COUNTS: Counts = Counts { run: 496, passed: 484, failed: 12, unsupported: 181 };
 
 /// Every test the CPU backend runs and fails, with the cause. Each fails on the GPU backend
 /// too: none is the interpreter's.
@@ -34,16 +34,6 @@ const CPU_FAILURES: &[(&str, &str)] = &[
     (
         "glsl-1.10/execution/or-operator-short-circuit.shader_test",
         "naga's GLSL front end evaluates both sides of `||` (as for `&&`)",
-    ),
-    (
-        "glsl-1.10/execution/loops/glsl-fs-continue-inside-do-while.shader_test",
-        "`continue` inside a do-while: both backends end the loop wrongly, so the IR naga's \
-         GLSL front end makes of it (not looked into further)",
-    ),
-    (
-        "glsl-1.10/execution/loops/glsl-vs-continue-inside-do-while.shader_test",
-        "`continue` inside a do-while: both backends end the loop wrongly, so the IR naga's \
-         GLSL front end makes of it (not looked into further)",
     ),
 ];
 

@@ -339,6 +339,27 @@ fn globals_initialized_from_uniforms_and_varyings_hold_their_values() {
     }
 }
 
+/// naga lowers a do-while's condition to the end of its body, where a `continue` jumps past
+/// it; the rewrite makes `continue` reach the condition, as GLSL says, on both backends.
+#[test]
+fn continue_in_a_do_while_tests_the_condition() {
+    let program = program("glsl/do_while.vert", "glsl/do_while.frag");
+    let mesh = quad();
+    let values = BTreeMap::new();
+    let cpu = Renderer::with_backend(shadegrade::render::BackendChoice::Cpu)
+        .expect("the CPU backend needs no driver");
+    let cpu_pipeline = cpu.pipeline(&program, &PipelineOptions::default()).expect("pipeline");
+    let frames = [
+        ("gpu", render(&program, &PipelineOptions::default(), &input(&mesh, &values, 16))),
+        ("cpu", cpu.render(&cpu_pipeline, &input(&mesh, &values, 16)).expect("render")),
+    ];
+    for (backend, frame) in frames {
+        // The first light (0.8), the second skipped, the loop over at i = 2: 0.4 (102), not
+        // the third light's 0.9 (230) that a continue past the condition gives.
+        assert_eq!(frame.rgba8_at(8, 8), [102, 102, 102, 255], "{backend}");
+    }
+}
+
 #[test]
 fn renders_are_byte_identical() {
     let program = program("glsl/seed_diffuse.vert", "glsl/seed_diffuse.frag");

@@ -218,17 +218,19 @@ pub fn link_table(stages: &[(&str, &Scan, Stage)]) -> LinkTable {
     let mut used: Vec<u32> = Vec::new();
     for (name, count) in &names {
         if let Some(&location) = explicit.get(name) {
-            used.extend(location..location + count);
+            used.extend(location..location.saturating_add(*count));
         }
     }
     for (name, count) in names {
         let location = match explicit.get(&name) {
             Some(&location) => location,
             None => {
-                let free = (0..)
-                    .find(|start| (*start..start + count).all(|at| !used.contains(&at)))
+                let free = (0u32..)
+                    .find(|&start| {
+                        (start..start.saturating_add(count)).all(|at| !used.contains(&at))
+                    })
                     .unwrap_or(0);
-                used.extend(free..free + count);
+                used.extend(free..free.saturating_add(count));
                 free
             }
         };
@@ -243,6 +245,7 @@ pub fn link_table(stages: &[(&str, &Scan, Stage)]) -> LinkTable {
 /// How many locations a varying of `type_text` (with its own array suffix `array`, such as
 /// `[3]`) takes: one per array element and per matrix column (`mat3 m[2]` takes 6). A size
 /// that is not a number (a macro) counts as 1, which leaves an overlap to naga's link check.
+/// At most [`MAX_LOCATION_COUNT`]: more is far past any driver's limit, and naga refuses it.
 fn location_count(type_text: &str, array: Option<&str>) -> u32 {
     let elements = |suffixes: &str| -> u32 {
         suffixes
@@ -250,7 +253,7 @@ fn location_count(type_text: &str, array: Option<&str>) -> u32 {
             .skip(1)
             .map(|size| size.trim_end_matches(|c: char| c == ']' || c.is_whitespace()).trim())
             .map(|size| size.parse::<u32>().ok().filter(|&size| size > 0).unwrap_or(1))
-            .product()
+            .fold(1u32, u32::saturating_mul)
     };
     let (base, type_suffix) = match type_text.find('[') {
         Some(at) => (type_text[..at].trim(), &type_text[at..]),
@@ -262,8 +265,14 @@ fn location_count(type_text: &str, array: Option<&str>) -> u32 {
         .and_then(|shape| shape.chars().next())
         .and_then(|columns| columns.to_digit(10))
         .unwrap_or(1);
-    columns * elements(type_suffix) * elements(array.unwrap_or(""))
+    (columns * elements(type_suffix))
+        .saturating_mul(elements(array.unwrap_or("")))
+        .min(MAX_LOCATION_COUNT)
 }
+
+/// The most locations [`location_count`] gives one varying (GL guarantees 16 vec4 varyings,
+/// Vulkan drivers 32 or so).
+const MAX_LOCATION_COUNT: u32 = 256;
 
 /// The number in `layout(location = N)`, if the layout names one.
 pub fn layout_location(layout: &str) -> Option<u32> {
@@ -329,6 +338,7 @@ pub fn adapt(text: &str, scan: &Scan, stage: Stage, link: &LinkTable) -> Adapted
     rewriter.version();
     rewriter.declarations();
     rewriter.built_ins();
+    rewriter.do_while_loops();
     rewriter.compatibility_inputs();
     rewriter.front_color();
     rewriter.uniform_block();
@@ -496,7 +506,7 @@ impl<'a> Rewriter<'a> {
                         .and_then(|layout| layout_location(&text[layout.clone()]));
                     for (index, declarator) in declaration.declarators.iter().enumerate() {
                         let location = match explicit {
-                            Some(location) => location + index as u32,
+                            Some(location) => location.saturating_add(index as u32),
                             None => self.next_attribute_location(),
                         };
                         let name = &text[declarator.name.clone()];
@@ -590,6 +600,60 @@ impl<'a> Rewriter<'a> {
             };
             self.edits.push(Edit { range: initializer.end..end, text: rest });
             self.late_initialized.push(name.to_owned());
+        }
+    }
+
+    /// `do { ... continue; ... } while (c);`: naga's GLSL front end lowers the condition to
+    /// the end of the loop's body, so a `continue` jumps past it and the loop goes on without
+    /// testing `c` (piglit's `glsl-fs-continue-inside-do-while`). GLSL's `continue` goes to the
+    /// condition. The rewrite makes the body a loop of one pass, which a `continue` ends,
+    /// and carries a `break` out of it: `do { bool sg_broke = true; for (; sg_broke; sg_broke
+    /// = false) { ... } if (sg_broke) break; } while (c);`, on the lines of the braces, the
+    /// body and the condition where they were. Only a braced body with a `continue` in it.
+    fn do_while_loops(&mut self) {
+        let (text, tokens) = (self.text, &self.scan.tokens);
+        let punct = |index: usize, c: u8| {
+            tokens.get(index).is_some_and(|token| token.kind == TokenKind::Punct(c))
+        };
+        let keyword = |index: usize, name: &str| {
+            tokens.get(index).is_some_and(|token| {
+                token.kind == TokenKind::Identifier && word(text, token) == name
+            })
+        };
+        for index in 0..tokens.len() {
+            if !keyword(index, "do") || !punct(index + 1, b'{') {
+                continue;
+            }
+            // The body's closing brace.
+            let mut depth = 0usize;
+            let mut close = None;
+            for (offset, token) in tokens[index + 1..].iter().enumerate() {
+                match token.kind {
+                    TokenKind::Punct(b'{') => depth += 1,
+                    TokenKind::Punct(b'}') => {
+                        depth -= 1;
+                        if depth == 0 {
+                            close = Some(index + 1 + offset);
+                            break;
+                        }
+                    }
+                    _ => {}
+                }
+            }
+            let Some(close) = close else { continue };
+            let has_continue = (index + 2..close).any(|inner| keyword(inner, "continue"));
+            if !has_continue || !keyword(close + 1, "while") {
+                continue;
+            }
+            let open = tokens[index + 1].range.end;
+            self.edits.push(Edit {
+                range: open..open,
+                text: " bool sg_broke = true; for (; sg_broke; sg_broke = false) {".to_owned(),
+            });
+            self.edits.push(Edit {
+                range: tokens[close].range.clone(),
+                text: "} if (sg_broke) break; }".to_owned(),
+            });
         }
     }
 
