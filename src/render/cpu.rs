@@ -322,7 +322,10 @@ impl CpuPipeline {
             }
             drawn
         });
-        if let Ok(mut pool) = self.depth_buffers.lock() {
+        // Kept up to a megapixel (8 MB): a rare large render's buffer is not held on to.
+        if depth.len() <= 1 << 20
+            && let Ok(mut pool) = self.depth_buffers.lock()
+        {
             pool.push(depth);
         }
         if let Err(error) = drawn {
