@@ -314,6 +314,17 @@ fn an_unset_uniform_is_zero_and_listed() {
     assert_eq!(frame.n_covered(), 32 * 32);
 }
 
+/// The frame on the GPU backend (the test binary's renderer) and on the CPU backend, named.
+fn on_both_backends(program: &Program, input: &RenderInput<'_>) -> [(&'static str, Frame); 2] {
+    let cpu = Renderer::with_backend(shadegrade::render::BackendChoice::Cpu)
+        .expect("the CPU backend needs no driver");
+    let cpu_pipeline = cpu.pipeline(program, &PipelineOptions::default()).expect("pipeline");
+    [
+        ("gpu", render(program, &PipelineOptions::default(), input)),
+        ("cpu", cpu.render(&cpu_pipeline, input).expect("render")),
+    ]
+}
+
 /// naga keeps a global's initializer only when it is a constant expression; the rewrite runs
 /// the others before the student's `main`, as GL does, on both backends.
 #[test]
@@ -321,14 +332,7 @@ fn globals_initialized_from_uniforms_and_varyings_hold_their_values() {
     let program = program("glsl/global_init.vert", "glsl/global_init.frag");
     let mesh = quad();
     let values = lecture_values();
-    let cpu = Renderer::with_backend(shadegrade::render::BackendChoice::Cpu)
-        .expect("the CPU backend needs no driver");
-    let cpu_pipeline = cpu.pipeline(&program, &PipelineOptions::default()).expect("pipeline");
-    let frames = [
-        ("gpu", render(&program, &PipelineOptions::default(), &input(&mesh, &values, 32))),
-        ("cpu", cpu.render(&cpu_pipeline, &input(&mesh, &values, 32)).expect("render")),
-    ];
-    for (backend, frame) in frames {
+    for (backend, frame) in on_both_backends(&program, &input(&mesh, &values, 32)) {
         // ambient = 0.3 * 1 (alpha 1 * 1), boosted = ambient * 0.5: vColor = 1.5 * ambient.
         let color = frame.color_at(16, 16);
         for (channel, expected) in [0.45, 0.45, 0.45, 1.5].into_iter().enumerate() {
@@ -346,14 +350,7 @@ fn continue_in_a_do_while_tests_the_condition() {
     let program = program("glsl/do_while.vert", "glsl/do_while.frag");
     let mesh = quad();
     let values = BTreeMap::new();
-    let cpu = Renderer::with_backend(shadegrade::render::BackendChoice::Cpu)
-        .expect("the CPU backend needs no driver");
-    let cpu_pipeline = cpu.pipeline(&program, &PipelineOptions::default()).expect("pipeline");
-    let frames = [
-        ("gpu", render(&program, &PipelineOptions::default(), &input(&mesh, &values, 16))),
-        ("cpu", cpu.render(&cpu_pipeline, &input(&mesh, &values, 16)).expect("render")),
-    ];
-    for (backend, frame) in frames {
+    for (backend, frame) in on_both_backends(&program, &input(&mesh, &values, 16)) {
         // The first light (0.8), the second skipped, the loop over at i = 2: 0.4 (102), not
         // the third light's 0.9 (230) that a continue past the condition gives.
         assert_eq!(frame.rgba8_at(8, 8), [102, 102, 102, 255], "{backend}");
