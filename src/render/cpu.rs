@@ -662,7 +662,8 @@ impl Target<'_> {
 
 /// The colours of a fragment stage that only moves values ([`PassThrough`]) when each of
 /// their components is a constant or a perspective-correct float varying, the varyings in
-/// order (`vColor`, `vec4(vColor.rgb, 1.0)`): resolved once per draw, so that a fragment's
+/// order (`gl_FragColor = vColor;`, a `vec3` colour written out with alpha 1): resolved once
+/// per draw, so that a fragment's
 /// colour is blended straight from its triangle's corners, four components side by side. The
 /// values are those the general path (`Feed::components`, then [`PassThrough::output`]) gives.
 struct ColorCopies {
