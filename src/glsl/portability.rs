@@ -216,6 +216,52 @@ pub fn check(text: &str, scan: &Scan) -> Vec<Warning> {
             );
         }
     }
+    // GLSL ES wants a global's initializer to be a constant expression; desktop GLSL (and
+    // Mesa, and shadegrade's rewrite, which runs it at the start of `main`) takes any.
+    if es {
+        let is_const = |declaration: &super::scan::Declaration| {
+            text[declaration.range.start..declaration.type_start]
+                .split_whitespace()
+                .any(|word| word == "const")
+        };
+        let variables: std::collections::HashSet<&str> = scan
+            .declarations
+            .iter()
+            .filter(|declaration| !is_const(declaration))
+            .flat_map(|declaration| {
+                declaration.declarators.iter().map(|declarator| &text[declarator.name.clone()])
+            })
+            .collect();
+        for declaration in &scan.declarations {
+            if declaration.storage != Storage::Plain || is_const(declaration) {
+                continue;
+            }
+            for declarator in &declaration.declarators {
+                let Some(initializer) = &declarator.initializer else { continue };
+                // The initializer's tokens (sorted by position: found by bisection, so that
+                // many globals in a long shader do not take quadratic time).
+                let first = tokens.partition_point(|token| token.range.start < initializer.start);
+                let variable = tokens[first..]
+                    .iter()
+                    .take_while(|token| token.range.start < initializer.end)
+                    .find(|token| {
+                        token.kind == TokenKind::Identifier
+                            && variables.contains(&text[token.range.clone()])
+                    });
+                if let Some(token) = variable {
+                    let (name, global) =
+                        (&text[token.range.clone()], &text[declarator.name.clone()]);
+                    warn_once(
+                        format!("global initializer {global}"),
+                        token.range.clone(),
+                        format!(
+                            "in {shown} a global's initializer must be a constant expression, and                              `{name}` is a variable: a GLSL ES compiler rejects `{global}`'s                              initializer (set it at the start of `main`)"
+                        ),
+                    );
+                }
+            }
+        }
+    }
     if !scan.uniform_blocks.is_empty() && version < 140 && !es {
         warn_once(
             "block".to_owned(),
@@ -241,5 +287,26 @@ mod tests {
         );
         let warnings = check(&text, &super::super::scan::scan(&text));
         assert!(warnings.iter().any(|warning| warning.message.contains("of a matrix")));
+    }
+
+    /// GLSL ES takes only constant global initializers; desktop GLSL takes any.
+    #[test]
+    fn a_global_initialized_from_a_variable_is_warned_in_glsl_es_only() {
+        let body = "uniform vec4 light_ambient;\nconst vec4 white = vec4(1.0);\n\
+                    vec4 ambient = light_ambient * 0.5;\nvec4 plain = white;\n\
+                    void main() { gl_Position = ambient + plain; }\n";
+        for (version, expected) in [("#version 300 es\n", 1), ("#version 330\n", 0), ("", 0)] {
+            let text = format!("{version}{body}");
+            let warnings = check(&text, &super::super::scan::scan(&text));
+            let found: Vec<&str> = warnings
+                .iter()
+                .filter(|warning| warning.message.contains("initializer must be a constant"))
+                .map(|warning| &text[warning.range.clone()])
+                .collect();
+            assert_eq!(found.len(), expected, "{version:?}: {found:?}");
+            if expected == 1 {
+                assert_eq!(found[0], "light_ambient", "the warning points at the variable");
+            }
+        }
     }
 }
