@@ -111,7 +111,15 @@ fn correct_shaders_of_every_dialect_compile_without_errors() {
 
 #[test]
 fn the_rewrite_keeps_every_line_in_place() {
-    for name in ["seed_diffuse", "legacy110", "compat120", "core330", "layouts", "err_semicolon"] {
+    for name in [
+        "seed_diffuse",
+        "legacy110",
+        "compat120",
+        "core330",
+        "layouts",
+        "err_semicolon",
+        "short_circuit",
+    ] {
         for extension in ["vert", "frag"] {
             let path = data(&format!("{name}.{extension}"));
             let submission = submission_of(&[&path]);
@@ -139,6 +147,77 @@ fn the_rewrite_keeps_every_line_in_place() {
             }
         }
     }
+}
+
+/// One fragment shader given as text, compiled alone.
+fn fragment_stage(
+    text: &str,
+) -> (Submission, glsl::CompiledStage, Vec<shadegrade::diag::Diagnostic>) {
+    let file = SourceFile::from_text("shader.frag", text);
+    let mut submission = Submission::default();
+    submission.shaders.push(ShaderSource {
+        stage: Stage::Fragment,
+        name: "shader.frag".into(),
+        text: file.text.clone(),
+        file: 0,
+        map: (0..file.text.len() as u32).collect(),
+        stage_reason: "test".into(),
+    });
+    submission.files.push(file);
+    let (stage, diagnostics) = glsl::compile_shader(&submission, 0);
+    (submission, stage, diagnostics)
+}
+
+#[test]
+fn and_and_or_with_an_effect_on_the_right_become_conditionals_and_nothing_else_changes() {
+    let body = "\
+        bool f(float v) { return v > 0.0; }\n\
+        bool g(inout float v) { v += 1.0; return v > 1.0; }\n\
+        void main() {\n\
+        float x = 0.5; int n = 0; bool a = x > 0.0, b = true;\n\
+        if (a && ++n > 0) x = 1.0;\n\
+        b = x > 0.0 || f(x);\n\
+        b = a && f(1.0) && g(x);\n\
+        b = a || b && g(x);\n\
+        b = f(a ^^ g(x) ? 1.0 : 0.0);\n\
+        b = (x = 2.0) > 1.0 && (n += 2) > 1;\n\
+        b = a && x <= 1.0 && n == 0 || x >= 2.0 && n != 1 && dot(vec2(x), vec2(1.0)) > 0.0;\n\
+        b = f(x) && (a || (x *= 2.0) > 0.0), x--;\n\
+        b = n << 1 > 0 && (n <<= 1) > 0;\n\
+        gl_FragColor = vec4(x);\n\
+        }\n";
+    let (_, stage, diagnostics) = fragment_stage(body);
+    assert!(stage.compiled(), "{diagnostics:?}\n{}", stage.adapted.text);
+    let lines: Vec<&str> = stage.adapted.text.lines().collect();
+    let expected = [
+        (4, "if (((a )?( ++n > 0):false)) x = 1.0;"),
+        (5, "b = ((x > 0.0 )?true:( f(x)));"),
+        (6, "b = ((((a )?( f(1.0)):false) )?( g(x)):false);"),
+        (7, "b = ((a )?true:( ((b )?( g(x)):false)));"),
+        // `^^` always evaluates both sides.
+        (8, "b = f(a ^^ g(x) ? 1.0 : 0.0);"),
+        (9, "b = (((x = 2.0) > 1.0 )?( (n += 2) > 1):false);"),
+        // No effect on any right side: as written.
+        (10, "b = a && x <= 1.0 && n == 0 || x >= 2.0 && n != 1 && dot(vec2(x), vec2(1.0)) > 0.0;"),
+        (11, "b = ((f(x) )?( (((a )?true:( (x *= 2.0) > 0.0)))):false), x--;"),
+        (12, "b = ((n << 1 > 0 )?( (n <<= 1) > 0):false);"),
+    ];
+    // The operands keep their bytes, spaces included.
+    for (line, text) in expected {
+        assert_eq!(lines[line].trim(), text, "line {}", line + 1);
+    }
+}
+
+#[test]
+fn an_error_on_the_right_of_a_rewritten_and_is_reported_at_the_student_s_text() {
+    let (submission, _, diagnostics) = fragment_stage(
+        "void main() {\n    float x = 0.5;\n    if (x > 0.0 && ++x > vec2(0.0))\n        x = 1.0;\n    gl_FragColor = vec4(x);\n}\n",
+    );
+    let error = diagnostics.iter().find(|d| d.is_error()).expect("an error");
+    let rendered = shadegrade::diag::render(&diagnostics, &submission.files, false);
+    assert_eq!(error.line, 3, "{rendered}");
+    assert!(error.column >= 20, "{rendered}");
+    assert!(!rendered.contains("sg_") && !rendered.contains("?("), "{rendered}");
 }
 
 #[test]

@@ -16,26 +16,18 @@ use std::sync::OnceLock;
 use runner::{Counts, Outcome, Verdict};
 use shadegrade::render::{BackendChoice, Renderer};
 
-/// What the CPU backend reaches over the folder.
-const CPU_COUNTS: Counts = Counts { run: 490, passed: 488, failed: 2, unsupported: 187 };
+/// What the CPU backend reaches over the folder: it passes every test it runs.
+const CPU_COUNTS: Counts = Counts { run: 490, passed: 490, failed: 0, unsupported: 187 };
 
 /// What the GPU backend (lavapipe) reaches: it also runs the derivative tests the interpreter
-/// refuses.
-const GPU_COUNTS: Counts = Counts { run: 496, passed: 484, failed: 12, unsupported: 181 };
+/// refuses, and fails four of them (`gl_FragCoord` has Vulkan's origin, README), and the six
+/// tests of [`GPU_ONLY_FAILURES`].
+const GPU_COUNTS: Counts = Counts { run: 496, passed: 486, failed: 10, unsupported: 181 };
 
-/// Every test the CPU backend runs and fails, with the cause. Each fails on the GPU backend
-/// too: none is the interpreter's.
-const CPU_FAILURES: &[(&str, &str)] = &[
-    (
-        "glsl-1.10/execution/and-operator-short-circuit.shader_test",
-        "naga's GLSL front end evaluates both sides of `&&`: the `++x` on the right runs (1.0 \
-         where 0.75 is expected, on both backends)",
-    ),
-    (
-        "glsl-1.10/execution/or-operator-short-circuit.shader_test",
-        "naga's GLSL front end evaluates both sides of `||` (as for `&&`)",
-    ),
-];
+/// Every test the CPU backend runs and fails, with the cause: none. (The two of piglit's
+/// short-circuit tests that naga's `&&` and `||` failed pass since the rewrite makes such an
+/// operator a conditional, `Rewriter::short_circuits`.)
+const CPU_FAILURES: &[(&str, &str)] = &[];
 
 /// The tests both backends run on which they disagree, and why: naga's SPIR-V writer (the GPU
 /// backend's path to Vulkan) panics ("Expression [N] is not cached") on these tests of `out`

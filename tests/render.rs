@@ -357,6 +357,21 @@ fn continue_in_a_do_while_tests_the_condition() {
     }
 }
 
+/// naga evaluates both sides of `&&` and `||`; the rewrite makes one whose right side has an
+/// effect (a call that counts, `++n`) evaluate it only when the left does not decide, on both
+/// backends.
+#[test]
+fn the_right_side_of_and_and_or_runs_only_when_the_left_does_not_decide() {
+    let program = program("glsl/short_circuit.vert", "glsl/short_circuit.frag");
+    let mesh = quad();
+    let values = BTreeMap::new();
+    for (backend, frame) in on_both_backends(&program, &input(&mesh, &values, 16)) {
+        // One light tested (0.2: 51) and `n` stepped once (0.4: 102); both sides evaluated
+        // give two lights (102) and two steps (204).
+        assert_eq!(frame.rgba8_at(8, 8), [51, 102, 0, 255], "{backend}");
+    }
+}
+
 #[test]
 fn renders_are_byte_identical() {
     let program = program("glsl/seed_diffuse.vert", "glsl/seed_diffuse.frag");

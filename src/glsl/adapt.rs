@@ -339,6 +339,7 @@ pub fn adapt(text: &str, scan: &Scan, stage: Stage, link: &LinkTable) -> Adapted
     rewriter.declarations();
     rewriter.built_ins();
     rewriter.do_while_loops();
+    rewriter.short_circuits();
     rewriter.compatibility_inputs();
     rewriter.front_color();
     rewriter.uniform_block();
@@ -654,6 +655,147 @@ impl<'a> Rewriter<'a> {
                 range: tokens[close].range.clone(),
                 text: "} if (sg_broke) break; }".to_owned(),
             });
+        }
+    }
+
+    /// `a && b` and `a || b` whose right side has a side effect (`++x`, an assignment, a call
+    /// of one of the student's functions, which may write a global or an `out` argument):
+    /// naga's GLSL front end evaluates both sides, where GLSL evaluates the right one only when
+    /// the left does not decide (piglit's `and-operator-short-circuit`). naga lowers `?:` to an
+    /// `if`, so the rewrite writes such an operator as one: `((a)?(b):false)` and
+    /// `((a)?true:(b))`, on the operands' own lines. An operator whose right side cannot have
+    /// an effect is left as the student wrote it: both readings give the same value.
+    fn short_circuits(&mut self) {
+        let (text, tokens) = (self.text, &self.scan.tokens);
+        let punct = |index: usize, c: u8| {
+            tokens.get(index).is_some_and(|token| token.kind == TokenKind::Punct(c))
+        };
+        // Tokens `index` and `index + 1` are one operator written `cc`.
+        let pair = |index: usize, c: u8| {
+            punct(index, c)
+                && punct(index + 1, c)
+                && tokens[index].range.end == tokens[index + 1].range.start
+        };
+        let adjacent_before = |index: usize, c: u8| {
+            index > 0
+                && punct(index - 1, c)
+                && tokens[index - 1].range.end == tokens[index].range.start
+        };
+        // A `=` that assigns (`=`, `+=`, `<<=`), not one of `==`, `!=`, `<=`, `>=`.
+        let assigns = |index: usize| {
+            if !punct(index, b'=') || pair(index, b'=') || adjacent_before(index, b'=') {
+                return false;
+            }
+            if adjacent_before(index, b'!') {
+                return false;
+            }
+            for c in [b'<', b'>'] {
+                if adjacent_before(index, c) {
+                    return adjacent_before(index - 1, c);
+                }
+            }
+            true
+        };
+        let user_functions: BTreeSet<&str> =
+            self.scan.functions.iter().map(|(name, _)| &text[name.clone()]).collect();
+        let has_effect = |index: usize| {
+            pair(index, b'+')
+                || pair(index, b'-')
+                || assigns(index)
+                || (tokens[index].kind == TokenKind::Identifier
+                    && user_functions.contains(word(text, &tokens[index]))
+                    && punct(index + 1, b'('))
+        };
+        let ends_expression = |index: usize| {
+            let token = &tokens[index];
+            matches!(
+                token.kind,
+                TokenKind::Directive | TokenKind::Punct(b';' | b',' | b'?' | b':' | b'{' | b'}')
+            ) || assigns(index)
+                || (token.kind == TokenKind::Identifier
+                    && matches!(word(text, token), "return" | "else" | "do"))
+        };
+        // Text inserted before a token (`((`) and after one (the closings, innermost first:
+        // the shorter span).
+        let mut openings: BTreeMap<usize, String> = BTreeMap::new();
+        let mut closings: BTreeMap<usize, Vec<(usize, &str)>> = BTreeMap::new();
+        for (_, body) in &self.scan.functions {
+            let first = tokens.partition_point(|token| token.range.start <= body.start);
+            let last = tokens.partition_point(|token| token.range.end < body.end);
+            for index in first..last {
+                let and = pair(index, b'&');
+                if !and && !pair(index, b'|') {
+                    continue;
+                }
+                // The right operand: up to an operator that binds less (`||` for both, and
+                // `&&` and `^^` for `&&`), or the end of the expression.
+                let mut depth = 0usize;
+                let mut right_end = None;
+                let mut effect = false;
+                let mut cursor = index + 2;
+                while cursor < last {
+                    match tokens[cursor].kind {
+                        TokenKind::Punct(b'(' | b'[') => depth += 1,
+                        TokenKind::Punct(b')' | b']') if depth == 0 => break,
+                        TokenKind::Punct(b')' | b']') => depth -= 1,
+                        _ if depth == 0
+                            && (ends_expression(cursor)
+                                || pair(cursor, b'|')
+                                || (and && (pair(cursor, b'&') || pair(cursor, b'^')))) =>
+                        {
+                            break;
+                        }
+                        _ => {}
+                    }
+                    effect |= has_effect(cursor);
+                    right_end = Some(cursor);
+                    cursor += 1;
+                }
+                // The left operand: back to an operator that binds less, or the expression's
+                // start (`a && b && c` is `(a && b) && c`, so a chain stays in it).
+                let mut depth = 0usize;
+                let mut left_start = None;
+                let mut cursor = index;
+                while cursor > first {
+                    cursor -= 1;
+                    match tokens[cursor].kind {
+                        TokenKind::Punct(b')' | b']') => depth += 1,
+                        TokenKind::Punct(b'(' | b'[') if depth == 0 => break,
+                        TokenKind::Punct(b'(' | b'[') => depth -= 1,
+                        _ if depth == 0
+                            && (ends_expression(cursor)
+                                || (and
+                                    && cursor > 0
+                                    && (pair(cursor - 1, b'|') || pair(cursor - 1, b'^')))) =>
+                        {
+                            break;
+                        }
+                        _ => {}
+                    }
+                    left_start = Some(cursor);
+                }
+                let (Some(left_start), Some(right_end), true) = (left_start, right_end, effect)
+                else {
+                    continue;
+                };
+                let (start, end) = (tokens[left_start].range.start, tokens[right_end].range.end);
+                openings.entry(start).or_default().push_str("((");
+                let (operator, closing) =
+                    if and { (")?(", "):false)") } else { (")?true:(", "))") };
+                self.edits.push(Edit {
+                    range: tokens[index].range.start..tokens[index + 1].range.end,
+                    text: operator.to_owned(),
+                });
+                closings.entry(end).or_default().push((end - start, closing));
+            }
+        }
+        for (at, text) in openings {
+            self.edits.push(Edit { range: at..at, text });
+        }
+        for (at, mut texts) in closings {
+            texts.sort_by_key(|&(span, _)| span);
+            let text = texts.into_iter().map(|(_, closing)| closing).collect();
+            self.edits.push(Edit { range: at..at, text });
         }
     }
 
