@@ -20,26 +20,19 @@ use shadegrade::render::{BackendChoice, Renderer};
 const CPU_COUNTS: Counts = Counts { run: 490, passed: 490, failed: 0, unsupported: 187 };
 
 /// What the GPU backend (lavapipe) reaches: it also runs the derivative tests the interpreter
-/// refuses, and fails four of them (`gl_FragCoord` has Vulkan's origin, README), and the six
-/// tests of [`GPU_ONLY_FAILURES`].
-const GPU_COUNTS: Counts = Counts { run: 496, passed: 486, failed: 10, unsupported: 181 };
+/// refuses, and fails four of them (`dFdy` has the wrong sign: the window's y runs down,
+/// README).
+const GPU_COUNTS: Counts = Counts { run: 496, passed: 492, failed: 4, unsupported: 181 };
 
 /// Every test the CPU backend runs and fails, with the cause: none. (The two of piglit's
 /// short-circuit tests that naga's `&&` and `||` failed pass since the rewrite makes such an
 /// operator a conditional, `Rewriter::short_circuits`.)
 const CPU_FAILURES: &[(&str, &str)] = &[];
 
-/// The tests both backends run on which they disagree, and why: naga's SPIR-V writer (the GPU
-/// backend's path to Vulkan) panics ("Expression [N] is not cached") on these tests of `out`
-/// and `inout` arguments; the CPU backend passes them.
-const GPU_ONLY_FAILURES: &[&str] = &[
-    "glsl-1.20/execution/out-parameter-indexing/fs-inout-index-two-level.shader_test",
-    "glsl-1.20/execution/out-parameter-indexing/vs-inout-index-inout-mat2-col.shader_test",
-    "glsl-1.20/execution/out-parameter-indexing/vs-inout-index-inout-mat2-row.shader_test",
-    "glsl-1.20/execution/out-parameter-indexing/vs-inout-index-inout-vec4.shader_test",
-    "glsl-1.20/execution/out-parameter-indexing/vs-inout-vec4.shader_test",
-    "glsl-1.20/execution/out-parameter-indexing/vs-out-vec4.shader_test",
-];
+/// The tests both backends run on which they disagree: none. (Six tests of `out` and `inout`
+/// arguments indexed into a variable made naga's SPIR-V writer panic on the GPU backend until
+/// it spilled such arguments, `render::spill`.)
+const GPU_ONLY_FAILURES: &[&str] = &[];
 
 /// The folder and the CPU backend's outcomes over it, computed once for both tests.
 fn cpu_outcomes(test: &str) -> Option<(PathBuf, &'static [Outcome])> {

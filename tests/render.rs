@@ -372,6 +372,20 @@ fn the_right_side_of_and_and_or_runs_only_when_the_left_does_not_decide() {
     }
 }
 
+/// An `inout` argument indexed into a local by a uniform (`addLight(c[channel], ...)`): the
+/// GPU backend spills it for the call (naga's SPIR-V writer cannot pass a pointer into a
+/// variable), the CPU backend runs it as naga built it, and both add into the one channel.
+#[test]
+fn an_inout_argument_indexed_by_a_uniform_is_written_back_into_its_element() {
+    let program = program("glsl/inout_index.vert", "glsl/inout_index.frag");
+    let mesh = quad();
+    let values = BTreeMap::from([("channel".to_owned(), vec![1.0])]);
+    for (backend, frame) in on_both_backends(&program, &input(&mesh, &values, 16)) {
+        // (0.8 + 0 + 0.96) / 2 = 0.88 in green (224), alpha 1 / 2 (128).
+        assert_eq!(frame.rgba8_at(8, 8), [0, 224, 0, 128], "{backend}");
+    }
+}
+
 #[test]
 fn renders_are_byte_identical() {
     let program = program("glsl/seed_diffuse.vert", "glsl/seed_diffuse.frag");

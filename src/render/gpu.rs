@@ -25,6 +25,7 @@ use wgpu::util::DeviceExt;
 
 use super::attributes::{self, AttributeBinding, AttributeScalar};
 use super::coverage::with_coverage_output;
+use super::spill::spill_pointer_arguments;
 use super::{
     Frame, PipelineOptions, RenderError, RenderInput, pack_uniforms, uniform_buffer_sizes,
 };
@@ -190,12 +191,15 @@ impl GpuRenderer {
             return Err(RenderError::NotLinked);
         };
         let attributes = attributes::vertex_attributes(program, vertex_module, options)?;
-        let fragment_module = with_coverage_output(fragment_module)?;
+        let mut fragment_module = with_coverage_output(fragment_module)?;
+        let mut vertex_module = vertex_module.clone();
+        spill_pointer_arguments(&mut vertex_module);
+        spill_pointer_arguments(&mut fragment_module);
 
         let scopes = ErrorScopes::push(&self.device);
         let vertex_shader = self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("student vertex shader"),
-            source: wgpu::ShaderSource::Naga(Cow::Owned(vertex_module.clone())),
+            source: wgpu::ShaderSource::Naga(Cow::Owned(vertex_module)),
         });
         let fragment_shader = self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("student fragment shader"),

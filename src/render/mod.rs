@@ -32,6 +32,8 @@ mod gpu;
 #[cfg(not(feature = "gpu"))]
 #[path = "no_gpu.rs"]
 mod gpu;
+#[cfg(feature = "gpu")]
+mod spill;
 
 use std::collections::BTreeMap;
 
