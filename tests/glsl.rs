@@ -662,3 +662,28 @@ fn an_array_varying_takes_a_location_per_element() {
         );
     }
 }
+
+/// naga lays out struct and block members in `u32` bytes unchecked: a uniform array of two
+/// billion elements (a fuzz case) overflowed it, a panic in a debug build. It is an error at
+/// the size instead, and a local array of the same size is left to compile.
+#[test]
+fn a_uniform_array_too_large_to_lay_out_is_an_error_at_its_size() {
+    for (text, at) in [
+        ("uniform vec4 table[2000000000];\nvoid main() { gl_FragColor = table[1]; }\n", (1, 20)),
+        (
+            "#version 330\nlayout(std140) uniform Lights { mat4 m[2000000000]; };\nout vec4 c;\nvoid main() { c = m[1][0]; }\n",
+            (2, 40),
+        ),
+        ("struct S { float a[70000]; };\nvoid main() { gl_FragColor = vec4(0.0); }\n", (1, 20)),
+    ] {
+        let (submission, stage, diagnostics) = fragment_stage(text);
+        let rendered = shadegrade::diag::render(&diagnostics, &submission.files, false);
+        assert!(!stage.compiled(), "{rendered}");
+        let error = diagnostics.iter().find(|d| d.is_error()).expect("an error");
+        assert_eq!((error.line, error.column), at, "{rendered}");
+        assert!(rendered.contains("more than 65536 elements"), "{rendered}");
+    }
+    let local = "void main() { float big[70000]; big[1] = 1.0; gl_FragColor = vec4(big[1]); }\n";
+    let (_, stage, diagnostics) = fragment_stage(local);
+    assert!(stage.compiled(), "{diagnostics:?}");
+}

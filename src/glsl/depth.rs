@@ -14,6 +14,11 @@
 //! far. One line of `varying vec3 a, x, x, x, ...` 16 000 names long (a fuzz case) took 24 s
 //! of a release build. So [`check_globals`] reports a shader past [`MAX_GLOBALS`].
 //!
+//! naga lays out every struct and block member in `u32` bytes, unchecked: an array of two
+//! billion `mat4`s (`mat4 m[2000000000];`, a fuzz case) overflows that multiplication, which
+//! panics in a debug build and wraps in a release one. So [`check_array_sizes`] reports an
+//! array written with more than [`MAX_ARRAY_ELEMENTS`] elements.
+//!
 //! Tests: unit tests below; `tests/fuzz.rs` feeds it mutated real shaders.
 
 use std::ops::Range;
@@ -175,6 +180,92 @@ pub fn check_globals(text: &str, tokens: &[Token]) -> Option<TooDeep> {
     None
 }
 
+/// The most elements an array that naga lays out may have (a struct's or a block's member, a
+/// loose uniform, which the rewrite puts in a block), over all its dimensions (`float a[N][M]`
+/// has N * M). A uniform block holds 64 KiB (the limit both backends keep), at least 16 bytes
+/// an element in std140, so a uniform array holds at most 4096; this bound keeps naga's
+/// layout (at most 64 bytes an element, a `mat4`, times this, times a few levels of structs)
+/// far from `u32`'s end. Among the shader files of the corpus, the example class and the test
+/// data, the largest array size written is 3, but for the test of a uniform block too large
+/// (`uniform vec4 unused_table[20000];`), which the 64 KiB check reports after naga. Local
+/// arrays are not laid out, and not bounded here.
+pub const MAX_ARRAY_ELEMENTS: u64 = 1 << 16;
+
+/// Finds a size written as a number (`[2000000000]`, `[0x7fffffff]`, `[10u]`) of an array
+/// naga lays out that, alone or times the sizes just before it (`[1000][1000]`), passes
+/// [`MAX_ARRAY_ELEMENTS`]: inside the braces of a struct or block at global scope, or in a
+/// global declaration with `uniform`. A size written as a constant's name or an expression is
+/// left to naga.
+pub fn check_array_sizes(text: &str, tokens: &[Token]) -> Option<TooDeep> {
+    let punct = |index: usize, c: u8| {
+        tokens.get(index).is_some_and(|token| token.kind == TokenKind::Punct(c))
+    };
+    let mut braces = 0usize;
+    // Whether the global braces open now are a struct's or a block's (not a function's body).
+    let mut in_members = false;
+    // Whether the global statement so far has said `uniform`.
+    let mut uniform = false;
+    let mut elements: u64 = 1;
+    for (index, token) in tokens.iter().enumerate() {
+        match token.kind {
+            TokenKind::Punct(b'{') => {
+                if braces == 0 {
+                    in_members = index == 0 || !punct(index - 1, b')');
+                }
+                braces += 1;
+            }
+            TokenKind::Punct(b'}') => {
+                braces = braces.saturating_sub(1);
+                if braces == 0 {
+                    in_members = false;
+                    uniform = false;
+                }
+            }
+            TokenKind::Punct(b';') if braces == 0 => uniform = false,
+            TokenKind::Identifier if braces == 0 && &text[token.range.clone()] == "uniform" => {
+                uniform = true;
+            }
+            _ => {}
+        }
+        let laid_out = if braces == 0 { uniform } else { in_members };
+        if !laid_out || !punct(index, b'[') {
+            continue;
+        }
+        // A dimension right after another one multiplies it; any other starts afresh.
+        if index == 0 || !punct(index - 1, b']') {
+            elements = 1;
+        }
+        let size = tokens.get(index + 1).filter(|token| token.kind == TokenKind::Number);
+        let Some(size) = size.filter(|_| punct(index + 2, b']')) else {
+            elements = 1;
+            continue;
+        };
+        let written = &text[size.range.clone()];
+        let digits = written.trim_end_matches(['u', 'U']);
+        let value = if let Some(hex) = digits.strip_prefix("0x").or(digits.strip_prefix("0X")) {
+            u64::from_str_radix(hex, 16)
+        } else if digits.len() > 1 && digits.starts_with('0') {
+            u64::from_str_radix(&digits[1..], 8)
+        } else {
+            digits.parse()
+        };
+        // Digits past u64 are too many elements too.
+        elements = elements.saturating_mul(value.unwrap_or(u64::MAX));
+        if elements > MAX_ARRAY_ELEMENTS {
+            return Some(TooDeep {
+                range: size.range.clone(),
+                message: format!(
+                    "a uniform, struct or block member array of more than \
+                     {MAX_ARRAY_ELEMENTS} elements is more than shadegrade compiles: the \
+                     compiler's layout of it overflows (a uniform block holds 64 KiB, 4096 \
+                     vec4s)"
+                ),
+            });
+        }
+    }
+    None
+}
+
 fn too_deep(range: Range<usize>) -> TooDeep {
     TooDeep {
         range,
@@ -252,6 +343,28 @@ mod tests {
         let found = check_globals(&many, &tokenize(&many)).expect("reported");
         assert_eq!(&many[found.range.clone()], ";");
         assert!(found.message.contains("more than 512 global names"));
+    }
+
+    #[test]
+    fn a_laid_out_array_past_the_limit_is_reported_at_its_size() {
+        let found = |text: &str| {
+            check_array_sizes(text, &tokenize(text)).map(|found| text[found.range].to_owned())
+        };
+        assert_eq!(found("uniform vec4 lights[8];\nstruct L { float t[100][3]; };"), None);
+        assert_eq!(found("uniform float a[65536]; uniform B { float b[256][256]; };"), None);
+        assert_eq!(found("uniform B { mat4 m[2000000000]; };"), Some("2000000000".into()));
+        assert_eq!(found("uniform vec4 a, b[0x10001];"), Some("0x10001".into()));
+        assert_eq!(found("struct S { float a[65537u]; };"), Some("65537u".into()));
+        assert_eq!(found("out V { float a[1000][1000]; } v;"), Some("1000".into()));
+        assert_eq!(
+            found("uniform float a[99999999999999999999999];"),
+            Some("99999999999999999999999".into())
+        );
+        // Local arrays and varyings are not laid out; an index is not a size; sizes that are
+        // names or expressions are naga's to check.
+        assert_eq!(found("void main() { float big[200000000]; x = v[70000]; }"), None);
+        assert_eq!(found("varying float d[100000];\nuniform float u;\nfloat g[70000];"), None);
+        assert_eq!(found("uniform float a[N]; uniform float b[2 * 40000];"), None);
     }
 
     #[test]

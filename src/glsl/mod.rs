@@ -178,8 +178,12 @@ fn compile_stage(
     };
     // Past this depth naga's parser could overflow the stack, which aborts the process.
     // Past so many globals naga's time grows with their square.
+    // Past so many array elements naga's layout overflows.
     let too_big = || depth::check_globals(&source.text, &scan.tokens);
-    if let Some(too_deep) = depth::check(&source.text, &scan.tokens).or_else(too_big) {
+    let too_long = || depth::check_array_sizes(&source.text, &scan.tokens);
+    if let Some(too_deep) =
+        depth::check(&source.text, &scan.tokens).or_else(too_big).or_else(too_long)
+    {
         diagnostics.push(Diagnostic::at(
             Severity::Error,
             submission.file_of(source),
