@@ -227,8 +227,8 @@ fn cases() -> Vec<Case> {
     // Dialects of the project's own test data: 1.10 (no #version, attribute/varying, a float
     // array uniform), 1.20 with compatibility built-ins, 3.30 core with layouts and a bool
     // uniform initializer, ES 3.00, 1.10 globals initialized from uniforms and varyings, and
-    // a `continue` inside a do-while, `&&` and `||` whose right sides have effects, and an
-    // `inout` argument indexed by a uniform.
+    // a `continue` inside a do-while, `&&` and `||` whose right sides have effects, an
+    // `inout` argument indexed by a uniform, and `gl_FragCoord` (GL's origin).
     for name in [
         "legacy110",
         "compat120",
@@ -238,6 +238,7 @@ fn cases() -> Vec<Case> {
         "do_while",
         "short_circuit",
         "inout_index",
+        "fragcoord",
     ] {
         let (vertex, fragment) = shader_files(name).unwrap();
         let submission = submission_of_texts(&vertex, &fragment);

@@ -20,9 +20,9 @@ use shadegrade::render::{BackendChoice, Renderer};
 const CPU_COUNTS: Counts = Counts { run: 490, passed: 490, failed: 0, unsupported: 187 };
 
 /// What the GPU backend (lavapipe) reaches: it also runs the derivative tests the interpreter
-/// refuses, and fails four of them (`dFdy` has the wrong sign: the window's y runs down,
-/// README).
-const GPU_COUNTS: Counts = Counts { run: 496, passed: 492, failed: 4, unsupported: 181 };
+/// refuses, and passes every test it runs. (Four derivative tests failed while `dFdy` had
+/// Vulkan's sign and `gl_FragCoord` its origin; the rewrite and `render::window` give GL's.)
+const GPU_COUNTS: Counts = Counts { run: 496, passed: 496, failed: 0, unsupported: 181 };
 
 /// Every test the CPU backend runs and fails, with the cause: none. (The two of piglit's
 /// short-circuit tests that naga's `&&` and `||` failed pass since the rewrite makes such an

@@ -386,6 +386,34 @@ fn an_inout_argument_indexed_by_a_uniform_is_written_back_into_its_element() {
     }
 }
 
+/// `gl_FragCoord` has GL's origin, the window's bottom left, on both backends (Vulkan's, the
+/// top left, is turned into it): row 0 of the image is the top, at GL's y = height - 0.5.
+#[test]
+fn gl_frag_coord_counts_rows_from_the_bottom_of_the_window() {
+    let program = program("glsl/fragcoord.vert", "glsl/fragcoord.frag");
+    let mesh = quad();
+    let values = BTreeMap::new();
+    for (backend, frame) in on_both_backends(&program, &input(&mesh, &values, 16)) {
+        // Row 2 from the top is y = 13.5: 0.8 (204), x 4.5 / 64 (18), 13.5 / 64 (54).
+        assert_eq!(frame.rgba8_at(4, 2), [204, 18, 54, 255], "{backend}");
+        // Row 13 is y = 2.5, among the dark rows: 0.2 (51), blue 2.5 / 64 (10).
+        assert_eq!(frame.rgba8_at(4, 13), [51, 18, 10, 255], "{backend}");
+    }
+}
+
+/// `dFdy` has GL's sign on the GPU backend (the CPU backend refuses derivatives): a height
+/// that grows towards the top of the window has a positive `dFdy`, as has `gl_FragCoord.y`.
+#[test]
+fn dfdy_is_positive_for_a_value_growing_up_the_window() {
+    let program = program("glsl/derivative_y.vert", "glsl/derivative_y.frag");
+    let mesh = quad();
+    let values = BTreeMap::new();
+    let frame = render(&program, &PipelineOptions::default(), &input(&mesh, &values, 16));
+    for (x, y) in [(3, 3), (8, 8), (12, 5)] {
+        assert_eq!(frame.rgba8_at(x, y), [255, 255, 255, 255], "at {x}, {y}");
+    }
+}
+
 #[test]
 fn renders_are_byte_identical() {
     let program = program("glsl/seed_diffuse.vert", "glsl/seed_diffuse.frag");

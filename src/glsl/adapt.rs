@@ -340,6 +340,7 @@ pub fn adapt(text: &str, scan: &Scan, stage: Stage, link: &LinkTable) -> Adapted
     rewriter.built_ins();
     rewriter.do_while_loops();
     rewriter.short_circuits();
+    rewriter.derivatives_y_up();
     rewriter.compatibility_inputs();
     rewriter.front_color();
     rewriter.uniform_block();
@@ -796,6 +797,41 @@ impl<'a> Rewriter<'a> {
             texts.sort_by_key(|&(span, _)| span);
             let text = texts.into_iter().map(|(_, closing)| closing).collect();
             self.edits.push(Edit { range: at..at, text });
+        }
+    }
+
+    /// `dFdy` with GL's sign: GL's window y runs up, Vulkan's (and so naga's and wgpu's)
+    /// down, so the rewrite writes `dFdy(v)` as `(-dFdy(v))` (and `dFdyFine`, `dFdyCoarse`) in
+    /// a fragment shader, the call's bytes in place. `gl_FragCoord` gets GL's origin from the
+    /// backends (`render::window`); `dFdx` and `fwidth` need nothing.
+    fn derivatives_y_up(&mut self) {
+        if self.stage != Stage::Fragment {
+            return;
+        }
+        let (text, tokens) = (self.text, &self.scan.tokens);
+        for index in 0..tokens.len() {
+            let token = &tokens[index];
+            let is_call = token.kind == TokenKind::Identifier
+                && matches!(word(text, token), "dFdy" | "dFdyFine" | "dFdyCoarse")
+                && tokens.get(index + 1).is_some_and(|t| t.kind == TokenKind::Punct(b'('));
+            if !is_call {
+                continue;
+            }
+            let mut depth = 0usize;
+            let close = tokens[index + 1..].iter().find(|t| {
+                match t.kind {
+                    TokenKind::Punct(b'(') => depth += 1,
+                    TokenKind::Punct(b')') => depth -= 1,
+                    _ => {}
+                }
+                depth == 0
+            });
+            let Some(close) = close else { continue };
+            // Replacements, not insertions, so that `short_circuits`' insertions at the same
+            // places nest around them.
+            let name = word(text, token);
+            self.edits.push(Edit { range: token.range.clone(), text: format!("(-{name}") });
+            self.edits.push(Edit { range: close.range.clone(), text: "))".to_owned() });
         }
     }
 

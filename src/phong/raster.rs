@@ -134,6 +134,9 @@ impl<V: Interpolated> Corners<'_, V> {
 pub struct FragmentSite {
     /// `[column, row from the top]`.
     pub pixel: [u32; 2],
+    /// The pixel centre's y in GL's window coordinates, from the bottom (`gl_FragCoord.y`:
+    /// `height - row - 0.5`).
+    pub window_y: f64,
     /// The window depth in [0, 1] (`gl_FragCoord.z`).
     pub depth: f64,
     /// `1/w` interpolated in window space (`gl_FragCoord.w`).
@@ -327,6 +330,7 @@ pub fn raster_rows<V: Interpolated, E>(
             let screen = [s0, s1, s2];
             let target = Target {
                 width,
+                height,
                 rows: rows.clone(),
                 depth: &mut *depth,
                 counts: counts.as_deref_mut(),
@@ -345,6 +349,7 @@ pub fn raster_rows<V: Interpolated, E>(
         for i in 1..polygon.len() - 1 {
             let target = Target {
                 width,
+                height,
                 rows: rows.clone(),
                 depth: &mut *depth,
                 counts: counts.as_deref_mut(),
@@ -364,6 +369,7 @@ pub fn raster_rows<V: Interpolated, E>(
 /// The buffers one triangle is drawn into: image rows `rows` of them.
 struct Target<'a> {
     width: u32,
+    height: u32,
     rows: std::ops::Range<u32>,
     depth: &'a mut [f64],
     counts: Option<&'a mut [u32]>,
@@ -499,7 +505,7 @@ fn draw_triangle<V: Interpolated, E>(
     vertices: [&V; 3],
     shade: &mut impl FnMut(&Corners<'_, V>, &FragmentSite) -> Result<bool, E>,
 ) -> Result<(), E> {
-    let Target { width, rows: band, depth: depth_buffer, mut counts } = target;
+    let Target { width, height, rows: band, depth: depth_buffer, mut counts } = target;
     let [s0, s1, s2] = screen;
     let doubled_area = Edge::new(s0, s1, 1).value(s2.x, s2.y);
     if doubled_area == 0 {
@@ -556,7 +562,9 @@ fn draw_triangle<V: Interpolated, E>(
             let total: f64 = perspective.iter().sum();
             let weights = perspective.map(|weight| weight / total);
             let fragment = Corners { vertices, weights };
-            let site = FragmentSite { pixel, depth, inverse_w: total, front_facing, triangle };
+            let window_y = f64::from(height - pixel[1]) - 0.5;
+            let site =
+                FragmentSite { pixel, window_y, depth, inverse_w: total, front_facing, triangle };
             if shade(&fragment, &site)? {
                 depth_buffer[index] = depth;
             }

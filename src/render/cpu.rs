@@ -12,7 +12,7 @@
 //! last vertex, GL's provoking vertex; `noperspective` ones linearly in the window). Its colour
 //! at location 0 is clamped and rounded to 8 bits; the unclamped copy gives the float image and
 //! the NaN/Inf flags; a `discard` leaves the pixel and its depth alone. `gl_FragCoord` has
-//! its origin at the top left, as the GPU backend's Vulkan gives it.
+//! GL's origin, the bottom left (the GPU backend turns Vulkan's into it, `render::window`).
 //!
 //! Speed: the vertex stage runs `exec::LANES` vertices side by side, and so does the fragment
 //! stage when it never discards (fragments wait in lanes after the depth test and are written
@@ -801,8 +801,8 @@ impl Feed {
                 }
             }
             Feed::FragCoord => {
-                let [x, y] = site.pixel.map(|value| f64::from(value) + 0.5);
-                components = [x, y, site.depth, site.inverse_w];
+                let x = f64::from(site.pixel[0]) + 0.5;
+                components = [x, site.window_y, site.depth, site.inverse_w];
             }
             Feed::FrontFacing => components[0] = f64::from(u8::from(site.front_facing)),
             Feed::Zero => {}
@@ -1023,8 +1023,10 @@ impl CpuPipeline {
         let [width, height] = input.resolution.map(f64::from);
         let ndc = clip.truncate() / clip.w;
         let window = [(ndc.x + 1.0) * width / 2.0, (1.0 - ndc.y) * height / 2.0];
+        let pixel = window.map(|value| value.floor().clamp(0.0, f64::from(u32::MAX)) as u32);
         let site = FragmentSite {
-            pixel: window.map(|value| value.floor().clamp(0.0, f64::from(u32::MAX)) as u32),
+            pixel,
+            window_y: height - (f64::from(pixel[1]) + 0.5),
             depth: (ndc.z + 1.0) / 2.0,
             inverse_w: 1.0 / clip.w,
             front_facing: true,

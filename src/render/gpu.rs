@@ -26,6 +26,7 @@ use wgpu::util::DeviceExt;
 use super::attributes::{self, AttributeBinding, AttributeScalar};
 use super::coverage::with_coverage_output;
 use super::spill::spill_pointer_arguments;
+use super::window::{WINDOW_BYTES, with_window_y_up};
 use super::{
     Frame, PipelineOptions, RenderError, RenderInput, pack_uniforms, uniform_buffer_sizes,
 };
@@ -195,6 +196,14 @@ impl GpuRenderer {
         let mut vertex_module = vertex_module.clone();
         spill_pointer_arguments(&mut vertex_module);
         spill_pointer_arguments(&mut fragment_module);
+        // The window's height, for GL's `gl_FragCoord`, one binding past the program's own.
+        let mut sizes = uniform_buffer_sizes(program);
+        let next_binding = sizes.iter().map(|&(binding, ..)| binding + 1).max().unwrap_or(0).max(2);
+        let window_binding =
+            with_window_y_up(&mut fragment_module, next_binding).then_some(next_binding);
+        if let Some(binding) = window_binding {
+            sizes.push((binding, WINDOW_BYTES, false, true));
+        }
 
         let scopes = ErrorScopes::push(&self.device);
         let vertex_shader = self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -207,8 +216,7 @@ impl GpuRenderer {
         });
 
         // One bind group at set 0: binding 0 the vertex stage's loose uniforms, 1 the fragment
-        // stage's, 2 and up the student's named blocks (glsl::adapt).
-        let sizes = uniform_buffer_sizes(program);
+        // stage's, 2 and up the student's named blocks (glsl::adapt), then the window's.
         let layout_entries: Vec<wgpu::BindGroupLayoutEntry> = sizes
             .iter()
             .map(|&(binding, size, vertex, fragment)| {
@@ -339,6 +347,7 @@ impl GpuRenderer {
             float_image: options.float_image,
             bind_group_layout,
             uniform_sizes,
+            window_binding,
             attributes,
         })
     }
@@ -528,11 +537,15 @@ impl GpuRenderer {
             .uniform_sizes
             .iter()
             .map(|&(binding, size)| {
-                let mut bytes = uniforms
-                    .buffers
-                    .iter()
-                    .find(|(other, _)| *other == binding)
-                    .map_or_else(Vec::new, |(_, bytes)| bytes.clone());
+                let mut bytes = if pipeline.window_binding == Some(binding) {
+                    (height as f32).to_le_bytes().to_vec()
+                } else {
+                    uniforms
+                        .buffers
+                        .iter()
+                        .find(|(other, _)| *other == binding)
+                        .map_or_else(Vec::new, |(_, bytes)| bytes.clone())
+                };
                 bytes.resize((size as usize).max(bytes.len()), 0);
                 let buffer = self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                     label: Some("uniform block"),
@@ -709,6 +722,9 @@ pub struct GpuPipeline {
     bind_group_layout: wgpu::BindGroupLayout,
     /// Binding and size in bytes of each uniform buffer.
     uniform_sizes: Vec<(u32, u32)>,
+    /// The binding of the window's height (`render::window`), where the fragment stage reads
+    /// `gl_FragCoord`.
+    window_binding: Option<u32>,
     attributes: Vec<AttributeBinding>,
 }
 

@@ -18,7 +18,8 @@
 //! - clip-space z in [-1, 1] (the rewrite in `glsl::adapt` remaps it for wgpu), y up, no face
 //!   culling, depth test LESS, the scene's clear color, an 8-bit UNORM target without sRGB
 //!   encoding, 500 x 500 unless the scene says otherwise;
-//! - image row 0 is the top row; colors are linear.
+//! - image row 0 is the top row; colors are linear; `gl_FragCoord` has GL's origin, the
+//!   bottom left, so row 0's fragments have y = height - 0.5 (`window`).
 //!
 //! Tests: `tests/render.rs` (packing and attribute names without a GPU; the rest on one).
 
@@ -34,6 +35,8 @@ mod gpu;
 mod gpu;
 #[cfg(feature = "gpu")]
 mod spill;
+#[cfg(feature = "gpu")]
+mod window;
 
 use std::collections::BTreeMap;
 
