@@ -664,10 +664,11 @@ fn an_array_varying_takes_a_location_per_element() {
 }
 
 /// naga lays out struct and block members in `u32` bytes unchecked: a uniform array of two
-/// billion elements (a fuzz case) overflowed it, a panic in a debug build. It is an error at
-/// the size instead, and a local array of the same size is left to compile.
+/// billion elements (a fuzz case) overflowed it, a panic in a debug build; and it copies a
+/// stage's input array element by element (another). Each is an error at the size instead,
+/// and a local array past the bound is left to compile.
 #[test]
-fn a_uniform_array_too_large_to_lay_out_is_an_error_at_its_size() {
+fn an_array_too_large_to_lay_out_or_copy_is_an_error_at_its_size() {
     for (text, at) in [
         ("uniform vec4 table[2000000000];\nvoid main() { gl_FragColor = table[1]; }\n", (1, 20)),
         (
@@ -675,6 +676,11 @@ fn a_uniform_array_too_large_to_lay_out_is_an_error_at_its_size() {
             (2, 40),
         ),
         ("struct S { float a[70000]; };\nvoid main() { gl_FragColor = vec4(0.0); }\n", (1, 20)),
+        // naga's entry point copies an input element by element: gigabytes for this one.
+        (
+            "#version 330\nlayout(location = 0) in vec3[2000000000] vColor;\nout vec4 c;\nvoid main() { c = vec4(vColor[0], 1.0); }\n",
+            (2, 30),
+        ),
     ] {
         let (submission, stage, diagnostics) = fragment_stage(text);
         let rendered = shadegrade::diag::render(&diagnostics, &submission.files, false);

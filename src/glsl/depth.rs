@@ -180,12 +180,14 @@ pub fn check_globals(text: &str, tokens: &[Token]) -> Option<TooDeep> {
     None
 }
 
-/// The most elements an array that naga lays out may have (a struct's or a block's member, a
-/// loose uniform, which the rewrite puts in a block), over all its dimensions (`float a[N][M]`
-/// has N * M). A uniform block holds 64 KiB (the limit both backends keep), at least 16 bytes
-/// an element in std140, so a uniform array holds at most 4096; this bound keeps naga's
-/// layout (at most 64 bytes an element, a `mat4`, times this, times a few levels of structs)
-/// far from `u32`'s end. Among the shader files of the corpus, the example class and the test
+/// The most elements an array that naga lays out or unrolls may have (a struct's or a block's
+/// member, a loose uniform, which the rewrite puts in a block, a stage's input or output,
+/// which naga's entry point copies element by element: `in vec3[2000000000] aPos;`, a fuzz
+/// case, took gigabytes), over all its dimensions (`float a[N][M]` has N * M). A uniform
+/// block holds 64 KiB (the limit both backends keep), at least 16 bytes an element in std140,
+/// so a uniform array holds at most 4096, and a stage has a few dozen locations; this bound
+/// keeps naga's layout (at most 64 bytes an element, a `mat4`, times this, times a few levels
+/// of structs) far from `u32`'s end. Among the shader files of the corpus, the example class and the test
 /// data, the largest array size written is 3, but for the test of a uniform block too large
 /// (`uniform vec4 unused_table[20000];`), which the 64 KiB check reports after naga. Local
 /// arrays are not laid out, and not bounded here.
@@ -194,16 +196,16 @@ pub const MAX_ARRAY_ELEMENTS: u64 = 1 << 16;
 /// Finds a size written as a number (`[2000000000]`, `[0x7fffffff]`, `[10u]`) of an array
 /// naga lays out that, alone or times the sizes just before it (`[1000][1000]`), passes
 /// [`MAX_ARRAY_ELEMENTS`]: inside the braces of a struct or block at global scope, or in a
-/// global declaration with `uniform`. A size written as a constant's name or an expression is
-/// left to naga.
+/// global declaration with `uniform`, `in`, `out`, `attribute` or `varying` (not a function's
+/// parameter). A size written as a constant's name or an expression is left to naga.
 pub fn check_array_sizes(text: &str, tokens: &[Token]) -> Option<TooDeep> {
     let punct = |index: usize, c: u8| {
         tokens.get(index).is_some_and(|token| token.kind == TokenKind::Punct(c))
     };
-    let mut braces = 0usize;
+    let (mut braces, mut parentheses) = (0usize, 0usize);
     // Whether the global braces open now are a struct's or a block's (not a function's body).
     let mut in_members = false;
-    // Whether the global statement so far has said `uniform`.
+    // Whether the global statement so far has said `uniform`, `in`, `out` and the like.
     let mut uniform = false;
     let mut elements: u64 = 1;
     for (index, token) in tokens.iter().enumerate() {
@@ -221,8 +223,17 @@ pub fn check_array_sizes(text: &str, tokens: &[Token]) -> Option<TooDeep> {
                     uniform = false;
                 }
             }
+            TokenKind::Punct(b'(') => parentheses += 1,
+            TokenKind::Punct(b')') => parentheses = parentheses.saturating_sub(1),
             TokenKind::Punct(b';') if braces == 0 => uniform = false,
-            TokenKind::Identifier if braces == 0 && &text[token.range.clone()] == "uniform" => {
+            TokenKind::Identifier
+                if braces == 0
+                    && parentheses == 0
+                    && matches!(
+                        &text[token.range.clone()],
+                        "uniform" | "in" | "out" | "attribute" | "varying"
+                    ) =>
+            {
                 uniform = true;
             }
             _ => {}
@@ -255,10 +266,10 @@ pub fn check_array_sizes(text: &str, tokens: &[Token]) -> Option<TooDeep> {
             return Some(TooDeep {
                 range: size.range.clone(),
                 message: format!(
-                    "a uniform, struct or block member array of more than \
+                    "a uniform, input, output, struct or block member array of more than \
                      {MAX_ARRAY_ELEMENTS} elements is more than shadegrade compiles: the \
-                     compiler's layout of it overflows (a uniform block holds 64 KiB, 4096 \
-                     vec4s)"
+                     compiler would lay it out or copy it element by element (a uniform \
+                     block holds 64 KiB, 4096 vec4s; a stage has a few dozen locations)"
                 ),
             });
         }
@@ -360,10 +371,12 @@ mod tests {
             found("uniform float a[99999999999999999999999];"),
             Some("99999999999999999999999".into())
         );
-        // Local arrays and varyings are not laid out; an index is not a size; sizes that are
-        // names or expressions are naga's to check.
+        assert_eq!(found("layout(location = 0) in vec3[2000000000] p;"), Some("2000000000".into()));
+        assert_eq!(found("varying float d[100000];"), Some("100000".into()));
+        // Local arrays, private globals and parameters are neither laid out nor copied; an
+        // index is not a size; sizes that are names or expressions are naga's to check.
         assert_eq!(found("void main() { float big[200000000]; x = v[70000]; }"), None);
-        assert_eq!(found("varying float d[100000];\nuniform float u;\nfloat g[70000];"), None);
+        assert_eq!(found("uniform float u;\nfloat g[70000];\nvoid f(in float p[70000]) {}"), None);
         assert_eq!(found("uniform float a[N]; uniform float b[2 * 40000];"), None);
     }
 
