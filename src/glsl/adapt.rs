@@ -730,55 +730,25 @@ impl<'a> Rewriter<'a> {
                 }
                 // The right operand: up to an operator that binds less (`||` for both, and
                 // `&&` and `^^` for `&&`), or the end of the expression.
-                let mut depth = 0usize;
-                let mut right_end = None;
-                let mut effect = false;
-                let mut cursor = index + 2;
-                while cursor < last {
-                    match tokens[cursor].kind {
-                        TokenKind::Punct(b'(' | b'[') => depth += 1,
-                        TokenKind::Punct(b')' | b']') if depth == 0 => break,
-                        TokenKind::Punct(b')' | b']') => depth -= 1,
-                        _ if depth == 0
-                            && (ends_expression(cursor)
-                                || pair(cursor, b'|')
-                                || (and && (pair(cursor, b'&') || pair(cursor, b'^')))) =>
-                        {
-                            break;
-                        }
-                        _ => {}
-                    }
-                    effect |= has_effect(cursor);
-                    right_end = Some(cursor);
-                    cursor += 1;
-                }
+                let right_stops = |at: usize| {
+                    ends_expression(at)
+                        || pair(at, b'|')
+                        || (and && (pair(at, b'&') || pair(at, b'^')))
+                };
                 // The left operand: back to an operator that binds less, or the expression's
                 // start (`a && b && c` is `(a && b) && c`, so a chain stays in it).
-                let mut depth = 0usize;
-                let mut left_start = None;
-                let mut cursor = index;
-                while cursor > first {
-                    cursor -= 1;
-                    match tokens[cursor].kind {
-                        TokenKind::Punct(b')' | b']') => depth += 1,
-                        TokenKind::Punct(b'(' | b'[') if depth == 0 => break,
-                        TokenKind::Punct(b'(' | b'[') => depth -= 1,
-                        _ if depth == 0
-                            && (ends_expression(cursor)
-                                || (and
-                                    && cursor > 0
-                                    && (pair(cursor - 1, b'|') || pair(cursor - 1, b'^')))) =>
-                        {
-                            break;
-                        }
-                        _ => {}
-                    }
-                    left_start = Some(cursor);
-                }
-                let (Some(left_start), Some(right_end), true) = (left_start, right_end, effect)
-                else {
+                let left_stops = |at: usize| {
+                    ends_expression(at)
+                        || (and && at > 0 && (pair(at - 1, b'|') || pair(at - 1, b'^')))
+                };
+                let right_end = operand_end(tokens, index + 2..last, true, right_stops);
+                let left_start = operand_end(tokens, first..index, false, left_stops);
+                let (Some(left_start), Some(right_end)) = (left_start, right_end) else {
                     continue;
                 };
+                if !(index + 2..=right_end).any(has_effect) {
+                    continue;
+                }
                 let (start, end) = (tokens[left_start].range.start, tokens[right_end].range.end);
                 openings.entry(start).or_default().push_str("((");
                 let (operator, closing) =
@@ -1123,6 +1093,38 @@ impl<'a> Rewriter<'a> {
         self.adapted.map = map;
         self.adapted
     }
+}
+
+/// The last token of an operand that starts next to `within`'s start (`forward`) or end (not
+/// `forward`), walking away from its operator: brackets nest, and the operand ends before a
+/// bracket that closes the level it is in or, at its own level, a token `stops` says ends it.
+/// `None` when the operand is empty.
+fn operand_end(
+    tokens: &[Token],
+    within: Range<usize>,
+    forward: bool,
+    stops: impl Fn(usize) -> bool,
+) -> Option<usize> {
+    let (opens, closes) =
+        if forward { ([b'(', b'['], [b')', b']']) } else { ([b')', b']'], [b'(', b'[']) };
+    let mut depth = 0usize;
+    let mut end = None;
+    let mut remaining = within;
+    while let Some(at) = if forward { remaining.next() } else { remaining.next_back() } {
+        match tokens[at].kind {
+            TokenKind::Punct(c) if opens.contains(&c) => depth += 1,
+            TokenKind::Punct(c) if closes.contains(&c) => {
+                if depth == 0 {
+                    break;
+                }
+                depth -= 1;
+            }
+            _ if depth == 0 && stops(at) => break,
+            _ => {}
+        }
+        end = Some(at);
+    }
+    end
 }
 
 /// A replacement of a declaration: padded with spaces when shorter, so that text after it on
