@@ -577,8 +577,7 @@ impl<'a> Rewriter<'a> {
     /// rewrite's `main` assigns `c = sg_init_c();` before calling the student's.
     fn late_initializers(&mut self, declaration: &Declaration) {
         let text = self.text;
-        let qualifiers = &text[declaration.range.start..declaration.type_start];
-        if qualifiers.split_whitespace().any(|word| word == "const") {
+        if declaration.is_const(text) {
             return;
         }
         let type_text = &text[declaration.type_range.clone()];

@@ -219,21 +219,16 @@ pub fn check(text: &str, scan: &Scan) -> Vec<Warning> {
     // GLSL ES wants a global's initializer to be a constant expression; desktop GLSL (and
     // Mesa, and shadegrade's rewrite, which runs it at the start of `main`) takes any.
     if es {
-        let is_const = |declaration: &super::scan::Declaration| {
-            text[declaration.range.start..declaration.type_start]
-                .split_whitespace()
-                .any(|word| word == "const")
-        };
         let variables: std::collections::HashSet<&str> = scan
             .declarations
             .iter()
-            .filter(|declaration| !is_const(declaration))
+            .filter(|declaration| !declaration.is_const(text))
             .flat_map(|declaration| {
                 declaration.declarators.iter().map(|declarator| &text[declarator.name.clone()])
             })
             .collect();
         for declaration in &scan.declarations {
-            if declaration.storage != Storage::Plain || is_const(declaration) {
+            if declaration.storage != Storage::Plain || declaration.is_const(text) {
                 continue;
             }
             for declarator in &declaration.declarators {
@@ -255,7 +250,9 @@ pub fn check(text: &str, scan: &Scan) -> Vec<Warning> {
                         format!("global initializer {global}"),
                         token.range.clone(),
                         format!(
-                            "in {shown} a global's initializer must be a constant expression, and                              `{name}` is a variable: a GLSL ES compiler rejects `{global}`'s                              initializer (set it at the start of `main`)"
+                            "in {shown} a global's initializer must be a constant expression, and \
+                             `{name}` is a variable: a GLSL ES compiler rejects `{global}`'s \
+                             initializer (set it at the start of `main`)"
                         ),
                     );
                 }
@@ -304,6 +301,13 @@ mod tests {
                 .map(|warning| &text[warning.range.clone()])
                 .collect();
             assert_eq!(found.len(), expected, "{version:?}: {found:?}");
+            for warning in &warnings {
+                assert!(
+                    !warning.message.contains("  "),
+                    "one space between words: {}",
+                    warning.message
+                );
+            }
             if expected == 1 {
                 assert_eq!(found[0], "light_ambient", "the warning points at the variable");
             }

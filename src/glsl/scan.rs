@@ -162,6 +162,13 @@ pub struct Declaration {
     pub declarators: Vec<Declarator>,
 }
 
+impl Declaration {
+    /// Whether the declaration is `const` (`text` is the scanned text).
+    pub fn is_const(&self, text: &str) -> bool {
+        text[self.range.start..self.type_start].split_whitespace().any(|word| word == "const")
+    }
+}
+
 /// Everything the rewrite needs to know about a shader's global scope.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct Scan {
