@@ -280,9 +280,15 @@ impl CpuPipeline {
         let mut color = if self.float_image { vec![[0.0; 4]; pixels] } else { Vec::new() };
         let mut coverage = vec![false; pixels];
         let mut non_finite = vec![false; pixels];
+        // Each band clears its own rows of it (to 1.0), so a new one is only allocated.
         let pooled = self.depth_buffers.lock().map_or(None, |mut pool| pool.pop());
-        let mut depth = pooled.unwrap_or_default();
-        depth.resize(pixels, 1.0);
+        let mut depth = match pooled {
+            Some(mut depth) if depth.len() >= pixels => {
+                depth.truncate(pixels);
+                depth
+            }
+            _ => vec![0.0; pixels],
+        };
 
         let bands = threads.clamp(1, height as usize);
         let band_rows = (height as usize).div_ceil(bands);
