@@ -325,6 +325,20 @@ fn on_both_backends(program: &Program, input: &RenderInput<'_>) -> [(&'static st
     ]
 }
 
+/// The 8-bit colour at `at` of the test program `name` (`glsl/NAME.vert` and `.frag`) drawn
+/// on a quad at `size` x `size` with `values`, on each backend, named.
+fn pixel_on_both_backends(
+    name: &str,
+    values: &BTreeMap<String, Vec<f32>>,
+    size: u32,
+    at: (u32, u32),
+) -> [(&'static str, [u8; 4]); 2] {
+    let program = program(&format!("glsl/{name}.vert"), &format!("glsl/{name}.frag"));
+    let mesh = quad();
+    on_both_backends(&program, &input(&mesh, values, size))
+        .map(|(backend, frame)| (backend, frame.rgba8_at(at.0, at.1)))
+}
+
 /// naga keeps a global's initializer only when it is a constant expression; the rewrite runs
 /// the others before the student's `main`, as GL does, on both backends.
 #[test]
@@ -347,13 +361,10 @@ fn globals_initialized_from_uniforms_and_varyings_hold_their_values() {
 /// it; the rewrite makes `continue` reach the condition, as GLSL says, on both backends.
 #[test]
 fn continue_in_a_do_while_tests_the_condition() {
-    let program = program("glsl/do_while.vert", "glsl/do_while.frag");
-    let mesh = quad();
-    let values = BTreeMap::new();
-    for (backend, frame) in on_both_backends(&program, &input(&mesh, &values, 16)) {
+    for (backend, colour) in pixel_on_both_backends("do_while", &BTreeMap::new(), 16, (8, 8)) {
         // The first light (0.8), the second skipped, the loop over at i = 2: 0.4 (102), not
         // the third light's 0.9 (230) that a continue past the condition gives.
-        assert_eq!(frame.rgba8_at(8, 8), [102, 102, 102, 255], "{backend}");
+        assert_eq!(colour, [102, 102, 102, 255], "{backend}");
     }
 }
 
@@ -362,13 +373,11 @@ fn continue_in_a_do_while_tests_the_condition() {
 /// backends.
 #[test]
 fn the_right_side_of_and_and_or_runs_only_when_the_left_does_not_decide() {
-    let program = program("glsl/short_circuit.vert", "glsl/short_circuit.frag");
-    let mesh = quad();
     let values = BTreeMap::new();
-    for (backend, frame) in on_both_backends(&program, &input(&mesh, &values, 16)) {
+    for (backend, colour) in pixel_on_both_backends("short_circuit", &values, 16, (8, 8)) {
         // One light tested (0.2: 51) and `n` stepped once (0.4: 102); both sides evaluated
         // give two lights (102) and two steps (204).
-        assert_eq!(frame.rgba8_at(8, 8), [51, 102, 0, 255], "{backend}");
+        assert_eq!(colour, [51, 102, 0, 255], "{backend}");
     }
 }
 
@@ -377,12 +386,10 @@ fn the_right_side_of_and_and_or_runs_only_when_the_left_does_not_decide() {
 /// variable), the CPU backend runs it as naga built it, and both add into the one channel.
 #[test]
 fn an_inout_argument_indexed_by_a_uniform_is_written_back_into_its_element() {
-    let program = program("glsl/inout_index.vert", "glsl/inout_index.frag");
-    let mesh = quad();
     let values = BTreeMap::from([("channel".to_owned(), vec![1.0])]);
-    for (backend, frame) in on_both_backends(&program, &input(&mesh, &values, 16)) {
+    for (backend, colour) in pixel_on_both_backends("inout_index", &values, 16, (8, 8)) {
         // (0.8 + 0 + 0.96) / 2 = 0.88 in green (224), alpha 1 / 2 (128).
-        assert_eq!(frame.rgba8_at(8, 8), [0, 224, 0, 128], "{backend}");
+        assert_eq!(colour, [0, 224, 0, 128], "{backend}");
     }
 }
 
