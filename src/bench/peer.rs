@@ -124,25 +124,30 @@ fn try_measure(input: &PeerInput<'_>) -> Result<PeerReport, String> {
         id,
         repetitions: input.repetitions.max(1),
     };
+    // shadegrade's image of each scene, which both peers' images are compared with.
+    let mut ours = Vec::with_capacity(jobs.len());
+    for job in &jobs {
+        let render_input = RenderInput {
+            mesh: (&job.mesh).into(),
+            uniforms: &job.uniforms,
+            resolution: job.scene.resolution,
+            background: job.background,
+        };
+        let frame = render_fitting(input.renderer, &pipeline, render_input)
+            .map_err(|error| format!("{id}: scene {}: {error}", job.scene.name))?;
+        ours.push(frame.rgba8);
+    }
     let compare = |kind: &str| -> Result<f64, String> {
         let mut max_mean_channel_difference: f64 = 0.0;
-        for (index, job) in jobs.iter().enumerate() {
+        for (index, (job, rgba8)) in jobs.iter().zip(&ours).enumerate() {
             let out_path = folder.join(format!("image-{index}-{kind}.rgba"));
             let peer_image = std::fs::read(&out_path)
                 .map_err(|error| format!("{}: {error}", out_path.display()))?;
-            let render_input = RenderInput {
-                mesh: (&job.mesh).into(),
-                uniforms: &job.uniforms,
-                resolution: job.scene.resolution,
-                background: job.background,
-            };
-            let frame = render_fitting(input.renderer, &pipeline, render_input)
-                .map_err(|error| format!("{id}: scene {}: {error}", job.scene.name))?;
-            if peer_image.len() != frame.rgba8.len() {
+            if peer_image.len() != rgba8.len() {
                 let scene = &job.scene.name;
                 return Err(format!("the peer's image of scene {scene} has the wrong size"));
             }
-            let difference = mean_channel_difference(&peer_image, &frame.rgba8);
+            let difference = mean_channel_difference(&peer_image, rgba8);
             max_mean_channel_difference = max_mean_channel_difference.max(difference);
         }
         Ok(max_mean_channel_difference)
