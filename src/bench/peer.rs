@@ -277,10 +277,11 @@ impl Xvfb {
                 .spawn()
                 .map_err(|error| format!("cannot start Xvfb ({error}): install Debian's xvfb"))?;
             let mut xvfb = Xvfb { child, display, files: [socket.clone(), lock] };
-            // Ready when its socket is there; gone when another server took the number first.
+            // Ready when its socket takes a connection (the file appears when the server binds
+            // it, a moment before it listens); gone when another server took the number first.
             let started = Instant::now();
             while started.elapsed() < Duration::from_secs(10) {
-                if socket.exists() {
+                if accepts(&socket) {
                     return Ok(xvfb);
                 }
                 if xvfb.child.try_wait().ok().flatten().is_some() {
@@ -290,6 +291,18 @@ impl Xvfb {
             }
         }
         Err("Xvfb did not start on any display from :90 to :189".to_owned())
+    }
+}
+
+/// Whether a server listens on the Unix socket `socket`.
+fn accepts(socket: &Path) -> bool {
+    #[cfg(unix)]
+    {
+        std::os::unix::net::UnixStream::connect(socket).is_ok()
+    }
+    #[cfg(not(unix))]
+    {
+        socket.exists()
     }
 }
 
