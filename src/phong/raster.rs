@@ -486,6 +486,36 @@ impl Edge {
     fn covers(&self, value: i64) -> bool {
         value > 0 || (value == 0 && self.owns_samples_on_edge)
     }
+
+    /// The part of `offsets` (columns counted from a row's first) whose samples this edge
+    /// covers, where its value is `first` at offset 0 and grows by `step` a column: the
+    /// offsets `k` with `first + k * step >= least`, solved exactly (in i128, so no bound on
+    /// the values is needed). Empty comes back as a range whose start is past its end.
+    fn covered_offsets(
+        &self,
+        first: i64,
+        step: i64,
+        offsets: std::ops::RangeInclusive<i64>,
+    ) -> std::ops::RangeInclusive<i64> {
+        let least = i128::from(!self.owns_samples_on_edge);
+        let (first, step_wide) = (i128::from(first), i128::from(step));
+        let (mut start, mut end) = offsets.into_inner();
+        match step.signum() {
+            // k >= (least - first) / step, rounded up.
+            1 => {
+                let bound = -(first - least).div_euclid(step_wide);
+                start = start.max(bound.clamp(i128::from(start), i128::from(end) + 1) as i64);
+            }
+            // k <= (first - least) / -step, rounded down.
+            -1 => {
+                let bound = (first - least).div_euclid(-step_wide);
+                end = end.min(bound.clamp(i128::from(start) - 1, i128::from(end)) as i64);
+            }
+            _ if first < least => return 1..=0,
+            _ => {}
+        }
+        start..=end
+    }
 }
 
 /// The first pixel index whose sample (`index * 256 + 128`) is at or after `fixed`.
@@ -528,23 +558,28 @@ fn draw_triangle<V: Interpolated, E>(
     let rows = first_sample_at_or_after(min_y).max(i64::from(band.start))
         ..=last_sample_at_or_before(max_y).min(i64::from(band.end) - 1);
 
-    // Each edge function steps by a constant per column: evaluated once per row, then added
-    // to (exact integers, so the same values as evaluating each sample).
+    // Each edge function steps by a constant per column: evaluated once per row, the columns
+    // it covers solved for from there, then added to (exact integers, so the same values and
+    // the same coverage as evaluating each sample).
     let steps = edges.each_ref().map(|edge| edge.column_step());
     let first_column = *columns.start();
+    let last_offset = *columns.end() - first_column;
     for row in rows {
         let sample_y = row * SUBPIXEL + SUBPIXEL / 2;
-        let mut next = edges
+        let first = edges
             .each_ref()
             .map(|edge| edge.value(first_column * SUBPIXEL + SUBPIXEL / 2, sample_y));
-        for column in columns.clone() {
+        let mut covered = 0..=last_offset;
+        for ((edge, value), step) in edges.iter().zip(first).zip(steps) {
+            covered = edge.covered_offsets(value, step, covered);
+        }
+        let mut next = [0, 1, 2].map(|i| first[i] + steps[i] * *covered.start());
+        for column in covered.map(|offset| first_column + offset) {
             let values = next;
             for (value, step) in next.iter_mut().zip(steps) {
                 *value += step;
             }
-            if !edges.iter().zip(values).all(|(edge, value)| edge.covers(value)) {
-                continue;
-            }
+            debug_assert!(edges.iter().zip(values).all(|(edge, value)| edge.covers(value)));
             // The bounds above keep row and column within the image, so they fit in u32.
             let pixel = [column as u32, row as u32];
             let index = (pixel[1] - band.start) as usize * width as usize + pixel[0] as usize;
