@@ -467,15 +467,16 @@ impl Edge {
         Edge { start: (start.x, start.y), delta, sign, owns_samples_on_edge: is_left || is_top }
     }
 
-    /// The edge function at a sample. Computed in i128, it fits in an i64 for every sample in
-    /// a clipped triangle's bounds: the guard band keeps window coordinates within
+    /// The edge function at a sample. It fits in an i64 (checked) for every sample in a
+    /// clipped triangle's bounds: the guard band keeps window coordinates within
     /// (1 + GUARD_BAND) * MAX_RESOLUTION / 2 pixels, under 2^30 in 1/256 pixel, so both
     /// products are under 2^62 and their difference under 2^63.
     fn value(&self, x: i64, y: i64) -> i64 {
-        let to_sample = (i128::from(x - self.start.0), i128::from(y - self.start.1));
-        let value = i128::from(self.sign)
-            * (i128::from(self.delta.0) * to_sample.1 - i128::from(self.delta.1) * to_sample.0);
-        i64::try_from(value).expect("edge values fit in an i64 inside the guard band")
+        let to_sample = (x - self.start.0, y - self.start.1);
+        let value = self.delta.0.checked_mul(to_sample.1).and_then(|along| {
+            along.checked_sub(self.delta.1.checked_mul(to_sample.0)?)?.checked_mul(self.sign)
+        });
+        value.expect("edge values fit in an i64 inside the guard band")
     }
 
     /// How much the value grows from one pixel's sample to the next one's to the right.
@@ -487,31 +488,28 @@ impl Edge {
         value > 0 || (value == 0 && self.owns_samples_on_edge)
     }
 
-    /// The part of `offsets` (columns counted from a row's first) whose samples this edge
-    /// covers, where its value is `first` at offset 0 and grows by `step` a column: the
-    /// offsets `k` with `first + k * step >= least`, solved exactly (in i128, so no bound on
-    /// the values is needed). Empty comes back as a range whose start is past its end.
+    /// The part of `offsets` (columns counted from a row's first, within the image) whose
+    /// samples this edge covers, where its value is `first` at offset 0 and grows by `step` a
+    /// column: the offsets `k` with `first + k * step >= least`, solved exactly. Empty comes
+    /// back as a range whose start is past its end.
     fn covered_offsets(
         &self,
         first: i64,
         step: i64,
         offsets: std::ops::RangeInclusive<i64>,
     ) -> std::ops::RangeInclusive<i64> {
-        let least = i128::from(!self.owns_samples_on_edge);
-        let (first, step_wide) = (i128::from(first), i128::from(step));
+        let least = i64::from(!self.owns_samples_on_edge);
+        // An edge value is over -2^63 (see `value`), so this does not overflow, nor does
+        // either quotient below, whose divisor is at least 1.
+        let above = first - least;
         let (mut start, mut end) = offsets.into_inner();
         match step.signum() {
-            // k >= (least - first) / step, rounded up.
-            1 => {
-                let bound = -(first - least).div_euclid(step_wide);
-                start = start.max(bound.clamp(i128::from(start), i128::from(end) + 1) as i64);
-            }
-            // k <= (first - least) / -step, rounded down.
-            -1 => {
-                let bound = (first - least).div_euclid(-step_wide);
-                end = end.min(bound.clamp(i128::from(start) - 1, i128::from(end)) as i64);
-            }
-            _ if first < least => return 1..=0,
+            // k >= -above / step, rounded up: -floor(above / step), bounded before the
+            // negation (which the quotient -2^63 would overflow).
+            1 => start = start.max(-above.div_euclid(step).clamp(-(end + 1), -start)),
+            // k <= above / -step, rounded down.
+            -1 => end = end.min(above.div_euclid(-step).clamp(start - 1, end)),
+            _ if above < 0 => return 1..=0,
             _ => {}
         }
         start..=end
@@ -537,6 +535,14 @@ fn draw_triangle<V: Interpolated, E>(
 ) -> Result<(), E> {
     let Target { width, height, rows: band, depth: depth_buffer, mut counts } = target;
     let [s0, s1, s2] = screen;
+    // The rows first: a band skips the triangles outside it before setting them up.
+    let min_y = s0.y.min(s1.y).min(s2.y);
+    let max_y = s0.y.max(s1.y).max(s2.y);
+    let rows = first_sample_at_or_after(min_y).max(i64::from(band.start))
+        ..=last_sample_at_or_before(max_y).min(i64::from(band.end) - 1);
+    if rows.is_empty() {
+        return Ok(());
+    }
     let doubled_area = Edge::new(s0, s1, 1).value(s2.x, s2.y);
     if doubled_area == 0 {
         return Ok(());
@@ -551,12 +557,8 @@ fn draw_triangle<V: Interpolated, E>(
 
     let min_x = s0.x.min(s1.x).min(s2.x);
     let max_x = s0.x.max(s1.x).max(s2.x);
-    let min_y = s0.y.min(s1.y).min(s2.y);
-    let max_y = s0.y.max(s1.y).max(s2.y);
     let columns = first_sample_at_or_after(min_x).max(0)
         ..=last_sample_at_or_before(max_x).min(i64::from(width) - 1);
-    let rows = first_sample_at_or_after(min_y).max(i64::from(band.start))
-        ..=last_sample_at_or_before(max_y).min(i64::from(band.end) - 1);
 
     // Each edge function steps by a constant per column: evaluated once per row, the columns
     // it covers solved for from there, then added to (exact integers, so the same values and
