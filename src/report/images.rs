@@ -42,10 +42,10 @@ impl ImageWriter {
         }
         let reference_frames = grader.reference_frames();
         if self.reference_pngs.len() != reference_frames.len() {
-            self.reference_pngs = reference_frames
-                .iter()
-                .map(|frame| png(&frame.rgba8, frame.width, frame.height))
-                .collect();
+            self.reference_pngs = in_parallel(reference_frames.len(), |index| {
+                let frame = &reference_frames[index];
+                png(&frame.rgba8, frame.width, frame.height)
+            });
         }
         let save = |name: &str, bytes: &[u8]| -> Result<(), String> {
             let path = out.join(name);
@@ -53,9 +53,11 @@ impl ImageWriter {
                 .map_err(|error| format!("cannot write {}: {error}", path.display()))
         };
         let flip_images = grader.options().quality.flip_images();
-        for (index, (prepared, student)) in grader.scenes().iter().zip(&graded.frames).enumerate() {
-            let reference = &reference_frames[index];
-            let name = &prepared.scene.name;
+        let scenes = grader.scenes();
+        // Each scene's difference map (FLIP is most of the time `--out` adds) and PNGs are
+        // computed on the machine's cores side by side, then written in scene order.
+        let encoded = in_parallel(scenes.len().min(graded.frames.len()), |index| {
+            let (reference, student) = (&reference_frames[index], &graded.frames[index]);
             let flip = match flip_images {
                 FlipImages::None => false,
                 FlipImages::Mismatched => !graded.scenes_match.get(index).copied().unwrap_or(false),
@@ -72,10 +74,14 @@ impl ImageWriter {
             } else {
                 crate::compare::difference_heat_map(&reference.rgba8, &student.rgba8)
             };
-            let (student_png, difference_png) = (
-                png(&student.rgba8, student.width, student.height),
-                png(&heat_map, student.width, student.height),
-            );
+            let student_png = png(&student.rgba8, student.width, student.height);
+            let difference_png = png(&heat_map, student.width, student.height);
+            (flip, difference_mean, student_png, difference_png)
+        });
+        for (index, (prepared, (flip, difference_mean, student_png, difference_png))) in
+            scenes.iter().zip(encoded).enumerate()
+        {
+            let name = &prepared.scene.name;
             let files = [
                 (format!("{name}-student.png"), student_png.as_slice()),
                 (format!("{name}-reference.png"), self.reference_pngs[index].as_slice()),
@@ -111,6 +117,30 @@ impl ImageWriter {
         }
         (images, notes)
     }
+}
+
+/// `[work(0), .., work(count - 1)]`, computed on up to one thread per core, each a run of
+/// consecutive indices.
+fn in_parallel<T: Send>(count: usize, work: impl Fn(usize) -> T + Sync) -> Vec<T> {
+    let threads = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
+    let per_thread = count.div_ceil(threads).max(1);
+    let work = &work;
+    std::thread::scope(|scope| {
+        let runs: Vec<_> = (0..count)
+            .step_by(per_thread)
+            .skip(1)
+            .map(|first| {
+                scope.spawn(move || (first..(first + per_thread).min(count)).map(work).collect())
+            })
+            .collect();
+        let mut results: Vec<T> = (0..per_thread.min(count)).map(work).collect();
+        for run in runs {
+            // A panic in a run is the caller's, as it would be on one thread.
+            let run: Vec<T> = run.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+            results.extend(run);
+        }
+        results
+    })
 }
 
 /// An image as the PNG a person opens: RGB, since a GL window without blending never shows
