@@ -503,17 +503,25 @@ impl Edge {
         // either quotient below, whose divisor is at least 1.
         let above = first - least;
         let (mut start, mut end) = offsets.into_inner();
+        if start > end {
+            return offsets_none();
+        }
         match step.signum() {
             // k >= -above / step, rounded up: -floor(above / step), bounded before the
             // negation (which the quotient -2^63 would overflow).
             1 => start = start.max(-above.div_euclid(step).clamp(-(end + 1), -start)),
             // k <= above / -step, rounded down.
             -1 => end = end.min(above.div_euclid(-step).clamp(start - 1, end)),
-            _ if above < 0 => return 1..=0,
+            _ if above < 0 => return offsets_none(),
             _ => {}
         }
         start..=end
     }
+}
+
+/// An empty range of column offsets.
+fn offsets_none() -> std::ops::RangeInclusive<i64> {
+    1..=0
 }
 
 /// The first pixel index whose sample (`index * 256 + 128`) is at or after `fixed`.
@@ -559,6 +567,9 @@ fn draw_triangle<V: Interpolated, E>(
     let max_x = s0.x.max(s1.x).max(s2.x);
     let columns = first_sample_at_or_after(min_x).max(0)
         ..=last_sample_at_or_before(max_x).min(i64::from(width) - 1);
+    if columns.is_empty() {
+        return Ok(());
+    }
 
     // Each edge function steps by a constant per column: evaluated once per row, the columns
     // it covers solved for from there, then added to (exact integers, so the same values and
@@ -608,4 +619,46 @@ fn draw_triangle<V: Interpolated, E>(
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Edge;
+
+    /// `covered_offsets` gives exactly the offsets whose values `covers` accepts, for both fill
+    /// rules, steps of every sign, values far apart and near zero, and empty or inverted ranges
+    /// (a triangle left of the image has a row of no columns).
+    #[test]
+    fn covered_offsets_are_the_offsets_covered() {
+        let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mut next = move |modulus: i64| -> i64 {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            ((state >> 33) as i64).rem_euclid(modulus)
+        };
+        for case in 0..20_000 {
+            let owns = case % 2 == 0;
+            let edge = Edge { start: (0, 0), delta: (0, 0), sign: 1, owns_samples_on_edge: owns };
+            let scale = [1, 256, 1 << 20, 1 << 40][case % 4];
+            let step = (next(9) - 4) * scale / 4;
+            let first = (next(2001) - 1000) * scale.max(1) / 8 + next(3) - 1;
+            let start = next(40) - 5;
+            let end = start + next(60) - 20;
+            let covered = edge.covered_offsets(first, step, start..=end);
+            let expected: Vec<i64> =
+                (start..=end).filter(|&k| edge.covers(first + k * step)).collect();
+            let got: Vec<i64> = covered.clone().collect();
+            assert_eq!(
+                got, expected,
+                "first {first}, step {step}, offsets {start}..={end}, owns {owns}"
+            );
+        }
+        // Values at the ends of what an edge can hold.
+        let edge = Edge { start: (0, 0), delta: (0, 0), sign: 1, owns_samples_on_edge: false };
+        assert!(edge.covered_offsets(i64::MIN + 1, 1, 0..=10).is_empty());
+        assert_eq!(edge.covered_offsets(i64::MAX - 20, -1, 0..=10), 0..=10);
+        assert_eq!(edge.covered_offsets(-3, 2, 0..=10), 2..=10);
+        assert_eq!(edge.covered_offsets(3, -2, 0..=10), 0..=1);
+    }
 }
