@@ -533,6 +533,22 @@ fn bounds_union_intersection_and_growth() {
     let mask: Vec<bool> = (0..40).map(|index| [13, 26, 34].contains(&index)).collect();
     assert_eq!(Bounds::of(&mask, 10), Some(Bounds { x0: 3, y0: 1, x1: 7, y1: 4 }));
     assert_eq!(Bounds::of(&[false; 12], 4), None);
+    // Rows wider than the 32 values Bounds::of tests at a time, with the set values at either
+    // end, on a run's edges and inside one.
+    for (width, set) in
+        [(100, &[0][..]), (100, &[99]), (64, &[31, 32]), (97, &[5, 96 + 97]), (65, &[64 + 65 * 2])]
+    {
+        let mask: Vec<bool> = (0..width * 3).map(|index| set.contains(&index)).collect();
+        let (columns, rows) = (set.iter().map(|i| i % width), set.iter().map(|i| i / width));
+        let expected = Bounds {
+            x0: columns.clone().min().unwrap() as u32,
+            y0: rows.clone().min().unwrap() as u32,
+            x1: columns.max().unwrap() as u32 + 1,
+            y1: rows.max().unwrap() as u32 + 1,
+        };
+        assert_eq!(Bounds::of(&mask, width as u32), Some(expected), "width {width}, set {set:?}");
+    }
+    assert_eq!(Bounds::of(&[false; 300], 100), None);
 }
 
 #[test]

@@ -283,15 +283,31 @@ pub struct Bounds {
     pub y1: u32,
 }
 
+/// Whether any of a run of mask values is set, as one branch-free pass (it vectorizes, where a
+/// search that stops at the first `true` goes value by value).
+fn any_set(run: &[bool]) -> bool {
+    run.iter().fold(false, |any, &set| any | set)
+}
+
+/// The index of the first `true` in `row`, found 32 values at a time.
+fn first_set(row: &[bool]) -> Option<usize> {
+    let start = row.chunks(32).position(any_set)? * 32;
+    row[start..].iter().position(|&set| set).map(|offset| start + offset)
+}
+
+/// The index of the last `true` in `row`, found 32 values at a time.
+fn last_set(row: &[bool]) -> Option<usize> {
+    let end = row.len() - row.rchunks(32).position(any_set)? * 32;
+    row[..end].iter().rposition(|&set| set)
+}
+
 impl Bounds {
     /// The smallest rectangle holding every `true` of a `width`-wide mask.
     pub fn of(mask: &[bool], width: u32) -> Option<Bounds> {
         let width = width as usize;
         let mut bounds: Option<Bounds> = None;
         for (y, row) in mask.chunks_exact(width.max(1)).enumerate() {
-            let (Some(first), Some(last)) =
-                (row.iter().position(|&set| set), row.iter().rposition(|&set| set))
-            else {
+            let (Some(first), Some(last)) = (first_set(row), last_set(row)) else {
                 continue;
             };
             let (first, last, y) = (first as u32, last as u32 + 1, y as u32);
