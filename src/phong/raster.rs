@@ -519,7 +519,8 @@ impl Edge {
     }
 }
 
-/// An empty range of column offsets.
+/// An empty range of column offsets (what a row none of whose columns is covered gets).
+#[allow(clippy::reversed_empty_ranges)] // Empty is the point.
 fn offsets_none() -> std::ops::RangeInclusive<i64> {
     1..=0
 }
