@@ -790,15 +790,20 @@ fn read_port<F: Float>(
     let mut components = [0.0; 4];
     let slots = (port.slot as usize..).take(port.size as usize);
     for (component, slot) in components.iter_mut().zip(slots) {
-        let word = registers[slot * lanes + lane];
-        *component = match port.kind {
-            WordKind::Float => F::from_word(word).to_f64(),
-            WordKind::Sint => f64::from(word as u32 as i32),
-            WordKind::Uint => f64::from(word as u32),
-            WordKind::Bool => f64::from(u8::from(word != 0)),
-        };
+        *component = port_component::<F>(port.kind, registers[slot * lanes + lane]);
     }
     components
+}
+
+/// A register word of an output of kind `kind` as the f64 the caller gets.
+#[inline(always)]
+fn port_component<F: Float>(kind: WordKind, word: u64) -> f64 {
+    match kind {
+        WordKind::Float => F::from_word(word).to_f64(),
+        WordKind::Sint => f64::from(word as u32 as i32),
+        WordKind::Uint => f64::from(word as u32),
+        WordKind::Bool => f64::from(u8::from(word != 0)),
+    }
 }
 
 /// How many invocations [`Lanes`] runs side by side.
@@ -852,6 +857,21 @@ impl<F: Float> Lanes<'_, F> {
     /// Output `index` of lane `lane` of the last run, as [`Invocation::output`] gives it.
     pub fn output(&self, lane: usize, index: usize) -> [f64; 4] {
         read_port::<F>(&self.registers, LANES, lane, &self.entry.program.outputs[index])
+    }
+
+    /// Output `index` of every lane of the last run, each as [`Lanes::output`] gives it: the
+    /// port looked up and its kind matched once for all lanes, not once per lane.
+    pub fn output_lanes(&self, index: usize) -> [[f64; 4]; LANES] {
+        let port = &self.entry.program.outputs[index];
+        let mut values = [[0.0; 4]; LANES];
+        for (component, slot) in (port.slot as usize..).take(port.size as usize).take(4).enumerate()
+        {
+            let words = &self.registers[slot * LANES..slot * LANES + LANES];
+            for (value, &word) in values.iter_mut().zip(words) {
+                value[component] = port_component::<F>(port.kind, word);
+            }
+        }
+        values
     }
 }
 

@@ -423,10 +423,18 @@ impl CpuPipeline {
                                  target: &mut Target|
              -> Result<(), RenderError> {
                 lanes.run(waiting.len()).map_err(Self::run_error(Stage::Fragment))?;
+                // Each colour output of every lane read at once.
+                let all_lanes =
+                    |at: Option<usize>| at.map(|index| (index, lanes.output_lanes(index)));
+                let (shown_lanes, float_lanes) = (all_lanes(shown_at), all_lanes(float_at));
                 for (lane, &pixel) in waiting.iter().enumerate() {
-                    let output = |index: usize| lanes.output(lane, index);
-                    let shown = rgba(shown_at, &output).unwrap_or([0.0, 0.0, 0.0, 1.0]);
-                    target.write(pixel, shown, rgba(float_at, &output).unwrap_or(shown));
+                    let colour = |read: &Option<(usize, [[f64; 4]; LANES])>| {
+                        read.as_ref().map(|(index, values)| {
+                            rgba(Some(*index), &|_| values[lane]).expect("an output")
+                        })
+                    };
+                    let shown = colour(&shown_lanes).unwrap_or([0.0, 0.0, 0.0, 1.0]);
+                    target.write(pixel, shown, colour(&float_lanes).unwrap_or(shown));
                 }
                 waiting.clear();
                 Ok(())
