@@ -770,12 +770,18 @@ fn write_port<F: Float>(
 ) {
     let slots = (port.slot as usize..).take(port.size as usize);
     for (slot, &component) in slots.zip(components) {
-        registers[slot * lanes + lane] = match port.kind {
-            WordKind::Float => F::from_f64(component).to_word(),
-            WordKind::Sint => u64::from(component as i32 as u32),
-            WordKind::Uint => u64::from(component as u32),
-            WordKind::Bool => u64::from(component != 0.0),
-        };
+        registers[slot * lanes + lane] = port_word::<F>(port.kind, component);
+    }
+}
+
+/// An input component as the register word of kind `kind` it is stored as.
+#[inline(always)]
+fn port_word<F: Float>(kind: WordKind, component: f64) -> u64 {
+    match kind {
+        WordKind::Float => F::from_f64(component).to_word(),
+        WordKind::Sint => u64::from(component as i32 as u32),
+        WordKind::Uint => u64::from(component as u32),
+        WordKind::Bool => u64::from(component != 0.0),
     }
 }
 
@@ -829,6 +835,19 @@ impl<F: Float> Lanes<'_, F> {
     pub fn set_input(&mut self, lane: usize, index: usize, components: &[f64]) {
         let port = &self.entry.program.inputs[index];
         write_port::<F>(&mut self.registers, LANES, lane, port, components);
+    }
+
+    /// Sets input `index` of lanes `0..values.len()`, lane `k` to `values[k]`, each as
+    /// [`Lanes::set_input`] sets it: the port looked up and its kind matched once for all.
+    pub fn set_input_lanes(&mut self, index: usize, values: &[[f64; 4]]) {
+        let port = &self.entry.program.inputs[index];
+        for (component, slot) in (port.slot as usize..).take(port.size as usize).take(4).enumerate()
+        {
+            let words = &mut self.registers[slot * LANES..slot * LANES + LANES];
+            for (word, value) in words.iter_mut().zip(values) {
+                *word = port_word::<F>(port.kind, value[component]);
+            }
+        }
     }
 
     /// Runs lanes `0..count` (at most [`LANES`]) on the inputs set.

@@ -418,10 +418,16 @@ impl CpuPipeline {
             // later fragment of a pixel overwrites an earlier one, as it would alone).
             let mut lanes = fragment.lanes();
             let mut waiting: Vec<[u32; 2]> = Vec::with_capacity(LANES);
+            // Each input of every waiting fragment, set into the lanes together before a run.
+            let mut inputs = vec![[[0.0; 4]; LANES]; feeds.len()];
             let shade_waiting = |lanes: &mut crate::exec::Lanes<'_, f32>,
                                  waiting: &mut Vec<[u32; 2]>,
+                                 inputs: &[[[f64; 4]; LANES]],
                                  target: &mut Target|
              -> Result<(), RenderError> {
+                for (index, values) in inputs.iter().enumerate() {
+                    lanes.set_input_lanes(index, &values[..waiting.len()]);
+                }
                 lanes.run(waiting.len()).map_err(Self::run_error(Stage::Fragment))?;
                 // Each colour output of every lane read at once.
                 let all_lanes =
@@ -442,20 +448,17 @@ impl CpuPipeline {
             raster_rows(vertices, triangles, resolution, rows, depth, None, |corners, site| {
                 let provoking = &vertices[triangles[site.triangle][2] as usize];
                 let lane = waiting.len();
-                for (index, feed) in feeds.iter().enumerate() {
-                    lanes.set_input(
-                        lane,
-                        index,
-                        &feed.components(|range| blend_range(corners, range), site, provoking),
-                    );
+                for (values, feed) in inputs.iter_mut().zip(&feeds) {
+                    values[lane] =
+                        feed.components(|range| blend_range(corners, range), site, provoking);
                 }
                 waiting.push(site.pixel);
                 if waiting.len() == LANES {
-                    shade_waiting(&mut lanes, &mut waiting, target)?;
+                    shade_waiting(&mut lanes, &mut waiting, &inputs, target)?;
                 }
                 Ok(true)
             })?;
-            shade_waiting(&mut lanes, &mut waiting, target)?;
+            shade_waiting(&mut lanes, &mut waiting, &inputs, target)?;
         } else {
             raster_rows(vertices, triangles, resolution, rows, depth, None, |corners, site| {
                 let provoking = &vertices[triangles[site.triangle][2] as usize];
