@@ -2272,10 +2272,26 @@ fn lanes_agree_with_run<F: Float>(budget: u64) -> Result<usize, (ExecError, Exec
     let mut lanes = single.lanes();
     let inputs = branchy_inputs();
     let mut discarded = 0;
-    for batch in inputs.chunks(exec::LANES) {
-        for (lane, values) in batch.iter().enumerate() {
-            for (index, value) in values.iter().enumerate() {
-                lanes.set_input(lane, index, value.components());
+    for (number, batch) in inputs.chunks(exec::LANES).enumerate() {
+        if number % 2 == 0 {
+            for (lane, values) in batch.iter().enumerate() {
+                for (index, value) in values.iter().enumerate() {
+                    lanes.set_input(lane, index, value.components());
+                }
+            }
+        } else {
+            // Every lane's input at once, as the CPU backend sets a batch of fragments.
+            for index in 0..batch[0].len() {
+                let values: Vec<[f64; 4]> = batch
+                    .iter()
+                    .map(|values| {
+                        let mut padded = [0.0; 4];
+                        let components = values[index].components();
+                        padded[..components.len()].copy_from_slice(components);
+                        padded
+                    })
+                    .collect();
+                lanes.set_input_lanes(index, &values);
             }
         }
         let together = lanes.run(batch.len());
@@ -2300,6 +2316,8 @@ fn lanes_agree_with_run<F: Float>(budget: u64) -> Result<usize, (ExecError, Exec
                     .map(|x| x.to_bits())
                     .collect();
                 assert_eq!(got, expected, "lane {lane}, output {index}, {values:?}");
+                let at_once = lanes.output_lanes(index)[lane].map(f64::to_bits);
+                assert_eq!(at_once, lanes.output(lane, index).map(f64::to_bits), "output_lanes");
             }
         }
     }
