@@ -636,7 +636,7 @@ fn one_scene_in_bands_is_the_scene_drawn_on_one_thread() {
     for threads in [2, 3, 8, 61, 100] {
         renderer.set_threads(threads);
         let banded = renderer.render(&pipeline, &input(&mesh, &lit, 61)).expect("bands draw");
-        assert!(banded == alone, "{threads} bands drew another frame than one thread");
+        assert!(banded == alone, "{threads} threads drew another frame than one");
     }
 
     let stuck = program("glsl/seed_diffuse.vert", "glsl/stuck_low.frag");

@@ -290,40 +290,62 @@ impl CpuPipeline {
             _ => vec![0.0; pixels],
         };
 
-        let bands = threads.clamp(1, height as usize);
+        // Several bands a thread, taken in turn by whichever thread is free: a model covers
+        // some rows far more than others (the teapot's lower half has half again the
+        // fragments of its upper half, and more overdraw), so one band a thread left one
+        // waiting for the other.
+        let threads = threads.clamp(1, height as usize);
+        let bands = if threads > 1 { (threads * BANDS_PER_THREAD).min(height as usize) } else { 1 };
         let band_rows = (height as usize).div_ceil(bands);
         let band_pixels = band_rows * width as usize;
-        let drawn = std::thread::scope(|scope| {
-            let mut draws: Vec<_> = rgba8
-                .chunks_mut(band_pixels * 4)
-                .zip(bands_of(&mut color, band_pixels, bands))
-                .zip(coverage.chunks_mut(band_pixels))
-                .zip(non_finite.chunks_mut(band_pixels))
-                .zip(depth.chunks_mut(band_pixels))
-                .enumerate()
-                .map(|(band, ((((rgba8, color), coverage), non_finite), depth))| {
-                    let first_row = (band * band_rows) as u32;
-                    let rows = first_row..(first_row + band_rows as u32).min(height);
-                    let (vertices, resources, options) = (&vertices, &resources, &options);
-                    move || {
-                        for pixel in rgba8.chunks_exact_mut(4) {
-                            pixel.copy_from_slice(&clear8);
-                        }
-                        color.fill(background);
-                        depth.fill(1.0);
-                        let mut target =
-                            Target { width, first_row, rgba8, color, coverage, non_finite };
-                        self.draw(input, vertices, resources, options, rows, &mut target, depth)
+        let draws: Vec<_> = rgba8
+            .chunks_mut(band_pixels * 4)
+            .zip(bands_of(&mut color, band_pixels, bands))
+            .zip(coverage.chunks_mut(band_pixels))
+            .zip(non_finite.chunks_mut(band_pixels))
+            .zip(depth.chunks_mut(band_pixels))
+            .enumerate()
+            .map(|(band, ((((rgba8, color), coverage), non_finite), depth))| {
+                let first_row = (band * band_rows) as u32;
+                let rows = first_row..(first_row + band_rows as u32).min(height);
+                let (vertices, resources, options) = (&vertices, &resources, &options);
+                move || {
+                    for pixel in rgba8.chunks_exact_mut(4) {
+                        pixel.copy_from_slice(&clear8);
                     }
-                })
-                .collect();
-            // The first band on this thread, the others each on their own.
-            let first = draws.remove(0);
-            let others: Vec<_> = draws.into_iter().map(|draw| scope.spawn(draw)).collect();
-            let mut drawn = first();
-            for other in others {
+                    color.fill(background);
+                    depth.fill(1.0);
+                    let mut target =
+                        Target { width, first_row, rgba8, color, coverage, non_finite };
+                    self.draw(input, vertices, resources, options, rows, &mut target, depth)
+                }
+            })
+            .map(|draw| std::sync::Mutex::new(Some(draw)))
+            .collect();
+        // Each thread (this one and `threads - 1` more) draws the next band not yet taken
+        // until none is left. The bands hold different pixels, so which thread draws which
+        // changes nothing in the frame.
+        let next = std::sync::atomic::AtomicUsize::new(0);
+        let work = || -> Result<(), RenderError> {
+            let mut drawn = Ok(());
+            loop {
+                let band = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(slot) = draws.get(band) else { return drawn };
+                let draw = slot
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner)
+                    .take()
+                    .expect("each band is taken once");
+                drawn = drawn.and(draw());
+            }
+        };
+        let drawn = std::thread::scope(|scope| {
+            let helpers: Vec<_> =
+                (1..threads.min(draws.len())).map(|_| scope.spawn(&work)).collect();
+            let mut drawn = work();
+            for helper in helpers {
                 // A panic while drawing is the caller's, as it would be on one thread.
-                let result = other.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+                let result = helper.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic));
                 drawn = drawn.and(result);
             }
             drawn
@@ -650,6 +672,9 @@ fn bands_of<T>(image: &mut [T], band_pixels: usize, bands: usize) -> Vec<&mut [T
         image.chunks_mut(band_pixels).collect()
     }
 }
+
+/// How many bands of rows a scene is split into per drawing thread (see `CpuPipeline::render`).
+const BANDS_PER_THREAD: usize = 4;
 
 /// The images a frame is drawn into, from row `first_row` on (a band of them, or all).
 struct Target<'a> {
