@@ -270,7 +270,11 @@ impl Xvfb {
             let display = format!(":{number}");
             let child = Command::new("Xvfb")
                 .arg(&display)
-                .args(["-screen", "0", "640x480x24", "-nolisten", "tcp"])
+                // `-noreset`: by default an X server resets when its last client leaves, and
+                // a client that connects during the reset is refused ("cannot open the X
+                // display"); the peer's one process per image left it clientless between
+                // every two images.
+                .args(["-screen", "0", "640x480x24", "-nolisten", "tcp", "-noreset"])
                 .stdin(Stdio::null())
                 .stdout(Stdio::null())
                 .stderr(Stdio::null())
