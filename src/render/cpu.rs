@@ -341,7 +341,7 @@ impl CpuPipeline {
         };
         let drawn = std::thread::scope(|scope| {
             let helpers: Vec<_> =
-                (1..threads.min(draws.len())).map(|_| scope.spawn(&work)).collect();
+                (1..threads.min(draws.len())).map(|_| scope.spawn(work)).collect();
             let mut drawn = work();
             for helper in helpers {
                 // A panic while drawing is the caller's, as it would be on one thread.
