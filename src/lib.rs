@@ -4,6 +4,7 @@
 //!
 //! The data flows through the modules in this order (ARCHITECTURE.md; each uses only those
 //! before it):
+//! - [`parallel`] spreads independent pieces of work over threads, results in order;
 //! - [`source`] and [`diag`]: a student's text decoded once, and diagnostics at its file, line
 //!   and column; [`result`]: the result model of DESIGN.md's JSON, with typed check and
 //!   mistake ids;
@@ -55,6 +56,7 @@ pub mod gradebook;
 pub mod intake;
 pub mod model;
 pub mod package;
+pub mod parallel;
 pub mod phong;
 pub mod probe;
 pub mod reference;

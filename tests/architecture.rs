@@ -6,7 +6,8 @@ use std::path::{Path, PathBuf};
 
 /// The modules in the order data flows through them (ARCHITECTURE.md); each may use only those
 /// before it. `main.rs` sits on top of all.
-const ORDER: [&str; 22] = [
+const ORDER: [&str; 23] = [
+    "parallel",
     "source",
     "diag",
     "result",

@@ -47,7 +47,7 @@ pub struct WorkerLimits {
 impl WorkerLimits {
     /// The limits for a batch with this per-submission time limit and data limit in MiB.
     pub fn for_batch(timeout: Duration, data_mib: u64) -> WorkerLimits {
-        let cpus = std::thread::available_parallelism().map_or(1, |n| n.get()) as u64;
+        let cpus = crate::parallel::cores() as u64;
         WorkerLimits {
             data_bytes: Some(data_mib << 20),
             cpu_seconds_per_submission: Some(

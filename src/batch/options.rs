@@ -3,7 +3,6 @@
 //!
 //! Tests: `tests/batch.rs`.
 
-use std::num::NonZeroUsize;
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -61,7 +60,7 @@ impl Default for BatchOptions {
 
 /// One worker per CPU, at least one.
 pub fn default_jobs() -> usize {
-    std::thread::available_parallelism().map_or(1, NonZeroUsize::get)
+    crate::parallel::cores()
 }
 
 /// The serializable part of [`GradeOptions`]: what a worker builds its grader from.

@@ -418,7 +418,7 @@ pub fn run(options: &BenchOptions) -> Result<BenchReport, BenchError> {
         build: if cfg!(debug_assertions) { "debug" } else { "release" }.to_owned(),
         machine: Machine {
             cpu: cpu_model(),
-            cores: std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get),
+            cores: crate::parallel::cores(),
             adapter: renderer.description(),
         },
         small: options.small,

@@ -245,15 +245,9 @@ pub fn scene_matches(evidence: &SceneEvidence) -> bool {
 /// Computes every scene's [`best_agreement`] up front, spread over the machine's cores (the
 /// scenes are independent; the checks then only look the results up).
 pub fn prepare(evidence: &Evidence) {
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let per_thread = evidence.scenes.len().div_ceil(threads.max(1)).max(1);
-    std::thread::scope(|scope| {
-        let mut chunks = evidence.scenes.chunks(per_thread);
-        let own = chunks.next();
-        for chunk in chunks {
-            scope.spawn(move || chunk.iter().for_each(|scene| _ = best_agreement(scene)));
-        }
-        own.into_iter().flatten().for_each(|scene| _ = best_agreement(scene));
+    let scenes = &evidence.scenes;
+    crate::parallel::map(scenes.len(), crate::parallel::cores(), |index| {
+        _ = best_agreement(&scenes[index]);
     });
 }
 

@@ -169,35 +169,11 @@ impl CpuRenderer {
     ) -> Result<Vec<Frame>, RenderError> {
         // Fewer scenes than threads: each scene drawn in bands on its share of them.
         let per_scene = (threads / inputs.len().max(1)).max(1);
-        let threads = threads.min(inputs.len());
-        if threads <= 1 {
-            return inputs.iter().map(|input| pipeline.render(input, per_scene)).collect();
-        }
-        let next = std::sync::atomic::AtomicUsize::new(0);
-        let mut results: Vec<Option<Result<Frame, RenderError>>> =
-            inputs.iter().map(|_| None).collect();
-        std::thread::scope(|scope| {
-            let drawers: Vec<_> = (0..threads)
-                .map(|_| {
-                    scope.spawn(|| {
-                        let mut drawn = Vec::new();
-                        loop {
-                            let index = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                            let Some(input) = inputs.get(index) else { break drawn };
-                            drawn.push((index, pipeline.render(input, per_scene)));
-                        }
-                    })
-                })
-                .collect();
-            for drawer in drawers {
-                // A panic while drawing is the caller's, as it would be on one thread.
-                let drawn = drawer.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-                for (index, result) in drawn {
-                    results[index] = Some(result);
-                }
-            }
-        });
-        results.into_iter().map(|result| result.expect("every scene is drawn")).collect()
+        crate::parallel::map(inputs.len(), threads, |index| {
+            pipeline.render(&inputs[index], per_scene)
+        })
+        .into_iter()
+        .collect()
     }
 }
 
@@ -322,34 +298,18 @@ impl CpuPipeline {
             })
             .map(|draw| std::sync::Mutex::new(Some(draw)))
             .collect();
-        // Each thread (this one and `threads - 1` more) draws the next band not yet taken
-        // until none is left. The bands hold different pixels, so which thread draws which
-        // changes nothing in the frame.
-        let next = std::sync::atomic::AtomicUsize::new(0);
-        let work = || -> Result<(), RenderError> {
-            let mut drawn = Ok(());
-            loop {
-                let band = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                let Some(slot) = draws.get(band) else { return drawn };
-                let draw = slot
-                    .lock()
-                    .unwrap_or_else(std::sync::PoisonError::into_inner)
-                    .take()
-                    .expect("each band is taken once");
-                drawn = drawn.and(draw());
-            }
-        };
-        let drawn = std::thread::scope(|scope| {
-            let helpers: Vec<_> =
-                (1..threads.min(draws.len())).map(|_| scope.spawn(work)).collect();
-            let mut drawn = work();
-            for helper in helpers {
-                // A panic while drawing is the caller's, as it would be on one thread.
-                let result = helper.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-                drawn = drawn.and(result);
-            }
-            drawn
-        });
+        // Each thread draws the next band not yet taken. The bands hold different pixels, so
+        // which thread draws which changes nothing in the frame.
+        let drawn: Result<(), RenderError> = crate::parallel::map(draws.len(), threads, |band| {
+            let draw = draws[band]
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner)
+                .take()
+                .expect("each band is drawn once");
+            draw()
+        })
+        .into_iter()
+        .collect();
         // Kept up to a megapixel (8 MB): a rare large render's buffer is not held on to.
         if depth.len() <= 1 << 20
             && let Ok(mut pool) = self.depth_buffers.lock()
@@ -517,25 +477,13 @@ impl CpuPipeline {
         if count <= chunk {
             return self.shade_range::<F>(input, resources, options, 0..count);
         }
-        std::thread::scope(|scope| {
-            let mut ranges =
-                (0..count).step_by(chunk).map(|first| first..(first + chunk).min(count));
-            let first = ranges.next().expect("more than one chunk");
-            let others: Vec<_> = ranges
-                .map(|range| {
-                    scope.spawn(|| self.shade_range::<F>(input, resources, options, range))
-                })
-                .collect();
-            let mut vertices = self.shade_range::<F>(input, resources, options, first);
-            for other in others {
-                // A panic while shading is the caller's, as it would be on one thread.
-                let shaded = other.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-                if let Ok(vertices) = &mut vertices {
-                    vertices.extend(shaded?);
-                }
-            }
-            vertices
-        })
+        let chunks = count.div_ceil(chunk);
+        let shaded = crate::parallel::map(chunks, threads, |index| {
+            let first = index * chunk;
+            self.shade_range::<F>(input, resources, options, first..(first + chunk).min(count))
+        });
+        let shaded: Vec<Vec<CpuVertex>> = shaded.into_iter().collect::<Result<_, _>>()?;
+        Ok(shaded.concat())
     }
 
     /// Runs the vertex stage on the mesh vertices in `range`, [`LANES`] at a time.

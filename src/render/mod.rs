@@ -1177,11 +1177,6 @@ enum PipelineInner {
     Cpu(Box<cpu::CpuPipeline>),
 }
 
-/// One thread per CPU.
-fn default_threads() -> usize {
-    std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
-}
-
 impl Renderer {
     /// The GPU renderer: the first adapter of Vulkan, else of GL, or of the backends
     /// `WGPU_BACKEND` names.
@@ -1198,7 +1193,11 @@ impl Renderer {
                 RendererInner::Auto { cpu: cpu::CpuRenderer, gpu: std::sync::OnceLock::new() }
             }
         };
-        Ok(Renderer { inner, budget: crate::exec::DEFAULT_BUDGET, threads: default_threads() })
+        Ok(Renderer {
+            inner,
+            budget: crate::exec::DEFAULT_BUDGET,
+            threads: crate::parallel::cores(),
+        })
     }
 
     /// A GPU renderer on the first adapter of these wgpu backends, in order.
@@ -1207,7 +1206,7 @@ impl Renderer {
         Ok(Renderer {
             inner: RendererInner::Gpu(gpu::GpuRenderer::with_backends(order)?),
             budget: crate::exec::DEFAULT_BUDGET,
-            threads: default_threads(),
+            threads: crate::parallel::cores(),
         })
     }
 

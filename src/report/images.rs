@@ -41,8 +41,9 @@ impl ImageWriter {
             return (images, notes);
         }
         let reference_frames = grader.reference_frames();
+        let cores = crate::parallel::cores();
         if self.reference_pngs.len() != reference_frames.len() {
-            self.reference_pngs = in_parallel(reference_frames.len(), |index| {
+            self.reference_pngs = crate::parallel::map(reference_frames.len(), cores, |index| {
                 let frame = &reference_frames[index];
                 png(&frame.rgba8, frame.width, frame.height)
             });
@@ -56,7 +57,7 @@ impl ImageWriter {
         let scenes = grader.scenes();
         // Each scene's difference map (FLIP is most of the time `--out` adds) and PNGs are
         // computed on the machine's cores side by side, then written in scene order.
-        let encoded = in_parallel(scenes.len().min(graded.frames.len()), |index| {
+        let encoded = crate::parallel::map(scenes.len().min(graded.frames.len()), cores, |index| {
             let (reference, student) = (&reference_frames[index], &graded.frames[index]);
             let flip = match flip_images {
                 FlipImages::None => false,
@@ -117,30 +118,6 @@ impl ImageWriter {
         }
         (images, notes)
     }
-}
-
-/// `[work(0), .., work(count - 1)]`, computed on up to one thread per core, each a run of
-/// consecutive indices.
-fn in_parallel<T: Send>(count: usize, work: impl Fn(usize) -> T + Sync) -> Vec<T> {
-    let threads = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
-    let per_thread = count.div_ceil(threads).max(1);
-    let work = &work;
-    std::thread::scope(|scope| {
-        let runs: Vec<_> = (0..count)
-            .step_by(per_thread)
-            .skip(1)
-            .map(|first| {
-                scope.spawn(move || (first..(first + per_thread).min(count)).map(work).collect())
-            })
-            .collect();
-        let mut results: Vec<T> = (0..per_thread.min(count)).map(work).collect();
-        for run in runs {
-            // A panic in a run is the caller's, as it would be on one thread.
-            let run: Vec<T> = run.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-            results.extend(run);
-        }
-        results
-    })
 }
 
 /// An image as the PNG a person opens: RGB, since a GL window without blending never shows
