@@ -64,6 +64,19 @@ fn images(c: &mut Criterion) {
     group.bench_function("flip_map", |bench| {
         bench.iter(|| compare::flip_map(black_box(&a), black_box(&b), SIDE, SIDE))
     });
+    // The same map from NVIDIA's C++ FLIP (nv-flip), which compare::flip replaced: the ratio
+    // of the two is what the port bought (tests/compare.rs checks the maps are the same).
+    group.bench_function("flip_map (nv-flip, C++)", |bench| {
+        let rgb = |image: &[u8]| -> Vec<u8> {
+            image.chunks_exact(4).flat_map(|pixel| [pixel[0], pixel[1], pixel[2]]).collect()
+        };
+        let (a, b) = (rgb(&a), rgb(&b));
+        bench.iter(|| {
+            let reference = nv_flip::FlipImageRgb8::with_data(SIDE, SIDE, black_box(&a));
+            let test = nv_flip::FlipImageRgb8::with_data(SIDE, SIDE, black_box(&b));
+            nv_flip::flip(reference, test, nv_flip::DEFAULT_PIXELS_PER_DEGREE).to_vec()
+        })
+    });
     group.bench_function("difference (FLIP included)", |bench| {
         bench.iter(|| compare::difference(black_box(&a), black_box(&b), SIDE, SIDE, &edges))
     });

@@ -163,3 +163,139 @@ fn the_edge_mask_of_a_square_is_the_one_drawn_by_hand() {
     assert_eq!(compare::edge_mask_within(&[&empty, &coverage], width, height, 0, whole), radius_0);
     assert_eq!(compare::edge_mask_within(&[&empty, &full], width, height, 1, whole), empty);
 }
+
+/// NVIDIA's C++ FLIP (through `nv-flip`) on RGBA images: the oracle for `compare::flip`.
+fn nvidia_flip(reference: &[u8], test: &[u8], width: u32, height: u32) -> Vec<f32> {
+    let rgb = |image: &[u8]| -> Vec<u8> {
+        image.chunks_exact(4).flat_map(|pixel| [pixel[0], pixel[1], pixel[2]]).collect()
+    };
+    let reference = nv_flip::FlipImageRgb8::with_data(width, height, &rgb(reference));
+    let test = nv_flip::FlipImageRgb8::with_data(width, height, &rgb(test));
+    nv_flip::flip(reference, test, nv_flip::DEFAULT_PIXELS_PER_DEGREE).to_vec()
+}
+
+/// Our FLIP map is NVIDIA's: the same bits where both call glibc's `powf` and `expf`, which
+/// is how `compare::flip` is written (the same operations in the same order); within a
+/// millionth elsewhere.
+fn assert_flip_is_nvidias(case: &str, reference: &[u8], test: &[u8], width: u32, height: u32) {
+    let ours = compare::flip_map(reference, test, width, height);
+    let theirs = nvidia_flip(reference, test, width, height);
+    assert_eq!(ours.len(), theirs.len(), "{case}: map sizes");
+    let exact = cfg!(all(target_os = "linux", target_env = "gnu"));
+    let mut worst: Option<(usize, f32, f32)> = None;
+    let mut differing = 0;
+    for (index, (&a, &b)) in ours.iter().zip(&theirs).enumerate() {
+        let same = if exact { a.to_bits() == b.to_bits() } else { (a - b).abs() <= 1e-6 };
+        if !same {
+            differing += 1;
+            if worst.is_none_or(|(_, x, y)| (a - b).abs() > (x - y).abs()) {
+                worst = Some((index, a, b));
+            }
+        }
+    }
+    if let Some((index, a, b)) = worst {
+        panic!(
+            "{case}: {differing} of {} FLIP values differ from nv-flip's; the largest at pixel \
+             ({}, {}): {a} (ours) against {b}",
+            ours.len(),
+            index % width as usize,
+            index / width as usize
+        );
+    }
+}
+
+/// Reproducible pseudo-random RGBA images, alpha 255.
+fn noise(seed: u64, width: u32, height: u32, levels: u32) -> Vec<u8> {
+    let mut state = seed;
+    (0..width * height * 4)
+        .map(|index| {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            if index % 4 == 3 {
+                255
+            } else {
+                (((state >> 33) % u64::from(levels)) * 255 / u64::from(levels - 1)) as u8
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn flip_is_nvidias_flip_on_a_graded_scene() {
+    // A rubric scene as the reference and as a mistake draw it, at grading's resolution.
+    let mistake = CATALOGUE
+        .iter()
+        .find(|m| m.id == shadegrade::grade::MistakeId::AttenuationOnAmbient)
+        .expect("in the catalogue");
+    let (vertex, fragment) = mistake.shaders();
+    let (result, graded) =
+        crate::grade::grade_shaders_with_frames("flip_oracle", &vertex, &fragment);
+    assert_eq!(result.status, shadegrade::grade::Status::Graded);
+    let grader = crate::grade::grader().lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    // The scenes where the mistake shows (attenuation on ambient shows only where the
+    // ambient term is lit), three of them: FLIP at 500 x 500 takes a while in a debug build.
+    let differing: Vec<_> = grader
+        .scenes()
+        .iter()
+        .zip(graded.frames.iter().zip(grader.reference_frames()))
+        .filter(|(_, (student, reference))| student.rgba8 != reference.rgba8)
+        .take(3)
+        .collect();
+    assert_eq!(differing.len(), 3, "scenes where the mistake shows");
+    for (scene, (student, reference)) in differing {
+        let (width, height) = (student.width, student.height);
+        assert_flip_is_nvidias(&scene.scene.name, &reference.rgba8, &student.rgba8, width, height);
+        let map = compare::flip_map(&reference.rgba8, &student.rgba8, width, height);
+        assert!(map.iter().any(|&value| value > 0.1), "{}: the images differ", scene.scene.name);
+    }
+}
+
+#[test]
+fn flip_is_nvidias_flip_on_noise_flat_and_tiny_images() {
+    // Noise of every kind of contrast, at sizes smaller than the filters (21 and 19 taps, so
+    // every tap is an edge pixel repeated) and larger.
+    for (seed, (width, height)) in
+        [(1, 1), (1, 30), (30, 1), (7, 5), (2, 40), (64, 48), (101, 37)].into_iter().enumerate()
+    {
+        for levels in [2, 5, 256] {
+            let seed = seed as u64 * 10 + u64::from(levels);
+            let (a, b) =
+                (noise(seed, width, height, levels), noise(seed + 1, width, height, levels));
+            assert_flip_is_nvidias(
+                &format!("noise {width}x{height}/{levels}"),
+                &a,
+                &b,
+                width,
+                height,
+            );
+            // One image against itself: all 0 (and the shortcut for equal colours is taken).
+            assert_flip_is_nvidias(&format!("same {width}x{height}"), &a, &a, width, height);
+        }
+    }
+    // Flat images, black against white and every grey step against its neighbour.
+    let flat = |value: u8| -> Vec<u8> { [value, value, value, 255].repeat(16 * 16) };
+    assert_flip_is_nvidias("black, white", &flat(0), &flat(255), 16, 16);
+    for value in 0..255u8 {
+        assert_flip_is_nvidias(&format!("grey {value}"), &flat(value), &flat(value + 1), 16, 16);
+    }
+    // One pixel that differs on a flat field: an error that fades out with distance.
+    let mut dot = flat(128);
+    dot[(8 * 16 + 8) * 4] = 255;
+    assert_flip_is_nvidias("a dot", &flat(128), &dot, 16, 16);
+    let map = compare::flip_map(&flat(128), &dot, 16, 16);
+    assert!(map[8 * 16 + 8] > map[8 * 16 + 12] && map[8 * 16 + 12] > 0.0, "{map:?}");
+}
+
+#[test]
+fn the_heat_map_is_nvidias_magma() {
+    // Every value from 0 to 1 in steps finer than the table's, and a little past 1.
+    let values: Vec<f32> = (0..=1100).map(|step| step as f32 / 1000.0).collect();
+    let width = values.len() as u32;
+    let ours = compare::heat_map(&values, width, 1);
+    let theirs = nv_flip::FlipImageFloat::with_data(width, 1, &values)
+        .apply_color_lut(&nv_flip::magma_lut())
+        .to_vec();
+    let theirs: Vec<u8> =
+        theirs.chunks_exact(3).flat_map(|pixel| [pixel[0], pixel[1], pixel[2], 255]).collect();
+    assert_eq!(ours, theirs);
+    assert_eq!(&ours[..4], &[0, 0, 4, 255], "0 is (nearly) black");
+}

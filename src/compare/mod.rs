@@ -1,8 +1,11 @@
 //! Comparing two images of the same scene: FLIP (NVIDIA's perceptual difference, as wgpu's own
-//! image tests use it), plain per-channel statistics, and masks that keep a measure away from
+//! image tests use it; our port in [`flip`], NVIDIA's maps bit for bit), plain per-channel statistics, and masks that keep a measure away from
 //! silhouette edges, where two correct rasterizers may legitimately differ by a pixel.
 //!
 //! Tests: `tests/fidelity.rs` and `tests/render.rs` use it; `tests/compare.rs` checks it.
+
+pub mod flip;
+mod magma;
 
 use crate::render::Bounds;
 
@@ -24,12 +27,7 @@ pub struct Difference {
 /// The FLIP error map of `test` against `reference` (RGBA, row 0 at the top), one value per
 /// pixel from 0 to 1.
 pub fn flip_map(reference: &[u8], test: &[u8], width: u32, height: u32) -> Vec<f32> {
-    let rgb = |image: &[u8]| -> Vec<u8> {
-        image.chunks_exact(4).flat_map(|pixel| [pixel[0], pixel[1], pixel[2]]).collect()
-    };
-    let reference = nv_flip::FlipImageRgb8::with_data(width, height, &rgb(reference));
-    let test = nv_flip::FlipImageRgb8::with_data(width, height, &rgb(test));
-    nv_flip::flip(reference, test, nv_flip::DEFAULT_PIXELS_PER_DEGREE).to_vec()
+    flip::map(reference, test, width, height, flip::DEFAULT_PIXELS_PER_DEGREE)
 }
 
 /// Pixels within `radius` pixels of a change in coverage (a silhouette), in either image.
@@ -127,9 +125,11 @@ pub fn flip_heat_map(reference: &[u8], test: &[u8], width: u32, height: u32) -> 
     (heat_map(&map, width, height), mean)
 }
 
-/// How far FLIP's filters reach, in pixels, at its default 67 pixels per degree: the
-/// feature filters' 3 sigma is 9 pixels, the colour filter's 4 (nv-flip). Beyond this from
-/// every difference both images filter to the same values, so FLIP is exactly 0 there.
+/// How far FLIP's differences reach, in pixels, at its default 67 pixels per degree, with a
+/// margin: the colour filters reach 10 pixels and the feature filters 9 ([`flip`]), and FLIP
+/// is 0 wherever the colour difference is, so it is 0 beyond 10 pixels from every difference.
+/// Cropped, the images' edge pixels repeat beyond the crop, which outside the models' bounds
+/// is the background the whole image has there.
 pub const FLIP_REACH: u32 = 16;
 
 /// [`flip_heat_map`] computed only where it can be non-zero: inside `region` (where the two
@@ -160,10 +160,15 @@ pub fn flip_heat_map_within(
 
 /// A FLIP error map coloured with FLIP's magma map (black: no difference, yellow: 1), RGBA.
 pub fn heat_map(flip: &[f32], width: u32, height: u32) -> Vec<u8> {
-    let colours = nv_flip::FlipImageFloat::with_data(width, height, flip)
-        .apply_color_lut(&nv_flip::magma_lut())
-        .to_vec();
-    colours.chunks_exact(3).flat_map(|pixel| [pixel[0], pixel[1], pixel[2], 255]).collect()
+    assert_eq!(flip.len(), width as usize * height as usize, "a map of {width} x {height}");
+    // FLIP's own rounding to the table's 256 entries (its values lie from 0 to 1).
+    let colour = |value: f32| magma::MAGMA[((value * 255.0 + 0.5) as i32).rem_euclid(256) as usize];
+    flip.iter()
+        .flat_map(|&value| {
+            let [r, g, b] = colour(value);
+            [r, g, b, 255]
+        })
+        .collect()
 }
 
 /// A cheap difference image: the largest RGB channel difference per pixel as grey (white is
