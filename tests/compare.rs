@@ -88,15 +88,39 @@ fn flip_over_the_bounds_is_flip_over_the_whole_image() {
         width,
         height,
         Some(region),
+        None,
     );
+    // The same with the reference filtered once over its own bounds, as --out does for a
+    // class: the same bytes and mean.
+    let filtered = compare::FlipReference::new(
+        &reference.rgba8,
+        width,
+        height,
+        reference.bounds.expect("the reference draws"),
+    );
+    let (cached, cached_mean) = compare::flip_heat_map_within(
+        &reference.rgba8,
+        &student.rgba8,
+        width,
+        height,
+        Some(region),
+        Some(&filtered),
+    );
+    assert_eq!((cached, cached_mean), (within.clone(), within_mean));
     assert!(whole_mean > 0.05, "the images differ: FLIP mean {whole_mean}");
     assert!((whole_mean - within_mean).abs() <= 1e-6 * whole_mean, "{whole_mean} vs {within_mean}");
     let differing = whole.iter().zip(&within).filter(|(a, b)| a != b).count();
     assert_eq!(differing, 0, "heat map bytes that differ");
 
     // Identical images: no FLIP at all, a black map.
-    let (same, mean) =
-        compare::flip_heat_map_within(&reference.rgba8, &reference.rgba8, width, height, None);
+    let (same, mean) = compare::flip_heat_map_within(
+        &reference.rgba8,
+        &reference.rgba8,
+        width,
+        height,
+        None,
+        None,
+    );
     assert_eq!(mean, 0.0);
     let black = compare::heat_map(&[0.0], 1, 1);
     assert!(same.chunks_exact(4).all(|pixel| pixel == black.as_slice()));
@@ -298,4 +322,40 @@ fn the_heat_map_is_nvidias_magma() {
         theirs.chunks_exact(3).flat_map(|pixel| [pixel[0], pixel[1], pixel[2], 255]).collect();
     assert_eq!(ours, theirs);
     assert_eq!(&ours[..4], &[0, 0, 4, 255], "0 is (nearly) black");
+}
+
+#[test]
+fn flip_against_a_reference_filtered_once_is_flip() {
+    // The same noise images as one map, and the test image's part against the reference
+    // filtered whole (with its Lab computed for every pixel, as a class's reference is):
+    // inside, where the crop's repeated edge pixels are what the whole image has, the same
+    // values. Here the two images are the same flat grey outside the crop's inner part.
+    let (width, height) = (90, 70);
+    let flat = [100u8, 120, 140, 255].repeat((width * height) as usize);
+    let (mut reference, mut test) = (flat.clone(), flat.clone());
+    let inner = Bounds { x0: 30, y0: 20, x1: 61, y1: 45 };
+    let (a, b) = (noise(7, width, height, 256), noise(8, width, height, 256));
+    for row in inner.rows(width) {
+        reference[row.start * 4..row.end * 4].copy_from_slice(&a[row.start * 4..row.end * 4]);
+        test[row.start * 4..row.end * 4].copy_from_slice(&b[row.start * 4..row.end * 4]);
+    }
+    let whole = compare::flip_map(&reference, &test, width, height);
+    let ppd = compare::flip::DEFAULT_PIXELS_PER_DEGREE;
+    let side = compare::flip::Side::new(&reference, width, height, ppd, true);
+    assert_eq!(
+        compare::flip::against(
+            &side,
+            [0, 0],
+            &compare::flip::Side::new(&test, width, height, ppd, false)
+        ),
+        whole
+    );
+    let crop = inner.grown(compare::FLIP_REACH, width, height);
+    let cut: Vec<u8> =
+        crop.rows(width).flat_map(|row| test[row.start * 4..row.end * 4].to_vec()).collect();
+    let test_side = compare::flip::Side::new(&cut, crop.width(), crop.height(), ppd, false);
+    let part = compare::flip::against(&side, [crop.x0, crop.y0], &test_side);
+    let expected: Vec<f32> = crop.rows(width).flat_map(|row| whole[row].to_vec()).collect();
+    assert_eq!(part, expected);
+    assert!(whole.iter().any(|&value| value > 0.5), "the noise differs");
 }

@@ -44,15 +44,136 @@ const INV_ILLUMINANT: [f32; 3] = [1.052156925, 1.000000000, 0.918357670];
 /// The FLIP error map of `test` against `reference` (8-bit RGBA, alpha ignored, row 0 at the
 /// top): one value per pixel, 0 where they look the same, up to 1.
 pub fn map(reference: &[u8], test: &[u8], width: u32, height: u32, ppd: f32) -> Vec<f32> {
-    let (w, h) = (width as usize, height as usize);
-    assert_eq!(reference.len(), w * h * 4, "the reference is not {width} x {height} RGBA");
-    assert_eq!(test.len(), w * h * 4, "the test image is not {width} x {height} RGBA");
-    if w == 0 || h == 0 {
-        return Vec::new();
+    let reference = Side::new(reference, width, height, ppd, false);
+    let test = Side::new(test, width, height, ppd, false);
+    against(&reference, [0, 0], &test)
+}
+
+/// What one image filters to on its own, FLIP's half of the work for that image: its colours
+/// after the contrast sensitivity filters, and the edges and points of its luminance. A
+/// reference compared with many images (a class's students) is filtered once.
+#[derive(Debug, Clone)]
+pub struct Side {
+    width: usize,
+    height: usize,
+    ppd: f32,
+    /// The filtered colours in YCxCz.
+    filtered: [Vec<f32>; 3],
+    /// The filtered colours in CIELab with Hunt's adjustment, when computed for every pixel
+    /// (otherwise each pixel's where a comparison needs it).
+    lab: Option<[Vec<f32>; 3]>,
+    edge: Vec<f32>,
+    point: Vec<f32>,
+}
+
+impl Side {
+    /// Filters `rgba` (8-bit, `width` x `height`); `lab`: convert every pixel to CIELab now
+    /// (worth it for an image compared many times).
+    pub fn new(rgba: &[u8], width: u32, height: u32, ppd: f32, lab: bool) -> Side {
+        let (w, h) = (width as usize, height as usize);
+        assert_eq!(rgba.len(), w * h * 4, "the image is not {width} x {height} RGBA");
+        if w == 0 || h == 0 {
+            let lab = lab.then(Default::default);
+            let (filtered, edge, point) = (Default::default(), Vec::new(), Vec::new());
+            return Side { width: w, height: h, ppd, filtered, lab, edge, point };
+        }
+        let planes = ycxcz(rgba);
+        let filtered = filter_colors(&planes, w, h, ppd);
+        let (edge, point) = features(&planes.y, w, h, ppd);
+        let lab = lab.then(|| {
+            let mut lab: [Vec<f32>; 3] = std::array::from_fn(|_| vec![0.0; w * h]);
+            for index in 0..w * h {
+                let value = to_lab(std::array::from_fn(|channel| filtered[channel][index]));
+                for (plane, value) in lab.iter_mut().zip(value) {
+                    plane[index] = value;
+                }
+            }
+            lab
+        });
+        Side { width: w, height: h, ppd, filtered, lab, edge, point }
     }
-    let images = [ycxcz(reference), ycxcz(test)];
-    let color = color_difference(&images, w, h, ppd);
-    feature_difference_and_error(&images, color, w, h, ppd)
+
+    pub fn width(&self) -> u32 {
+        self.width as u32
+    }
+
+    pub fn height(&self) -> u32 {
+        self.height as u32
+    }
+}
+
+/// The FLIP map of `test` against the part of `reference` whose upper-left corner is `at`
+/// (`test`'s size). The whole image's map where `test` is all of its image, or a crop of it
+/// beyond which both images are the same single colour (a scene's background): FLIP's
+/// filters repeat an image's edge pixels beyond it, which is then what lies there.
+pub fn against(reference: &Side, at: [u32; 2], test: &Side) -> Vec<f32> {
+    let (w, h) = (test.width, test.height);
+    let [x0, y0] = at.map(|v| v as usize);
+    assert!(
+        x0 + w <= reference.width && y0 + h <= reference.height,
+        "a {w} x {h} image at ({x0}, {y0}) lies outside the {} x {} reference",
+        reference.width,
+        reference.height
+    );
+    assert_eq!(reference.ppd.to_bits(), test.ppd.to_bits(), "filtered for other viewing");
+    let cmax = {
+        let lab = |rgb| hunt(xyz_to_cielab(linear_rgb_to_xyz(rgb)));
+        hyab(lab([0.0, 1.0, 0.0]), lab([0.0, 0.0, 1.0])).powf(GQC)
+    };
+    let pccmax = GPC * cmax;
+    let normalization = 1.0 / 2.0f32.sqrt();
+    // LLVM would turn `powf(v, 0.5)` into `sqrt(v)` (which rounds correctly, where glibc's
+    // `powf` is up to 0.8 units in the last place off, as the C++ computes it), so the
+    // exponent is hidden from it.
+    let gqf = std::hint::black_box(GQF);
+    let mut map = vec![0.0f32; w * h];
+    for (y, map) in map.chunks_exact_mut(w).enumerate() {
+        let start = (y0 + y) * reference.width + x0;
+        for (x, value) in map.iter_mut().enumerate() {
+            let (r, t) = (start + x, y * w + x);
+            let a = std::array::from_fn(|channel| reference.filtered[channel][r]);
+            let b = std::array::from_fn(|channel| test.filtered[channel][t]);
+            // Equal colours convert to the same Lab: their distance is 0, and so its power.
+            let color = if a == b {
+                0.0
+            } else {
+                let lab_a = match &reference.lab {
+                    Some(lab) => std::array::from_fn(|channel| lab[channel][r]),
+                    None => to_lab(a),
+                };
+                let lab_b = match &test.lab {
+                    Some(lab) => std::array::from_fn(|channel| lab[channel][t]),
+                    None => to_lab(b),
+                };
+                let distance = hyab(lab_a, lab_b).powf(GQC);
+                if distance < pccmax {
+                    distance * (GPT / pccmax)
+                } else {
+                    GPT + ((distance - pccmax) / (cmax - pccmax)) * (1.0 - GPT)
+                }
+            };
+            let edge_difference = (reference.edge[r] - test.edge[t]).abs();
+            let point_difference = (reference.point[r] - test.point[t]).abs();
+            let larger =
+                if edge_difference > point_difference { edge_difference } else { point_difference };
+            let larger = normalization * larger;
+            // 0 to a positive power is 0: the feature error, the square root of `larger`, is
+            // then below a half, so its power is above a half (as in the background around a
+            // model, where both are 0).
+            if color == 0.0 && larger < 0.25 {
+                continue;
+            }
+            let feature = larger.powf(gqf);
+            *value = color.powf(1.0 - feature);
+        }
+    }
+    map
+}
+
+/// Filtered YCxCz to CIELab with Hunt's adjustment, through linear RGB clamped to [0, 1].
+fn to_lab(ycxcz: [f32; 3]) -> [f32; 3] {
+    let rgb = xyz_to_linear_rgb(ycxcz_to_xyz(ycxcz)).map(clamp01);
+    hunt(xyz_to_cielab(linear_rgb_to_xyz(rgb)))
 }
 
 /// An image in YCxCz, one plane per channel.
@@ -220,9 +341,10 @@ fn feature_filters(ppd: f32) -> [Vec<f32>; 3] {
     filters
 }
 
-/// Outputs filtered side by side: each chunk's sums stay in registers over all the taps (four
-/// SSE registers), instead of being loaded and stored once a tap.
-const CHUNK: usize = 16;
+/// Outputs filtered side by side along a row: each chunk's sums stay in registers over all
+/// the taps (eight SSE registers: independent chains of additions, so that their latency
+/// overlaps), instead of being loaded and stored once a tap.
+const CHUNK: usize = 32;
 
 /// Filters every row of `plane` (`w` wide) with `weights`, centred, the image's edge pixels
 /// repeated beyond it, into `out`. Each output is the sum over the taps from left to right,
@@ -239,14 +361,56 @@ fn filter_rows(plane: &[f32], w: usize, weights: &[f32], out: &mut [f32]) {
     }
 }
 
-/// Row `y` of `plane` filtered down its columns with `weights` (edge rows repeated), the taps
-/// added from the top, into `out`.
-fn filter_column(plane: &[f32], w: usize, h: usize, y: usize, weights: &[f32], out: &mut [f32]) {
-    let radius = weights.len() / 2;
-    filter(out, weights, |tap, x| {
-        let row = (y + tap).saturating_sub(radius).min(h - 1);
-        &plane[row * w + x..(row + 1) * w]
-    });
+/// Output rows filtered down the columns side by side: each input row is then loaded once
+/// for all of them, not once a tap.
+const ROWS: usize = 4;
+/// Columns filtered side by side down the rows (two SSE registers a row).
+const COLUMNS: usize = 8;
+
+/// Rows `y0..` of `plane` filtered down its columns with `weights` (edge rows repeated), the
+/// taps added from the top, into `out` (as many rows as it holds, at most [`ROWS`]).
+fn filter_columns(plane: &[f32], w: usize, h: usize, y0: usize, weights: &[f32], out: &mut [f32]) {
+    let (taps, radius) = (weights.len(), weights.len() / 2);
+    // Input row `j` is where output row `b`'s tap `j - b` reads.
+    let input = |j: usize| (y0 + j).saturating_sub(radius).min(h - 1) * w;
+    if out.len() != ROWS * w {
+        for (b, out) in out.chunks_exact_mut(w).enumerate() {
+            filter(out, weights, |tap, x| &plane[input(b + tap) + x..]);
+        }
+        return;
+    }
+    // The weights with ROWS - 1 zeros on each side, so that every output row takes a product
+    // of every input row, without a branch: adding 0 * (a finite input) to a sum that began
+    // at +0 changes nothing (such a sum is never -0).
+    let mut padded = vec![0.0f32; taps + 2 * (ROWS - 1)];
+    padded[ROWS - 1..ROWS - 1 + taps].copy_from_slice(weights);
+    let mut x = 0;
+    while x + COLUMNS <= w {
+        let mut sums = [[0.0f32; COLUMNS]; ROWS];
+        for j in 0..taps + ROWS - 1 {
+            let inputs: &[f32; COLUMNS] =
+                plane[input(j) + x..][..COLUMNS].try_into().expect("a chunk of inputs");
+            let weights: &[f32; ROWS] = padded[j..j + ROWS].try_into().expect("ROWS weights");
+            for (sums, &weight) in sums.iter_mut().zip(weights.iter().rev()) {
+                for (sum, &input) in sums.iter_mut().zip(inputs) {
+                    *sum += weight * input;
+                }
+            }
+        }
+        for (b, sums) in sums.iter().enumerate() {
+            out[b * w + x..][..COLUMNS].copy_from_slice(sums);
+        }
+        x += COLUMNS;
+    }
+    for (b, out) in out.chunks_exact_mut(w).enumerate() {
+        for (x, out) in out.iter_mut().enumerate().skip(x) {
+            let mut sum = 0.0f32;
+            for (tap, &weight) in weights.iter().enumerate() {
+                sum += weight * plane[input(b + tap) + x];
+            }
+            *out = sum;
+        }
+    }
 }
 
 /// `out[x]` = the sum over the taps, in order, of `weights[tap] * source(tap, x)[0]`, where
@@ -275,117 +439,64 @@ fn filter<'a>(out: &mut [f32], weights: &[f32], source: impl Fn(usize, usize) ->
     }
 }
 
-/// The colour difference of each pixel, from 0 to 1, after the contrast sensitivity filters.
-fn color_difference(images: &[Planes; 2], w: usize, h: usize, ppd: f32) -> Vec<f32> {
+/// An image's colours after the contrast sensitivity filters (YCxCz, one plane each).
+fn filter_colors(image: &Planes, w: usize, h: usize, ppd: f32) -> [Vec<f32>; 3] {
     let filters = spatial_filters(ppd);
-    let cmax = {
-        let lab = |rgb| hunt(xyz_to_cielab(linear_rgb_to_xyz(rgb)));
-        hyab(lab([0.0, 1.0, 0.0]), lab([0.0, 0.0, 1.0])).powf(GQC)
-    };
-    let pccmax = GPC * cmax;
-    // Each image's channels filtered along the rows: Y, Cx, and Cz by each of its two filters.
-    let across = images.each_ref().map(|image| {
-        let inputs = [&image.y, &image.cx, &image.cz, &image.cz];
-        std::array::from_fn::<Vec<f32>, 4, _>(|channel| {
-            let mut out = vec![0.0; w * h];
-            filter_rows(inputs[channel], w, &filters[channel], &mut out);
-            out
-        })
+    // Along the rows: Y, Cx, and Cz by each of its two filters.
+    let inputs = [&image.y, &image.cx, &image.cz, &image.cz];
+    let across: [Vec<f32>; 4] = std::array::from_fn(|channel| {
+        let mut out = vec![0.0; w * h];
+        filter_rows(inputs[channel], w, &filters[channel], &mut out);
+        out
     });
-    let mut difference = vec![0.0f32; w * h];
-    let mut rows =
-        [[vec![0.0f32; w], vec![0.0; w], vec![0.0; w], vec![0.0; w]], Default::default()];
-    rows[1] = rows[0].clone();
-    for (y, difference) in difference.chunks_exact_mut(w).enumerate() {
-        for (image, rows) in across.iter().zip(&mut rows) {
-            for ((plane, filter), row) in image.iter().zip(&filters).zip(rows.iter_mut()) {
-                filter_column(plane, w, h, y, filter, row);
-            }
+    // Down the columns, Cz the sum of its two.
+    let mut filtered: [Vec<f32>; 3] = std::array::from_fn(|_| vec![0.0; w * h]);
+    let mut second = vec![0.0f32; ROWS * w];
+    for y0 in (0..h).step_by(ROWS) {
+        let rows = y0 * w..(y0 + ROWS).min(h) * w;
+        let n = rows.len();
+        for channel in 0..3 {
+            let out = &mut filtered[channel][rows.clone()];
+            filter_columns(&across[channel], w, h, y0, &filters[channel], out);
         }
-        let [reference, test] = &rows;
-        for (x, difference) in difference.iter_mut().enumerate() {
-            let filtered = |rows: &[Vec<f32>; 4]| [rows[0][x], rows[1][x], rows[2][x] + rows[3][x]];
-            let (a, b) = (filtered(reference), filtered(test));
-            if a == b {
-                // Both convert to the same Lab: the distance is 0, and so is its power.
-                *difference = 0.0;
-                continue;
-            }
-            let lab = |ycxcz| {
-                let rgb = xyz_to_linear_rgb(ycxcz_to_xyz(ycxcz)).map(clamp01);
-                hunt(xyz_to_cielab(linear_rgb_to_xyz(rgb)))
-            };
-            let distance = hyab(lab(a), lab(b)).powf(GQC);
-            *difference = if distance < pccmax {
-                distance * (GPT / pccmax)
-            } else {
-                GPT + ((distance - pccmax) / (cmax - pccmax)) * (1.0 - GPT)
-            };
+        filter_columns(&across[3], w, h, y0, &filters[3], &mut second[..n]);
+        for (cz, second) in filtered[2][rows].iter_mut().zip(&second) {
+            *cz += second;
         }
     }
-    difference
+    filtered
 }
 
-/// Compares the edges and points of both images' luminance and combines that feature
-/// difference with the colour difference into FLIP's error, in place.
-fn feature_difference_and_error(
-    images: &[Planes; 2],
-    mut color: Vec<f32>,
-    w: usize,
-    h: usize,
-    ppd: f32,
-) -> Vec<f32> {
+/// The edges (first derivatives of a Gaussian) and points (second derivatives) of an image's
+/// luminance, `y` its YCxCz Y: the length of each's gradient at every pixel.
+fn features(y: &[f32], w: usize, h: usize, ppd: f32) -> (Vec<f32>, Vec<f32>) {
     let [gauss, first, second] = feature_filters(ppd);
-    let normalization = 1.0 / 2.0f32.sqrt();
-    // LLVM would turn `powf(v, 0.5)` into `sqrt(v)` (which rounds correctly, where glibc's
-    // `powf` is up to 0.8 units in the last place off, as the C++ computes it), so the
-    // exponent is hidden from it.
-    let gqf = std::hint::black_box(GQF);
     let (one_over_116, sixteen_over_116) = (1.0f32 / 116.0, 16.0f32 / 116.0);
-    // Each image's luminance from 0 to 1, filtered along the rows by the first and second
-    // derivative and the Gaussian.
-    let across = images.each_ref().map(|image| {
-        let luminance: Vec<f32> =
-            image.y.iter().map(|&y| y * one_over_116 + sixteen_over_116).collect();
-        [&first, &second, &gauss].map(|filter| {
-            let mut out = vec![0.0; w * h];
-            filter_rows(&luminance, w, filter, &mut out);
-            out
-        })
+    // The luminance from 0 to 1, along the rows by the first and second derivative and the
+    // Gaussian.
+    let luminance: Vec<f32> = y.iter().map(|&y| y * one_over_116 + sixteen_over_116).collect();
+    let [dx, ddx, g] = [&first, &second, &gauss].map(|filter| {
+        let mut out = vec![0.0; w * h];
+        filter_rows(&luminance, w, filter, &mut out);
+        out
     });
     // Down the columns: the row derivatives by the Gaussian, the row Gaussian by the
-    // derivatives (dx, ddx, dy, ddy).
-    let mut rows: [[Vec<f32>; 4]; 2] = Default::default();
-    for rows in &mut rows {
-        rows.iter_mut().for_each(|row| *row = vec![0.0; w]);
-    }
-    for (y, color) in color.chunks_exact_mut(w).enumerate() {
-        for ([dx, ddx, g], rows) in across.iter().zip(&mut rows) {
-            filter_column(dx, w, h, y, &gauss, &mut rows[0]);
-            filter_column(ddx, w, h, y, &gauss, &mut rows[1]);
-            filter_column(g, w, h, y, &first, &mut rows[2]);
-            filter_column(g, w, h, y, &second, &mut rows[3]);
-        }
-        let [reference, test] = &rows;
-        for (x, color) in color.iter_mut().enumerate() {
-            let edge =
-                |rows: &[Vec<f32>; 4]| (rows[0][x] * rows[0][x] + rows[2][x] * rows[2][x]).sqrt();
-            let point =
-                |rows: &[Vec<f32>; 4]| (rows[1][x] * rows[1][x] + rows[3][x] * rows[3][x]).sqrt();
-            let edge_difference = (edge(reference) - edge(test)).abs();
-            let point_difference = (point(reference) - point(test)).abs();
-            let larger =
-                if edge_difference > point_difference { edge_difference } else { point_difference };
-            let larger = normalization * larger;
-            // 0 to a positive power is 0: the feature error, the square root of `larger`, is
-            // then below a half, so its power is above a half (as in the background around a
-            // model, where both are 0).
-            if *color == 0.0 && larger < 0.25 {
-                continue;
-            }
-            let feature = larger.powf(gqf);
-            *color = color.powf(1.0 - feature);
+    // derivatives.
+    let (mut edge, mut point) = (vec![0.0f32; w * h], vec![0.0f32; w * h]);
+    let mut rows: [Vec<f32>; 4] = std::array::from_fn(|_| vec![0.0; ROWS * w]);
+    for y0 in (0..h).step_by(ROWS) {
+        let range = y0 * w..(y0 + ROWS).min(h) * w;
+        let n = range.len();
+        filter_columns(&dx, w, h, y0, &gauss, &mut rows[0][..n]);
+        filter_columns(&ddx, w, h, y0, &gauss, &mut rows[1][..n]);
+        filter_columns(&g, w, h, y0, &first, &mut rows[2][..n]);
+        filter_columns(&g, w, h, y0, &second, &mut rows[3][..n]);
+        let [dx, ddx, dy, ddy] = &rows;
+        for (i, (edge, point)) in edge[range.clone()].iter_mut().zip(&mut point[range]).enumerate()
+        {
+            *edge = (dx[i] * dx[i] + dy[i] * dy[i]).sqrt();
+            *point = (ddx[i] * ddx[i] + ddy[i] * ddy[i]).sqrt();
         }
     }
-    color
+    (edge, point)
 }

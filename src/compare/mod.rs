@@ -136,20 +136,33 @@ pub const FLIP_REACH: u32 = 16;
 /// images may differ, such as the union of both models' bounds) grown by [`FLIP_REACH`];
 /// elsewhere the map is 0 (black). The same map and mean as over the whole image (a test
 /// checks it), at the cost of the model's bounds. `None`: the images do not differ, all 0.
+/// `filtered`: the reference's half of FLIP computed before ([`FlipReference`]), used when
+/// it covers the region.
 pub fn flip_heat_map_within(
     reference: &[u8],
     test: &[u8],
     width: u32,
     height: u32,
     region: Option<Bounds>,
+    filtered: Option<&FlipReference>,
 ) -> (Vec<u8>, f64) {
     let mut map = vec![0.0f32; width as usize * height as usize];
     if let Some(region) = region {
         let crop = region.grown(FLIP_REACH, width, height);
-        let cut = |image: &[u8]| -> Vec<u8> {
-            crop.rows(width).flat_map(|row| image[row.start * 4..row.end * 4].to_vec()).collect()
+        let (test_side, ppd) = (cut(test, width, crop), flip::DEFAULT_PIXELS_PER_DEGREE);
+        let test_side = flip::Side::new(&test_side, crop.width(), crop.height(), ppd, false);
+        let inside = match filtered.filter(|filtered| filtered.crop.contains(crop)) {
+            Some(filtered) => flip::against(
+                &filtered.side,
+                [crop.x0 - filtered.crop.x0, crop.y0 - filtered.crop.y0],
+                &test_side,
+            ),
+            None => {
+                let reference = cut(reference, width, crop);
+                let side = flip::Side::new(&reference, crop.width(), crop.height(), ppd, false);
+                flip::against(&side, [0, 0], &test_side)
+            }
         };
-        let inside = flip_map(&cut(reference), &cut(test), crop.width(), crop.height());
         for (row, values) in crop.rows(width).zip(inside.chunks_exact(crop.width() as usize)) {
             map[row].copy_from_slice(values);
         }
@@ -158,29 +171,61 @@ pub fn flip_heat_map_within(
     (heat_map(&map, width, height), mean)
 }
 
+/// A reference image's half of FLIP (its filtered colours, in CIELab for every pixel, and its
+/// features) over its models' bounds grown by [`FLIP_REACH`], computed once for all the
+/// images compared with it: a class's students each see the same reference scene.
+#[derive(Debug, Clone)]
+pub struct FlipReference {
+    crop: Bounds,
+    side: flip::Side,
+}
+
+impl FlipReference {
+    /// `bounds`: where the reference draws (beyond them it is one background colour).
+    pub fn new(reference: &[u8], width: u32, height: u32, bounds: Bounds) -> FlipReference {
+        let crop = bounds.grown(FLIP_REACH, width, height);
+        let ppd = flip::DEFAULT_PIXELS_PER_DEGREE;
+        let side =
+            flip::Side::new(&cut(reference, width, crop), crop.width(), crop.height(), ppd, true);
+        FlipReference { crop, side }
+    }
+}
+
+/// The pixels of `crop` in an RGBA image `width` wide, row by row.
+fn cut(image: &[u8], width: u32, crop: Bounds) -> Vec<u8> {
+    let mut out = Vec::with_capacity(crop.width() as usize * crop.height() as usize * 4);
+    for row in crop.rows(width) {
+        out.extend_from_slice(&image[row.start * 4..row.end * 4]);
+    }
+    out
+}
+
 /// A FLIP error map coloured with FLIP's magma map (black: no difference, yellow: 1), RGBA.
 pub fn heat_map(flip: &[f32], width: u32, height: u32) -> Vec<u8> {
     assert_eq!(flip.len(), width as usize * height as usize, "a map of {width} x {height}");
-    // FLIP's own rounding to the table's 256 entries (its values lie from 0 to 1).
-    let colour = |value: f32| magma::MAGMA[((value * 255.0 + 0.5) as i32).rem_euclid(256) as usize];
-    flip.iter()
-        .flat_map(|&value| {
-            let [r, g, b] = colour(value);
-            [r, g, b, 255]
-        })
-        .collect()
+    let mut rgba = vec![255u8; flip.len() * 4];
+    for (pixel, &value) in rgba.chunks_exact_mut(4).zip(flip) {
+        // FLIP's own rounding to the table's 256 entries (its values lie from 0 to 1).
+        let colour = magma::MAGMA[((value * 255.0 + 0.5) as i32).rem_euclid(256) as usize];
+        pixel[..3].copy_from_slice(&colour);
+    }
+    rgba
 }
 
 /// A cheap difference image: the largest RGB channel difference per pixel as grey (white is
 /// 255 steps), and the mean of that difference from 0 to 1 (the `fast` preset's stand-in for
 /// FLIP).
 pub fn difference_heat_map(reference: &[u8], test: &[u8]) -> (Vec<u8>, f64) {
+    // Each step's share of 255 from a table: the same values as dividing, pixel by pixel.
+    let shares: [f64; 256] = std::array::from_fn(|step| step as f64 / 255.0);
     let mut sum = 0.0;
-    let mut image = Vec::with_capacity(reference.len());
-    for (a, b) in reference.chunks_exact(4).zip(test.chunks_exact(4)) {
-        let step = (0..3).map(|channel| a[channel].abs_diff(b[channel])).max().unwrap_or(0);
-        sum += f64::from(step) / 255.0;
-        image.extend_from_slice(&[step, step, step, 255]);
+    let mut image = vec![255u8; reference.len()];
+    for ((a, b), out) in
+        reference.chunks_exact(4).zip(test.chunks_exact(4)).zip(image.chunks_exact_mut(4))
+    {
+        let step = a[0].abs_diff(b[0]).max(a[1].abs_diff(b[1])).max(a[2].abs_diff(b[2]));
+        sum += shares[step as usize];
+        out[..3].fill(step);
     }
     (image, sum / (reference.len() / 4).max(1) as f64)
 }

@@ -363,6 +363,11 @@ impl Bounds {
     }
 
     /// For each row, the range of pixel indices it covers in a `width`-wide image.
+    /// Whether every pixel of `inner` lies in these bounds.
+    pub fn contains(self, inner: Bounds) -> bool {
+        self.x0 <= inner.x0 && self.y0 <= inner.y0 && inner.x1 <= self.x1 && inner.y1 <= self.y1
+    }
+
     pub fn rows(self, width: u32) -> impl Iterator<Item = std::ops::Range<usize>> {
         let width = width as usize;
         (self.y0 as usize..self.y1 as usize)

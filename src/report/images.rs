@@ -5,7 +5,9 @@
 //! Tests: `tests/report.rs` and `tests/grade.rs`.
 
 use std::path::Path;
+use std::sync::OnceLock;
 
+use crate::compare::FlipReference;
 use crate::grade::{FlipImages, Graded, Grader};
 use crate::render::{Bounds, Frame};
 use crate::result::{DifferenceMetric, SceneImages};
@@ -13,10 +15,12 @@ use crate::result::{DifferenceMetric, SceneImages};
 use super::files::write_atomic;
 
 /// Writes images for the submissions one process grades, encoding the reference's images once
-/// (every student's folder gets the same bytes).
+/// (every student's folder gets the same bytes) and filtering each reference scene for FLIP
+/// once, the first time a student's scene needs its FLIP map (about half of each map's work).
 #[derive(Debug, Default)]
 pub struct ImageWriter {
     reference_pngs: Vec<Vec<u8>>,
+    reference_flip: Vec<OnceLock<Option<FlipReference>>>,
 }
 
 impl ImageWriter {
@@ -47,7 +51,9 @@ impl ImageWriter {
                 let frame = &reference_frames[index];
                 png(&frame.rgba8, frame.width, frame.height)
             });
+            self.reference_flip = reference_frames.iter().map(|_| OnceLock::new()).collect();
         }
+        let reference_flip = &self.reference_flip;
         let save = |name: &str, bytes: &[u8]| -> Result<(), String> {
             let path = out.join(name);
             write_atomic(&path, bytes)
@@ -65,12 +71,22 @@ impl ImageWriter {
                 FlipImages::All => true,
             };
             let (heat_map, difference_mean) = if flip {
+                let filtered = reference_flip[index].get_or_init(|| {
+                    let bounds = reference.bounds?;
+                    Some(FlipReference::new(
+                        &reference.rgba8,
+                        reference.width,
+                        reference.height,
+                        bounds,
+                    ))
+                });
                 crate::compare::flip_heat_map_within(
                     &reference.rgba8,
                     &student.rgba8,
                     student.width,
                     student.height,
                     Bounds::union(reference.bounds, student.bounds),
+                    filtered.as_ref(),
                 )
             } else {
                 crate::compare::difference_heat_map(&reference.rgba8, &student.rgba8)
@@ -125,8 +141,10 @@ impl ImageWriter {
 /// larger).
 pub fn png(rgba: &[u8], width: u32, height: u32) -> Vec<u8> {
     use image::ImageEncoder;
-    let rgb: Vec<u8> =
-        rgba.chunks_exact(4).flat_map(|pixel| [pixel[0], pixel[1], pixel[2]]).collect();
+    let mut rgb = vec![0u8; rgba.len() / 4 * 3];
+    for (rgb, rgba) in rgb.chunks_exact_mut(3).zip(rgba.chunks_exact(4)) {
+        rgb.copy_from_slice(&rgba[..3]);
+    }
     let mut bytes = Vec::new();
     image::codecs::png::PngEncoder::new_with_quality(
         &mut bytes,
