@@ -54,6 +54,7 @@ impl ImageWriter {
             self.reference_flip = reference_frames.iter().map(|_| OnceLock::new()).collect();
         }
         let reference_flip = &self.reference_flip;
+        let reference_pngs = &self.reference_pngs;
         let save = |name: &str, bytes: &[u8]| -> Result<(), String> {
             let path = out.join(name);
             write_atomic(&path, bytes)
@@ -61,9 +62,10 @@ impl ImageWriter {
         };
         let flip_images = grader.options().quality.flip_images();
         let scenes = grader.scenes();
-        // Each scene's difference map (FLIP is most of the time `--out` adds) and PNGs are
-        // computed on the machine's cores side by side, then written in scene order.
-        let encoded = crate::parallel::map(scenes.len().min(graded.frames.len()), cores, |index| {
+        // Each scene's difference map (FLIP is most of the time `--out` adds), PNGs and files
+        // are made on the machine's cores side by side (a file's write waits on the disk, as
+        // long as an encoding takes), and reported in scene order.
+        let written = crate::parallel::map(scenes.len().min(graded.frames.len()), cores, |index| {
             let (reference, student) = (&reference_frames[index], &graded.frames[index]);
             let flip = match flip_images {
                 FlipImages::None => false,
@@ -91,40 +93,31 @@ impl ImageWriter {
             } else {
                 crate::compare::difference_heat_map(&reference.rgba8, &student.rgba8)
             };
-            let student_png = png(&student.rgba8, student.width, student.height);
-            let difference_png = png(&heat_map, student.width, student.height);
-            (flip, difference_mean, student_png, difference_png)
-        });
-        for (index, (prepared, (flip, difference_mean, student_png, difference_png))) in
-            scenes.iter().zip(encoded).enumerate()
-        {
-            let name = &prepared.scene.name;
+            let name = &scenes[index].scene.name;
             let files = [
-                (format!("{name}-student.png"), student_png.as_slice()),
-                (format!("{name}-reference.png"), self.reference_pngs[index].as_slice()),
-                (format!("{name}-difference.png"), difference_png.as_slice()),
+                (format!("{name}-student.png"), png(&student.rgba8, student.width, student.height)),
+                (format!("{name}-reference.png"), reference_pngs[index].clone()),
+                (format!("{name}-difference.png"), png(&heat_map, student.width, student.height)),
             ];
-            let mut written = true;
-            for (file, bytes) in &files {
-                if let Err(message) = save(file, bytes) {
-                    notes.push(message);
-                    written = false;
-                }
-            }
-            if written {
-                images.push(SceneImages {
-                    scene: name.clone(),
-                    student: files[0].0.clone(),
-                    reference: files[1].0.clone(),
-                    difference: files[2].0.clone(),
-                    difference_metric: if flip {
-                        DifferenceMetric::Flip
-                    } else {
-                        DifferenceMetric::Absolute
-                    },
-                    difference_mean,
-                });
-            }
+            let errors: Vec<String> =
+                files.iter().filter_map(|(file, bytes)| save(file, bytes).err()).collect();
+            let images = errors.is_empty().then(|| SceneImages {
+                scene: name.clone(),
+                student: files[0].0.clone(),
+                reference: files[1].0.clone(),
+                difference: files[2].0.clone(),
+                difference_metric: if flip {
+                    DifferenceMetric::Flip
+                } else {
+                    DifferenceMetric::Absolute
+                },
+                difference_mean,
+            });
+            (images, errors)
+        });
+        for (scene, errors) in written {
+            images.extend(scene);
+            notes.extend(errors);
         }
         if let Some(frame) = &graded.own_values
             && let Err(message) =
