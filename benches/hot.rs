@@ -86,6 +86,22 @@ fn images(c: &mut Criterion) {
     group.bench_function("flip_heat_map (standard's difference image)", |bench| {
         bench.iter(|| compare::flip_heat_map(black_box(&a), black_box(&b), SIDE, SIDE))
     });
+    // What --out computes for a student's scene that does not match: FLIP over the models'
+    // bounds, the reference's half filtered once for the class (not timed here).
+    let bounds = shadegrade::render::Bounds::of(&per_vertex.coverage, SIDE);
+    let filtered = bounds.map(|bounds| compare::FlipReference::new(&a, SIDE, SIDE, bounds));
+    group.bench_function("flip_heat_map_within, reference filtered once (--out)", |bench| {
+        bench.iter(|| {
+            compare::flip_heat_map_within(
+                black_box(&a),
+                black_box(&b),
+                SIDE,
+                SIDE,
+                bounds,
+                filtered.as_ref(),
+            )
+        })
+    });
     // One PNG of a scene image as the grader writes it (image's default PNG settings), and
     // with the fastest compression.
     group.bench_function("png encode (default)", |bench| {
