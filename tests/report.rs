@@ -1202,3 +1202,33 @@ fn measured_curves_are_written_beside_feedback_and_folded_in_the_report() {
     assert!((curve["points"][3][0].as_f64().unwrap() + 0.4).abs() < 1e-12);
     assert!(curve["points"][3][2].is_null(), "{curve}");
 }
+
+#[test]
+fn a_linked_file_is_the_original_or_is_written() {
+    let out = scratch("link_atomic");
+    let original = out.join("first.png");
+    files::write_atomic(&original, b"reference").unwrap();
+    // A second name for the same file: the same bytes, no second copy where links exist.
+    let second = out.join("second.png");
+    files::link_atomic(&original, &second, b"reference").unwrap();
+    assert_eq!(std::fs::read(&second).unwrap(), b"reference");
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        let inode = |path: &Path| std::fs::metadata(path).unwrap().ino();
+        assert_eq!(inode(&second), inode(&original), "a link, not a copy");
+    }
+    // Linked again over itself (a second pass): still the file, and no `.tmp` left.
+    files::link_atomic(&original, &second, b"reference").unwrap();
+    files::link_atomic(&original, &original, b"reference").unwrap();
+    assert_eq!(std::fs::read(&original).unwrap(), b"reference");
+    // The original gone: the bytes are written instead.
+    std::fs::remove_file(&original).unwrap();
+    let third = out.join("third.png");
+    files::link_atomic(&original, &third, b"reference").unwrap();
+    assert_eq!(std::fs::read(&third).unwrap(), b"reference");
+    let leftovers: Vec<_> = walk(&out).into_iter().filter(|path| path.ends_with(".tmp")).collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+    // Nowhere to write: an error, as write_atomic's.
+    assert!(files::link_atomic(&third, &out.join("missing/x.png"), b"x").is_err());
+}

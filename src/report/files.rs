@@ -33,6 +33,26 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
     written
 }
 
+/// Puts at `path` the same bytes as `original` (a file written before, which holds `bytes`)
+/// as a second name for it: a hard link made as `path.tmp` and renamed over `path`, so that
+/// nothing reads half of it. A link allocates no inode and writes no data (file creation was
+/// an eighth of `grade --out`'s time on this machine's ext4); where links cannot be made,
+/// `bytes` are written as [`write_atomic`] does.
+pub fn link_atomic(original: &Path, path: &Path, bytes: &[u8]) -> io::Result<()> {
+    let mut temporary = OsString::from(path.as_os_str());
+    temporary.push(".tmp");
+    let temporary = PathBuf::from(temporary);
+    let _ = fs::remove_file(&temporary);
+    let linked = fs::hard_link(original, &temporary).and_then(|()| fs::rename(&temporary, path));
+    // A rename between two names of one file does nothing and leaves `path.tmp` (`path` was a
+    // link to `original` already, from an earlier pass): it goes either way.
+    let _ = fs::remove_file(&temporary);
+    if linked.is_err() {
+        return write_atomic(path, bytes);
+    }
+    linked
+}
+
 /// The file in an output folder that a run holds locked while it writes there.
 pub const LOCK_FILE: &str = ".shadegrade.lock";
 

@@ -4,7 +4,7 @@
 //!
 //! Tests: `tests/report.rs` and `tests/grade.rs`.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use crate::compare::FlipReference;
@@ -12,7 +12,7 @@ use crate::grade::{FlipImages, Graded, Grader};
 use crate::render::{Bounds, Frame};
 use crate::result::{DifferenceMetric, SceneImages};
 
-use super::files::write_atomic;
+use super::files::{link_atomic, write_atomic};
 
 /// Writes images for the submissions one process grades, encoding the reference's images once
 /// (every student's folder gets the same bytes) and filtering each reference scene for FLIP
@@ -21,6 +21,8 @@ use super::files::write_atomic;
 pub struct ImageWriter {
     reference_pngs: Vec<Vec<u8>>,
     reference_flip: Vec<OnceLock<Option<FlipReference>>>,
+    /// Where each reference PNG was first written: later students' copies are links to it.
+    reference_files: Vec<OnceLock<PathBuf>>,
 }
 
 impl ImageWriter {
@@ -52,7 +54,9 @@ impl ImageWriter {
                 png(&frame.rgba8, frame.width, frame.height)
             });
             self.reference_flip = reference_frames.iter().map(|_| OnceLock::new()).collect();
+            self.reference_files = reference_frames.iter().map(|_| OnceLock::new()).collect();
         }
+        let reference_files = &self.reference_files;
         let reference_flip = &self.reference_flip;
         let reference_pngs = &self.reference_pngs;
         let save = |name: &str, bytes: &[u8]| -> Result<(), String> {
@@ -94,18 +98,31 @@ impl ImageWriter {
                 crate::compare::difference_heat_map(&reference.rgba8, &student.rgba8)
             };
             let name = &scenes[index].scene.name;
-            let files = [
-                (format!("{name}-student.png"), png(&student.rgba8, student.width, student.height)),
-                (format!("{name}-reference.png"), reference_pngs[index].clone()),
-                (format!("{name}-difference.png"), png(&heat_map, student.width, student.height)),
-            ];
-            let errors: Vec<String> =
-                files.iter().filter_map(|(file, bytes)| save(file, bytes).err()).collect();
+            let [student_file, reference_file, difference_file] =
+                ["student", "reference", "difference"].map(|kind| format!("{name}-{kind}.png"));
+            let mut errors = Vec::new();
+            errors.extend(
+                save(&student_file, &png(&student.rgba8, student.width, student.height)).err(),
+            );
+            // Every student's reference image of a scene is the same file: a link to the
+            // first one written (written again where that is gone or links cannot be made).
+            let (path, bytes) = (out.join(&reference_file), &reference_pngs[index]);
+            let reference_written = match reference_files[index].get() {
+                Some(first) => link_atomic(first, &path, bytes),
+                None => write_atomic(&path, bytes),
+            };
+            match reference_written {
+                Ok(()) => _ = reference_files[index].set(path),
+                Err(error) => errors.push(format!("cannot write {}: {error}", path.display())),
+            }
+            errors.extend(
+                save(&difference_file, &png(&heat_map, student.width, student.height)).err(),
+            );
             let images = errors.is_empty().then(|| SceneImages {
                 scene: name.clone(),
-                student: files[0].0.clone(),
-                reference: files[1].0.clone(),
-                difference: files[2].0.clone(),
+                student: student_file,
+                reference: reference_file,
+                difference: difference_file,
                 difference_metric: if flip {
                     DifferenceMetric::Flip
                 } else {
