@@ -527,7 +527,9 @@ fn grade_json_kept(args: &[&str]) -> (Value, Vec<String>) {
     let json = serde_json::from_str(&text(&output.stdout))
         .unwrap_or_else(|error| panic!("not one JSON document ({error}):\nstderr:\n{stderr}"));
     let progress: Vec<&str> = stderr.lines().filter(|line| line.starts_with('[')).collect();
-    assert_eq!(progress.len(), 3, "one progress line a submission:\n{stderr}");
+    // `[done/total]`: as many lines as the class has submissions.
+    let total = progress.first().and_then(|line| line.split(['/', ']']).nth(1)?.parse().ok());
+    assert_eq!(Some(progress.len()), total, "one progress line a submission:\n{stderr}");
     let kept = progress
         .iter()
         .filter_map(|line| {
@@ -537,6 +539,33 @@ fn grade_json_kept(args: &[&str]) -> (Value, Vec<String>) {
         })
         .collect();
     (json, kept)
+}
+
+#[test]
+fn resume_grades_again_a_submission_whose_image_is_empty() {
+    // Images are written without waiting for the disk: after a power cut one may be empty
+    // (renamed into place before its bytes reached the disk). --resume then grades that
+    // submission again instead of keeping a report with a blank image.
+    let root = scratch("resume_images");
+    let (class, out) = (root.join("class"), root.join("out"));
+    fs::create_dir_all(&class).unwrap();
+    copy_example(&class, "kim_reference.c", "kim.c");
+    let (out_arg, class_arg) = (path_arg(&out), path_arg(&class));
+    let (_, kept) = grade_json_kept(&[class_arg, "--out", out_arg, "--jobs", "1"]);
+    assert!(kept.is_empty(), "{kept:?}");
+    let image = out.join("kim.c").join("diffuse_ambient_1-difference.png");
+    assert!(fs::metadata(&image).unwrap().len() > 0, "{} is written", image.display());
+    let (_, kept) = grade_json_kept(&[class_arg, "--out", out_arg, "--resume"]);
+    assert_eq!(kept, ["kim.c"], "intact images: kept");
+    fs::write(&image, b"").unwrap();
+    let (_, kept) = grade_json_kept(&[class_arg, "--out", out_arg, "--resume"]);
+    assert!(kept.is_empty(), "an empty image: graded again, not kept ({kept:?})");
+    assert!(fs::metadata(&image).unwrap().len() > 0, "the image is made again");
+    // A missing one, the same.
+    fs::remove_file(out.join("kim.c").join("ambient_1-student.png")).unwrap();
+    let (_, kept) = grade_json_kept(&[class_arg, "--out", out_arg, "--resume"]);
+    assert!(kept.is_empty(), "a missing image: graded again ({kept:?})");
+    assert!(out.join("kim.c").join("ambient_1-student.png").is_file());
 }
 
 #[test]

@@ -155,6 +155,7 @@ pub fn run(
                 && let Some(stored) = resume::read_stored(&out.join(&entry.id).join(STORED_RESULT))
                 && stored.fingerprint == fingerprint
                 && stored.result.status != Status::Crashed
+                && resume::images_intact(&out.join(&entry.id), &stored.result)
             {
                 let mut result = stored.result;
                 result.id.clone_from(&entry.id);

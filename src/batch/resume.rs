@@ -42,6 +42,18 @@ pub(super) fn write_stored(out: &Path, id: &str, stored: &Stored) -> Result<(), 
     write_atomic(&path, text.as_bytes())
 }
 
+/// Whether the images a stored result names, and the own values' image where there is one,
+/// are all in `folder` and not empty. Images are written without waiting for the disk
+/// (`report::files::write_unsynced`): after a power cut one may be empty, and its submission
+/// is then graded again.
+pub(super) fn images_intact(folder: &Path, result: &SubmissionResult) -> bool {
+    let non_empty = |name: &str| fs::metadata(folder.join(name)).is_ok_and(|file| file.len() > 0);
+    let own_values = folder.join(crate::report::images::OWN_VALUES_IMAGE);
+    result.images.iter().all(|images| {
+        [&images.student, &images.reference, &images.difference].into_iter().all(|n| non_empty(n))
+    }) && fs::metadata(own_values).ok().is_none_or(|file| file.len() > 0)
+}
+
 /// Writes a file with the crate's one atomic writer, so that a reader, or a rerun after
 /// Ctrl-C, sees the old file or the new one, never half of one.
 fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), BatchError> {

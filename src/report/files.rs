@@ -18,13 +18,28 @@ use super::{csv, feedback, gradescope, html, json};
 /// Writes `bytes` to `path` by writing `path.tmp` and renaming it over `path`.
 /// The parent folder must exist.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    write_replacing(path, bytes, true)
+}
+
+/// [`write_atomic`] without waiting for the disk: what a killed run leaves is still the old
+/// file or the new one, but after the operating system itself stops (a power cut) the file may
+/// be empty. For the images, which a run makes again: `grade --resume` regrades a submission
+/// whose images are missing or empty. Syncing the images took 19 ms a submission here (0.3 s
+/// for a class of 16, `perf trace`), more on a network home folder.
+pub fn write_unsynced(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    write_replacing(path, bytes, false)
+}
+
+fn write_replacing(path: &Path, bytes: &[u8], sync: bool) -> io::Result<()> {
     let mut temporary = OsString::from(path.as_os_str());
     temporary.push(".tmp");
     let temporary = PathBuf::from(temporary);
     let written = (|| {
         let mut file = fs::File::create(&temporary)?;
         file.write_all(bytes)?;
-        file.sync_all()?;
+        if sync {
+            file.sync_all()?;
+        }
         fs::rename(&temporary, path)
     })();
     if written.is_err() {
@@ -37,7 +52,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
 /// as a second name for it: a hard link made as `path.tmp` and renamed over `path`, so that
 /// nothing reads half of it. A link allocates no inode and writes no data (file creation was
 /// an eighth of `grade --out`'s time on this machine's ext4); where links cannot be made,
-/// `bytes` are written as [`write_atomic`] does.
+/// `bytes` are written as [`write_unsynced`] does.
 pub fn link_atomic(original: &Path, path: &Path, bytes: &[u8]) -> io::Result<()> {
     let mut temporary = OsString::from(path.as_os_str());
     temporary.push(".tmp");
@@ -48,7 +63,7 @@ pub fn link_atomic(original: &Path, path: &Path, bytes: &[u8]) -> io::Result<()>
     // link to `original` already, from an earlier pass): it goes either way.
     let _ = fs::remove_file(&temporary);
     if linked.is_err() {
-        return write_atomic(path, bytes);
+        return write_unsynced(path, bytes);
     }
     linked
 }

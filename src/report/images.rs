@@ -12,7 +12,11 @@ use crate::grade::{FlipImages, Graded, Grader};
 use crate::render::{Bounds, Frame};
 use crate::result::{DifferenceMetric, SceneImages};
 
-use super::files::{link_atomic, write_atomic};
+use super::files::{link_atomic, write_unsynced};
+
+/// The image of the student's own values (their program's light and material), beside the
+/// scenes' images.
+pub const OWN_VALUES_IMAGE: &str = "own_values-student.png";
 
 /// Writes images for the submissions one process grades, encoding the reference's images once
 /// (every student's folder gets the same bytes) and filtering each reference scene for FLIP
@@ -61,7 +65,7 @@ impl ImageWriter {
         let reference_pngs = &self.reference_pngs;
         let save = |name: &str, bytes: &[u8]| -> Result<(), String> {
             let path = out.join(name);
-            write_atomic(&path, bytes)
+            write_unsynced(&path, bytes)
                 .map_err(|error| format!("cannot write {}: {error}", path.display()))
         };
         let flip_images = grader.options().quality.flip_images();
@@ -109,7 +113,7 @@ impl ImageWriter {
             let (path, bytes) = (out.join(&reference_file), &reference_pngs[index]);
             let reference_written = match reference_files[index].get() {
                 Some(first) => link_atomic(first, &path, bytes),
-                None => write_atomic(&path, bytes),
+                None => write_unsynced(&path, bytes),
             };
             match reference_written {
                 Ok(()) => _ = reference_files[index].set(path),
@@ -138,7 +142,7 @@ impl ImageWriter {
         }
         if let Some(frame) = &graded.own_values
             && let Err(message) =
-                save("own_values-student.png", &png(&frame.rgba8, frame.width, frame.height))
+                save(OWN_VALUES_IMAGE, &png(&frame.rgba8, frame.width, frame.height))
         {
             notes.push(message);
         }
