@@ -112,6 +112,13 @@ fn flip_over_the_bounds_is_flip_over_the_whole_image() {
     let differing = whole.iter().zip(&within).filter(|(a, b)| a != b).count();
     assert_eq!(differing, 0, "heat map bytes that differ");
 
+    // The plain difference image over the bounds is the whole image's, bytes and mean.
+    let plain = compare::difference_heat_map(&reference.rgba8, &student.rgba8);
+    assert!(plain.1 > 0.0, "the images differ");
+    let plain_within =
+        compare::difference_heat_map_within(&reference.rgba8, &student.rgba8, width, Some(region));
+    assert!(plain_within == plain, "the plain difference over the bounds differs");
+
     // Identical images: no FLIP at all, a black map.
     let (same, mean) = compare::flip_heat_map_within(
         &reference.rgba8,

@@ -216,16 +216,35 @@ pub fn heat_map(flip: &[f32], width: u32, height: u32) -> Vec<u8> {
 /// 255 steps), and the mean of that difference from 0 to 1 (the `fast` preset's stand-in for
 /// FLIP).
 pub fn difference_heat_map(reference: &[u8], test: &[u8]) -> (Vec<u8>, f64) {
+    assert_eq!(reference.len(), test.len(), "images of different sizes");
+    let whole = Bounds { x0: 0, y0: 0, x1: (reference.len() / 4) as u32, y1: 1 };
+    difference_heat_map_within(reference, test, whole.x1, Some(whole))
+}
+
+/// [`difference_heat_map`] computed inside `region` only (`width` the images' width): outside,
+/// where both images are the background, it is black, and adds 0 to the mean, which is
+/// therefore the whole image's, bit for bit. `None`: the images do not differ.
+pub fn difference_heat_map_within(
+    reference: &[u8],
+    test: &[u8],
+    width: u32,
+    region: Option<Bounds>,
+) -> (Vec<u8>, f64) {
+    assert_eq!(reference.len(), test.len(), "images of different sizes");
     // Each step's share of 255 from a table: the same values as dividing, pixel by pixel.
     let shares: [f64; 256] = std::array::from_fn(|step| step as f64 / 255.0);
     let mut sum = 0.0;
-    let mut image = vec![255u8; reference.len()];
-    for ((a, b), out) in
-        reference.chunks_exact(4).zip(test.chunks_exact(4)).zip(image.chunks_exact_mut(4))
-    {
-        let step = a[0].abs_diff(b[0]).max(a[1].abs_diff(b[1])).max(a[2].abs_diff(b[2]));
-        sum += shares[step as usize];
-        out[..3].fill(step);
+    let mut image = [0u8, 0, 0, 255].repeat(reference.len() / 4);
+    for row in region.into_iter().flat_map(|region| region.rows(width)) {
+        let pixels = row.start * 4..row.end * 4;
+        let (a, b) = (&reference[pixels.clone()], &test[pixels.clone()]);
+        for ((a, b), out) in
+            a.chunks_exact(4).zip(b.chunks_exact(4)).zip(image[pixels].chunks_exact_mut(4))
+        {
+            let step = a[0].abs_diff(b[0]).max(a[1].abs_diff(b[1])).max(a[2].abs_diff(b[2]));
+            sum += shares[step as usize];
+            out[..3].fill(step);
+        }
     }
     (image, sum / (reference.len() / 4).max(1) as f64)
 }

@@ -99,7 +99,12 @@ impl ImageWriter {
                     filtered.as_ref(),
                 )
             } else {
-                crate::compare::difference_heat_map(&reference.rgba8, &student.rgba8)
+                crate::compare::difference_heat_map_within(
+                    &reference.rgba8,
+                    &student.rgba8,
+                    student.width,
+                    Bounds::union(reference.bounds, student.bounds),
+                )
             };
             let name = &scenes[index].scene.name;
             let [student_file, reference_file, difference_file] =
