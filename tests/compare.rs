@@ -52,18 +52,20 @@ fn the_edge_mask_within_a_region_is_the_whole_mask_cut_to_it() {
     }
 }
 
+/// A catalogue mistake graded as a student's program is: its frames, one a rubric scene.
+fn graded_mistake(id: shadegrade::grade::MistakeId, name: &str) -> shadegrade::grade::Graded {
+    let mistake = CATALOGUE.iter().find(|m| m.id == id).expect("in the catalogue");
+    let (vertex, fragment) = mistake.shaders();
+    let (result, graded) = crate::grade::grade_shaders_with_frames(name, &vertex, &fragment);
+    assert_eq!(result.status, shadegrade::grade::Status::Graded);
+    graded
+}
+
 #[test]
 fn flip_over_the_bounds_is_flip_over_the_whole_image() {
     // A rubric scene as the reference and as a mistake draw it: they differ all over the
     // teapot, the case the difference images are made for.
-    let mistake = CATALOGUE
-        .iter()
-        .find(|m| m.id == shadegrade::grade::MistakeId::LightVectorReversed)
-        .expect("in the catalogue");
-    let (vertex, fragment) = mistake.shaders();
-    let (result, graded) =
-        crate::grade::grade_shaders_with_frames("flip_bounds", &vertex, &fragment);
-    assert_eq!(result.status, shadegrade::grade::Status::Graded);
+    let graded = graded_mistake(shadegrade::grade::MistakeId::LightVectorReversed, "flip_bounds");
     let grader = crate::grade::grader().lock().unwrap_or_else(|poisoned| poisoned.into_inner());
     let scene = grader
         .scenes()
@@ -253,14 +255,7 @@ fn noise(seed: u64, width: u32, height: u32, levels: u32) -> Vec<u8> {
 #[test]
 fn flip_is_nvidias_flip_on_a_graded_scene() {
     // A rubric scene as the reference and as a mistake draw it, at grading's resolution.
-    let mistake = CATALOGUE
-        .iter()
-        .find(|m| m.id == shadegrade::grade::MistakeId::AttenuationOnAmbient)
-        .expect("in the catalogue");
-    let (vertex, fragment) = mistake.shaders();
-    let (result, graded) =
-        crate::grade::grade_shaders_with_frames("flip_oracle", &vertex, &fragment);
-    assert_eq!(result.status, shadegrade::grade::Status::Graded);
+    let graded = graded_mistake(shadegrade::grade::MistakeId::AttenuationOnAmbient, "flip_oracle");
     let grader = crate::grade::grader().lock().unwrap_or_else(|poisoned| poisoned.into_inner());
     // The scenes where the mistake shows (attenuation on ambient shows only where the
     // ambient term is lit), three of them: FLIP at 500 x 500 takes a while in a debug build.
