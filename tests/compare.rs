@@ -28,6 +28,45 @@ fn blob_mask(seed: u64, width: u32, height: u32) -> Vec<bool> {
     mask
 }
 
+/// The edge mask by its definition, pixel by pixel: a pixel is marked when a change of
+/// coverage between some (x, y) and its right or lower neighbour lies close enough that the
+/// square from (x - r, y - r) to (x + 1 + r, y + 1 + r) holds it.
+fn edge_mask_by_definition(masks: &[&[bool]], width: u32, height: u32, r: i64) -> Vec<bool> {
+    let (w, h) = (i64::from(width), i64::from(height));
+    let at = |mask: &[bool], x: i64, y: i64| mask[(y * w + x) as usize];
+    let changes = |x: i64, y: i64| {
+        masks.iter().any(|mask| {
+            (x + 1 < w && at(mask, x + 1, y) != at(mask, x, y))
+                || (y + 1 < h && at(mask, x, y + 1) != at(mask, x, y))
+        })
+    };
+    let mut edge = Vec::new();
+    for py in 0..h {
+        for px in 0..w {
+            let near = (py - r - 1..=py + r).any(|y| {
+                (px - r - 1..=px + r).any(|x| x >= 0 && y >= 0 && x < w && y < h && changes(x, y))
+            });
+            edge.push(near);
+        }
+    }
+    edge
+}
+
+#[test]
+fn the_edge_mask_is_its_definition_on_wide_rows() {
+    // Rows wider than the 32-pixel runs the mask is scanned in, blobs touching every border.
+    for (seed, (width, height)) in [(1, (100, 40)), (2, (65, 33)), (3, (33, 70))] {
+        let a = blob_mask(seed, width, height);
+        let b = blob_mask(seed + 500, width, height);
+        for radius in [0, 1, 2] {
+            let mask = compare::edge_mask(&[&a, &b], width, height, radius);
+            let expected = edge_mask_by_definition(&[&a, &b], width, height, i64::from(radius));
+            assert_eq!(mask, expected, "seed {seed}, {width} x {height}, radius {radius}");
+            assert!(mask.iter().any(|&edge| edge) && !mask.iter().all(|&edge| edge));
+        }
+    }
+}
+
 #[test]
 fn the_edge_mask_within_a_region_is_the_whole_mask_cut_to_it() {
     let (width, height) = (37, 29);
