@@ -4,13 +4,14 @@
 //! the same bit for bit on Linux, where both call the same C library's `powf` and `expf`
 //! (`tests/compare.rs` checks it against `nv-flip` on rendered, random, flat and tiny images).
 //!
-//! What makes it faster than the C++ (about five times for a teapot's difference image, see
-//! `cargo bench --bench hot -- images`): images are planes of one channel, so each pass of the
-//! separable filters is one loop over a row that the compiler vectorizes (the C++ filters
-//! three-channel pixels one at a time and clamps every tap's index); the sRGB decoding of an
-//! 8-bit channel is a table of its 256 values; and a pixel whose filtered colours are the
-//! same in both images (the background around a model) skips the colour conversions, whose
-//! result there is 0 anyway.
+//! What makes it faster than the C++ (a 512 x 512 teapot's map in 32.8 ms against 142.9 in one
+//! run of `cargo bench --bench hot -- images`): images are planes of one channel, so each pass
+//! of the separable filters is a loop that the compiler vectorizes, its sums kept in registers
+//! over the taps (the C++ filters three-channel pixels one at a time and clamps every tap's
+//! index); the sRGB decoding of an 8-bit channel is a table of its 256 values; a pixel whose
+//! filtered colours are the same in both images (the background around a model) skips the
+//! colour conversions, whose result there is 0 anyway; and each image's half of the work is
+//! its own ([`Side`]), so a reference compared with a whole class is filtered once.
 //!
 //! The steps, as in the paper: both images to YCxCz; each filtered by the contrast
 //! sensitivity functions (a Gaussian per channel, the blue-yellow one a sum of two); the
