@@ -94,12 +94,13 @@ impl Side {
         Side { width: w, height: h, ppd, filtered, lab, edge, point }
     }
 
-    pub fn width(&self) -> u32 {
-        self.width as u32
-    }
-
-    pub fn height(&self) -> u32 {
-        self.height as u32
+    /// Pixel `index`'s colour in CIELab, `filtered` its filtered YCxCz: from the planes where
+    /// they were computed for every pixel, converted now where not.
+    fn lab_at(&self, index: usize, filtered: [f32; 3]) -> [f32; 3] {
+        match &self.lab {
+            Some(lab) => std::array::from_fn(|channel| lab[channel][index]),
+            None => to_lab(filtered),
+        }
     }
 }
 
@@ -138,15 +139,7 @@ pub fn against(reference: &Side, at: [u32; 2], test: &Side) -> Vec<f32> {
             let color = if a == b {
                 0.0
             } else {
-                let lab_a = match &reference.lab {
-                    Some(lab) => std::array::from_fn(|channel| lab[channel][r]),
-                    None => to_lab(a),
-                };
-                let lab_b = match &test.lab {
-                    Some(lab) => std::array::from_fn(|channel| lab[channel][t]),
-                    None => to_lab(b),
-                };
-                let distance = hyab(lab_a, lab_b).powf(GQC);
+                let distance = hyab(reference.lab_at(r, a), test.lab_at(t, b)).powf(GQC);
                 if distance < pccmax {
                     distance * (GPT / pccmax)
                 } else {

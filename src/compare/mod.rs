@@ -1,6 +1,7 @@
 //! Comparing two images of the same scene: FLIP (NVIDIA's perceptual difference, as wgpu's own
-//! image tests use it; our port in [`flip`], NVIDIA's maps bit for bit), plain per-channel statistics, and masks that keep a measure away from
-//! silhouette edges, where two correct rasterizers may legitimately differ by a pixel.
+//! image tests use it; our port in [`flip`], NVIDIA's maps bit for bit), plain per-channel
+//! statistics, and masks that keep a measure away from silhouette edges, where two correct
+//! rasterizers may legitimately differ by a pixel.
 //!
 //! Tests: `tests/fidelity.rs` and `tests/render.rs` use it; `tests/compare.rs` checks it.
 
@@ -149,19 +150,14 @@ pub fn flip_heat_map_within(
     let mut map = vec![0.0f32; width as usize * height as usize];
     if let Some(region) = region {
         let crop = region.grown(FLIP_REACH, width, height);
-        let (test_side, ppd) = (cut(test, width, crop), flip::DEFAULT_PIXELS_PER_DEGREE);
-        let test_side = flip::Side::new(&test_side, crop.width(), crop.height(), ppd, false);
+        let test_side = side_within(test, width, crop, false);
         let inside = match filtered.filter(|filtered| filtered.crop.contains(crop)) {
             Some(filtered) => flip::against(
                 &filtered.side,
                 [crop.x0 - filtered.crop.x0, crop.y0 - filtered.crop.y0],
                 &test_side,
             ),
-            None => {
-                let reference = cut(reference, width, crop);
-                let side = flip::Side::new(&reference, crop.width(), crop.height(), ppd, false);
-                flip::against(&side, [0, 0], &test_side)
-            }
+            None => flip::against(&side_within(reference, width, crop, false), [0, 0], &test_side),
         };
         for (row, values) in crop.rows(width).zip(inside.chunks_exact(crop.width() as usize)) {
             map[row].copy_from_slice(values);
@@ -184,20 +180,19 @@ impl FlipReference {
     /// `bounds`: where the reference draws (beyond them it is one background colour).
     pub fn new(reference: &[u8], width: u32, height: u32, bounds: Bounds) -> FlipReference {
         let crop = bounds.grown(FLIP_REACH, width, height);
-        let ppd = flip::DEFAULT_PIXELS_PER_DEGREE;
-        let side =
-            flip::Side::new(&cut(reference, width, crop), crop.width(), crop.height(), ppd, true);
-        FlipReference { crop, side }
+        FlipReference { crop, side: side_within(reference, width, crop, true) }
     }
 }
 
-/// The pixels of `crop` in an RGBA image `width` wide, row by row.
-fn cut(image: &[u8], width: u32, crop: Bounds) -> Vec<u8> {
-    let mut out = Vec::with_capacity(crop.width() as usize * crop.height() as usize * 4);
+/// FLIP's half of the work for the pixels of `crop` in an RGBA image `width` wide, at FLIP's
+/// default viewing; `lab` as [`flip::Side::new`] takes it.
+fn side_within(image: &[u8], width: u32, crop: Bounds, lab: bool) -> flip::Side {
+    let mut pixels = Vec::with_capacity(crop.width() as usize * crop.height() as usize * 4);
     for row in crop.rows(width) {
-        out.extend_from_slice(&image[row.start * 4..row.end * 4]);
+        pixels.extend_from_slice(&image[row.start * 4..row.end * 4]);
     }
-    out
+    let ppd = flip::DEFAULT_PIXELS_PER_DEGREE;
+    flip::Side::new(&pixels, crop.width(), crop.height(), ppd, lab)
 }
 
 /// A FLIP error map coloured with FLIP's magma map (black: no difference, yellow: 1), RGBA.

@@ -362,12 +362,12 @@ impl Bounds {
         self.y1 - self.y0
     }
 
-    /// For each row, the range of pixel indices it covers in a `width`-wide image.
     /// Whether every pixel of `inner` lies in these bounds.
     pub fn contains(self, inner: Bounds) -> bool {
         self.x0 <= inner.x0 && self.y0 <= inner.y0 && inner.x1 <= self.x1 && inner.y1 <= self.y1
     }
 
+    /// For each row, the range of pixel indices it covers in a `width`-wide image.
     pub fn rows(self, width: u32) -> impl Iterator<Item = std::ops::Range<usize>> {
         let width = width as usize;
         (self.y0 as usize..self.y1 as usize)

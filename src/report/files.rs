@@ -30,10 +30,15 @@ pub fn write_unsynced(path: &Path, bytes: &[u8]) -> io::Result<()> {
     write_replacing(path, bytes, false)
 }
 
-fn write_replacing(path: &Path, bytes: &[u8], sync: bool) -> io::Result<()> {
+/// `path.tmp`, where a file is made before it is renamed to `path`.
+fn temporary_of(path: &Path) -> PathBuf {
     let mut temporary = OsString::from(path.as_os_str());
     temporary.push(".tmp");
-    let temporary = PathBuf::from(temporary);
+    PathBuf::from(temporary)
+}
+
+fn write_replacing(path: &Path, bytes: &[u8], sync: bool) -> io::Result<()> {
+    let temporary = temporary_of(path);
     let written = (|| {
         let mut file = fs::File::create(&temporary)?;
         file.write_all(bytes)?;
@@ -54,9 +59,7 @@ fn write_replacing(path: &Path, bytes: &[u8], sync: bool) -> io::Result<()> {
 /// an eighth of `grade --out`'s time on this machine's ext4); where links cannot be made,
 /// `bytes` are written as [`write_unsynced`] does.
 pub fn link_atomic(original: &Path, path: &Path, bytes: &[u8]) -> io::Result<()> {
-    let mut temporary = OsString::from(path.as_os_str());
-    temporary.push(".tmp");
-    let temporary = PathBuf::from(temporary);
+    let temporary = temporary_of(path);
     let _ = fs::remove_file(&temporary);
     let linked = fs::hard_link(original, &temporary).and_then(|()| fs::rename(&temporary, path));
     // A rename between two names of one file does nothing and leaves `path.tmp` (`path` was a

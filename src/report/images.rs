@@ -63,10 +63,10 @@ impl ImageWriter {
         let reference_files = &self.reference_files;
         let reference_flip = &self.reference_flip;
         let reference_pngs = &self.reference_pngs;
+        let cannot = |path: &Path, error| format!("cannot write {}: {error}", path.display());
         let save = |name: &str, bytes: &[u8]| -> Result<(), String> {
             let path = out.join(name);
-            write_unsynced(&path, bytes)
-                .map_err(|error| format!("cannot write {}: {error}", path.display()))
+            write_unsynced(&path, bytes).map_err(|error| cannot(&path, error))
         };
         let flip_images = grader.options().quality.flip_images();
         let scenes = grader.scenes();
@@ -75,6 +75,7 @@ impl ImageWriter {
         // long as an encoding takes), and reported in scene order.
         let written = crate::parallel::map(scenes.len().min(graded.frames.len()), cores, |index| {
             let (reference, student) = (&reference_frames[index], &graded.frames[index]);
+            let region = Bounds::union(reference.bounds, student.bounds);
             let flip = match flip_images {
                 FlipImages::None => false,
                 FlipImages::Mismatched => !graded.scenes_match.get(index).copied().unwrap_or(false),
@@ -95,7 +96,7 @@ impl ImageWriter {
                     &student.rgba8,
                     student.width,
                     student.height,
-                    Bounds::union(reference.bounds, student.bounds),
+                    region,
                     filtered.as_ref(),
                 )
             } else {
@@ -103,7 +104,7 @@ impl ImageWriter {
                     &reference.rgba8,
                     &student.rgba8,
                     student.width,
-                    Bounds::union(reference.bounds, student.bounds),
+                    region,
                 )
             };
             let name = &scenes[index].scene.name;
@@ -122,7 +123,7 @@ impl ImageWriter {
             };
             match reference_written {
                 Ok(()) => _ = reference_files[index].set(path),
-                Err(error) => errors.push(format!("cannot write {}: {error}", path.display())),
+                Err(error) => errors.push(cannot(&path, error)),
             }
             errors.extend(
                 save(&difference_file, &png(&heat_map, student.width, student.height)).err(),
