@@ -304,8 +304,49 @@ pub fn raster_rows<V: Interpolated, E>(
     resolution: [u32; 2],
     rows: std::ops::Range<u32>,
     depth: &mut [f64],
-    mut counts: Option<&mut [u32]>,
+    counts: Option<&mut [u32]>,
     mut shade: impl FnMut(&Corners<'_, V>, &FragmentSite) -> Result<bool, E>,
+) -> Result<(), E> {
+    draw_rows(vertices, triangles, resolution, rows, depth, counts, |fragments, depth| {
+        for k in 0..fragments.len() {
+            if shade(&fragments.corners(k), &fragments.site(k))? {
+                depth[fragments.indices[k]] = fragments.depth[k];
+            }
+        }
+        Ok(())
+    })
+}
+
+/// [`raster_rows`] for a fragment stage that never discards, a batch of fragments at a time:
+/// `shade` gets up to [`BATCH`] fragments of one triangle at once that pass the depth test, in
+/// the order `raster_rows` would give them one at a time, and colours them all.
+pub fn raster_batches<V: Interpolated, E>(
+    vertices: &[V],
+    triangles: &[[u32; 3]],
+    resolution: [u32; 2],
+    rows: std::ops::Range<u32>,
+    depth: &mut [f64],
+    mut shade: impl FnMut(&Fragments<'_, V>) -> Result<(), E>,
+) -> Result<(), E> {
+    draw_rows(vertices, triangles, resolution, rows, depth, None, |fragments, depth| {
+        shade(fragments)?;
+        for (&index, &value) in fragments.indices.iter().zip(fragments.depth) {
+            depth[index] = value;
+        }
+        Ok(())
+    })
+}
+
+/// The rasterizer's loop over triangles: each batch of fragments goes to `each_run` with the
+/// band's depth buffer (which it writes for the fragments it keeps).
+fn draw_rows<V: Interpolated, E>(
+    vertices: &[V],
+    triangles: &[[u32; 3]],
+    resolution: [u32; 2],
+    rows: std::ops::Range<u32>,
+    depth: &mut [f64],
+    mut counts: Option<&mut [u32]>,
+    mut each_run: impl FnMut(&Fragments<'_, V>, &mut [f64]) -> Result<(), E>,
 ) -> Result<(), E> {
     let [width, height] = resolution;
     let rows = rows.start..rows.end.min(height);
@@ -315,6 +356,7 @@ pub fn raster_rows<V: Interpolated, E>(
     assert!(depth.len() >= width as usize * rows.len(), "a depth value per pixel");
     let mut polygon: Vec<V> = Vec::with_capacity(16);
     let mut scratch: Vec<V> = Vec::with_capacity(16);
+    let mut batch = Box::<Batch>::default();
     let inside = |vertex: &V| CLIP_PLANES.iter().all(|plane| plane(vertex.clip()) >= 0.0);
     // Each vertex inside every clip plane in window space, once (a vertex is shared by about
     // six triangles); `None` for one outside.
@@ -335,7 +377,7 @@ pub fn raster_rows<V: Interpolated, E>(
                 depth: &mut *depth,
                 counts: counts.as_deref_mut(),
             };
-            draw_triangle(target, triangle, screen, corners, &mut shade)?;
+            draw_triangle(target, &mut batch, triangle, screen, corners, &mut each_run)?;
             continue;
         }
         polygon.clear();
@@ -356,10 +398,11 @@ pub fn raster_rows<V: Interpolated, E>(
             };
             draw_triangle(
                 target,
+                &mut batch,
                 triangle,
                 [&screen[0], &screen[i], &screen[i + 1]],
                 [&polygon[0], &polygon[i], &polygon[i + 1]],
-                &mut shade,
+                &mut each_run,
             )?;
         }
     }
@@ -537,10 +580,11 @@ fn last_sample_at_or_before(fixed: i64) -> i64 {
 
 fn draw_triangle<V: Interpolated, E>(
     target: Target<'_>,
+    batch: &mut Batch,
     triangle: usize,
     screen: [&ScreenVertex; 3],
     vertices: [&V; 3],
-    shade: &mut impl FnMut(&Corners<'_, V>, &FragmentSite) -> Result<bool, E>,
+    each_run: &mut impl FnMut(&Fragments<'_, V>, &mut [f64]) -> Result<(), E>,
 ) -> Result<(), E> {
     let Target { width, height, rows: band, depth: depth_buffer, mut counts } = target;
     let [s0, s1, s2] = screen;
@@ -578,6 +622,28 @@ fn draw_triangle<V: Interpolated, E>(
     let steps = edges.each_ref().map(|edge| edge.column_step());
     let first_column = *columns.start();
     let last_offset = *columns.end() - first_column;
+    let corner_depths = screen.map(|vertex| vertex.depth);
+    let corner_inverse_w = screen.map(|vertex| vertex.inverse_w);
+    let mut flush = |batch: &mut Batch, depth_buffer: &mut [f64]| -> Result<(), E> {
+        let n = batch.fill(doubled_area, corner_depths, corner_inverse_w, depth_buffer);
+        batch.len = 0;
+        if n == 0 {
+            return Ok(());
+        }
+        let fragments = Fragments {
+            vertices,
+            height,
+            front_facing,
+            triangle,
+            columns: &batch.columns[..n],
+            rows: &batch.rows[..n],
+            indices: &batch.indices[..n],
+            weights: batch.weights.each_ref().map(|weights| &weights[..n]),
+            depth: &batch.depth[..n],
+            inverse_w: &batch.inverse_w[..n],
+        };
+        each_run(&fragments, depth_buffer)
+    };
     for row in rows {
         let sample_y = row * SUBPIXEL + SUBPIXEL / 2;
         let first = edges
@@ -587,39 +653,179 @@ fn draw_triangle<V: Interpolated, E>(
         for ((edge, value), step) in edges.iter().zip(first).zip(steps) {
             covered = edge.covered_offsets(value, step, covered);
         }
-        let mut next = [0, 1, 2].map(|i| first[i] + steps[i] * *covered.start());
-        for column in covered.map(|offset| first_column + offset) {
-            let values = next;
-            for (value, step) in next.iter_mut().zip(steps) {
-                *value += step;
-            }
+        if covered.is_empty() {
+            continue;
+        }
+        // The bounds above keep row and columns within the image, so they fit in u32.
+        let row_start = (row as u32 - band.start) as usize * width as usize;
+        let mut values = [0, 1, 2].map(|i| first[i] + steps[i] * *covered.start());
+        for column in covered.map(|offset| (first_column + offset) as u32) {
             debug_assert!(edges.iter().zip(values).all(|(edge, value)| edge.covers(value)));
-            // The bounds above keep row and column within the image, so they fit in u32.
-            let pixel = [column as u32, row as u32];
-            let index = (pixel[1] - band.start) as usize * width as usize + pixel[0] as usize;
+            let index = row_start + column as usize;
             if let Some(counts) = counts.as_deref_mut() {
                 counts[index] += 1;
             }
-            let barycentric = values.map(|value| value as f64 / doubled_area);
-            let depth =
-                (0..3).map(|i| barycentric[i] * screen[i].depth).sum::<f64>().clamp(0.0, 1.0);
-            // LESS: equal depths keep the earlier fragment, and a NaN depth never passes.
-            if depth.partial_cmp(&depth_buffer[index]) != Some(Ordering::Less) {
-                continue;
+            batch.push(column, row as u32, index, values);
+            for (value, step) in values.iter_mut().zip(steps) {
+                *value += step;
             }
-            let perspective = [0, 1, 2].map(|i| barycentric[i] * screen[i].inverse_w);
-            let total: f64 = perspective.iter().sum();
-            let weights = perspective.map(|weight| weight / total);
-            let fragment = Corners { vertices, weights };
-            let window_y = f64::from(height - pixel[1]) - 0.5;
-            let site =
-                FragmentSite { pixel, window_y, depth, inverse_w: total, front_facing, triangle };
-            if shade(&fragment, &site)? {
-                depth_buffer[index] = depth;
+            if batch.len == BATCH {
+                flush(batch, depth_buffer)?;
             }
         }
     }
+    if batch.len > 0 {
+        flush(batch, depth_buffer)?;
+    }
     Ok(())
+}
+
+/// How many fragments of a triangle [`Batch`] computes side by side, at most (and
+/// [`raster_batches`] shades).
+pub const BATCH: usize = 64;
+
+/// Up to [`BATCH`] fragments of one triangle, in the order drawn, each quantity in an array of
+/// its own so that every step is one loop over the fragments (which LLVM turns into vector
+/// instructions); the values are those one fragment at a time would get.
+struct Batch {
+    len: usize,
+    columns: [u32; BATCH],
+    rows: [u32; BATCH],
+    /// Into the band's buffers.
+    indices: [usize; BATCH],
+    /// The edge functions at the sample, exact integers.
+    edges: [[i64; BATCH]; 3],
+    depth: [f64; BATCH],
+    /// The corners' perspective-correct weights.
+    weights: [[f64; BATCH]; 3],
+    /// `1/w` interpolated in window space.
+    inverse_w: [f64; BATCH],
+}
+
+impl Default for Batch {
+    fn default() -> Batch {
+        Batch {
+            len: 0,
+            columns: [0; BATCH],
+            rows: [0; BATCH],
+            indices: [0; BATCH],
+            edges: [[0; BATCH]; 3],
+            depth: [0.0; BATCH],
+            weights: [[0.0; BATCH]; 3],
+            inverse_w: [0.0; BATCH],
+        }
+    }
+}
+
+impl Batch {
+    #[inline(always)]
+    fn push(&mut self, column: u32, row: u32, index: usize, edges: [i64; 3]) {
+        let k = self.len;
+        (self.columns[k], self.rows[k], self.indices[k]) = (column, row, index);
+        for (lane, value) in self.edges.iter_mut().zip(edges) {
+            lane[k] = value;
+        }
+        self.len += 1;
+    }
+
+    /// The depth, `1/w` and weights of the fragments from their edge values, and their depth
+    /// test (LESS against `depth_buffer`: equal depths keep the earlier fragment, and a NaN
+    /// depth never passes). Those that pass are moved to the front, in order; how many they
+    /// are comes back.
+    #[inline(always)]
+    fn fill(
+        &mut self,
+        doubled_area: f64,
+        corner_depths: [f64; 3],
+        corner_inverse_w: [f64; 3],
+        depth_buffer: &[f64],
+    ) -> usize {
+        let n = self.len;
+        let [e0, e1, e2] = self.edges.each_ref().map(|lane| &lane[..n]);
+        for k in 0..n {
+            let barycentric = [e0[k] as f64, e1[k] as f64, e2[k] as f64];
+            let barycentric = [0, 1, 2].map(|i| barycentric[i] / doubled_area);
+            self.depth[k] =
+                (0..3).map(|i| barycentric[i] * corner_depths[i]).sum::<f64>().clamp(0.0, 1.0);
+            let perspective = [0, 1, 2].map(|i| barycentric[i] * corner_inverse_w[i]);
+            let total: f64 = perspective.iter().sum();
+            self.inverse_w[k] = total;
+            for (weights, perspective) in self.weights.iter_mut().zip(perspective) {
+                weights[k] = perspective / total;
+            }
+        }
+        // The depth test, and those that pass moved to the front, in order (every fragment
+        // is written at the next place, which only moves on past one that passes).
+        let mut kept = 0;
+        for k in 0..n {
+            let index = self.indices[k];
+            let passes = self.depth[k].partial_cmp(&depth_buffer[index]) == Some(Ordering::Less);
+            self.columns[kept] = self.columns[k];
+            self.rows[kept] = self.rows[k];
+            self.indices[kept] = index;
+            self.depth[kept] = self.depth[k];
+            self.inverse_w[kept] = self.inverse_w[k];
+            for weights in &mut self.weights {
+                weights[kept] = weights[k];
+            }
+            kept += usize::from(passes);
+        }
+        kept
+    }
+}
+
+/// Fragments of one triangle that pass the depth test, up to [`BATCH`] of them in the order
+/// drawn (row by row, columns left to right), what [`raster_batches`] shades at once: fragment
+/// `k` is at column `columns[k]` of row `rows[k]`.
+pub struct Fragments<'a, V> {
+    /// The triangle's (clipped) corners.
+    pub vertices: [&'a V; 3],
+    /// The image's height, for [`FragmentSite::window_y`].
+    height: u32,
+    /// As [`FragmentSite::front_facing`].
+    pub front_facing: bool,
+    /// As [`FragmentSite::triangle`].
+    pub triangle: usize,
+    pub columns: &'a [u32],
+    /// From the top.
+    pub rows: &'a [u32],
+    /// Each fragment's place in the band's buffers (`(row - first row) * width + column`).
+    pub indices: &'a [usize],
+    /// Each corner's perspective-correct weight at each fragment.
+    pub weights: [&'a [f64]; 3],
+    /// As [`FragmentSite::depth`], each fragment's.
+    pub depth: &'a [f64],
+    /// As [`FragmentSite::inverse_w`], each fragment's.
+    pub inverse_w: &'a [f64],
+}
+
+impl<'a, V> Fragments<'a, V> {
+    /// How many fragments there are.
+    pub fn len(&self) -> usize {
+        self.depth.len()
+    }
+
+    /// Whether there are none (never, as the rasterizer gives them).
+    pub fn is_empty(&self) -> bool {
+        self.depth.is_empty()
+    }
+
+    /// Fragment `k`'s corners and weights.
+    pub fn corners(&self, k: usize) -> Corners<'a, V> {
+        Corners { vertices: self.vertices, weights: self.weights.map(|weights| weights[k]) }
+    }
+
+    /// Where fragment `k` is.
+    pub fn site(&self, k: usize) -> FragmentSite {
+        FragmentSite {
+            pixel: [self.columns[k], self.rows[k]],
+            window_y: f64::from(self.height - self.rows[k]) - 0.5,
+            depth: self.depth[k],
+            inverse_w: self.inverse_w[k],
+            front_facing: self.front_facing,
+            triangle: self.triangle,
+        }
+    }
 }
 
 #[cfg(test)]

@@ -30,7 +30,7 @@
 use glam::DVec4;
 
 use super::attributes::{AttributeBinding, AttributeScalar, attribute_value, vertex_attributes};
-use super::{Bounds, Frame, PipelineOptions, RenderError, RenderInput, pack_uniforms};
+use super::{Bounds, Frame, PipelineOptions, RenderError, RenderInput, pack_uniforms, quad};
 use super::{PointRun, Precision};
 use crate::exec::{
     Binding, BuiltIn, EntryPoint, ExecError, Float, Interface, Interpolation, LANES, Outputs, Part,
@@ -39,7 +39,9 @@ use crate::exec::{
 use crate::glsl::Program;
 use crate::glsl::adapt::{COLOR_LOCATION, FLOAT_COLOR_LOCATION};
 use crate::intake::Stage;
-use crate::phong::raster::{Corners, FragmentSite, Interpolated, raster, raster_rows};
+use crate::phong::raster::{
+    Corners, FragmentSite, Fragments, Interpolated, raster, raster_batches, raster_rows,
+};
 
 /// The most varying components a vertex carries (GL guarantees 60 at least; a homework shader
 /// uses a handful).
@@ -376,10 +378,9 @@ impl CpuPipeline {
         if let Some(copies) = copies {
             // A fragment stage that writes its smooth varyings (per-vertex shading's): each
             // colour three multiply-adds per component from its triangle's corners.
-            raster_rows(vertices, triangles, resolution, rows, depth, None, |corners, site| {
-                let (shown, unclamped) = copies.colors(corners);
-                target.write(site.pixel, shown, unclamped);
-                Ok(true)
+            raster_batches(vertices, triangles, resolution, rows, depth, |fragments| {
+                copies.write(fragments, target);
+                Ok::<(), RenderError>(())
             })?;
         } else if let Some(pass_through) = pass_through {
             // A fragment stage that only moves its inputs to its outputs: its outputs straight
@@ -704,6 +705,15 @@ impl ColorCopies {
                     },
                 }
             }
+            // The channels side by side hold constants in f32: a program's are (it computes
+            // in f32), and any other goes the general way.
+            if copied
+                .constant
+                .iter()
+                .any(|&value| f64::from(value as f32) != value && !value.is_nan())
+            {
+                return None;
+            }
             copied.first = first.unwrap_or(0);
             // As `rgba` in `draw`: a colour of fewer than four components has alpha 1.
             if outputs[index].size < 4 {
@@ -720,26 +730,37 @@ impl ColorCopies {
         Some(ColorCopies { shown, unclamped })
     }
 
-    /// The fragment's colour at location 0 and its float image's.
+    /// Colours a batch of fragments, as [`Target::write`] would one at a time (the four
+    /// channels of a fragment side by side, [`quad`]).
     #[inline(always)]
-    fn colors(&self, corners: &Corners<'_, CpuVertex>) -> ([f64; 4], [f64; 4]) {
-        let shown = self.shown.colour(corners);
-        (shown, self.unclamped.as_ref().map_or(shown, |unclamped| unclamped.colour(corners)))
+    fn write(&self, fragments: &Fragments<'_, CpuVertex>, target: &mut Target<'_>) {
+        let shown = self.shown.prepared(fragments.vertices);
+        let unclamped = self.unclamped.map(|unclamped| unclamped.prepared(fragments.vertices));
+        let [wa, wb, wc] = fragments.weights;
+        for (k, &index) in fragments.indices.iter().enumerate() {
+            let w = [wa[k], wb[k], wc[k]];
+            let colour = shown.colour(w);
+            let unclamped = unclamped.as_ref().map_or(colour, |unclamped| unclamped.colour(w));
+            target.rgba8[index * 4..index * 4 + 4].copy_from_slice(&quad::unorm8(colour));
+            target.non_finite[index] = quad::rgb_non_finite(unclamped);
+            target.coverage[index] = true;
+            if let Some(color) = target.color.get_mut(index) {
+                *color = quad::to_array(unclamped);
+            }
+        }
     }
 }
 
 impl Copied {
+    /// The colour's blend from a triangle's corners.
     #[inline(always)]
-    fn colour(&self, corners: &Corners<'_, CpuVertex>) -> [f64; 4] {
-        let [a, b, c] = corners.vertices.map(|vertex| &vertex.values[self.first..self.first + 4]);
-        let [wa, wb, wc] = corners.weights;
-        let mut colour = [0.0; 4];
-        for k in 0..4 {
-            // As `blend_range` adds, then rounded as the output gets it.
-            let blended = PassThrough::<f32>::round(((0.0 + a[k] * wa) + b[k] * wb) + c[k] * wc);
-            colour[k] = if self.smooth[k] { blended } else { self.constant[k] };
-        }
-        colour
+    fn prepared(&self, vertices: [&CpuVertex; 3]) -> quad::Prepared {
+        let corners = vertices.map(|vertex| {
+            let values = &vertex.values[self.first..self.first + 4];
+            [values[0], values[1], values[2], values[3]]
+        });
+        let constant = self.constant.map(|value| value as f32);
+        quad::Prepared::new(&quad::Blend { corners, smooth: self.smooth, constant })
     }
 }
 

@@ -33,6 +33,7 @@ mod gpu;
 #[cfg(not(feature = "gpu"))]
 #[path = "no_gpu.rs"]
 mod gpu;
+mod quad;
 #[cfg(feature = "gpu")]
 mod spill;
 #[cfg(feature = "gpu")]
