@@ -428,18 +428,23 @@ impl CpuPipeline {
                 waiting.clear();
                 Ok(())
             };
-            raster_rows(vertices, triangles, resolution, rows, depth, None, |corners, site| {
-                let provoking = &vertices[triangles[site.triangle][2] as usize];
-                let lane = waiting.len();
-                for (values, feed) in inputs.iter_mut().zip(&feeds) {
-                    values[lane] =
-                        feed.components(|range| blend_range(corners, range), site, provoking);
+            // A stage that never discards: every fragment that passes the depth test is
+            // written, so the rasterizer hands them over a batch at a time.
+            raster_batches(vertices, triangles, resolution, rows, depth, |fragments| {
+                let provoking = &vertices[triangles[fragments.triangle][2] as usize];
+                for k in 0..fragments.len() {
+                    let (corners, site) = (fragments.corners(k), fragments.site(k));
+                    let lane = waiting.len();
+                    for (values, feed) in inputs.iter_mut().zip(&feeds) {
+                        values[lane] =
+                            feed.components(|range| blend_range(&corners, range), &site, provoking);
+                    }
+                    waiting.push(site.pixel);
+                    if waiting.len() == LANES {
+                        shade_waiting(&mut lanes, &mut waiting, &inputs, target)?;
+                    }
                 }
-                waiting.push(site.pixel);
-                if waiting.len() == LANES {
-                    shade_waiting(&mut lanes, &mut waiting, &inputs, target)?;
-                }
-                Ok(true)
+                Ok(())
             })?;
             shade_waiting(&mut lanes, &mut waiting, &inputs, target)?;
         } else {
