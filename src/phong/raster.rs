@@ -337,7 +337,7 @@ pub fn raster_batches<V: Interpolated, E>(
     })
 }
 
-/// The rasterizer's loop over triangles: each batch of fragments goes to `each_run` with the
+/// The rasterizer's loop over triangles: each batch of fragments goes to `each_batch` with the
 /// band's depth buffer (which it writes for the fragments it keeps).
 fn draw_rows<V: Interpolated, E>(
     vertices: &[V],
@@ -346,7 +346,7 @@ fn draw_rows<V: Interpolated, E>(
     rows: std::ops::Range<u32>,
     depth: &mut [f64],
     mut counts: Option<&mut [u32]>,
-    mut each_run: impl FnMut(&Fragments<'_, V>, &mut [f64]) -> Result<(), E>,
+    mut each_batch: impl FnMut(&Fragments<'_, V>, &mut [f64]) -> Result<(), E>,
 ) -> Result<(), E> {
     let [width, height] = resolution;
     let rows = rows.start..rows.end.min(height);
@@ -377,7 +377,7 @@ fn draw_rows<V: Interpolated, E>(
                 depth: &mut *depth,
                 counts: counts.as_deref_mut(),
             };
-            draw_triangle(target, &mut batch, triangle, screen, corners, &mut each_run)?;
+            draw_triangle(target, &mut batch, triangle, screen, corners, &mut each_batch)?;
             continue;
         }
         polygon.clear();
@@ -402,7 +402,7 @@ fn draw_rows<V: Interpolated, E>(
                 triangle,
                 [&screen[0], &screen[i], &screen[i + 1]],
                 [&polygon[0], &polygon[i], &polygon[i + 1]],
-                &mut each_run,
+                &mut each_batch,
             )?;
         }
     }
@@ -584,7 +584,7 @@ fn draw_triangle<V: Interpolated, E>(
     triangle: usize,
     screen: [&ScreenVertex; 3],
     vertices: [&V; 3],
-    each_run: &mut impl FnMut(&Fragments<'_, V>, &mut [f64]) -> Result<(), E>,
+    each_batch: &mut impl FnMut(&Fragments<'_, V>, &mut [f64]) -> Result<(), E>,
 ) -> Result<(), E> {
     let Target { width, height, rows: band, depth: depth_buffer, mut counts } = target;
     let [s0, s1, s2] = screen;
@@ -642,7 +642,7 @@ fn draw_triangle<V: Interpolated, E>(
             depth: &batch.depth[..n],
             inverse_w: &batch.inverse_w[..n],
         };
-        each_run(&fragments, depth_buffer)
+        each_batch(&fragments, depth_buffer)
     };
     for row in rows {
         let sample_y = row * SUBPIXEL + SUBPIXEL / 2;
