@@ -147,10 +147,14 @@ impl Float for f32 {
     fn truncate_to_u32(self) -> u32 {
         self as u32
     }
+    #[inline(always)]
     fn flush(self) -> f32 {
-        // A zero exponent field is zero or subnormal: keep only the sign.
+        // A zero exponent field is zero or subnormal: keep only the sign, by clearing the
+        // mantissa (the exponent is already zero). In integer operations without a branch,
+        // which the lane loops turn into vector instructions.
         let bits = self.to_bits();
-        if bits & 0x7f80_0000 == 0 { f32::from_bits(bits & 0x8000_0000) } else { self }
+        let mantissa = u32::from(bits & 0x7f80_0000 == 0) * 0x007f_ffff;
+        f32::from_bits(bits & !mantissa)
     }
     fn is_nan(self) -> bool {
         f32::is_nan(self)
@@ -550,4 +554,22 @@ pub fn to_i32<F: Float>(x: F) -> i32 {
 pub fn to_u32<F: Float>(x: F) -> u32 {
     let (lo, hi) = F::UINT_RANGE;
     clamp(x, lo, hi).truncate_to_u32()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Float;
+
+    /// `f32::flush` against its definition (zero or subnormal: the sign alone; anything else,
+    /// NaN's payload included, as it is), on every pattern whose exponent field is zero or one,
+    /// and on a stride through all the others.
+    #[test]
+    fn flush_keeps_the_sign_of_zero_and_subnormals_only() {
+        let definition =
+            |bits: u32| if bits & 0x7f80_0000 == 0 { bits & 0x8000_0000 } else { bits };
+        let low_exponents = (0..1u32 << 24).flat_map(|m| [m, m | 0x8000_0000]);
+        for bits in low_exponents.chain((0..u32::MAX).step_by(4099)).chain([u32::MAX]) {
+            assert_eq!(f32::from_bits(bits).flush().to_bits(), definition(bits), "{bits:#010x}");
+        }
+    }
 }
