@@ -1118,31 +1118,39 @@ fn chromium_renders_the_report_and_runs_no_student_script() {
     assert!(dom.contains("&lt;img src=x onerror=alert(2)&gt;"));
 
     let screenshot = out.join("report.png");
-    // The virtual time budget lets the page's images load before the shot: on a loaded
-    // machine (the whole suite on two cores) the shot once came before erin's thumbnail.
-    chromium(
-        &out,
-        "screenshot",
-        &[
-            format!("--screenshot={}", screenshot.display()),
-            "--window-size=1400,900".to_string(),
-            "--virtual-time-budget=10000".to_string(),
-        ],
-        &url,
-    );
-    let image = image::open(&screenshot).expect("a PNG screenshot").to_rgb8();
-    assert_eq!(image.dimensions(), (1400, 900));
-    let not_white = image.pixels().filter(|pixel| pixel.0 != [255, 255, 255]).count();
-    assert!(not_white > 10_000, "the screenshot is blank ({not_white} non-white pixels)");
-    // Erin's image (space, '#', '?' and quotes in its name, in a folder with a space and an
-    // apostrophe) is solid green: finding it means its percent-encoded URL resolved.
-    let green = image
-        .pixels()
-        .filter(|pixel| pixel.0[1] > 240 && pixel.0[0] < 20 && pixel.0[2] < 20)
-        .count();
-    assert!(
-        green > 40 * 40,
-        "erin's image did not load ({green} green pixels): see {}",
+    // The virtual time budget lets the page's images load before the shot. On a loaded
+    // machine (the whole suite on two cores) a shot still came before erin's thumbnail now and
+    // then, so a shot without it is taken again, up to three times, each with a longer budget:
+    // an image that does not resolve is missing from all three.
+    let mut greens = Vec::new();
+    for budget in [10_000, 30_000, 60_000] {
+        chromium(
+            &out,
+            "screenshot",
+            &[
+                format!("--screenshot={}", screenshot.display()),
+                "--window-size=1400,900".to_string(),
+                format!("--virtual-time-budget={budget}"),
+            ],
+            &url,
+        );
+        let image = image::open(&screenshot).expect("a PNG screenshot").to_rgb8();
+        assert_eq!(image.dimensions(), (1400, 900));
+        let not_white = image.pixels().filter(|pixel| pixel.0 != [255, 255, 255]).count();
+        assert!(not_white > 10_000, "the screenshot is blank ({not_white} non-white pixels)");
+        // Erin's image (space, '#', '?' and quotes in its name, in a folder with a space and
+        // an apostrophe) is solid green: finding it means its percent-encoded URL resolved.
+        let green = image
+            .pixels()
+            .filter(|pixel| pixel.0[1] > 240 && pixel.0[0] < 20 && pixel.0[2] < 20)
+            .count();
+        greens.push(green);
+        if green > 40 * 40 {
+            return;
+        }
+    }
+    panic!(
+        "erin's image did not load ({greens:?} green pixels in three shots): see {}",
         screenshot.display()
     );
 }
