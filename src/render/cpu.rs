@@ -647,11 +647,25 @@ impl Target<'_> {
     fn write(&mut self, pixel: [u32; 2], shown: [f64; 4], unclamped: [f64; 4]) {
         let row = (pixel[1] - self.first_row) as usize;
         let index = row * self.width as usize + pixel[0] as usize;
-        self.rgba8[index * 4..index * 4 + 4].copy_from_slice(&unorm8x4(shown));
+        let non_finite = unclamped[..3].iter().any(|value| !value.is_finite());
+        self.store(index, unorm8x4(shown), non_finite, || unclamped.map(|value| value as f32));
+    }
+
+    /// What a fragment leaves at pixel `index` of the band: its 8-bit colour, whether its
+    /// colour is NaN or infinite, its coverage, and `unclamped()` where the float image is kept.
+    #[inline(always)]
+    fn store(
+        &mut self,
+        index: usize,
+        rgba8: [u8; 4],
+        non_finite: bool,
+        unclamped: impl FnOnce() -> [f32; 4],
+    ) {
+        self.rgba8[index * 4..index * 4 + 4].copy_from_slice(&rgba8);
         if let Some(color) = self.color.get_mut(index) {
-            *color = unclamped.map(|value| value as f32);
+            *color = unclamped();
         }
-        self.non_finite[index] = unclamped[..3].iter().any(|value| !value.is_finite());
+        self.non_finite[index] = non_finite;
         self.coverage[index] = true;
     }
 }
@@ -746,12 +760,8 @@ impl ColorCopies {
             let w = [wa[k], wb[k], wc[k]];
             let colour = shown.colour(w);
             let unclamped = unclamped.as_ref().map_or(colour, |unclamped| unclamped.colour(w));
-            target.rgba8[index * 4..index * 4 + 4].copy_from_slice(&quad::unorm8(colour));
-            target.non_finite[index] = quad::rgb_non_finite(unclamped);
-            target.coverage[index] = true;
-            if let Some(color) = target.color.get_mut(index) {
-                *color = quad::to_array(unclamped);
-            }
+            let non_finite = quad::rgb_non_finite(unclamped);
+            target.store(index, quad::unorm8(colour), non_finite, || quad::to_array(unclamped));
         }
     }
 }
@@ -834,19 +844,11 @@ fn unorm8(value: f64) -> u8 {
     unorm8x4([value; 4])[0]
 }
 
-/// [`unorm8`] of four channels, side by side.
+/// [`unorm8`] of four channels, side by side (the values rounded to f32, then
+/// [`quad::unorm8_channels`]).
 #[inline(always)]
 fn unorm8x4(values: [f64; 4]) -> [u8; 4] {
-    // Rounded to an integer, ties to even, by adding and taking away 2^23: in [0, 255] the sum
-    // is in [2^23, 2^24), where f32's step is 1 (`round_ties_even` without the library call it
-    // is on x86-64's baseline). `max` gives 0 for NaN.
-    const SHIFT: f32 = 8_388_608.0;
-    let mut bytes = [0; 4];
-    #[allow(clippy::manual_clamp)] // `clamp` keeps NaN, this gives 0 for it.
-    for (byte, value) in bytes.iter_mut().zip(values) {
-        *byte = (((value as f32).max(0.0).min(1.0) * 255.0 + SHIFT) - SHIFT) as u8;
-    }
-    bytes
+    quad::unorm8_channels(values.map(|value| value as f32))
 }
 
 /// f64 values rounded to f32, as the GPU's interpolators deliver them.

@@ -2,8 +2,9 @@
 //! (per-vertex shading's fragment stage: `gl_FragColor = vColor;`): blended from the
 //! triangle's corners in f64, rounded to f32, stored as 8-bit UNORM. On x86-64 the four channels
 //! are one SSE2 register (SSE2 is part of x86-64 itself, so nothing is detected at run time);
-//! elsewhere, plain arrays. Both give the bits that `ColorCopies`'s one-channel-at-a-time
-//! definition gives (`tests` below compares them on random values and the extremes).
+//! elsewhere, plain arrays. Both give the bits of the general path, which blends a varying in
+//! `cpu::blend_range`, rounds it in `PassThrough::round` and stores it through
+//! [`unorm8_channels`] (`tests` below compares them on random values and the extremes).
 
 /// A colour whose channel `k` is blended from the corners' `[a, b, c][k]` where `smooth[k]`,
 /// and is `constant[k]` elsewhere.
@@ -13,6 +14,19 @@ pub(super) struct Blend {
     pub smooth: [bool; 4],
     /// Exactly representable in f32 (the caller checks).
     pub constant: [f32; 4],
+}
+
+/// One f32 colour as the GPU's 8-bit UNORM target stores it, channel by channel: clamped to
+/// [0, 1], times 255 in f32, rounded to nearest, ties to even, and NaN as 0 (the definition,
+/// which every CPU-backend path stores through or is tested against).
+#[inline(always)]
+pub(super) fn unorm8_channels(colour: [f32; 4]) -> [u8; 4] {
+    // Rounded to an integer, ties to even, by adding and taking away 2^23: in [0, 255] the sum
+    // is in [2^23, 2^24), where f32's step is 1 (`round_ties_even` without the library call it
+    // is on x86-64's baseline). `max` gives 0 for NaN.
+    const SHIFT: f32 = 8_388_608.0;
+    #[allow(clippy::manual_clamp)] // `clamp` keeps NaN, this gives 0 for it.
+    colour.map(|value| ((value.max(0.0).min(1.0) * 255.0 + SHIFT) - SHIFT) as u8)
 }
 
 #[cfg(not(target_arch = "x86_64"))]
@@ -49,12 +63,10 @@ mod scalar {
         }
     }
 
-    /// As `cpu::unorm8`, each channel.
+    /// [`super::unorm8_channels`] itself.
     #[inline(always)]
     pub fn unorm8(colour: Quad) -> [u8; 4] {
-        const SHIFT: f32 = 8_388_608.0;
-        #[allow(clippy::manual_clamp)] // `clamp` keeps NaN, this gives 0 for it.
-        colour.map(|value| ((value.max(0.0).min(1.0) * 255.0 + SHIFT) - SHIFT) as u8)
+        super::unorm8_channels(colour)
     }
 
     /// Whether the red, green or blue channel is NaN or infinite.
@@ -122,8 +134,9 @@ mod sse2 {
         }
     }
 
-    /// As `scalar::unorm8`: `maxps(v, 0)` gives 0 for NaN as `max` does, and after the clamp the
-    /// rounded value is an integer in [0, 255], which `cvttps2dq` converts exactly.
+    /// As [`super::unorm8_channels`]: `maxps(v, 0)` gives 0 for NaN as `max` does, and after
+    /// the clamp the rounded value is an integer in [0, 255], which `cvttps2dq` converts
+    /// exactly.
     #[inline(always)]
     pub fn unorm8(colour: Quad) -> [u8; 4] {
         const SHIFT: f32 = 8_388_608.0;
