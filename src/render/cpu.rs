@@ -67,9 +67,41 @@ pub(super) struct CpuPipeline {
     varyings: Vec<Varying>,
     budget: u64,
     float_image: bool,
-    /// Depth buffers of earlier scenes, to draw the next ones in (a fresh 2 MB buffer at every
-    /// scene is pages the kernel maps, clears and takes back each time).
-    depth_buffers: std::sync::Mutex<Vec<Vec<f64>>>,
+    /// Depth buffers of earlier scenes, to draw the next ones in.
+    depth_buffers: Pool<f64>,
+    /// Shaded vertices of earlier scenes, to shade the next ones into.
+    vertex_buffers: Pool<CpuVertex>,
+}
+
+/// Buffers of earlier scenes, for the next ones: a fresh buffer at every scene is pages the
+/// kernel maps, clears and takes back each time (the vertices and depth of a 512 x 512
+/// teapot are 2.6 MB; page faults were a quarter of a per-vertex scene's time on one thread).
+#[derive(Debug)]
+struct Pool<T>(std::sync::Mutex<Vec<Vec<T>>>);
+
+impl<T> Default for Pool<T> {
+    fn default() -> Pool<T> {
+        Pool(std::sync::Mutex::new(Vec::new()))
+    }
+}
+
+impl<T: Clone> Pool<T> {
+    /// A buffer of `len` elements: whatever an earlier scene left in them, `blank` in those
+    /// that no earlier scene had.
+    fn take(&self, len: usize, blank: T) -> Vec<T> {
+        let mut buffer = self.0.lock().ok().and_then(|mut pool| pool.pop()).unwrap_or_default();
+        buffer.resize(len, blank);
+        buffer
+    }
+
+    /// Keeps `buffer` for a later scene, up to 8 MB: a rare large render's is not held on to.
+    fn give(&self, buffer: Vec<T>) {
+        if buffer.len() * size_of::<T>() <= 8 << 20
+            && let Ok(mut pool) = self.0.lock()
+        {
+            pool.push(buffer);
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -157,7 +189,8 @@ impl CpuRenderer {
             varyings,
             budget,
             float_image: options.float_image,
-            depth_buffers: Default::default(),
+            depth_buffers: Pool::default(),
+            vertex_buffers: Pool::default(),
         })
     }
 
@@ -186,6 +219,11 @@ struct CpuVertex {
     values: [f64; MAX_VARYINGS],
     /// How many of `values` are used.
     len: usize,
+}
+
+impl CpuVertex {
+    /// What a vertex is before it is shaded.
+    const BLANK: CpuVertex = CpuVertex { clip: DVec4::ZERO, values: [0.0; MAX_VARYINGS], len: 0 };
 }
 
 impl Interpolated for CpuVertex {
@@ -247,7 +285,13 @@ impl CpuPipeline {
         }
         let resources = Resources::from_uniform_buffers(&packed.buffers);
         let options = RunOptions { budget: self.budget };
-        let vertices = self.shade_vertices::<f32>(input, &resources, &options, threads)?;
+        let mut vertices = self.vertex_buffers.take(input.mesh.positions.len(), CpuVertex::BLANK);
+        let shaded =
+            self.shade_vertices::<f32>(input, &resources, &options, threads, &mut vertices);
+        if let Err(error) = shaded {
+            self.vertex_buffers.give(vertices);
+            return Err(error);
+        }
 
         let pixels = width as usize * height as usize;
         let background = input.background;
@@ -258,15 +302,8 @@ impl CpuPipeline {
         let mut color = if self.float_image { vec![[0.0; 4]; pixels] } else { Vec::new() };
         let mut coverage = vec![false; pixels];
         let mut non_finite = vec![false; pixels];
-        // Each band clears its own rows of it (to 1.0), so a new one is only allocated.
-        let pooled = self.depth_buffers.lock().map_or(None, |mut pool| pool.pop());
-        let mut depth = match pooled {
-            Some(mut depth) if depth.len() >= pixels => {
-                depth.truncate(pixels);
-                depth
-            }
-            _ => vec![0.0; pixels],
-        };
+        // Each band clears its own rows of it (to 1.0).
+        let mut depth = self.depth_buffers.take(pixels, 0.0);
 
         // Several bands a thread, taken in turn by whichever thread is free: a model covers
         // some rows far more than others (the teapot's lower half has half again the
@@ -312,12 +349,8 @@ impl CpuPipeline {
         })
         .into_iter()
         .collect();
-        // Kept up to a megapixel (8 MB): a rare large render's buffer is not held on to.
-        if depth.len() <= 1 << 20
-            && let Ok(mut pool) = self.depth_buffers.lock()
-        {
-            pool.push(depth);
-        }
+        self.depth_buffers.give(depth);
+        self.vertex_buffers.give(vertices);
         if let Err(error) = drawn {
             return if bands > 1 { self.render(input, 1) } else { Err(error) };
         }
@@ -468,69 +501,81 @@ impl CpuPipeline {
         Ok(())
     }
 
-    /// Runs the vertex stage on every mesh vertex, on `threads` threads when more than one
-    /// (each a run of whole batches of lanes: the same values as on one thread, and the first
-    /// error in vertex order).
+    /// Runs the vertex stage on every mesh vertex into `vertices` (one for each), on `threads`
+    /// threads when more than one (each a run of whole batches of lanes: the same values as on
+    /// one thread, and the first error in vertex order).
     fn shade_vertices<F: Float>(
         &self,
         input: &RenderInput<'_>,
         resources: &Resources<'_>,
         options: &RunOptions,
         threads: usize,
-    ) -> Result<Vec<CpuVertex>, RenderError> {
-        let count = input.mesh.positions.len();
-        let chunk = count.div_ceil(LANES).div_ceil(threads.max(1)).max(1) * LANES;
-        if count <= chunk {
-            return self.shade_range::<F>(input, resources, options, 0..count);
+        vertices: &mut [CpuVertex],
+    ) -> Result<(), RenderError> {
+        let count = vertices.len();
+        let per_chunk = count.div_ceil(LANES).div_ceil(threads.max(1)).max(1) * LANES;
+        if count <= per_chunk {
+            return self.shade_range::<F>(input, resources, options, 0, vertices);
         }
-        let chunks = count.div_ceil(chunk);
-        let shaded = crate::parallel::map(chunks, threads, |index| {
-            let first = index * chunk;
-            self.shade_range::<F>(input, resources, options, first..(first + chunk).min(count))
-        });
-        let shaded: Vec<Vec<CpuVertex>> = shaded.into_iter().collect::<Result<_, _>>()?;
-        Ok(shaded.concat())
+        let chunks: Vec<_> = vertices
+            .chunks_mut(per_chunk)
+            .map(|chunk| std::sync::Mutex::new(Some(chunk)))
+            .collect();
+        crate::parallel::map(chunks.len(), threads, |index| {
+            let chunk = chunks[index]
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner)
+                .take()
+                .expect("each chunk is shaded once");
+            self.shade_range::<F>(input, resources, options, index * per_chunk, chunk)
+        })
+        .into_iter()
+        .collect()
     }
 
-    /// Runs the vertex stage on the mesh vertices in `range`, [`LANES`] at a time.
+    /// Runs the vertex stage on the mesh vertices from `first` on, one into each of `vertices`,
+    /// [`LANES`] at a time.
     fn shade_range<F: Float>(
         &self,
         input: &RenderInput<'_>,
         resources: &Resources<'_>,
         options: &RunOptions,
-        range: std::ops::Range<usize>,
-    ) -> Result<Vec<CpuVertex>, RenderError> {
+        first: usize,
+        vertices: &mut [CpuVertex],
+    ) -> Result<(), RenderError> {
         let invocation = self
             .vertex
             .invocation::<F>(resources, options)
             .map_err(Self::run_error(Stage::Vertex))?;
         let mut lanes = invocation.lanes();
-        let mut vertices = Vec::with_capacity(range.len());
-        for first in range.clone().step_by(LANES) {
-            let batch = (range.end - first).min(LANES);
-            for lane in 0..batch {
-                for (index, value) in self.vertex_inputs(input, first + lane).iter().enumerate() {
+        for (batch_index, batch) in vertices.chunks_mut(LANES).enumerate() {
+            let batch_first = first + batch_index * LANES;
+            for lane in 0..batch.len() {
+                for (index, value) in
+                    self.vertex_inputs(input, batch_first + lane).iter().enumerate()
+                {
                     lanes.set_input(lane, index, value.components());
                 }
             }
-            lanes.run(batch).map_err(Self::run_error(Stage::Vertex))?;
-            for lane in 0..batch {
-                vertices.push(self.carried(&|index| lanes.output(lane, index)));
+            lanes.run(batch.len()).map_err(Self::run_error(Stage::Vertex))?;
+            for (lane, vertex) in batch.iter_mut().enumerate() {
+                self.carry(&|index| lanes.output(lane, index), vertex);
             }
         }
-        Ok(vertices)
+        Ok(())
     }
 
     /// A vertex stage's outputs (each by its index, as [`crate::exec::Invocation::output`]
-    /// gives it) as the rasterizer carries them.
-    fn carried(&self, output: &dyn Fn(usize) -> [f64; 4]) -> CpuVertex {
+    /// gives it) as the rasterizer carries them, into `vertex` (its values past those the
+    /// program has left as they were: nothing reads them).
+    fn carry(&self, output: &dyn Fn(usize) -> [f64; 4], vertex: &mut CpuVertex) {
         let len = self.varyings.last().map_or(0, |varying| varying.offset + varying.size);
         let clip = self.position.map_or(DVec4::ZERO, |index| {
             let [x, y, z, w] = output(index);
             // The rewrite maps GL's z in [-w, w] to wgpu's [0, w]; clipping is GL's.
             DVec4::new(x, y, 2.0 * z - w, w)
         });
-        let mut vertex = CpuVertex { clip, values: [0.0; MAX_VARYINGS], len };
+        (vertex.clip, vertex.len) = (clip, len);
         for varying in &self.varyings {
             let components = output(varying.output);
             vertex.values[varying.offset..varying.offset + varying.size]
@@ -546,7 +591,6 @@ impl CpuPipeline {
                 }
             }
         }
-        vertex
     }
 
     /// Where each fragment input comes from (for [`CpuPipeline::render`] and
@@ -909,7 +953,8 @@ impl CpuPipeline {
         let packed = pack_uniforms(&self.program, input.uniforms)?;
         let resources = Resources::from_uniform_buffers(&packed.buffers);
         let options = RunOptions { budget: self.budget };
-        let shared = self.shade_vertices::<f32>(input, &resources, &options, 1)?;
+        let mut shared = vec![CpuVertex::BLANK; input.mesh.positions.len()];
+        self.shade_vertices::<f32>(input, &resources, &options, 1, &mut shared)?;
         let triangles = input.mesh.triangles;
         // Each triangle its own three corners, so the blended weights say where in it a
         // fragment lies (the drawing is the same: the same positions in the same order).
@@ -1036,7 +1081,8 @@ impl CpuPipeline {
             &options,
             traces.as_mut(),
         )?;
-        let vertex = self.carried(&|index| padded(&outputs.values[index].1));
+        let mut vertex = CpuVertex::BLANK;
+        self.carry(&|index| padded(&outputs.values[index].1), &mut vertex);
         let clip = vertex.clip;
         let [width, height] = input.resolution.map(f64::from);
         let ndc = clip.truncate() / clip.w;
