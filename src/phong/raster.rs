@@ -23,14 +23,16 @@
 //! - **Depth** is interpolated linearly in window space; the test is LESS against a buffer
 //!   cleared to 1.0, done before shading (the shader writes no depth, so this is what GL sees).
 //! - **Attributes** are interpolated perspective-correctly: screen barycentrics divided by each
-//!   vertex's `w`, renormalized.
+//!   vertex's `w`, renormalized. A barycentric is an edge value over the triangle's doubled
+//!   area, so each corner's depth and `1/w` are divided by that area once per triangle and
+//!   multiplied by the edge values at each fragment; the weights (after the depth test, for
+//!   the fragments that pass) divide each corner's share of `1/w` by their sum.
 //!
 //! Colors are kept unclamped and linear; [`ReferenceImage::to_rgba8`] quantizes as an 8-bit
 //! UNORM target does.
 //!
 //! Tests: `tests/phong.rs` (fill rule, coverage counts, depth, clipping, perspective).
 
-use std::cmp::Ordering;
 use std::convert::Infallible;
 
 use glam::{DVec3, DVec4};
@@ -622,10 +624,12 @@ fn draw_triangle<V: Interpolated, E>(
     let steps = edges.each_ref().map(|edge| edge.column_step());
     let first_column = *columns.start();
     let last_offset = *columns.end() - first_column;
-    let corner_depths = screen.map(|vertex| vertex.depth);
-    let corner_inverse_w = screen.map(|vertex| vertex.inverse_w);
+    let depth_per_area = screen.map(|vertex| vertex.depth / doubled_area);
+    // Normal f64 for any w under 1e280 (the area is under 2^62), so the weights keep their
+    // precision: an f32 vertex stage's w is under 3.5e38.
+    let inverse_w_per_area = screen.map(|vertex| vertex.inverse_w / doubled_area);
     let mut flush = |batch: &mut Batch, depth_buffer: &mut [f64]| -> Result<(), E> {
-        let n = batch.fill(doubled_area, corner_depths, corner_inverse_w, depth_buffer);
+        let n = batch.fill(depth_per_area, inverse_w_per_area, depth_buffer);
         batch.len = 0;
         if n == 0 {
             return Ok(());
@@ -731,44 +735,49 @@ impl Batch {
     /// The depth, `1/w` and weights of the fragments from their edge values, and their depth
     /// test (LESS against `depth_buffer`: equal depths keep the earlier fragment, and a NaN
     /// depth never passes). Those that pass are moved to the front, in order; how many they
-    /// are comes back.
+    /// are comes back. `depth_per_area` and `inverse_w_per_area` are the corners' depth and
+    /// `1/w` over the triangle's doubled area, which an edge value times gives that corner's
+    /// share at the sample (its barycentric times the corner's value).
     #[inline(always)]
     fn fill(
         &mut self,
-        doubled_area: f64,
-        corner_depths: [f64; 3],
-        corner_inverse_w: [f64; 3],
+        depth_per_area: [f64; 3],
+        inverse_w_per_area: [f64; 3],
         depth_buffer: &[f64],
     ) -> usize {
         let n = self.len;
-        let [e0, e1, e2] = self.edges.each_ref().map(|lane| &lane[..n]);
         for k in 0..n {
-            let barycentric = [e0[k] as f64, e1[k] as f64, e2[k] as f64];
-            let barycentric = [0, 1, 2].map(|i| barycentric[i] / doubled_area);
-            self.depth[k] =
-                (0..3).map(|i| barycentric[i] * corner_depths[i]).sum::<f64>().clamp(0.0, 1.0);
-            let perspective = [0, 1, 2].map(|i| barycentric[i] * corner_inverse_w[i]);
-            let total: f64 = perspective.iter().sum();
-            self.inverse_w[k] = total;
-            for (weights, perspective) in self.weights.iter_mut().zip(perspective) {
-                weights[k] = perspective / total;
-            }
+            let share = |i: usize| self.edges[i][k] as f64 * depth_per_area[i];
+            self.depth[k] = (share(0) + share(1) + share(2)).clamp(0.0, 1.0);
         }
-        // The depth test, and those that pass moved to the front, in order (every fragment
-        // is written at the next place, which only moves on past one that passes).
-        let mut kept = 0;
-        for k in 0..n {
+        // The depth test, and those that pass moved to the front, in order: up to the first
+        // that fails, they are there already (most batches: 93% of a teapot's fragments pass);
+        // after it, every fragment is written at the next place, which only moves on past one
+        // that passes.
+        let passes = |k: usize| self.depth[k] < depth_buffer[self.indices[k]];
+        let mut kept = (0..n).position(|k| !passes(k)).unwrap_or(n);
+        for k in (kept + 1).min(n)..n {
             let index = self.indices[k];
-            let passes = self.depth[k].partial_cmp(&depth_buffer[index]) == Some(Ordering::Less);
+            let passes = self.depth[k] < depth_buffer[index];
             self.columns[kept] = self.columns[k];
             self.rows[kept] = self.rows[k];
             self.indices[kept] = index;
             self.depth[kept] = self.depth[k];
-            self.inverse_w[kept] = self.inverse_w[k];
-            for weights in &mut self.weights {
-                weights[kept] = weights[k];
+            for edges in &mut self.edges {
+                edges[kept] = edges[k];
             }
             kept += usize::from(passes);
+        }
+        // Only those that pass are shaded, so only they need weights.
+        let [e0, e1, e2] = self.edges.each_ref().map(|lane| &lane[..kept]);
+        for k in 0..kept {
+            let perspective = [e0[k] as f64, e1[k] as f64, e2[k] as f64];
+            let perspective = [0, 1, 2].map(|i| perspective[i] * inverse_w_per_area[i]);
+            let total = perspective[0] + perspective[1] + perspective[2];
+            self.inverse_w[k] = total;
+            for (weights, perspective) in self.weights.iter_mut().zip(perspective) {
+                weights[k] = perspective / total;
+            }
         }
         kept
     }
