@@ -16,8 +16,8 @@ use std::sync::OnceLock;
 
 use proptest::prelude::*;
 use shadegrade::exec::{
-    self, Binding, BuiltIn, EntryPoint, ExecError, Float, Interface, Resources, RunOptions, Value,
-    ValueKind,
+    self, Binding, BuiltIn, EntryPoint, ExecError, Float, Interface, Outputs, Resources,
+    RunOptions, Value, ValueKind,
 };
 use shadegrade::glsl::adapt::{COLOR_LOCATION, FLOAT_COLOR_LOCATION};
 use shadegrade::glsl::{self, Program};
@@ -2194,6 +2194,137 @@ fn coverage_of_the_example_class_and_the_corpus() {
     );
 }
 
+// ---- work done once: what depends only on uniforms, computed when an invocation is set up ----
+
+/// Each output's components as bits (so that NaNs compare), or the error.
+fn output_bits(result: Result<&Outputs, &ExecError>) -> Result<(bool, Vec<Vec<u64>>), String> {
+    match result {
+        Ok(outputs) => Ok((
+            outputs.discarded,
+            outputs
+                .values
+                .iter()
+                .map(|(_, value)| value.components().iter().map(|x| x.to_bits()).collect())
+                .collect(),
+        )),
+        Err(error) => Err(format!("{error:?}")),
+    }
+}
+
+/// Runs every compiling shader under `root` on uniform bytes and inputs that vary, the way a
+/// run does (what depends only on uniforms computed once, at set-up) and the way a trace does
+/// (every operation in every invocation), in f32 and f64, three invocations each on the same
+/// registers: the same bits. Returns how many shaders ran and how many operations moved.
+fn hoisting_changes_nothing_under(root: &Path) -> (usize, usize) {
+    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut next = move || {
+        state =
+            state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+        // Floats in [-2, 2), a few of them zero.
+        let x = ((state >> 40) as f64 / (1u64 << 24) as f64) * 4.0 - 2.0;
+        if (state >> 20).is_multiple_of(16) { 0.0 } else { x }
+    };
+    let mut entries: Vec<_> =
+        std::fs::read_dir(root).expect("readable").map(|e| e.unwrap().path()).collect();
+    entries.sort();
+    let (mut shaders, mut moved) = (0, 0);
+    for path in entries {
+        let Ok(submission) = intake::load(&path) else { continue };
+        for index in 0..submission.shaders.len() {
+            let (stage, _) = glsl::compile_shader(&submission, index);
+            let Ok(entry) = stage.compiled().then(|| EntryPoint::for_stage(&stage)).transpose()
+            else {
+                continue;
+            };
+            let Some(entry) = entry else { continue };
+            let buffers: Vec<(u32, Vec<u8>)> = stage
+                .buffer_sizes
+                .iter()
+                .map(|&(binding, size)| {
+                    let words = size.next_multiple_of(16) as usize / 4;
+                    let bytes = (0..words).flat_map(|_| (next() as f32).to_le_bytes()).collect();
+                    (binding, bytes)
+                })
+                .collect();
+            let mut resources = Resources::new();
+            for (binding, bytes) in &buffers {
+                resources = resources.with_uniform_buffer(0, *binding, bytes);
+            }
+            let options = RunOptions { budget: 20_000 };
+            let inputs: Vec<Vec<Value>> = (0..3)
+                .map(|_| {
+                    entry
+                        .inputs()
+                        .iter()
+                        .map(|interface| {
+                            let components: Vec<f64> =
+                                (0..interface.size).map(|_| next()).collect();
+                            match interface.kind {
+                                ValueKind::Float => Value::vec(&components),
+                                _ => Value::zero(interface),
+                            }
+                        })
+                        .collect()
+                })
+                .collect();
+            let name = format!("{}: {}", path.display(), submission.shaders[index].name);
+            fn compare<F: Float>(
+                entry: &EntryPoint,
+                resources: &Resources<'_>,
+                options: &RunOptions,
+                inputs: &[Vec<Value>],
+                name: &str,
+            ) {
+                let mut fast = entry.invocation::<F>(resources, options).expect("sets up");
+                let mut full = entry.invocation::<F>(resources, options).expect("sets up");
+                for (round, inputs) in inputs.iter().enumerate() {
+                    let ran = output_bits(fast.run(inputs).as_ref().map(|outputs| *outputs));
+                    let trace = full.trace(inputs);
+                    let traced = output_bits(trace.result.as_ref());
+                    assert_eq!(ran, traced, "{name}, invocation {round} in {}", F::NAME);
+                }
+            }
+            compare::<f32>(&entry, &resources, &options, &inputs, &name);
+            compare::<f64>(&entry, &resources, &options, &inputs, &name);
+            shaders += 1;
+            moved += entry.set_up_once_count();
+        }
+    }
+    (shaders, moved)
+}
+
+/// Every shader of the class and the corpus gives the same bits with what depends only on
+/// uniforms done once or every time.
+#[test]
+fn work_that_depends_only_on_uniforms_is_done_once_and_changes_nothing() {
+    let (shaders, moved) =
+        hoisting_changes_nothing_under(&Path::new(env!("CARGO_MANIFEST_DIR")).join("submissions"));
+    assert!(shaders >= 16 && moved > 0, "{shaders} shaders, {moved} operations moved");
+    let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/corpus/submissions");
+    if !corpus.is_dir() {
+        assert!(
+            std::env::var("SHADEGRADE_REQUIRE_CORPUS").as_deref() != Ok("1"),
+            "SHADEGRADE_REQUIRE_CORPUS=1 but ../shared/corpus/submissions is not in this checkout"
+        );
+        return;
+    }
+    let (shaders, moved) = hoisting_changes_nothing_under(&corpus);
+    println!("corpus: {shaders} shaders, {moved} operations done once");
+    assert!(shaders >= 40 && moved > 0, "{shaders} shaders, {moved} operations moved");
+}
+
+/// The lecture's vertex shader computes `uscale * utranslate`, its inverse and transpose, and
+/// `light_ambient * material_ambient` from uniforms only; its fragment shader reads none.
+#[test]
+fn the_lecture_shaders_uniform_only_work_is_done_once() {
+    let program = glsl::compile_program(&shadegrade::reference::submission(), 0, 1);
+    let vertex = EntryPoint::for_stage(&program.vertex).expect("the interpreter takes it");
+    // The uniform loads, the two products, inverse, transpose and the ambient product at least.
+    assert!(vertex.set_up_once_count() >= 6, "{} operations done once", vertex.set_up_once_count());
+    let fragment = EntryPoint::for_stage(&program.fragment).expect("the interpreter takes it");
+    assert_eq!(fragment.set_up_once_count(), 0, "the fragment shader reads no uniform");
+}
+
 // ---- lanes and pass-through: the CPU backend's fast paths give run()'s results ----
 
 /// A fragment shader as students write one with branches: a lit and an unlit side, a loop
@@ -2384,11 +2515,21 @@ void main() { vColor = aPosition.xyz; vAlpha = aPosition.w; gl_Position = aPosit
     let resources = Resources::from_uniform_buffers(&packed.buffers);
     let invocation = entry.invocation::<f32>(&resources, &RunOptions::default()).unwrap();
     assert!(invocation.pass_through().is_none());
+    let scaled = moves.replace("vec3 c = vColor;", "vec3 c = vColor * 0.5;");
+    let (_, program) = compile(vertex, &scaled);
+    let entry = EntryPoint::for_stage(&program.fragment).unwrap();
+    let resources = Resources::new();
+    let invocation = entry.invocation::<f32>(&resources, &RunOptions::default()).unwrap();
+    assert!(invocation.pass_through().is_none(), "vColor * 0.5 is arithmetic");
+    // Arithmetic on uniforms alone is done when the invocation is set up: what is left moves
+    // its result, a constant.
     let lit = expression_fragment("a * b, c, d, 1.0");
     let (_, program) = compile(PASS_THROUGH_VERTEX, &lit);
     let entry = EntryPoint::for_stage(&program.fragment).unwrap();
-    let packed = pack_uniforms(&program, &uniforms_abcd([1.0, 2.0, 3.0, 4.0])).unwrap();
+    let packed = pack_uniforms(&program, &uniforms_abcd([1.5, 2.0, 3.0, 4.0])).unwrap();
     let resources = Resources::from_uniform_buffers(&packed.buffers);
     let invocation = entry.invocation::<f32>(&resources, &RunOptions::default()).unwrap();
-    assert!(invocation.pass_through().is_none(), "a * b is arithmetic");
+    let pass_through = invocation.pass_through().expect("a * b is done at set-up");
+    let constant = pass_through.output(0, |_| unreachable!("no input"));
+    assert_eq!(constant, [3.0, 3.0, 4.0, 1.0]);
 }

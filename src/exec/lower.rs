@@ -140,6 +140,7 @@ pub(crate) fn lower(
     compact(&mut program);
     program.inputs = inputs.iter().map(|(_, port)| *port).collect();
     program.outputs = outputs.iter().map(|(_, port)| *port).collect();
+    super::hoist::hoist(&mut program);
     debug_assert_eq!(program.trace_ranges.len(), program.ops.len());
     Ok(Lowered {
         program,

@@ -22,7 +22,9 @@
 //!
 //! [`EntryPoint::new`] lowers the entry point and every function it calls into one flat list of
 //! operations over numbered register slots (`program.rs`): functions are inlined, types and
-//! layouts resolved, pointers turned into slots and offsets, constants computed once. Anything
+//! layouts resolved, pointers turned into slots and offsets, constants computed once, and the
+//! work at the start that depends only on uniforms and constants done once per invocation's
+//! set-up instead of in every run (`hoist.rs`; a trace still computes and records it). Anything
 //! the interpreter does not model is refused there, as [`ExecError::Unsupported`] naming the
 //! construct in GLSL's words with its span. An [`Invocation`] binds the uniform buffers and owns
 //! the registers, so running it allocates nothing (`run.rs`).
@@ -121,6 +123,7 @@
 //! budget, the trace, the corpus, and a property test against the GPU backend).
 
 mod float;
+mod hoist;
 mod lower;
 mod program;
 mod run;
@@ -453,6 +456,12 @@ impl EntryPoint {
         self.program.ops.len()
     }
 
+    /// How many of those run once, when an invocation is set up, instead of in every
+    /// invocation: they compute only from uniforms and constants (see `hoist.rs`).
+    pub fn set_up_once_count(&self) -> usize {
+        self.program.fast_prologue.len() - self.program.prologue.len()
+    }
+
     /// Binds the uniform buffers and sets up the registers for running invocations in
     /// precision `F`.
     pub fn invocation<F: Float>(
@@ -523,7 +532,7 @@ impl<'e, F: Float> Invocation<'e, F> {
         }
         run::execute::<F, Silent>(
             program,
-            &program.prologue,
+            &program.fast_prologue,
             &mut registers,
             &buffers,
             u64::MAX,
@@ -582,9 +591,11 @@ impl<'e, F: Float> Invocation<'e, F> {
 
     fn execute<O: Observer>(&mut self, observer: &mut O) -> Result<Exit, ExecError> {
         let program = &self.entry.program;
+        // A trace records every operation; otherwise what the prologue did is not done again.
+        let ops = if O::ENABLED { &program.ops } else { &program.fast_ops };
         run::execute::<F, O>(
             program,
-            &program.ops,
+            ops,
             &mut self.registers,
             &self.buffers,
             self.budget,
@@ -621,8 +632,8 @@ impl<'e, F: Float> Invocation<'e, F> {
     }
 
     /// When the main list only moves values (zeros, copies: a fragment shader that writes its
-    /// interpolated colour, as per-vertex shading's does), where each output component comes
-    /// from, so that a caller can skip the interpreter: the results are the same. `None` for
+    /// interpolated colour, as per-vertex shading's does, or a colour computed from uniforms
+    /// alone, which the set-up computed), where each output component comes from, so that a caller can skip the interpreter: the results are the same. `None` for
     /// any other program.
     pub fn pass_through(&self) -> Option<PassThrough<F>> {
         let program = &self.entry.program;
@@ -634,8 +645,13 @@ impl<'e, F: Float> Invocation<'e, F> {
             }
         }
         let mut spent = 0u64;
-        for op in &program.ops {
+        // The list without a trace: what the prologue computed is a word in the registers
+        // already, and a jump goes over it.
+        let mut pc = 0;
+        while let Some(op) = program.fast_ops.get(pc) {
+            pc += 1;
             match *op {
+                program::Op::Jump { target } if target as usize >= pc => pc = target as usize,
                 program::Op::Charge { cost, .. } => {
                     spent += u64::from(cost);
                     if spent > self.budget {
@@ -859,7 +875,7 @@ impl<F: Float> Lanes<'_, F> {
         let program = &self.entry.program;
         run::execute_lanes::<F>(
             program,
-            &program.ops,
+            &program.fast_ops,
             &mut self.registers,
             count,
             &self.buffers,

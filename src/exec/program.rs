@@ -518,4 +518,9 @@ pub(crate) struct Program {
     pub shapes: Vec<Shape>,
     /// The span of the entry point's own body, for a budget spent outside any loop.
     pub body_span: Span,
+    /// `prologue`, then the operations of `ops` that compute the same in every invocation
+    /// (`hoist.rs`): what an invocation runs when it is set up.
+    pub fast_prologue: Vec<Op>,
+    /// `ops` with a jump over those operations: what every run without a trace executes.
+    pub fast_ops: Vec<Op>,
 }
