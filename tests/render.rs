@@ -1051,3 +1051,88 @@ fn one_renderer_serves_every_thread() {
     shared::<Renderer>();
     shared::<shadegrade::render::Pipeline>();
 }
+
+/// Varyings of every interpolation, `gl_FragCoord`, `gl_FrontFacing` and a flat `int`, in a
+/// fragment shader with a perspective `w`: the CPU backend's lanes (a stage that cannot
+/// discard, whose inputs are set a run of fragments at a time) give the bits its one-fragment
+/// path (the same shader with a `discard` that never happens) gives, in the 8-bit and the
+/// float image.
+#[test]
+fn the_cpu_backends_lanes_get_the_inputs_one_fragment_at_a_time_gets() {
+    const VERTEX: &str = "#version 330
+in vec4 aPosition;
+in vec4 aNormal;
+uniform mat4 uscale;
+uniform mat4 utranslate;
+out vec3 vNormal;
+flat out vec4 vFlat;
+noperspective out vec2 vScreen;
+out float vDepth;
+flat out int vIndex;
+void main() {
+    vec4 p = uscale * utranslate * aPosition;
+    // A perspective w, so that smooth and noperspective varyings differ.
+    gl_Position = vec4(p.xyz, 1.0 + 0.4 * p.z);
+    vNormal = aNormal.xyz;
+    vFlat = vec4(aNormal.xyz * 0.5 + 0.5, 1.0);
+    vScreen = p.xy;
+    vDepth = p.z;
+    vIndex = int(floor(aPosition.x * 10.0));
+}
+";
+    const FRAGMENT: &str = "#version 330
+in vec3 vNormal;
+flat in vec4 vFlat;
+noperspective in vec2 vScreen;
+in float vDepth;
+flat in int vIndex;
+out vec4 fragColor;
+void main() {
+    // DISCARD
+    float facing = gl_FrontFacing ? 1.0 : 0.25;
+    vec3 c = abs(normalize(vNormal)) * facing + 0.25 * vFlat.rgb + vec3(vScreen, vDepth) * 0.1;
+    c.g += fract(gl_FragCoord.x / 7.0) * 0.1 + fract(gl_FragCoord.y / 5.0) * 0.1;
+    c.b += gl_FragCoord.z * 0.1 + gl_FragCoord.w * 0.05 + float(vIndex % 7) * 0.02;
+    fragColor = vec4(c, 1.0);
+}
+";
+    let scene = shadegrade::scene::rubric::Rubric::builtin().scenes.into_iter().next().unwrap();
+    let mesh = scene.load_model().expect("the built-in teapot");
+    let uniforms: BTreeMap<String, Vec<f32>> = scene
+        .uniforms_for(&mesh)
+        .into_iter()
+        .map(|(name, values)| (name, values.into_iter().map(|v| v as f32).collect()))
+        .collect();
+    let input = RenderInput {
+        mesh: (&mesh).into(),
+        uniforms: &uniforms,
+        resolution: [200, 200],
+        background: [0.0, 0.0, 0.0, 1.0],
+    };
+    let cpu = Renderer::with_backend(shadegrade::render::BackendChoice::Cpu).expect("no driver");
+    let options = PipelineOptions { float_image: true, ..PipelineOptions::default() };
+    let frames = ["", "if (vDepth > 1e30) discard;"].map(|discard| {
+        let fragment = FRAGMENT.replace("// DISCARD", discard);
+        let submission = shadegrade::reference::from_shaders("lanes", VERTEX, &fragment);
+        let program = glsl::compile_program(&submission, 0, 1);
+        assert!(
+            program.linked(),
+            "{}",
+            shadegrade::diag::render(&program.diagnostics, &submission.files, false)
+        );
+        let pipeline = cpu.pipeline(&program, &options).expect("the CPU backend takes it");
+        cpu.render(&pipeline, &input).expect("renders")
+    });
+    let [lanes, one] = &frames;
+    let covered = one.coverage.iter().filter(|&&covered| covered).count();
+    assert!(covered > 5000, "the teapot covers {covered} pixels");
+    assert_eq!(lanes.coverage, one.coverage);
+    let differing = (0..lanes.rgba8.len() / 4)
+        .filter(|&i| lanes.rgba8[i * 4..i * 4 + 4] != one.rgba8[i * 4..i * 4 + 4])
+        .count();
+    assert_eq!(differing, 0, "pixels whose 8-bit colour differs");
+    let bits = |frame: &Frame| -> Vec<[u32; 4]> {
+        frame.color.iter().map(|colour| colour.map(f32::to_bits)).collect()
+    };
+    assert!(bits(lanes) == bits(one), "the float images differ");
+}

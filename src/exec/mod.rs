@@ -866,6 +866,36 @@ impl<F: Float> Lanes<'_, F> {
         }
     }
 
+    /// Sets component `component` of input `index` in lanes `first..first + count`, lane
+    /// `first + j` to `value(j)`, each as [`Lanes::set_input`] sets it: one loop over the
+    /// lanes, the port and its kind looked up once. A component past the input's size is
+    /// ignored.
+    #[inline]
+    pub fn set_input_component(
+        &mut self,
+        index: usize,
+        component: usize,
+        first: usize,
+        count: usize,
+        value: impl Fn(usize) -> f64,
+    ) {
+        let port = &self.entry.program.inputs[index];
+        if component >= port.size as usize {
+            return;
+        }
+        let slot = port.slot as usize + component;
+        let words = &mut self.registers[slot * LANES..slot * LANES + LANES][first..first + count];
+        if port.kind == WordKind::Float {
+            for (j, word) in words.iter_mut().enumerate() {
+                *word = F::from_f64(value(j)).to_word();
+            }
+        } else {
+            for (j, word) in words.iter_mut().enumerate() {
+                *word = port_word::<F>(port.kind, value(j));
+            }
+        }
+    }
+
     /// Runs lanes `0..count` (at most [`LANES`]) on the inputs set.
     pub fn run(&mut self, count: usize) -> Result<(), ExecError> {
         assert!(count <= LANES, "at most {LANES} lanes, not {count}");

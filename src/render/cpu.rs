@@ -431,19 +431,14 @@ impl CpuPipeline {
             })?;
         } else if self.lanes {
             // Fragments wait in lanes and are shaded LANES at a time, in the order drawn (a
-            // later fragment of a pixel overwrites an earlier one, as it would alone).
+            // later fragment of a pixel overwrites an earlier one, as it would alone). Their
+            // inputs go into the lanes a run of one triangle's fragments at a time.
             let mut lanes = fragment.lanes();
             let mut waiting: Vec<[u32; 2]> = Vec::with_capacity(LANES);
-            // Each input of every waiting fragment, set into the lanes together before a run.
-            let mut inputs = vec![[[0.0; 4]; LANES]; feeds.len()];
             let shade_waiting = |lanes: &mut crate::exec::Lanes<'_, f32>,
                                  waiting: &mut Vec<[u32; 2]>,
-                                 inputs: &[[[f64; 4]; LANES]],
                                  target: &mut Target|
              -> Result<(), RenderError> {
-                for (index, values) in inputs.iter().enumerate() {
-                    lanes.set_input_lanes(index, &values[..waiting.len()]);
-                }
                 lanes.run(waiting.len()).map_err(Self::run_error(Stage::Fragment))?;
                 // Each colour output of every lane read at once.
                 let all_lanes =
@@ -465,21 +460,23 @@ impl CpuPipeline {
             // written, so the rasterizer hands them over a batch at a time.
             raster_batches(vertices, triangles, resolution, rows, depth, |fragments| {
                 let provoking = &vertices[triangles[fragments.triangle][2] as usize];
-                for k in 0..fragments.len() {
-                    let (corners, site) = (fragments.corners(k), fragments.site(k));
-                    let lane = waiting.len();
-                    for (values, feed) in inputs.iter_mut().zip(&feeds) {
-                        values[lane] =
-                            feed.components(|range| blend_range(&corners, range), &site, provoking);
+                let mut next = 0;
+                while next < fragments.len() {
+                    let first = waiting.len();
+                    let count = (LANES - first).min(fragments.len() - next);
+                    let run = next..next + count;
+                    for (index, feed) in feeds.iter().enumerate() {
+                        feed.set_lanes(&mut lanes, index, fragments, run.clone(), first, provoking);
                     }
-                    waiting.push(site.pixel);
+                    waiting.extend(run.map(|k| [fragments.columns[k], fragments.rows[k]]));
+                    next += count;
                     if waiting.len() == LANES {
-                        shade_waiting(&mut lanes, &mut waiting, &inputs, target)?;
+                        shade_waiting(&mut lanes, &mut waiting, target)?;
                     }
                 }
                 Ok(())
             })?;
-            shade_waiting(&mut lanes, &mut waiting, &inputs, target)?;
+            shade_waiting(&mut lanes, &mut waiting, target)?;
         } else {
             raster_rows(vertices, triangles, resolution, rows, depth, None, |corners, site| {
                 let provoking = &vertices[triangles[site.triangle][2] as usize];
@@ -846,6 +843,74 @@ fn blend_range(corners: &Corners<'_, CpuVertex>, range: std::ops::Range<usize>) 
 }
 
 impl Feed {
+    /// Sets this input (input `index` of the fragment stage) of lanes `first..` to its
+    /// components at fragments `run` of `fragments`, one lane each, as [`Feed::components`]
+    /// gives them at each fragment: a loop over the run per component, the corners' values
+    /// read once.
+    fn set_lanes(
+        &self,
+        lanes: &mut crate::exec::Lanes<'_, f32>,
+        index: usize,
+        fragments: &Fragments<'_, CpuVertex>,
+        run: std::ops::Range<usize>,
+        first: usize,
+        provoking: &CpuVertex,
+    ) {
+        let count = run.len();
+        let mut constant = |component: usize, value: f64| {
+            lanes.set_input_component(index, component, first, count, |_| value);
+        };
+        match *self {
+            Feed::Varying { offset, size, interpolation: Interpolation::Flat } => {
+                for component in 0..4 {
+                    let value =
+                        if component < size { provoking.values[offset + component] } else { 0.0 };
+                    constant(component, value);
+                }
+            }
+            Feed::Varying { offset, size, interpolation } => {
+                let [wa, wb, wc] = fragments.weights.map(|weights| &weights[run.clone()]);
+                let inverse_w = &fragments.inverse_w[run.clone()];
+                for component in 0..4 {
+                    if component >= size {
+                        lanes.set_input_component(index, component, first, count, |_| 0.0);
+                        continue;
+                    }
+                    let [a, b, c] =
+                        fragments.vertices.map(|vertex| vertex.values[offset + component]);
+                    // As `blend_range` blends, and `components` divides a linear one by w.
+                    let blend = |j: usize| ((0.0 + a * wa[j]) + b * wb[j]) + c * wc[j];
+                    if interpolation == Interpolation::Linear {
+                        lanes.set_input_component(index, component, first, count, |j| {
+                            blend(j) / (1.0 / inverse_w[j])
+                        });
+                    } else {
+                        lanes.set_input_component(index, component, first, count, blend);
+                    }
+                }
+            }
+            Feed::FragCoord => {
+                for component in 0..4 {
+                    lanes.set_input_component(index, component, first, count, |j| {
+                        let site = fragments.site(run.start + j);
+                        let coordinates = [
+                            f64::from(site.pixel[0]) + 0.5,
+                            site.window_y,
+                            site.depth,
+                            site.inverse_w,
+                        ];
+                        coordinates[component]
+                    });
+                }
+            }
+            Feed::FrontFacing => {
+                constant(0, f64::from(u8::from(fragments.front_facing)));
+                (1..4).for_each(|component| constant(component, 0.0));
+            }
+            Feed::Zero => (0..4).for_each(|component| constant(component, 0.0)),
+        }
+    }
+
     /// The input's components at a fragment (at most four; the rest zero). `blended(range)`:
     /// those of the fragment's blended vertex in `range` of [`CpuVertex::values`].
     fn components(
