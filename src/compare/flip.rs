@@ -10,8 +10,9 @@
 //! over the taps (the C++ filters three-channel pixels one at a time and clamps every tap's
 //! index); the sRGB decoding of an 8-bit channel is a table of its 256 values; a pixel whose
 //! filtered colours are the same in both images (the background around a model) skips the
-//! colour conversions, whose result there is 0 anyway; and each image's half of the work is
-//! its own ([`Side`]), so a reference compared with a whole class is filtered once.
+//! colour conversions, whose result there is 0 anyway; each image's half of the work is its
+//! own ([`Side`]), so a reference compared with a whole class is filtered once; and the
+//! planes of one map are the next one's (`PLANES`), not fresh pages from the kernel.
 //!
 //! The steps, as in the paper: both images to YCxCz; each filtered by the contrast
 //! sensitivity functions (a Gaussian per channel, the blue-yellow one a sum of two); the
@@ -67,6 +68,43 @@ pub struct Side {
     point: Vec<f32>,
 }
 
+impl Drop for Side {
+    fn drop(&mut self) {
+        let [y, cx, cz] = std::mem::take(&mut self.filtered);
+        recycle([y, cx, cz, std::mem::take(&mut self.edge), std::mem::take(&mut self.point)]);
+        if let Some(lab) = self.lab.take() {
+            recycle(lab);
+        }
+    }
+}
+
+/// Planes of earlier maps, for the next ones: a fresh plane at every map is pages the kernel
+/// maps, clears and takes back each time (a teapot's map takes 16 of them; in a loop of maps,
+/// page faults were a quarter of the time).
+static PLANES: std::sync::Mutex<Vec<Vec<f32>>> = std::sync::Mutex::new(Vec::new());
+
+/// At most this many planes are kept (two maps at a time; 32 MB at 512 x 512).
+const KEPT_PLANES: usize = 32;
+
+/// A plane of `n` values, each whatever an earlier map left there: every user writes all of
+/// them before it reads any.
+fn plane(n: usize) -> Vec<f32> {
+    let mut plane = PLANES.lock().ok().and_then(|mut planes| planes.pop()).unwrap_or_default();
+    plane.resize(n, 0.0);
+    plane
+}
+
+/// Keeps `planes` for later maps.
+fn recycle(planes: impl IntoIterator<Item = Vec<f32>>) {
+    if let Ok(mut kept) = PLANES.lock() {
+        for plane in planes {
+            if kept.len() < KEPT_PLANES && plane.capacity() > 0 {
+                kept.push(plane);
+            }
+        }
+    }
+}
+
 impl Side {
     /// Filters `rgba` (8-bit, `width` x `height`); `lab`: convert every pixel to CIELab now
     /// (worth it for an image compared many times).
@@ -81,6 +119,7 @@ impl Side {
         let planes = ycxcz(rgba);
         let filtered = filter_colors(&planes, w, h, ppd);
         let (edge, point) = features(&planes.y, w, h, ppd);
+        recycle([planes.y, planes.cx, planes.cz]);
         let lab = lab.then(|| {
             let mut lab: [Vec<f32>; 3] = std::array::from_fn(|_| vec![0.0; w * h]);
             for index in 0..w * h {
@@ -180,7 +219,7 @@ struct Planes {
 fn ycxcz(rgba: &[u8]) -> Planes {
     let linear = linear_table();
     let n = rgba.len() / 4;
-    let mut planes = Planes { y: vec![0.0; n], cx: vec![0.0; n], cz: vec![0.0; n] };
+    let mut planes = Planes { y: plane(n), cx: plane(n), cz: plane(n) };
     let outputs = planes.y.iter_mut().zip(&mut planes.cx).zip(&mut planes.cz);
     for (pixel, ((y_out, cx_out), cz_out)) in rgba.chunks_exact(4).zip(outputs) {
         let rgb = [linear[pixel[0] as usize], linear[pixel[1] as usize], linear[pixel[2] as usize]];
@@ -439,12 +478,12 @@ fn filter_colors(image: &Planes, w: usize, h: usize, ppd: f32) -> [Vec<f32>; 3] 
     // Along the rows: Y, Cx, and Cz by each of its two filters.
     let inputs = [&image.y, &image.cx, &image.cz, &image.cz];
     let across: [Vec<f32>; 4] = std::array::from_fn(|channel| {
-        let mut out = vec![0.0; w * h];
+        let mut out = plane(w * h);
         filter_rows(inputs[channel], w, &filters[channel], &mut out);
         out
     });
     // Down the columns, Cz the sum of its two.
-    let mut filtered: [Vec<f32>; 3] = std::array::from_fn(|_| vec![0.0; w * h]);
+    let mut filtered: [Vec<f32>; 3] = std::array::from_fn(|_| plane(w * h));
     let mut second = vec![0.0f32; ROWS * w];
     for y0 in (0..h).step_by(ROWS) {
         let rows = y0 * w..(y0 + ROWS).min(h) * w;
@@ -458,6 +497,7 @@ fn filter_colors(image: &Planes, w: usize, h: usize, ppd: f32) -> [Vec<f32>; 3] 
             *cz += second;
         }
     }
+    recycle(across);
     filtered
 }
 
@@ -468,15 +508,18 @@ fn features(y: &[f32], w: usize, h: usize, ppd: f32) -> (Vec<f32>, Vec<f32>) {
     let (one_over_116, sixteen_over_116) = (1.0f32 / 116.0, 16.0f32 / 116.0);
     // The luminance from 0 to 1, along the rows by the first and second derivative and the
     // Gaussian.
-    let luminance: Vec<f32> = y.iter().map(|&y| y * one_over_116 + sixteen_over_116).collect();
+    let mut luminance = plane(w * h);
+    for (luminance, &y) in luminance.iter_mut().zip(y) {
+        *luminance = y * one_over_116 + sixteen_over_116;
+    }
     let [dx, ddx, g] = [&first, &second, &gauss].map(|filter| {
-        let mut out = vec![0.0; w * h];
+        let mut out = plane(w * h);
         filter_rows(&luminance, w, filter, &mut out);
         out
     });
     // Down the columns: the row derivatives by the Gaussian, the row Gaussian by the
     // derivatives.
-    let (mut edge, mut point) = (vec![0.0f32; w * h], vec![0.0f32; w * h]);
+    let (mut edge, mut point) = (plane(w * h), plane(w * h));
     let mut rows: [Vec<f32>; 4] = std::array::from_fn(|_| vec![0.0; ROWS * w]);
     for y0 in (0..h).step_by(ROWS) {
         let range = y0 * w..(y0 + ROWS).min(h) * w;
@@ -492,5 +535,6 @@ fn features(y: &[f32], w: usize, h: usize, ppd: f32) -> (Vec<f32>, Vec<f32>) {
             *point = (ddx[i] * ddx[i] + ddy[i] * ddy[i]).sqrt();
         }
     }
+    recycle([luminance, dx, ddx, g]);
     (edge, point)
 }
