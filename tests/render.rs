@@ -1136,3 +1136,45 @@ void main() {
     };
     assert!(bits(lanes) == bits(one), "the float images differ");
 }
+
+/// A colour computed from uniforms alone is computed once, when the invocation is set up, and
+/// then drawn as a constant (the pass-through path): the same 8-bit colour, non-finite flags
+/// and float colour as the interpreter gives every fragment (the same shader with a `discard`
+/// that never happens), an infinity and a NaN among the channels.
+#[test]
+fn a_colour_from_uniforms_alone_is_drawn_as_the_interpreter_draws_it() {
+    const VERTEX: &str = "#version 330
+in vec4 aPosition;
+void main() { gl_Position = vec4(aPosition.xy * 0.8, 0.0, 1.0); }
+";
+    const FRAGMENT: &str = "#version 330
+uniform vec4 tint;
+out vec4 fragColor;
+void main() {
+    // DISCARD
+    fragColor = vec4(tint.x / tint.y, tint.y * (tint.x / tint.y), tint.z * 0.5, tint.w);
+}
+";
+    let mesh = quad();
+    let uniforms: BTreeMap<String, Vec<f32>> =
+        [("tint".to_string(), vec![1.0, 0.0, 0.7, 0.25])].into_iter().collect();
+    let cpu = Renderer::with_backend(shadegrade::render::BackendChoice::Cpu).expect("no driver");
+    let options = PipelineOptions { float_image: true, ..PipelineOptions::default() };
+    let frames = ["", "if (gl_FragCoord.x < -1.0) discard;"].map(|discard| {
+        let fragment = FRAGMENT.replace("// DISCARD", discard);
+        let submission = shadegrade::reference::from_shaders("constant", VERTEX, &fragment);
+        let program = glsl::compile_program(&submission, 0, 1);
+        assert!(program.linked());
+        let pipeline = cpu.pipeline(&program, &options).expect("the CPU backend takes it");
+        cpu.render(&pipeline, &input(&mesh, &uniforms, 16)).expect("renders")
+    });
+    let [constant, interpreted] = &frames;
+    assert!(interpreted.non_finite.iter().any(|&flag| flag), "1 / 0 is infinite");
+    assert_eq!(constant.coverage, interpreted.coverage);
+    assert_eq!(constant.rgba8, interpreted.rgba8);
+    assert_eq!(constant.non_finite, interpreted.non_finite);
+    let bits = |frame: &Frame| -> Vec<[u32; 4]> {
+        frame.color.iter().map(|colour| colour.map(f32::to_bits)).collect()
+    };
+    assert!(bits(constant) == bits(interpreted), "the float images differ");
+}
