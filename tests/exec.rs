@@ -1690,6 +1690,18 @@ fn discard_ends_the_fragment_without_colour() {
     }
 }
 
+/// A local copied into another keeps the value it had then, however the first changes later,
+/// and a local declared without a value is zero until written: the fast list reads a copy's
+/// source in place of its destination only where the source does not change again, and drops
+/// a local's zero only where it is overwritten before it is read.
+#[test]
+fn a_copy_keeps_the_value_its_source_had() {
+    let body = "float x = a; float y = x; x = b; float z; z += y; float w = z; z = c; \
+                color = vec4(y, x, w, z + d);";
+    let color = run_fragment_program("", body, [3.0, 5.0, 0.25, 1.0]);
+    assert_eq!(color, [3.0, 5.0, 3.0, 1.25]);
+}
+
 /// Private globals start from their initializer in every invocation: nothing leaks from one
 /// invocation to the next.
 #[test]

@@ -521,6 +521,7 @@ pub(crate) struct Program {
     /// `prologue`, then the operations of `ops` that compute the same in every invocation
     /// (`hoist.rs`): what an invocation runs when it is set up.
     pub fast_prologue: Vec<Op>,
-    /// `ops` with a jump over those operations: what every run without a trace executes.
+    /// `ops` with a jump over those operations, and over the zeros and copies `hoist.rs` finds
+    /// need not run (their reads renamed): what every run without a trace executes.
     pub fast_ops: Vec<Op>,
 }
