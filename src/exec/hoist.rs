@@ -239,18 +239,9 @@ fn writes(program: &Program, op: &Op) -> Option<Vec<Range<usize>>> {
 /// flow, and an index by a register's value (which reads or writes where the lowering cannot
 /// say).
 fn footprint(program: &Program, op: &Op) -> Option<Footprint> {
-    if matches!(
-        op,
-        Op::Charge { .. }
-            | Op::Jump { .. }
-            | Op::JumpIfFalse { .. }
-            | Op::JumpIfTrue { .. }
-            | Op::Switch { .. }
-            | Op::Discard
-            | Op::Finish
-            | Op::LoadDynamic { .. }
-            | Op::StoreDynamic { .. }
-    ) || matches!(op, Op::LoadUniform { offset, .. } if *offset != NO_SLOT)
+    if op.is_control()
+        || matches!(op, Op::LoadDynamic { .. } | Op::StoreDynamic { .. })
+        || matches!(op, Op::LoadUniform { offset, .. } if *offset != NO_SLOT)
     {
         return None;
     }

@@ -418,6 +418,20 @@ pub(crate) enum Op {
 }
 
 impl Op {
+    /// Control flow: what the interpreter loop runs itself (the rest is data, `run::data`).
+    pub(crate) fn is_control(&self) -> bool {
+        matches!(
+            self,
+            Op::Charge { .. }
+                | Op::Jump { .. }
+                | Op::JumpIfFalse { .. }
+                | Op::JumpIfTrue { .. }
+                | Op::Switch { .. }
+                | Op::Discard
+                | Op::Finish
+        )
+    }
+
     /// What one execution costs against the budget. Data movement (copies, loads, stores,
     /// pointer offsets) and unconditional jumps are free; every computation and every decision
     /// costs one, and so does the jump back to a loop's start, so that no loop iterates for
