@@ -58,6 +58,7 @@ pub mod model;
 pub mod package;
 pub mod parallel;
 pub mod phong;
+pub mod pool;
 pub mod probe;
 pub mod reference;
 pub mod render;

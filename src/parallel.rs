@@ -3,7 +3,7 @@
 //! difference images.
 //!
 //! Tests: `tests/render.rs` (bands and scenes on 1 to 100 threads draw what one thread draws),
-//! and the unit test below.
+//! and the unit tests below.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -49,8 +49,40 @@ pub fn map<T: Send>(count: usize, threads: usize, work: impl Fn(usize) -> T + Sy
     results.into_iter().map(|result| result.expect("every index is done once")).collect()
 }
 
+/// `[work(0, parts[0]), .., work(n - 1, parts[n - 1])]`, as [`map`] spreads them: each part
+/// is handed to the one call that takes its index (a band of an image's rows, a run of
+/// vertices to shade into).
+pub fn map_each<T: Send, R: Send>(
+    parts: Vec<T>,
+    threads: usize,
+    work: impl Fn(usize, T) -> R + Sync,
+) -> Vec<R> {
+    let parts: Vec<std::sync::Mutex<Option<T>>> =
+        parts.into_iter().map(|part| std::sync::Mutex::new(Some(part))).collect();
+    map(parts.len(), threads, |index| {
+        let part = parts[index]
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .take()
+            .expect("each part is taken once");
+        work(index, part)
+    })
+}
+
 #[cfg(test)]
 mod tests {
+    /// Each part goes to the call of its index, the results in order, on any number of threads.
+    #[test]
+    fn map_each_hands_every_part_to_its_index_once() {
+        for threads in [1, 2, 8] {
+            let parts: Vec<String> = (0..20).map(|index| format!("part {index}")).collect();
+            let got = super::map_each(parts, threads, |index, part| (index, part));
+            let expected: Vec<(usize, String)> =
+                (0..20).map(|index| (index, format!("part {index}"))).collect();
+            assert_eq!(got, expected, "on {threads} threads");
+        }
+    }
+
     /// Results come back in index order whatever the threads and the pieces' costs, each index
     /// done once; no work gives nothing.
     #[test]

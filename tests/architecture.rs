@@ -6,8 +6,9 @@ use std::path::{Path, PathBuf};
 
 /// The modules in the order data flows through them (ARCHITECTURE.md); each may use only those
 /// before it. `main.rs` sits on top of all.
-const ORDER: [&str; 23] = [
+const ORDER: [&str; 24] = [
     "parallel",
+    "pool",
     "source",
     "diag",
     "result",

@@ -78,31 +78,19 @@ impl Drop for Side {
     }
 }
 
-/// Planes of earlier maps, for the next ones: a fresh plane at every map is pages the kernel
-/// maps, clears and takes back each time (a teapot's map takes 16 of them; in a loop of maps,
-/// page faults were a quarter of the time).
-static PLANES: std::sync::Mutex<Vec<Vec<f32>>> = std::sync::Mutex::new(Vec::new());
-
-/// At most this many planes are kept (two maps at a time; 32 MB at 512 x 512).
-const KEPT_PLANES: usize = 32;
+/// Planes of earlier maps, for the next ones (a map takes 16 of them): up to 32, two maps at
+/// a time, of at most a megapixel each.
+static PLANES: crate::pool::Pool<f32> = crate::pool::Pool::new(32, 4 << 20);
 
 /// A plane of `n` values, each whatever an earlier map left there: every user writes all of
 /// them before it reads any.
 fn plane(n: usize) -> Vec<f32> {
-    let mut plane = PLANES.lock().ok().and_then(|mut planes| planes.pop()).unwrap_or_default();
-    plane.resize(n, 0.0);
-    plane
+    PLANES.take(n, 0.0)
 }
 
 /// Keeps `planes` for later maps.
 fn recycle(planes: impl IntoIterator<Item = Vec<f32>>) {
-    if let Ok(mut kept) = PLANES.lock() {
-        for plane in planes {
-            if kept.len() < KEPT_PLANES && plane.capacity() > 0 {
-                kept.push(plane);
-            }
-        }
-    }
+    planes.into_iter().for_each(|plane| PLANES.give(plane));
 }
 
 impl Side {

@@ -42,6 +42,7 @@ use crate::intake::Stage;
 use crate::phong::raster::{
     Corners, FragmentSite, Fragments, Interpolated, raster, raster_batches, raster_rows,
 };
+use crate::pool::Pool;
 
 /// The most varying components a vertex carries (GL guarantees 60 at least; a homework shader
 /// uses a handful).
@@ -73,35 +74,10 @@ pub(super) struct CpuPipeline {
     vertex_buffers: Pool<CpuVertex>,
 }
 
-/// Buffers of earlier scenes, for the next ones: a fresh buffer at every scene is pages the
-/// kernel maps, clears and takes back each time (the vertices and depth of a 512 x 512
-/// teapot are 2.6 MB; page faults were a quarter of a per-vertex scene's time on one thread).
-#[derive(Debug)]
-struct Pool<T>(std::sync::Mutex<Vec<Vec<T>>>);
-
-impl<T> Default for Pool<T> {
-    fn default() -> Pool<T> {
-        Pool(std::sync::Mutex::new(Vec::new()))
-    }
-}
-
-impl<T: Clone> Pool<T> {
-    /// A buffer of `len` elements: whatever an earlier scene left in them, `blank` in those
-    /// that no earlier scene had.
-    fn take(&self, len: usize, blank: T) -> Vec<T> {
-        let mut buffer = self.0.lock().ok().and_then(|mut pool| pool.pop()).unwrap_or_default();
-        buffer.resize(len, blank);
-        buffer
-    }
-
-    /// Keeps `buffer` for a later scene, up to 8 MB: a rare large render's is not held on to.
-    fn give(&self, buffer: Vec<T>) {
-        if buffer.len() * size_of::<T>() <= 8 << 20
-            && let Ok(mut pool) = self.0.lock()
-        {
-            pool.push(buffer);
-        }
-    }
+/// Buffers a pipeline keeps for its next scenes: as many as scenes drawn at once on this
+/// machine's threads, up to 8 MB each (a megapixel's depth).
+fn scene_pool<T: Clone>() -> Pool<T> {
+    Pool::new(crate::parallel::cores().max(1), 8 << 20)
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -189,8 +165,8 @@ impl CpuRenderer {
             varyings,
             budget,
             float_image: options.float_image,
-            depth_buffers: Pool::default(),
-            vertex_buffers: Pool::default(),
+            depth_buffers: scene_pool(),
+            vertex_buffers: scene_pool(),
         })
     }
 
@@ -335,20 +311,11 @@ impl CpuPipeline {
                     self.draw(input, vertices, resources, options, rows, &mut target, depth)
                 }
             })
-            .map(|draw| std::sync::Mutex::new(Some(draw)))
             .collect();
         // Each thread draws the next band not yet taken. The bands hold different pixels, so
         // which thread draws which changes nothing in the frame.
-        let drawn: Result<(), RenderError> = crate::parallel::map(draws.len(), threads, |band| {
-            let draw = draws[band]
-                .lock()
-                .unwrap_or_else(std::sync::PoisonError::into_inner)
-                .take()
-                .expect("each band is drawn once");
-            draw()
-        })
-        .into_iter()
-        .collect();
+        let drawn: Result<(), RenderError> =
+            crate::parallel::map_each(draws, threads, |_, draw| draw()).into_iter().collect();
         self.depth_buffers.give(depth);
         self.vertex_buffers.give(vertices);
         if let Err(error) = drawn {
@@ -514,16 +481,8 @@ impl CpuPipeline {
         if count <= per_chunk {
             return self.shade_range::<F>(input, resources, options, 0, vertices);
         }
-        let chunks: Vec<_> = vertices
-            .chunks_mut(per_chunk)
-            .map(|chunk| std::sync::Mutex::new(Some(chunk)))
-            .collect();
-        crate::parallel::map(chunks.len(), threads, |index| {
-            let chunk = chunks[index]
-                .lock()
-                .unwrap_or_else(std::sync::PoisonError::into_inner)
-                .take()
-                .expect("each chunk is shaded once");
+        let chunks = vertices.chunks_mut(per_chunk).collect();
+        crate::parallel::map_each(chunks, threads, |index, chunk| {
             self.shade_range::<F>(input, resources, options, index * per_chunk, chunk)
         })
         .into_iter()
