@@ -2423,18 +2423,14 @@ fn lanes_agree_with_run<F: Float>(budget: u64) -> Result<usize, (ExecError, Exec
                 }
             }
         } else {
-            // Every lane's input at once, as the CPU backend sets a batch of fragments.
+            // Each component of every lane's input at once, as the CPU backend sets a run of
+            // fragments (a component past an input's size reads as zero, and is ignored).
             for index in 0..batch[0].len() {
-                let values: Vec<[f64; 4]> = batch
-                    .iter()
-                    .map(|values| {
-                        let mut padded = [0.0; 4];
-                        let components = values[index].components();
-                        padded[..components.len()].copy_from_slice(components);
-                        padded
-                    })
-                    .collect();
-                lanes.set_input_lanes(index, &values);
+                for component in 0..4 {
+                    lanes.set_input_component(index, component, 0, batch.len(), |lane| {
+                        batch[lane][index].components().get(component).copied().unwrap_or(0.0)
+                    });
+                }
             }
         }
         let together = lanes.run(batch.len());

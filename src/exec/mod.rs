@@ -853,19 +853,6 @@ impl<F: Float> Lanes<'_, F> {
         write_port::<F>(&mut self.registers, LANES, lane, port, components);
     }
 
-    /// Sets input `index` of lanes `0..values.len()`, lane `k` to `values[k]`, each as
-    /// [`Lanes::set_input`] sets it: the port looked up and its kind matched once for all.
-    pub fn set_input_lanes(&mut self, index: usize, values: &[[f64; 4]]) {
-        let port = &self.entry.program.inputs[index];
-        for (component, slot) in (port.slot as usize..).take(port.size as usize).take(4).enumerate()
-        {
-            let words = &mut self.registers[slot * LANES..slot * LANES + LANES];
-            for (word, value) in words.iter_mut().zip(values) {
-                *word = port_word::<F>(port.kind, value[component]);
-            }
-        }
-    }
-
     /// Sets component `component` of input `index` in lanes `first..first + count`, lane
     /// `first + j` to `value(j)`, each as [`Lanes::set_input`] sets it: one loop over the
     /// lanes, the port and its kind looked up once. A component past the input's size is
