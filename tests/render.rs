@@ -1052,6 +1052,37 @@ fn one_renderer_serves_every_thread() {
     shared::<shadegrade::render::Pipeline>();
 }
 
+/// `fragment` drawn on the CPU backend with a float image twice: with its line `// DISCARD`
+/// left a comment, through the paths for a stage that cannot discard (lanes, or a
+/// pass-through); then with `discard` there (a `discard` that never happens), through the
+/// one-fragment path.
+fn cpu_frames_with_and_without_discard(
+    vertex: &str,
+    fragment: &str,
+    discard: &str,
+    input: &RenderInput<'_>,
+) -> [Frame; 2] {
+    let cpu = Renderer::with_backend(shadegrade::render::BackendChoice::Cpu).expect("no driver");
+    let options = PipelineOptions { float_image: true, ..PipelineOptions::default() };
+    ["", discard].map(|discard| {
+        let fragment = fragment.replace("// DISCARD", discard);
+        let submission = shadegrade::reference::from_shaders("paths", vertex, &fragment);
+        let program = glsl::compile_program(&submission, 0, 1);
+        assert!(
+            program.linked(),
+            "{}",
+            shadegrade::diag::render(&program.diagnostics, &submission.files, false)
+        );
+        let pipeline = cpu.pipeline(&program, &options).expect("the CPU backend takes it");
+        cpu.render(&pipeline, input).expect("renders")
+    })
+}
+
+/// A frame's float colours as bits, so that NaNs compare.
+fn float_bits(frame: &Frame) -> Vec<[u32; 4]> {
+    frame.color.iter().map(|colour| colour.map(f32::to_bits)).collect()
+}
+
 /// Varyings of every interpolation, `gl_FragCoord`, `gl_FrontFacing` and a flat `int`, in a
 /// fragment shader with a perspective `w`: the CPU backend's lanes (a stage that cannot
 /// discard, whose inputs are set a run of fragments at a time) give the bits its one-fragment
@@ -1109,21 +1140,12 @@ void main() {
         resolution: [200, 200],
         background: [0.0, 0.0, 0.0, 1.0],
     };
-    let cpu = Renderer::with_backend(shadegrade::render::BackendChoice::Cpu).expect("no driver");
-    let options = PipelineOptions { float_image: true, ..PipelineOptions::default() };
-    let frames = ["", "if (vDepth > 1e30) discard;"].map(|discard| {
-        let fragment = FRAGMENT.replace("// DISCARD", discard);
-        let submission = shadegrade::reference::from_shaders("lanes", VERTEX, &fragment);
-        let program = glsl::compile_program(&submission, 0, 1);
-        assert!(
-            program.linked(),
-            "{}",
-            shadegrade::diag::render(&program.diagnostics, &submission.files, false)
-        );
-        let pipeline = cpu.pipeline(&program, &options).expect("the CPU backend takes it");
-        cpu.render(&pipeline, &input).expect("renders")
-    });
-    let [lanes, one] = &frames;
+    let [lanes, one] = &cpu_frames_with_and_without_discard(
+        VERTEX,
+        FRAGMENT,
+        "if (vDepth > 1e30) discard;",
+        &input,
+    );
     let covered = one.coverage.iter().filter(|&&covered| covered).count();
     assert!(covered > 5000, "the teapot covers {covered} pixels");
     assert_eq!(lanes.coverage, one.coverage);
@@ -1131,10 +1153,7 @@ void main() {
         .filter(|&i| lanes.rgba8[i * 4..i * 4 + 4] != one.rgba8[i * 4..i * 4 + 4])
         .count();
     assert_eq!(differing, 0, "pixels whose 8-bit colour differs");
-    let bits = |frame: &Frame| -> Vec<[u32; 4]> {
-        frame.color.iter().map(|colour| colour.map(f32::to_bits)).collect()
-    };
-    assert!(bits(lanes) == bits(one), "the float images differ");
+    assert!(float_bits(lanes) == float_bits(one), "the float images differ");
 }
 
 /// A colour computed from uniforms alone is computed once, when the invocation is set up, and
@@ -1158,23 +1177,16 @@ void main() {
     let mesh = quad();
     let uniforms: BTreeMap<String, Vec<f32>> =
         [("tint".to_string(), vec![1.0, 0.0, 0.7, 0.25])].into_iter().collect();
-    let cpu = Renderer::with_backend(shadegrade::render::BackendChoice::Cpu).expect("no driver");
-    let options = PipelineOptions { float_image: true, ..PipelineOptions::default() };
-    let frames = ["", "if (gl_FragCoord.x < -1.0) discard;"].map(|discard| {
-        let fragment = FRAGMENT.replace("// DISCARD", discard);
-        let submission = shadegrade::reference::from_shaders("constant", VERTEX, &fragment);
-        let program = glsl::compile_program(&submission, 0, 1);
-        assert!(program.linked());
-        let pipeline = cpu.pipeline(&program, &options).expect("the CPU backend takes it");
-        cpu.render(&pipeline, &input(&mesh, &uniforms, 16)).expect("renders")
-    });
-    let [constant, interpreted] = &frames;
+    let discard = "if (gl_FragCoord.x < -1.0) discard;";
+    let [constant, interpreted] = &cpu_frames_with_and_without_discard(
+        VERTEX,
+        FRAGMENT,
+        discard,
+        &input(&mesh, &uniforms, 16),
+    );
     assert!(interpreted.non_finite.iter().any(|&flag| flag), "1 / 0 is infinite");
     assert_eq!(constant.coverage, interpreted.coverage);
     assert_eq!(constant.rgba8, interpreted.rgba8);
     assert_eq!(constant.non_finite, interpreted.non_finite);
-    let bits = |frame: &Frame| -> Vec<[u32; 4]> {
-        frame.color.iter().map(|colour| colour.map(f32::to_bits)).collect()
-    };
-    assert!(bits(constant) == bits(interpreted), "the float images differ");
+    assert!(float_bits(constant) == float_bits(interpreted), "the float images differ");
 }
